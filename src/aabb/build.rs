@@ -1,0 +1,272 @@
+//! Getting an AABB tree: from a scene hierarchy as given, or built over a flat
+//! list of shapes by median split ("sort (or quickselect) and split on one
+//! axis, repeat for the other").
+
+use super::{AabbStep, AabbTree, Axis, BoxMethod, Node, NodeBoxes, NodeId, Shape, ShapeId};
+use crate::geom::{is_identity, Aabb, DAffine2, DVec2};
+use crate::trace::{NoTrace, Tracer};
+use serde::{Deserialize, Serialize};
+
+/// A polygon with the transform that places it in the world.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShapeDesc {
+    pub name: String,
+    pub polygon: Vec<DVec2>,
+    pub xf: DAffine2,
+}
+
+/// A node of a scene hierarchy: a group of children or a polygon, with the
+/// transform that maps it into its parent's frame.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SceneNode {
+    Group {
+        name: String,
+        xf: DAffine2,
+        children: Vec<SceneNode>,
+    },
+    Shape {
+        name: String,
+        xf: DAffine2,
+        polygon: Vec<DVec2>,
+    },
+}
+
+/// Which axis a median split cuts at each level.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SplitAxis {
+    /// x at even depths, y at odd ones.
+    #[default]
+    Alternate,
+    /// The longer side of the box around the centroids (x on a tie).
+    LongestAxis,
+}
+
+impl AabbTree {
+    /// The tree of a scene hierarchy, node for node.
+    pub fn from_hierarchy(root: &SceneNode, method: BoxMethod) -> AabbTree {
+        Self::from_hierarchy_traced(root, method, &mut NoTrace)
+    }
+
+    pub fn from_hierarchy_traced<T: Tracer<AabbStep>>(root: &SceneNode, method: BoxMethod, t: &mut T) -> AabbTree {
+        let mut tree = AabbTree {
+            method,
+            ..AabbTree::default()
+        };
+        tree.root = Some(tree.add_scene(root, None, 0));
+        tree.fit(t);
+        tree
+    }
+
+    fn add_scene(&mut self, s: &SceneNode, parent: Option<NodeId>, depth: u32) -> NodeId {
+        match s {
+            SceneNode::Shape { name, xf, polygon } => self.add_leaf(name.clone(), *xf, polygon, parent, depth),
+            SceneNode::Group { name, xf, children } => {
+                let id = self.add_node(name.clone(), *xf, parent, depth);
+                let kids: Vec<NodeId> = children.iter().map(|c| self.add_scene(c, Some(id), depth + 1)).collect();
+                self.set_children(id, &kids);
+                id
+            }
+        }
+    }
+
+    /// Builds a tree over a flat list of shapes by median split of their
+    /// centroids (the centres of their world boxes). Leaves are the shapes,
+    /// with their transforms; groups have the identity and are named `#0`,
+    /// `#1`, ... in preorder.
+    pub fn build_median(shapes: &[ShapeDesc], rule: SplitAxis, method: BoxMethod) -> AabbTree {
+        Self::build_median_traced(shapes, rule, method, &mut NoTrace)
+    }
+
+    pub fn build_median_traced<T: Tracer<AabbStep>>(
+        shapes: &[ShapeDesc],
+        rule: SplitAxis,
+        method: BoxMethod,
+        t: &mut T,
+    ) -> AabbTree {
+        let mut tree = AabbTree {
+            method,
+            ..AabbTree::default()
+        };
+        let centroids: Vec<DVec2> = shapes
+            .iter()
+            .map(|s| Aabb::from_points(s.polygon.iter().map(|&p| s.xf.transform_point2(p))).center())
+            .collect();
+        // Shapes keep their input order in `shapes`, whatever the tree does.
+        let mut order: Vec<u32> = (0..shapes.len() as u32).collect();
+        let mut groups = 0;
+        if !shapes.is_empty() {
+            let mut leaf_of = vec![NodeId(0); shapes.len()];
+            let root = tree.split(shapes, &centroids, &mut order, rule, None, 0, &mut groups, &mut leaf_of, t);
+            tree.root = Some(root);
+            for (i, s) in shapes.iter().enumerate() {
+                tree.attach_shape(leaf_of[i], ShapeId(i as u32), &s.polygon);
+            }
+        }
+        tree.fit(t);
+        tree
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn split<T: Tracer<AabbStep>>(
+        &mut self,
+        shapes: &[ShapeDesc],
+        centroids: &[DVec2],
+        idx: &mut [u32],
+        rule: SplitAxis,
+        parent: Option<NodeId>,
+        depth: u32,
+        groups: &mut u32,
+        leaf_of: &mut [NodeId],
+        t: &mut T,
+    ) -> NodeId {
+        if let [only] = *idx {
+            let s = &shapes[only as usize];
+            let id = self.add_node(s.name.clone(), s.xf, parent, depth);
+            leaf_of[only as usize] = id;
+            return id;
+        }
+        let id = self.add_node(format!("#{groups}"), DAffine2::IDENTITY, parent, depth);
+        *groups += 1;
+        let axis = match rule {
+            SplitAxis::Alternate if depth % 2 == 0 => Axis::X,
+            SplitAxis::Alternate => Axis::Y,
+            SplitAxis::LongestAxis => {
+                let b = Aabb::from_points(idx.iter().map(|&i| centroids[i as usize]));
+                if b.size().y > b.size().x {
+                    Axis::Y
+                } else {
+                    Axis::X
+                }
+            }
+        };
+        let a = axis as usize;
+        let mid = idx.len() / 2;
+        // Quickselect: the median by (coordinate, input index), a total order,
+        // so the halves do not depend on how the selection shuffles.
+        idx.select_nth_unstable_by(mid, |&p, &q| {
+            centroids[p as usize][a].total_cmp(&centroids[q as usize][a]).then(p.cmp(&q))
+        });
+        t.step(AabbStep::Split {
+            node: id,
+            axis,
+            at: centroids[idx[mid] as usize][a],
+            left: mid as u32,
+            right: (idx.len() - mid) as u32,
+        });
+        let (lo, hi) = idx.split_at_mut(mid);
+        let l = self.split(shapes, centroids, lo, rule, Some(id), depth + 1, groups, leaf_of, t);
+        let r = self.split(shapes, centroids, hi, rule, Some(id), depth + 1, groups, leaf_of, t);
+        self.set_children(id, &[l, r]);
+        id
+    }
+
+    fn add_node(&mut self, name: String, xf: DAffine2, parent: Option<NodeId>, depth: u32) -> NodeId {
+        let id = NodeId(self.nodes.len() as u32);
+        let empty = NodeBoxes {
+            bb: Aabb::EMPTY,
+            xf_bb: Aabb::EMPTY,
+        };
+        self.nodes.push(Node {
+            name,
+            xf,
+            inv_xf: xf.inverse(),
+            identity: is_identity(&xf),
+            refit: empty,
+            transformed: empty,
+            parent,
+            depth,
+            children_start: 0,
+            children_len: 0,
+            shape: None,
+        });
+        id
+    }
+
+    fn add_leaf(&mut self, name: String, xf: DAffine2, polygon: &[DVec2], parent: Option<NodeId>, depth: u32) -> NodeId {
+        let id = self.add_node(name, xf, parent, depth);
+        let sid = ShapeId(self.shapes.len() as u32);
+        self.attach_shape(id, sid, polygon);
+        id
+    }
+
+    /// Gives node `id` the polygon of shape `sid` (shapes are attached in
+    /// ShapeId order).
+    fn attach_shape(&mut self, id: NodeId, sid: ShapeId, polygon: &[DVec2]) {
+        debug_assert_eq!(sid.0 as usize, self.shapes.len());
+        self.shapes.push(Shape {
+            node: id,
+            points_start: self.points.len() as u32,
+            points_len: polygon.len() as u32,
+            world_to_local: DAffine2::IDENTITY,
+        });
+        self.points.extend_from_slice(polygon);
+        self.nodes[id.0 as usize].shape = Some(sid);
+    }
+
+    fn set_children(&mut self, id: NodeId, kids: &[NodeId]) {
+        let n = &mut self.nodes[id.0 as usize];
+        n.children_start = self.child_list.len() as u32;
+        n.children_len = kids.len() as u32;
+        self.child_list.extend_from_slice(kids);
+    }
+
+    /// Fits every node's boxes by both methods, children before parents, and
+    /// records each shape's world-to-local map.
+    fn fit<T: Tracer<AabbStep>>(&mut self, t: &mut T) {
+        let mut scratch = Vec::new();
+        for i in (0..self.nodes.len()).rev() {
+            let id = NodeId(i as u32);
+            let (refit_bb, slop_bb) = match self.nodes[i].shape {
+                Some(s) => {
+                    let b = Aabb::from_points(self.polygon(s).iter().copied());
+                    (b, b)
+                }
+                None => self.children(id).iter().fold((Aabb::EMPTY, Aabb::EMPTY), |(r, s), &c| {
+                    let cn = self.node(c);
+                    (r.union(&cn.refit.xf_bb), s.union(&cn.transformed.xf_bb))
+                }),
+            };
+            let n = &self.nodes[i];
+            let refit_xf = if n.identity {
+                refit_bb
+            } else {
+                scratch.clear();
+                self.gather(id, n.xf, &mut scratch);
+                Aabb::from_points(scratch.iter().copied())
+            };
+            let slop_xf = if n.identity { slop_bb } else { slop_bb.transformed(&n.xf) };
+            let n = &mut self.nodes[i];
+            n.refit = NodeBoxes {
+                bb: refit_bb,
+                xf_bb: refit_xf,
+            };
+            n.transformed = NodeBoxes {
+                bb: slop_bb,
+                xf_bb: slop_xf,
+            };
+            t.step(AabbStep::Fit {
+                node: id,
+                refit_area: refit_xf.area(),
+                transformed_area: slop_xf.area(),
+            });
+        }
+        for s in 0..self.shapes.len() {
+            let node = self.shapes[s].node;
+            self.shapes[s].world_to_local = self.to_world(node).inverse();
+        }
+    }
+
+    /// All geometry points below `id`, mapped by `m` from `id`'s frame.
+    fn gather(&self, id: NodeId, m: DAffine2, out: &mut Vec<DVec2>) {
+        match self.node(id).shape {
+            Some(s) => out.extend(self.polygon(s).iter().map(|&p| m.transform_point2(p))),
+            None => {
+                for &c in self.children(id) {
+                    let cm = if self.node(c).identity { m } else { m * self.node(c).xf };
+                    self.gather(c, cm, out);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,141 @@
+//! The steps of an AABB tree's build and ray query.
+
+use super::{AabbTree, NodeId};
+use crate::trace::{Effect, Mark, TraceStep};
+use serde::Serialize;
+use serde_json::{json, Value};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Axis {
+    X = 0,
+    Y = 1,
+}
+
+/// Which of a node's two boxes a test is against.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BoxFrame {
+    /// `node.xfBB`, in the parent's frame, with the parent's ray.
+    XfBb,
+    /// `node.BB`, in the node's own frame, with the transformed ray.
+    Bb,
+}
+
+/// One step of an AABB build or ray query.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "op", rename_all = "snake_case")]
+pub enum AabbStep {
+    // Build.
+    /// A median split of `node`'s shapes: `left` below `at` on `axis`, `right`
+    /// from it.
+    Split {
+        node: NodeId,
+        axis: Axis,
+        at: f64,
+        left: u32,
+        right: u32,
+    },
+    /// `node`'s boxes are fitted; the areas of its `xfBB` by both methods.
+    Fit {
+        node: NodeId,
+        refit_area: f64,
+        transformed_area: f64,
+    },
+
+    // Query.
+    Push { node: NodeId },
+    Pop { node: NodeId },
+    /// A slab test of the ray against one of `node`'s boxes. On a hit,
+    /// `[t0, t1]` is where the ray is inside. `culled` is a miss only because
+    /// the box lies beyond the closest hit so far.
+    TestBox {
+        node: NodeId,
+        frame: BoxFrame,
+        hit: bool,
+        culled: bool,
+        t0: f64,
+        t1: f64,
+    },
+    /// `ixfRay = Inverse(node.xf) * ray`: the ray enters `node`'s frame.
+    Transform { node: NodeId },
+    /// `RayHitGeometry`: the ray against `node`'s polygon.
+    TestShape { node: NodeId, t: Option<f64> },
+    /// `node`'s polygon is the closest hit so far, at `t`.
+    Closest { node: NodeId, t: f64 },
+}
+
+impl AabbStep {
+    pub fn is_build(&self) -> bool {
+        matches!(self, AabbStep::Split { .. } | AabbStep::Fit { .. })
+    }
+
+    pub fn to_json(&self, tree: &AabbTree) -> Value {
+        let n = |id: &NodeId| tree.node(*id).name.as_str();
+        match self {
+            AabbStep::Split {
+                node,
+                axis,
+                at,
+                left,
+                right,
+            } => json!({"op": "split", "node": n(node), "axis": axis, "at": at, "left": left, "right": right}),
+            AabbStep::Fit {
+                node,
+                refit_area,
+                transformed_area,
+            } => json!({"op": "fit", "node": n(node), "refit_area": refit_area, "transformed_area": transformed_area}),
+            AabbStep::Push { node } => json!({"op": "push", "node": n(node)}),
+            AabbStep::Pop { node } => json!({"op": "pop", "node": n(node)}),
+            AabbStep::TestBox {
+                node,
+                frame,
+                hit,
+                culled,
+                t0,
+                t1,
+            } => {
+                let mut v = json!({"op": "test_box", "node": n(node), "box": frame, "hit": hit});
+                if *hit {
+                    v["t0"] = json!(t0);
+                    v["t1"] = json!(t1);
+                }
+                if *culled {
+                    v["beyond_closest"] = json!(true);
+                }
+                v
+            }
+            AabbStep::Transform { node } => json!({"op": "transform", "node": n(node)}),
+            AabbStep::TestShape { node, t } => json!({"op": "test_shape", "node": n(node), "hit": t.is_some(), "t": t}),
+            AabbStep::Closest { node, t } => json!({"op": "closest", "node": n(node), "t": t}),
+        }
+    }
+}
+
+impl TraceStep for AabbStep {
+    fn item(&self) -> Option<u32> {
+        Some(match *self {
+            AabbStep::Split { node, .. }
+            | AabbStep::Fit { node, .. }
+            | AabbStep::Push { node }
+            | AabbStep::Pop { node }
+            | AabbStep::TestBox { node, .. }
+            | AabbStep::Transform { node }
+            | AabbStep::TestShape { node, .. }
+            | AabbStep::Closest { node, .. } => node.0,
+        })
+    }
+
+    fn effect(&self) -> Effect {
+        match *self {
+            AabbStep::Split { .. } | AabbStep::Transform { .. } => Effect::None,
+            AabbStep::Fit { node, .. } => Effect::Emit(node.0),
+            AabbStep::Push { node } => Effect::Push(node.0),
+            AabbStep::Pop { node } => Effect::Pop(node.0),
+            AabbStep::TestBox { node, hit, .. } => Effect::Mark(node.0, if hit { Mark::Hit } else { Mark::Miss }),
+            AabbStep::TestShape { node, t } => Effect::Mark(node.0, if t.is_some() { Mark::Hit } else { Mark::Miss }),
+            AabbStep::Closest { node, .. } => Effect::Emit(node.0),
+        }
+    }
+}
+

@@ -1,0 +1,68 @@
+//! The invariants of an AABB tree.
+
+use super::{AabbTree, NodeId};
+use crate::geom::{Aabb, DVec2};
+
+impl AabbTree {
+    /// Checks that every box encloses what it bounds, by both methods, that
+    /// method 1 is never looser than method 2, that groups have no polygon and
+    /// leaves no children, and that parent links match.
+    pub fn validate(&self) -> Result<(), String> {
+        for (i, n) in self.nodes.iter().enumerate() {
+            let id = NodeId(i as u32);
+            let kids = self.children(id);
+            if n.shape.is_some() && !kids.is_empty() {
+                return Err(format!("{} has both a polygon and children", n.name));
+            }
+            // Method 1 must hold every point of the geometry below, exactly.
+            let mut pts = Vec::new();
+            self.gather_points(id, &mut pts);
+            let world_pts: Vec<DVec2> = pts.iter().map(|&p| n.xf.transform_point2(p)).collect();
+            let tol = |b: &Aabb| 1e-9 * (1.0 + b.size().length() + b.min.abs().max(b.max.abs()).max_element());
+            let holds = |b: &Aabb, p: &[DVec2]| {
+                let e = tol(b);
+                p.iter().all(|q| Aabb::new(b.min - e, b.max + e).contains(*q))
+            };
+            if !holds(&n.refit.bb, &pts) || !holds(&n.refit.xf_bb, &world_pts) {
+                return Err(format!("the method 1 boxes of {} do not hold its geometry", n.name));
+            }
+            if !holds(&n.transformed.xf_bb, &n.refit.xf_bb.corners()) && !n.refit.xf_bb.is_empty() {
+                return Err(format!("method 2 is tighter than method 1 at {}", n.name));
+            }
+            let tight = Aabb::from_points(pts.iter().copied());
+            if !pts.is_empty() && (tight.min - n.refit.bb.min).abs().max_element() > tol(&tight) {
+                return Err(format!("the method 1 box of {} is not tight", n.name));
+            }
+            for &c in kids {
+                let cn = self.node(c);
+                if cn.parent != Some(id) {
+                    return Err(format!("{} has the wrong parent", cn.name));
+                }
+                if !holds(&n.transformed.bb, &cn.transformed.xf_bb.corners()) && !cn.transformed.xf_bb.is_empty() {
+                    return Err(format!("the method 2 box of {} does not hold {}", n.name, cn.name));
+                }
+            }
+        }
+        for (i, s) in self.shapes.iter().enumerate() {
+            if self.node(s.node).shape.map(|x| x.0 as usize) != Some(i) {
+                return Err(format!("shape {i} and node {} disagree", self.node(s.node).name));
+            }
+        }
+        Ok(())
+    }
+
+    /// Every polygon point below `id`, in `id`'s frame.
+    fn gather_points(&self, id: NodeId, out: &mut Vec<DVec2>) {
+        match self.node(id).shape {
+            Some(s) => out.extend_from_slice(self.polygon(s)),
+            None => {
+                for &c in self.children(id) {
+                    let mut sub = Vec::new();
+                    self.gather_points(c, &mut sub);
+                    let xf = self.node(c).xf;
+                    out.extend(sub.into_iter().map(|p| xf.transform_point2(p)));
+                }
+            }
+        }
+    }
+}

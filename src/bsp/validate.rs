@@ -1,0 +1,82 @@
+//! The invariants of a built BSP tree.
+
+use super::{BspTree, FragId, NodeId};
+use crate::geom::{orient, Segment};
+
+impl BspTree {
+    /// Checks the tree: every fragment lies on the correct side of every
+    /// ancestor's line, collinear fragments lie on their node's line, each
+    /// uncut fragment sits at exactly one node, and each cut fragment's pieces
+    /// join up to it.
+    pub fn validate(&self) -> Result<(), String> {
+        let mut held = vec![0u32; self.frags.len()];
+        for (i, node) in self.nodes.iter().enumerate() {
+            let id = NodeId(i as u32);
+            let line = self.line(id);
+            for &f in self.node_frags(id) {
+                held[f.0 as usize] += 1;
+                let s = self.frag(f).seg;
+                if !near_zero(&line, &s, orient(line.a, line.b, s.a)) || !near_zero(&line, &s, orient(line.a, line.b, s.b))
+                {
+                    return Err(format!("{} is not on the line of node {}", self.frag(f).name, self.node_name(id)));
+                }
+                if self.frag(f).node != Some(id) {
+                    return Err(format!("{} does not know its node", self.frag(f).name));
+                }
+            }
+            for (child, sign) in [(node.front, 1.0), (node.back, -1.0)] {
+                let Some(child) = child else { continue };
+                if self.node(child).parent != Some(id) {
+                    return Err(format!("node {} has the wrong parent", self.node_name(child)));
+                }
+                let mut stack = vec![child];
+                while let Some(n) = stack.pop() {
+                    for &f in self.node_frags(n) {
+                        let s = self.frag(f).seg;
+                        for p in [s.a, s.b] {
+                            let v = orient(line.a, line.b, p) * sign;
+                            if v < 0.0 && !near_zero(&line, &s, v) {
+                                return Err(format!(
+                                    "{} is on the wrong side of node {}",
+                                    self.frag(f).name,
+                                    self.node_name(id)
+                                ));
+                            }
+                        }
+                    }
+                    stack.extend(self.node(n).front);
+                    stack.extend(self.node(n).back);
+                }
+            }
+        }
+        for (i, f) in self.frags.iter().enumerate() {
+            match f.pieces {
+                None if held[i] != 1 => return Err(format!("{} is held by {} nodes", f.name, held[i])),
+                Some(_) if held[i] != 0 => return Err(format!("{} was cut but is still held", f.name)),
+                Some([a, b]) => self.check_pieces(FragId(i as u32), a, b)?,
+                None => {}
+            }
+        }
+        Ok(())
+    }
+
+    fn check_pieces(&self, f: FragId, a: FragId, b: FragId) -> Result<(), String> {
+        let (whole, pa, pb) = (self.frag(f).seg, self.frag(a).seg, self.frag(b).seg);
+        let joined = if pa.a == whole.a {
+            pa.b == pb.a && pb.b == whole.b
+        } else {
+            pb.a == whole.a && pb.b == pa.a && pa.b == whole.b
+        };
+        if !joined {
+            return Err(format!("the pieces of {} do not join up to it", self.frag(f).name));
+        }
+        Ok(())
+    }
+}
+
+/// Whether an orientation value is zero up to rounding, relative to the sizes
+/// involved.
+fn near_zero(line: &Segment, s: &Segment, v: f64) -> bool {
+    let scale = line.length() * (s.a - line.a).length().max((s.b - line.a).length()).max(1.0);
+    v.abs() <= 1e-9 * scale
+}

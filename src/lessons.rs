@@ -1,0 +1,26 @@
+//! The lessons shipped with treestep, embedded in the binary.
+
+/// The lesson `treestep` opens when none is given.
+pub const DEFAULT: &str = "bsp-painter";
+
+/// Every shipped lesson: its name (the file stem in `lessons/`) and its JSON.
+pub const BUILTIN: &[(&str, &str)] = &[
+    ("bsp-painter", include_str!("../lessons/bsp-painter.json")),
+    ("bsp-front-to-back", include_str!("../lessons/bsp-front-to-back.json")),
+    ("bsp-construction", include_str!("../lessons/bsp-construction.json")),
+    ("bsp-random", include_str!("../lessons/bsp-random.json")),
+    ("bsp-least-splits", include_str!("../lessons/bsp-least-splits.json")),
+    ("aabb-ray-tracer-loop", include_str!("../lessons/aabb-ray-tracer-loop.json")),
+    ("aabb-tree-ray", include_str!("../lessons/aabb-tree-ray.json")),
+    ("aabb-hierarchy-slop", include_str!("../lessons/aabb-hierarchy-slop.json")),
+    ("aabb-median-split", include_str!("../lessons/aabb-median-split.json")),
+    ("quadtree-range", include_str!("../lessons/quadtree-range.json")),
+    ("quadtree-nearest", include_str!("../lessons/quadtree-nearest.json")),
+    ("quadtree-image", include_str!("../lessons/quadtree-image.json")),
+    ("grid-ray-walk", include_str!("../lessons/grid-ray-walk.json")),
+];
+
+/// A shipped lesson's JSON by name.
+pub fn builtin(name: &str) -> Option<&'static str> {
+    BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, j)| *j)
+}

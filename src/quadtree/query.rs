@@ -1,0 +1,184 @@
+//! Queries on a point quadtree: range, nearest neighbour and point location.
+
+use super::point::quadrant;
+use super::{NodeId, PointQuadtree, QuadItem, QuadStep};
+use crate::geom::{Aabb, DVec2};
+use crate::trace::{NoTrace, Tracer};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// The leaf cell that holds a point, and the points stored there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Located {
+    pub node: NodeId,
+    pub points: Vec<u32>,
+}
+
+/// An entry of the nearest-neighbour frontier, ordered so that the heap pops
+/// the smallest distance first; on equal distance cells before points (a cell
+/// may still hold an earlier point at that distance), then lower index.
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    dist2: f64,
+    item: QuadItem,
+}
+
+impl Entry {
+    fn rank(&self) -> (u8, u32) {
+        match self.item {
+            QuadItem::Node(n) => (0, n.0),
+            QuadItem::Point(p) => (1, p),
+        }
+    }
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for Entry {}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Entry {
+    /// Reversed, so that `BinaryHeap` (a max-heap) serves the nearest first.
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.dist2.total_cmp(&self.dist2).then_with(|| o.rank().cmp(&self.rank()))
+    }
+}
+
+impl PointQuadtree {
+    /// The points inside the closed rectangle `rect`, in input order.
+    pub fn locate_in_rect(&self, rect: &Aabb) -> Vec<u32> {
+        self.locate_in_rect_with(rect, &mut Vec::new(), &mut NoTrace)
+    }
+
+    /// The range query: a depth-first search with an explicit stack. A cell
+    /// that does not overlap the rectangle is skipped with everything in it;
+    /// in a leaf that does, each point is tested.
+    pub fn locate_in_rect_with<T: Tracer<QuadStep>>(&self, rect: &Aabb, stack: &mut Vec<NodeId>, t: &mut T) -> Vec<u32> {
+        let mut found = Vec::new();
+        stack.clear();
+        if !self.points.is_empty() {
+            stack.push(self.root());
+            t.step(QuadStep::Push { node: self.root() });
+        }
+        while let Some(id) = stack.pop() {
+            t.step(QuadStep::Pop { node: id });
+            let node = self.node(id);
+            let hit = node.bounds.overlaps(rect);
+            t.step(QuadStep::TestCell { node: id, hit });
+            if !hit {
+                continue;
+            }
+            match node.children() {
+                None => {
+                    for &p in self.points_in(id) {
+                        let inside = rect.contains(self.points[p as usize]);
+                        t.step(QuadStep::TestPoint { point: p, inside });
+                        if inside {
+                            found.push(p);
+                        }
+                    }
+                }
+                Some(kids) => {
+                    for &k in kids.iter().rev() {
+                        if self.node(k).point_count() > 0 {
+                            stack.push(k);
+                            t.step(QuadStep::Push { node: k });
+                        }
+                    }
+                }
+            }
+        }
+        found.sort_unstable();
+        found
+    }
+
+    /// The nearest point to `q` and its distance; on a tie, the earliest point.
+    pub fn nearest(&self, q: DVec2) -> Option<(u32, f64)> {
+        self.nearest_with(q, &mut BinaryHeap::new(), &mut NoTrace)
+    }
+
+    /// Best-first search: a priority queue of cells and points keyed by their
+    /// distance from `q`. The first point to come off the queue is the
+    /// nearest, since everything left is at least as far.
+    pub fn nearest_with<T: Tracer<QuadStep>>(
+        &self,
+        q: DVec2,
+        heap: &mut BinaryHeap<EntryHeap>,
+        t: &mut T,
+    ) -> Option<(u32, f64)> {
+        heap.clear();
+        let push = |heap: &mut BinaryHeap<EntryHeap>, dist2: f64, item: QuadItem, t: &mut T| {
+            heap.push(EntryHeap(Entry { dist2, item }));
+            t.step(QuadStep::Enqueue {
+                item,
+                distance: dist2.sqrt(),
+            });
+        };
+        if !self.points.is_empty() {
+            push(heap, self.node(self.root()).bounds.distance_squared(q), QuadItem::Node(self.root()), t);
+        }
+        while let Some(EntryHeap(e)) = heap.pop() {
+            t.step(QuadStep::Dequeue {
+                item: e.item,
+                distance: e.dist2.sqrt(),
+            });
+            match e.item {
+                QuadItem::Point(p) => return Some((p, e.dist2.sqrt())),
+                QuadItem::Node(id) => match self.node(id).children() {
+                    None => {
+                        for &p in self.points_in(id) {
+                            push(heap, self.points[p as usize].distance_squared(q), QuadItem::Point(p), t);
+                        }
+                    }
+                    Some(kids) => {
+                        for k in kids {
+                            let n = self.node(k);
+                            if n.point_count() > 0 {
+                                push(heap, n.bounds.distance_squared(q), QuadItem::Node(k), t);
+                            }
+                        }
+                    }
+                },
+            }
+        }
+        None
+    }
+
+    /// The leaf cell holding `p`, or `None` outside the bounds.
+    pub fn locate(&self, p: DVec2) -> Option<Located> {
+        self.locate_with(p, &mut NoTrace)
+    }
+
+    /// Point location: from the root, step into the quadrant that holds `p`
+    /// until a leaf.
+    pub fn locate_with<T: Tracer<QuadStep>>(&self, p: DVec2, t: &mut T) -> Option<Located> {
+        let mut id = self.root();
+        let inside = self.node(id).bounds.contains(p);
+        t.step(QuadStep::TestCell { node: id, hit: inside });
+        if !inside {
+            return None;
+        }
+        while let Some(kids) = self.node(id).children() {
+            id = kids[quadrant(self.node(id).bounds.center(), p) as usize];
+            t.step(QuadStep::Descend { node: id });
+        }
+        t.step(QuadStep::Leaf {
+            node: id,
+            count: self.node(id).point_count() as u32,
+        });
+        let mut points = self.points_in(id).to_vec();
+        points.sort_unstable();
+        Some(Located { node: id, points })
+    }
+}
+
+/// The nearest-neighbour frontier's entry type, for callers that reuse the
+/// heap across queries.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub struct EntryHeap(Entry);

@@ -1,0 +1,69 @@
+//! Tracing: every algorithm reports its steps to a [`Tracer`].
+//!
+//! Each build and query is written once, generic over the tracer. With
+//! [`NoTrace`] every call is an empty inlined function, so the untraced path
+//! compiles to the plain algorithm; a [`Recorder`] keeps the steps so that any
+//! frame can be rebuilt later by a [`Replay`].
+
+mod replay;
+
+pub use replay::{Effect, FrameState, Mark, Replay, TraceStep};
+
+/// An observer of an algorithm's steps `S`, in the manner of ripgrep's `Sink`.
+pub trait Tracer<S> {
+    /// False for tracers that drop every step, so that an algorithm can skip
+    /// work done only to describe a step.
+    const ENABLED: bool = false;
+
+    /// Called once for every step, in order.
+    #[inline]
+    fn step(&mut self, _step: S) {}
+}
+
+/// The tracer that records nothing and costs nothing.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoTrace;
+
+impl<S> Tracer<S> for NoTrace {}
+
+/// A tracer that keeps every step.
+#[derive(Clone, Debug)]
+pub struct Recorder<S> {
+    pub steps: Vec<S>,
+}
+
+impl<S> Default for Recorder<S> {
+    fn default() -> Self {
+        Recorder { steps: Vec::new() }
+    }
+}
+
+impl<S> Recorder<S> {
+    pub fn new() -> Self {
+        Self::default()
+    }
+}
+
+impl<S> Tracer<S> for Recorder<S> {
+    const ENABLED: bool = true;
+
+    #[inline]
+    fn step(&mut self, step: S) {
+        self.steps.push(step);
+    }
+}
+
+/// Counts steps without keeping them.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Counter {
+    pub steps: usize,
+}
+
+impl<S> Tracer<S> for Counter {
+    const ENABLED: bool = true;
+
+    #[inline]
+    fn step(&mut self, _step: S) {
+        self.steps += 1;
+    }
+}

@@ -1,0 +1,330 @@
+//! Rebuilding the picture at any step of a recorded trace.
+//!
+//! Each structure's steps say, through [`TraceStep`], which node they concern
+//! and what they do to the shared picture: the stack or priority queue, the
+//! output so far, and the marks on what has been tested. A [`Replay`] applies
+//! steps forward and undoes them backward, each in O(1), keeping one small undo
+//! record per applied step; a jump to frame k walks there from where it is.
+
+use serde::Serialize;
+
+/// What a step does to the frame. Items are the structure's own indices
+/// (nodes, fragments, points or cells); the structure knows what they mean.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Effect {
+    /// Nothing beyond making the step's node current.
+    None,
+    /// Push an item onto the depth-first stack.
+    Push(u32),
+    /// Pop the top of the stack, which must be this item.
+    Pop(u32),
+    /// Put an item in the priority queue with this key (a distance).
+    Enqueue(u32, f64),
+    /// Take this item out of the priority queue.
+    Dequeue(u32),
+    /// Append an item to the output (painted, found, visited, a leaf...).
+    Emit(u32),
+    /// Mark an item as tested, with the outcome.
+    Mark(u32, Mark),
+}
+
+/// The outcome of a test, as shown on a node, box, point or cell.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Mark {
+    #[default]
+    Untested,
+    /// Tested, and the test passed (the ray hits the box, the cell overlaps the
+    /// query, the point is inside...).
+    Hit,
+    /// Tested, and the test failed, so everything below was skipped.
+    Miss,
+    /// Looked at without a pass/fail outcome (a side test, a visited cell).
+    Visited,
+}
+
+/// A recorded step, as the replay sees it.
+pub trait TraceStep {
+    /// The node (or other item) the step concerns, which becomes current.
+    fn item(&self) -> Option<u32>;
+    /// What the step does to the frame.
+    fn effect(&self) -> Effect;
+}
+
+/// The picture after some number of steps.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FrameState {
+    /// The depth-first stack, bottom first.
+    pub stack: Vec<u32>,
+    /// The priority queue in insertion order, with keys. Draw it sorted.
+    pub queue: Vec<(u32, f64)>,
+    /// The output so far, in order.
+    pub output: Vec<u32>,
+    /// The item of the last applied step that had one.
+    pub current: Option<u32>,
+    /// The last mark of every item that has one, indexed by item.
+    pub marks: Vec<Mark>,
+}
+
+impl FrameState {
+    pub fn mark(&self, item: u32) -> Mark {
+        self.marks.get(item as usize).copied().unwrap_or_default()
+    }
+
+    fn set_mark(&mut self, item: u32, m: Mark) -> Mark {
+        let i = item as usize;
+        if i >= self.marks.len() {
+            self.marks.resize(i + 1, Mark::Untested);
+        }
+        std::mem::replace(&mut self.marks[i], m)
+    }
+
+    /// The priority queue in the order it would be served: smallest key first,
+    /// then earliest inserted.
+    pub fn queue_sorted(&self) -> Vec<(u32, f64)> {
+        let mut q = self.queue.clone();
+        q.sort_by(|a, b| a.1.total_cmp(&b.1));
+        q
+    }
+}
+
+/// What undoing one step needs to know.
+#[derive(Clone, Copy, Debug)]
+struct Undo {
+    prev_current: Option<u32>,
+    kind: UndoKind,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum UndoKind {
+    Nothing,
+    Pushed,
+    Popped(u32),
+    Enqueued,
+    Dequeued { pos: u32, item: u32, key: f64 },
+    Emitted,
+    Marked { item: u32, prev: Mark },
+}
+
+/// An error in a trace that breaks the stack or queue discipline.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReplayError {
+    pub step: usize,
+    pub message: String,
+}
+
+/// A cursor over a recorded trace. Frame `k` is the picture after the first
+/// `k` steps; there are `steps.len() + 1` frames.
+pub struct Replay<'a, S> {
+    steps: &'a [S],
+    state: FrameState,
+    undo: Vec<Undo>,
+}
+
+impl<'a, S: TraceStep> Replay<'a, S> {
+    pub fn new(steps: &'a [S]) -> Self {
+        Replay {
+            steps,
+            state: FrameState::default(),
+            undo: Vec::new(),
+        }
+    }
+
+    /// The frame shown now.
+    pub fn frame(&self) -> usize {
+        self.undo.len()
+    }
+
+    pub fn frame_count(&self) -> usize {
+        self.steps.len() + 1
+    }
+
+    pub fn state(&self) -> &FrameState {
+        &self.state
+    }
+
+    /// The step that produced the current frame, if any.
+    pub fn last_step(&self) -> Option<&'a S> {
+        self.frame().checked_sub(1).map(|i| &self.steps[i])
+    }
+
+    /// Apply the next step. False at the end, or if the trace breaks the stack
+    /// discipline there (see [`Replay::check`]).
+    pub fn forward(&mut self) -> bool {
+        let Some(step) = self.steps.get(self.frame()) else {
+            return false;
+        };
+        let st = &mut self.state;
+        let prev_current = st.current;
+        let kind = match step.effect() {
+            Effect::None => UndoKind::Nothing,
+            Effect::Push(i) => {
+                st.stack.push(i);
+                UndoKind::Pushed
+            }
+            Effect::Pop(i) => {
+                if st.stack.last() != Some(&i) {
+                    return false;
+                }
+                st.stack.pop();
+                UndoKind::Popped(i)
+            }
+            Effect::Enqueue(i, key) => {
+                st.queue.push((i, key));
+                UndoKind::Enqueued
+            }
+            Effect::Dequeue(i) => {
+                let Some(pos) = st.queue.iter().position(|e| e.0 == i) else {
+                    return false;
+                };
+                let (item, key) = st.queue.remove(pos);
+                UndoKind::Dequeued {
+                    pos: pos as u32,
+                    item,
+                    key,
+                }
+            }
+            Effect::Emit(i) => {
+                st.output.push(i);
+                UndoKind::Emitted
+            }
+            Effect::Mark(i, m) => UndoKind::Marked {
+                item: i,
+                prev: st.set_mark(i, m),
+            },
+        };
+        if let Some(item) = step.item() {
+            st.current = Some(item);
+        }
+        self.undo.push(Undo { prev_current, kind });
+        true
+    }
+
+    /// Undo the last applied step. False at frame 0.
+    pub fn back(&mut self) -> bool {
+        let Some(u) = self.undo.pop() else {
+            return false;
+        };
+        let st = &mut self.state;
+        match u.kind {
+            UndoKind::Nothing => {}
+            UndoKind::Pushed => {
+                st.stack.pop();
+            }
+            UndoKind::Popped(i) => st.stack.push(i),
+            UndoKind::Enqueued => {
+                st.queue.pop();
+            }
+            UndoKind::Dequeued { pos, item, key } => st.queue.insert(pos as usize, (item, key)),
+            UndoKind::Emitted => {
+                st.output.pop();
+            }
+            UndoKind::Marked { item, prev } => {
+                st.set_mark(item, prev);
+            }
+        }
+        st.current = u.prev_current;
+        true
+    }
+
+    /// Go to frame `k` (clamped to the last frame), one step at a time.
+    pub fn seek(&mut self, k: usize) {
+        let k = k.min(self.steps.len());
+        while self.frame() > k {
+            self.back();
+        }
+        while self.frame() < k && self.forward() {}
+    }
+
+    /// Replays the whole trace and checks its discipline: every pop takes the
+    /// item on top of the stack, every dequeue an item in the queue, and the
+    /// stack is empty at the end.
+    pub fn check(steps: &'a [S]) -> Result<FrameState, ReplayError> {
+        let mut r = Replay::new(steps);
+        while r.frame() < steps.len() {
+            if !r.forward() {
+                let step = r.frame();
+                let message = match steps[step].effect() {
+                    Effect::Pop(i) => format!("pop of {i} but the stack top is {:?}", r.state.stack.last()),
+                    Effect::Dequeue(i) => format!("dequeue of {i}, which is not in the queue"),
+                    e => format!("step {e:?} could not be applied"),
+                };
+                return Err(ReplayError { step, message });
+            }
+        }
+        if !r.state.stack.is_empty() {
+            return Err(ReplayError {
+                step: steps.len(),
+                message: format!("the stack is not empty at the end: {:?}", r.state.stack),
+            });
+        }
+        Ok(r.state)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct S(Option<u32>, Effect);
+    impl TraceStep for S {
+        fn item(&self) -> Option<u32> {
+            self.0
+        }
+        fn effect(&self) -> Effect {
+            self.1
+        }
+    }
+
+    fn trace() -> Vec<S> {
+        vec![
+            S(Some(0), Effect::Push(0)),
+            S(Some(0), Effect::Mark(0, Mark::Hit)),
+            S(Some(1), Effect::Push(1)),
+            S(Some(1), Effect::Pop(1)),
+            S(Some(1), Effect::Emit(1)),
+            S(None, Effect::Enqueue(7, 2.0)),
+            S(None, Effect::Enqueue(8, 1.0)),
+            S(Some(8), Effect::Dequeue(8)),
+            S(Some(0), Effect::Mark(0, Mark::Miss)),
+            S(Some(0), Effect::Pop(0)),
+        ]
+    }
+
+    /// The state at frame k, computed from scratch.
+    fn fresh(steps: &[S], k: usize) -> FrameState {
+        let mut r = Replay::new(steps);
+        for _ in 0..k {
+            assert!(r.forward());
+        }
+        r.state().clone()
+    }
+
+    #[test]
+    fn back_and_seek_agree_with_replay_from_scratch() {
+        let steps = trace();
+        let mut r = Replay::new(&steps);
+        for &k in &[10, 3, 7, 0, 9, 9, 1, 10, 5] {
+            r.seek(k);
+            assert_eq!(r.frame(), k);
+            let mut expect = fresh(&steps, k);
+            let mut got = r.state().clone();
+            // Marks reset to Untested leave trailing entries; compare by value.
+            expect.marks.resize(8, Mark::Untested);
+            got.marks.resize(8, Mark::Untested);
+            assert_eq!(got, expect, "frame {k}");
+        }
+        assert_eq!(r.state().output, vec![1]);
+        assert_eq!(r.state().queue, vec![(7, 2.0)]);
+    }
+
+    #[test]
+    fn check_rejects_a_pop_out_of_stack_order() {
+        let steps = vec![S(None, Effect::Push(0)), S(None, Effect::Push(1)), S(None, Effect::Pop(0))];
+        let err = Replay::check(&steps).unwrap_err();
+        assert_eq!(err.step, 2);
+        let unbalanced = vec![S(None, Effect::Push(0))];
+        assert!(Replay::check(&unbalanced).is_err());
+        assert!(Replay::check(&trace()).is_ok());
+    }
+}
