@@ -7,6 +7,7 @@
 //! record per applied step; a jump to frame k walks there from where it is.
 
 use serde::Serialize;
+use std::collections::HashMap;
 
 /// What a step does to the frame. Items are the structure's own indices
 /// (nodes, fragments, points or cells); the structure knows what they mean.
@@ -62,21 +63,23 @@ pub struct FrameState {
     pub output: Vec<u32>,
     /// The item of the last applied step that had one.
     pub current: Option<u32>,
-    /// The last mark of every item that has one, indexed by item.
-    pub marks: Vec<Mark>,
+    /// The last mark of every item that has one. (Items may be sparse codes,
+    /// so this is a map, not a vector.)
+    pub marks: HashMap<u32, Mark>,
 }
 
 impl FrameState {
     pub fn mark(&self, item: u32) -> Mark {
-        self.marks.get(item as usize).copied().unwrap_or_default()
+        self.marks.get(&item).copied().unwrap_or_default()
     }
 
     fn set_mark(&mut self, item: u32, m: Mark) -> Mark {
-        let i = item as usize;
-        if i >= self.marks.len() {
-            self.marks.resize(i + 1, Mark::Untested);
-        }
-        std::mem::replace(&mut self.marks[i], m)
+        let prev = if m == Mark::Untested {
+            self.marks.remove(&item)
+        } else {
+            self.marks.insert(item, m)
+        };
+        prev.unwrap_or_default()
     }
 
     /// The priority queue in the order it would be served: smallest key first,
@@ -307,12 +310,7 @@ mod tests {
         for &k in &[10, 3, 7, 0, 9, 9, 1, 10, 5] {
             r.seek(k);
             assert_eq!(r.frame(), k);
-            let mut expect = fresh(&steps, k);
-            let mut got = r.state().clone();
-            // Marks reset to Untested leave trailing entries; compare by value.
-            expect.marks.resize(8, Mark::Untested);
-            got.marks.resize(8, Mark::Untested);
-            assert_eq!(got, expect, "frame {k}");
+            assert_eq!(r.state(), &fresh(&steps, k), "frame {k}");
         }
         assert_eq!(r.state().output, vec![1]);
         assert_eq!(r.state().queue, vec![(7, 2.0)]);

@@ -1,0 +1,266 @@
+//! AABB trees: the ray query against brute force on seeded random scenes, flat
+//! and hierarchical, by both box methods; and the slides' slop.
+
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngSeed};
+use treestep::aabb::{AabbStep, AabbTree, BoxMethod, SceneNode, ShapeDesc, SplitAxis};
+use treestep::geom::{trs, DAffine2, DVec2, Ray};
+use treestep::trace::{Recorder, Replay};
+
+/// First crossing of a world-space polygon's boundary, written out
+/// independently of the library.
+fn first_crossing(o: DVec2, d: DVec2, poly: &[DVec2], max_t: f64) -> Option<f64> {
+    let mut best: Option<f64> = None;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        let e = b - a;
+        let den = d.x * e.y - d.y * e.x;
+        if den == 0.0 {
+            continue;
+        }
+        let w = a - o;
+        let t = (w.x * e.y - w.y * e.x) / den;
+        let u = (w.x * d.y - w.y * d.x) / den;
+        if t > 0.0 && t <= max_t && (0.0..=1.0).contains(&u) && best.is_none_or(|b| t < b) {
+            best = Some(t);
+        }
+    }
+    best
+}
+
+/// Brute force over world polygons: (index, t) of the closest.
+fn brute(o: DVec2, d: DVec2, world: &[Vec<DVec2>], max_t: f64) -> Option<(usize, f64)> {
+    let mut best: Option<(usize, f64)> = None;
+    for (i, p) in world.iter().enumerate() {
+        if let Some(t) = first_crossing(o, d, p, max_t) {
+            if best.is_none_or(|(_, bt)| t < bt) {
+                best = Some((i, t));
+            }
+        }
+    }
+    best
+}
+
+fn polygon() -> impl Strategy<Value = Vec<DVec2>> {
+    prop_oneof![
+        Just(vec![DVec2::new(-1., -1.), DVec2::new(1., -1.), DVec2::new(0., 1.)]),
+        Just(vec![DVec2::new(-1., -1.), DVec2::new(1., -1.), DVec2::new(1., 1.), DVec2::new(-1., 1.)]),
+        prop::collection::vec((-2.0..2.0f64, -2.0..2.0f64), 3..7)
+            .prop_map(|v| v.into_iter().map(|(x, y)| DVec2::new(x, y)).collect()),
+    ]
+}
+
+fn transform() -> impl Strategy<Value = DAffine2> {
+    (-40.0..40.0f64, -40.0..40.0f64, -180.0..180.0f64, 0.2..3.0f64, 0.2..3.0f64, any::<bool>()).prop_map(
+        |(x, y, r, sx, sy, flip)| trs(DVec2::new(x, y), r, DVec2::new(if flip { -sx } else { sx }, sy)),
+    )
+}
+
+fn ray() -> impl Strategy<Value = (DVec2, DVec2, f64)> {
+    (
+        -60.0..60.0f64,
+        -60.0..60.0f64,
+        0.0..std::f64::consts::TAU,
+        prop_oneof![Just(f64::INFINITY), 1.0..100.0f64],
+    )
+        .prop_map(|(x, y, a, m)| (DVec2::new(x, y), DVec2::new(a.cos(), a.sin()) * 1.7, m))
+}
+
+fn config(seed: u64) -> Config {
+    Config {
+        cases: 300,
+        rng_seed: RngSeed::Fixed(seed),
+        failure_persistence: None,
+        ..Config::default()
+    }
+}
+
+fn method() -> impl Strategy<Value = BoxMethod> {
+    prop_oneof![Just(BoxMethod::Refit), Just(BoxMethod::TransformBox)]
+}
+
+fn agree(tree: &AabbTree, got: Option<treestep::aabb::RayHit>, want: Option<(usize, f64)>) -> Result<(), TestCaseError> {
+    match (got, want) {
+        (None, None) => Ok(()),
+        (Some(h), Some((_, t))) => {
+            prop_assert!((h.t - t).abs() <= 1e-9 * t.max(1.0), "t {} against brute force {}", h.t, t);
+            let _ = tree;
+            Ok(())
+        }
+        (g, w) => Err(TestCaseError::fail(format!("tree {g:?}, brute force {w:?}"))),
+    }
+}
+
+/// A random hierarchy, and its polygons in world coordinates (computed here by
+/// composing the transforms from the root down).
+fn hierarchy() -> impl Strategy<Value = SceneNode> {
+    let leaf = (polygon(), transform()).prop_map(|(p, xf)| SceneNode::Shape {
+        name: String::new(),
+        xf,
+        polygon: p,
+    });
+    leaf.prop_recursive(4, 40, 4, |inner| {
+        (prop::collection::vec(inner, 0..4), transform().prop_map(|m| {
+            // Keep nested scenes of a sensible size.
+            DAffine2::from_mat2_translation(m.matrix2 * 0.6, m.translation * 0.3)
+        }))
+        .prop_map(|(children, xf)| SceneNode::Group {
+            name: String::new(),
+            xf,
+            children,
+        })
+    })
+}
+
+fn name_and_flatten(n: &mut SceneNode, m: DAffine2, counter: &mut usize, world: &mut Vec<Vec<DVec2>>) {
+    *counter += 1;
+    match n {
+        SceneNode::Shape { name, xf, polygon } => {
+            *name = format!("P{counter}");
+            let w = m * *xf;
+            world.push(polygon.iter().map(|&p| w.transform_point2(p)).collect());
+        }
+        SceneNode::Group { name, xf, children } => {
+            *name = format!("G{counter}");
+            let w = m * *xf;
+            for c in children {
+                name_and_flatten(c, w, counter, world);
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(config(0xAABB))]
+
+    #[test]
+    fn a_flat_tree_finds_the_same_closest_hit_as_brute_force(
+        shapes in prop::collection::vec((polygon(), transform()), 0..60),
+        rays in prop::collection::vec(ray(), 1..8),
+        m in method(),
+        longest in any::<bool>(),
+    ) {
+        let descs: Vec<ShapeDesc> = shapes.iter().enumerate()
+            .map(|(i, (p, xf))| ShapeDesc { name: format!("S{i}"), polygon: p.clone(), xf: *xf }).collect();
+        let world: Vec<Vec<DVec2>> = shapes.iter().map(|(p, xf)| p.iter().map(|&q| xf.transform_point2(q)).collect()).collect();
+        let rule = if longest { SplitAxis::LongestAxis } else { SplitAxis::Alternate };
+        let tree = AabbTree::build_median(&descs, rule, m);
+        prop_assert_eq!(tree.validate(), Ok(()));
+        for (o, d, max_t) in rays {
+            let r = Ray::with_max_t(o, d, max_t);
+            let (hit, stats) = tree.cast_ray(&r);
+            agree(&tree, hit, brute(o, d, &world, max_t))?;
+            prop_assert!(stats.shape_tests as usize <= shapes.len());
+            let (bhit, bstats) = tree.cast_ray_brute(&r, &mut treestep::trace::NoTrace);
+            agree(&tree, bhit, brute(o, d, &world, max_t))?;
+            prop_assert_eq!(bstats.shape_tests as usize, shapes.len());
+        }
+    }
+
+    #[test]
+    fn a_hierarchy_with_transforms_finds_the_same_closest_hit_as_brute_force(
+        mut root in hierarchy(),
+        rays in prop::collection::vec(ray(), 1..8),
+        m in method(),
+    ) {
+        let mut world = Vec::new();
+        name_and_flatten(&mut root, DAffine2::IDENTITY, &mut 0, &mut world);
+        let tree = AabbTree::from_hierarchy(&root, m);
+        prop_assert_eq!(tree.validate(), Ok(()));
+        for (o, d, max_t) in rays {
+            let r = Ray::with_max_t(o, d, max_t);
+            let (hit, _) = tree.cast_ray(&r);
+            let want = brute(o, d, &world, max_t);
+            agree(&tree, hit, want)?;
+            if let (Some(h), Some((i, _))) = (hit, want) {
+                // The same polygon, unless another lies at the same t.
+                let ti = first_crossing(o, d, &world[h.shape.0 as usize], max_t).unwrap();
+                prop_assert!((ti - h.t).abs() <= 1e-9 * ti.max(1.0), "shape {} vs brute force {}", h.shape.0, i);
+            }
+        }
+    }
+
+    #[test]
+    fn the_query_trace_keeps_stack_order_and_counts_its_tests(
+        shapes in prop::collection::vec((polygon(), transform()), 0..40),
+        (o, d, max_t) in ray(),
+    ) {
+        let descs: Vec<ShapeDesc> = shapes.iter().enumerate()
+            .map(|(i, (p, xf))| ShapeDesc { name: format!("S{i}"), polygon: p.clone(), xf: *xf }).collect();
+        let tree = AabbTree::build_median(&descs, SplitAxis::Alternate, BoxMethod::Refit);
+        let mut rec = Recorder::new();
+        let r = Ray::with_max_t(o, d, max_t);
+        let (hit, stats) = tree.cast_ray_with(&r, &mut Vec::new(), &mut rec);
+        prop_assert_eq!((hit, stats), tree.cast_ray(&r), "tracing does not change the answer");
+        Replay::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
+        let boxes = rec.steps.iter().filter(|s| matches!(s, AabbStep::TestBox { .. })).count();
+        let shapes_tested = rec.steps.iter().filter(|s| matches!(s, AabbStep::TestShape { .. })).count();
+        prop_assert_eq!(boxes, stats.box_tests as usize);
+        prop_assert_eq!(shapes_tested, stats.shape_tests as usize);
+    }
+}
+
+#[test]
+fn method_two_adds_slop_that_accumulates_under_nested_rotations() {
+    let square = vec![DVec2::new(-1., -1.), DVec2::new(1., -1.), DVec2::new(1., 1.), DVec2::new(-1., 1.)];
+    let rot = |d: f64| trs(DVec2::ZERO, d, DVec2::ONE);
+    let one = SceneNode::Shape {
+        name: "S".into(),
+        xf: rot(45.),
+        polygon: square.clone(),
+    };
+    let two = SceneNode::Group {
+        name: "G".into(),
+        xf: rot(45.),
+        children: vec![SceneNode::Shape {
+            name: "S".into(),
+            xf: rot(45.),
+            polygon: square,
+        }],
+    };
+    let t1 = AabbTree::from_hierarchy(&one, BoxMethod::TransformBox);
+    let t2 = AabbTree::from_hierarchy(&two, BoxMethod::TransformBox);
+    let root1 = t1.node(t1.root.unwrap());
+    let root2 = t2.node(t2.root.unwrap());
+    // One 45° turn: method 1 is tight (the diamond's box, area 8), method 2
+    // boxes the box's corners (also 8 here).
+    assert!((root1.refit.xf_bb.area() - 8.0).abs() < 1e-9);
+    // Two 45° turns bring the square back to axis-aligned: method 1 gives area
+    // 4 again, but method 2 boxed a box twice and ends at area 16.
+    assert!((root2.refit.xf_bb.area() - 4.0).abs() < 1e-9);
+    assert!((root2.transformed.xf_bb.area() - 16.0).abs() < 1e-9);
+    assert!(t2.slop(t2.root.unwrap()) > 11.9);
+}
+
+#[test]
+fn a_ray_that_misses_everything_and_an_empty_scene_give_no_hit() {
+    let square = vec![DVec2::new(0., 0.), DVec2::new(1., 0.), DVec2::new(1., 1.), DVec2::new(0., 1.)];
+    let descs = vec![ShapeDesc {
+        name: "A".into(),
+        polygon: square,
+        xf: DAffine2::IDENTITY,
+    }];
+    let tree = AabbTree::build_median(&descs, SplitAxis::Alternate, BoxMethod::Refit);
+    let (hit, stats) = tree.cast_ray(&Ray::new(DVec2::new(-1., 5.), DVec2::X));
+    assert_eq!(hit, None);
+    assert_eq!((stats.box_tests, stats.shape_tests), (1, 0), "the box test skips the shape");
+    let empty = AabbTree::build_median(&[], SplitAxis::Alternate, BoxMethod::Refit);
+    assert_eq!(empty.cast_ray(&Ray::new(DVec2::ZERO, DVec2::X)).0, None);
+}
+
+#[test]
+fn equally_close_hits_go_to_the_earlier_shape() {
+    let tri = |x: f64| vec![DVec2::new(x, -1.), DVec2::new(x, 1.), DVec2::new(x + 1., 0.)];
+    let descs: Vec<ShapeDesc> = ["B", "A"]
+        .iter()
+        .map(|n| ShapeDesc {
+            name: n.to_string(),
+            polygon: tri(2.),
+            xf: DAffine2::IDENTITY,
+        })
+        .collect();
+    let tree = AabbTree::build_median(&descs, SplitAxis::Alternate, BoxMethod::Refit);
+    let (hit, _) = tree.cast_ray(&Ray::new(DVec2::ZERO, DVec2::X));
+    let hit = hit.unwrap();
+    assert_eq!((tree.node(hit.node).name.as_str(), hit.t), ("B", 2.0));
+}

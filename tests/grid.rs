@@ -1,0 +1,138 @@
+//! The grid walk against an independent computation: the cells whose interior
+//! the ray passes through for a positive length, in order of entry.
+
+use proptest::prelude::*;
+use proptest::test_runner::{Config, RngSeed};
+use treestep::geom::{Aabb, DVec2, Ray};
+use treestep::grid::{GridStep, UniformGrid};
+use treestep::trace::Recorder;
+
+/// The interval of t in [0, max_t] during which the ray is inside the box,
+/// written out independently (with no reciprocal trick).
+fn inside(o: DVec2, d: DVec2, max_t: f64, b: &Aabb) -> Option<(f64, f64)> {
+    let (mut lo, mut hi) = (0.0f64, max_t);
+    for a in 0..2 {
+        if d[a] == 0.0 {
+            if o[a] < b.min[a] || o[a] > b.max[a] {
+                return None;
+            }
+        } else {
+            let t1 = (b.min[a] - o[a]) / d[a];
+            let t2 = (b.max[a] - o[a]) / d[a];
+            lo = lo.max(t1.min(t2));
+            hi = hi.min(t1.max(t2));
+        }
+    }
+    (lo <= hi).then_some((lo, hi))
+}
+
+fn config(seed: u64) -> Config {
+    Config {
+        cases: 400,
+        rng_seed: RngSeed::Fixed(seed),
+        failure_persistence: None,
+        ..Config::default()
+    }
+}
+
+fn check_walk(g: &UniformGrid, o: DVec2, d: DVec2, max_t: f64) -> Result<(), TestCaseError> {
+    let ray = Ray::with_max_t(o, d, max_t);
+    let mut rec = Recorder::new();
+    let mut got = Vec::new();
+    g.cast_ray_into(&ray, &mut got, &mut rec);
+    let scale = d.length() * (g.bounds.size().max_element() + o.abs().max_element() + 1.0);
+    let eps = 1e-9 * scale.max(1.0) / d.length();
+    let mut want: Vec<(f64, [u32; 2])> = Vec::new();
+    for j in 0..g.ny {
+        for i in 0..g.nx {
+            if let Some((a, b)) = inside(o, d, max_t, &g.cell_box(i, j)) {
+                if b - a > eps {
+                    want.push((a, [i, j]));
+                }
+            }
+        }
+    }
+    want.sort_by(|x, y| x.0.total_cmp(&y.0));
+    // Every cell passed through is visited...
+    for (_, c) in &want {
+        prop_assert!(got.contains(c), "cell {c:?} missing from {got:?}");
+    }
+    // ...and every visited cell is at least touched, once, in order of entry.
+    let mut last = f64::NEG_INFINITY;
+    for (k, c) in got.iter().enumerate() {
+        prop_assert!(!got[..k].contains(c), "cell {c:?} visited twice");
+        let (a, _) = inside(o, d, max_t, &g.cell_box(c[0], c[1]))
+            .or_else(|| inside(o, d, max_t + eps, &g.cell_box(c[0], c[1])))
+            .ok_or_else(|| TestCaseError::fail(format!("cell {c:?} is not on the ray")))?;
+        prop_assert!(a >= last - eps, "cells out of order");
+        last = a;
+    }
+    prop_assert_eq!(rec.steps.iter().filter(|s| matches!(s, GridStep::Visit { .. })).count(), got.len());
+    let ends = matches!(rec.steps.last(), Some(GridStep::Exit { .. }));
+    prop_assert!(ends, "the walk ends with an exit step");
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(config(0x6D1D))]
+
+    #[test]
+    fn the_walk_visits_exactly_the_cells_the_ray_crosses(
+        (x0, y0, w, h) in (-20.0..20.0f64, -20.0..20.0f64, 0.5..30.0f64, 0.5..30.0f64),
+        (nx, ny) in (1..24u32, 1..24u32),
+        (ox, oy) in (-30.0..50.0f64, -30.0..50.0f64),
+        a in 0.0..std::f64::consts::TAU,
+        max_t in prop_oneof![Just(f64::INFINITY), 0.1..60.0f64],
+    ) {
+        let g = UniformGrid::new(Aabb::new(DVec2::new(x0, y0), DVec2::new(x0 + w, y0 + h)), nx, ny);
+        check_walk(&g, DVec2::new(ox, oy), DVec2::new(a.cos(), a.sin()) * 2.0, max_t)?;
+    }
+
+    #[test]
+    fn walks_on_lattice_rays_through_corners_and_along_walls(
+        (nx, ny) in (1..12u32, 1..12u32),
+        (ox, oy) in (-2..14i32, -2..14i32),
+        (dx, dy) in (-3..=3i32, -3..=3i32),
+        max_t in prop_oneof![Just(f64::INFINITY), (1..20u32).prop_map(|t| t as f64 * 0.5)],
+    ) {
+        prop_assume!(dx != 0 || dy != 0);
+        let g = UniformGrid::new(Aabb::new(DVec2::ZERO, DVec2::new(nx as f64, ny as f64)), nx, ny);
+        let o = DVec2::new(ox as f64 * 0.5, oy as f64 * 0.5);
+        let d = DVec2::new(dx as f64, dy as f64);
+        let ray = Ray::with_max_t(o, d, max_t);
+        let cells = g.cast_ray(&ray);
+        // A ray running along a wall passes through no interior; every other
+        // lattice ray is checked exactly.
+        let along_wall = (dx == 0 && (o.x.fract() == 0.0)) || (dy == 0 && (o.y.fract() == 0.0));
+        if !along_wall {
+            check_walk(&g, o, d, max_t)?;
+        } else {
+            prop_assert!(cells.windows(2).all(|w| w[0] != w[1]));
+        }
+    }
+}
+
+#[test]
+fn a_diagonal_through_corners_steps_diagonally() {
+    let g = UniformGrid::new(Aabb::new(DVec2::ZERO, DVec2::splat(3.0)), 3, 3);
+    let cells = g.cast_ray(&Ray::new(DVec2::ZERO, DVec2::ONE));
+    assert_eq!(cells, [[0, 0], [1, 1], [2, 2]]);
+}
+
+#[test]
+fn an_origin_on_a_wall_starts_in_the_cell_the_ray_moves_into() {
+    let g = UniformGrid::new(Aabb::new(DVec2::ZERO, DVec2::new(4.0, 1.0)), 4, 1);
+    let left = g.cast_ray(&Ray::new(DVec2::new(2.0, 0.5), -DVec2::X));
+    assert_eq!(left, [[1, 0], [0, 0]]);
+    let right = g.cast_ray(&Ray::new(DVec2::new(2.0, 0.5), DVec2::X));
+    assert_eq!(right, [[2, 0], [3, 0]]);
+}
+
+#[test]
+fn the_walk_stops_at_max_t_and_at_the_bounds_and_enters_from_outside() {
+    let g = UniformGrid::new(Aabb::new(DVec2::ZERO, DVec2::new(4.0, 1.0)), 4, 1);
+    assert_eq!(g.cast_ray(&Ray::with_max_t(DVec2::new(0.5, 0.5), DVec2::X, 1.2)), [[0, 0], [1, 0]]);
+    assert_eq!(g.cast_ray(&Ray::new(DVec2::new(-3.0, 0.5), DVec2::X)).len(), 4);
+    assert!(g.cast_ray(&Ray::new(DVec2::new(-3.0, 2.5), DVec2::X)).is_empty(), "a miss visits nothing");
+    assert!(g.cast_ray(&Ray::new(DVec2::new(5.0, 0.5), DVec2::X)).is_empty(), "pointing away");
+}

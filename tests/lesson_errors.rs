@@ -1,0 +1,257 @@
+//! Bad lessons get one clear error naming the file, the field and the
+//! line:column; legal edge cases load. Checked through the library and through
+//! the `treestep` binary (exit code 2, one line on stderr, no panic).
+
+use std::process::Command;
+use treestep::lesson::{parse, LessonError};
+
+fn err(json: &str) -> LessonError {
+    match parse(json, "bad.json") {
+        Err(e) => e,
+        Ok(l) => panic!("expected an error, got {l:?}"),
+    }
+}
+
+/// Asserts the error's field, that its message contains `words`, and that it
+/// has a position (when `positioned`).
+fn expect(json: &str, field: Option<&str>, words: &str) {
+    let e = err(json);
+    assert_eq!(e.field.as_deref(), field, "field of {e}");
+    assert!(e.message.contains(words), "{e:?} should say {words:?}");
+    assert!(e.position.is_some(), "{e} should have a line:column");
+    assert!(e.to_string().starts_with("bad.json:"), "{e}");
+}
+
+const BSP: &str = r#""title": "t", "kind": "bsp", "eye": [0, 0]"#;
+const GRID: &str = r#""title": "t", "kind": "grid", "bounds": {"min": [0, 0], "max": [4, 4]}, "cells": [4, 4]"#;
+
+#[test]
+fn malformed_json_reports_line_and_column() {
+    let e = err("{\n  \"title\": \"t\",\n  \"kind\": \"bsp\",,\n}");
+    assert_eq!(e.position, Some((3, 17)), "the second comma");
+    assert!(e.to_string().starts_with("bad.json:3:17: "), "{e}");
+    let e = err("");
+    assert!(e.message.contains("EOF"), "{e}");
+    let e = err(r#"{"title": "t", "kind": "bsp", "segments": [], "eye": [0, 0]} trailing"#);
+    assert!(e.message.contains("trailing"), "{e}");
+}
+
+#[test]
+fn an_unknown_kind_or_field_is_an_error() {
+    expect(r#"{"title": "t", "kind": "octree"}"#, Some("kind"), "unknown variant `octree`");
+    expect(&format!(r#"{{{BSP}, "segments": [], "colour": 1}}"#), Some("colour"), "unknown field `colour`");
+    expect(
+        &format!(r#"{{{BSP}, "segments": [{{"name": "A", "a": [0, 0], "b": [1, 0], "c": 1}}]}}"#),
+        Some("segments[0].c"),
+        "unknown field `c`",
+    );
+    expect(r#"{"title": "t"}"#, None, "missing field `kind`");
+}
+
+#[test]
+fn duplicate_names_are_an_error() {
+    expect(
+        &format!(
+            r#"{{{BSP}, "segments": [{{"name": "A", "a": [0, 0], "b": [1, 0]}}, {{"name": "A", "a": [0, 1], "b": [1, 1]}}]}}"#
+        ),
+        Some("segments"),
+        "duplicate name \"A\"",
+    );
+    let json = r#"{"title": "t", "kind": "aabb", "ray": {"origin": [0, 0], "dir": [1, 0]},
+      "root": {"name": "R", "children": [{"name": "R", "polygon": [[0,0],[1,0],[0,1]]}]}}"#;
+    expect(json, Some("root.children[0].name"), "duplicate name \"R\"");
+}
+
+#[test]
+fn wrong_types_and_coordinate_counts_are_errors() {
+    expect(&format!(r#"{{{BSP}, "segments": "none"}}"#), Some("segments"), "invalid type");
+    expect(
+        &format!(r#"{{{BSP}, "segments": [{{"name": "A", "a": [0, 0, 0], "b": [1, 0]}}]}}"#),
+        Some("segments[0].a"),
+        "exactly 2 coordinates",
+    );
+    expect(
+        &format!(r#"{{{BSP}, "segments": [{{"name": "A", "a": [0], "b": [1, 0]}}]}}"#),
+        Some("segments[0].a"),
+        "needs 2 coordinates",
+    );
+    expect(&format!(r#"{{{GRID}, "ray": {{"origin": ["x", 0], "dir": [1, 0]}}}}"#), Some("ray.origin[0]"), "invalid type");
+}
+
+#[test]
+fn numbers_out_of_range_are_errors() {
+    expect(&format!(r#"{{{GRID}, "ray": {{"origin": [1e400, 0], "dir": [1, 0]}}}}"#), Some("ray.origin[0]"), "out of range");
+    expect(&format!(r#"{{{GRID}, "ray": {{"origin": [1e12, 0], "dir": [1, 0]}}}}"#), Some("ray.origin"), "out of range");
+    expect(
+        r#"{"title": "t", "kind": "quadtree", "bounds": {"min": [0, 0], "max": [4, 4]}, "points": [], "query": {"locate": [1, 1]}, "capacity": -1}"#,
+        Some("capacity"),
+        "invalid value",
+    );
+    expect(
+        r#"{"title": "t", "kind": "quadtree", "bounds": {"min": [0, 0], "max": [4, 4]}, "points": [], "query": {"locate": [1, 1]}, "max_depth": 40}"#,
+        Some("max_depth"),
+        "out of range",
+    );
+    expect(&format!(r#"{{{GRID}, "ray": {{"origin": [1, 1], "dir": [1, 0], "max_t": -2}}}}"#), Some("ray"), "max_t");
+}
+
+#[test]
+fn a_ray_with_zero_direction_is_an_error() {
+    expect(&format!(r#"{{{GRID}, "ray": {{"origin": [1, 1], "dir": [0, 0]}}}}"#), Some("ray"), "must not be zero");
+}
+
+#[test]
+fn a_polygon_needs_three_points() {
+    let json = r#"{"title": "t", "kind": "aabb", "ray": {"origin": [0, 0], "dir": [1, 0]},
+      "shapes": [{"name": "S", "polygon": [[0, 0], [1, 1]]}]}"#;
+    expect(json, Some("shapes[0].polygon"), "at least 3 points");
+}
+
+#[test]
+fn ragged_or_non_power_of_two_images_are_errors() {
+    let img = |rows: &str| format!(r#"{{"title": "t", "kind": "quadtree", "image": [{rows}]}}"#);
+    expect(&img(""), Some("image"), "power-of-two number of rows (1 to 1024), found 0");
+    expect(&img(r###""#..", ".#.", "..#""###), Some("image"), "found 3");
+    expect(&img(r###""#.", ".#.""###), Some("image"), "not square");
+    expect(&img(r###""#x", ".#""###), Some("image"), "must be `#` or `.`");
+}
+
+#[test]
+fn a_grid_with_zero_cells_is_an_error() {
+    expect(
+        r#"{"title": "t", "kind": "grid", "bounds": {"min": [0, 0], "max": [4, 4]}, "cells": [0, 4], "ray": {"origin": [1, 1], "dir": [1, 0]}}"#,
+        Some("cells"),
+        "1 to 4096 cells",
+    );
+}
+
+#[test]
+fn bounds_with_min_above_max_are_an_error() {
+    expect(
+        r#"{"title": "t", "kind": "grid", "bounds": {"min": [5, 0], "max": [4, 4]}, "cells": [4, 4], "ray": {"origin": [1, 1], "dir": [1, 0]}}"#,
+        Some("bounds"),
+        "min below max",
+    );
+    expect(
+        r#"{"title": "t", "kind": "quadtree", "bounds": {"min": [0, 0], "max": [4, 4]}, "points": [], "query": {"range": {"min": [3, 0], "max": [1, 1]}}}"#,
+        Some("query.range"),
+        "min at most max",
+    );
+}
+
+#[test]
+fn other_contradictions_are_errors() {
+    // A zero-length segment is rejected: it has no line to split by.
+    expect(
+        &format!(r#"{{{BSP}, "segments": [{{"name": "A", "a": [1, 1], "b": [1, 1]}}]}}"#),
+        Some("segments[0]"),
+        "zero length",
+    );
+    expect(
+        r#"{"title": "t", "kind": "quadtree", "bounds": {"min": [0, 0], "max": [4, 4]}, "points": [{"name": "P", "at": [5, 1]}], "query": {"locate": [1, 1]}}"#,
+        Some("points[0].at"),
+        "outside the bounds",
+    );
+    expect(
+        r###"{"title": "t", "kind": "quadtree", "image": ["#"], "points": []}"###,
+        Some("points"),
+        "takes no `points`",
+    );
+    let e = err(r#"{"title": "t", "kind": "aabb", "ray": {"origin": [0, 0], "dir": [1, 0]}}"#);
+    assert!(e.message.contains("needs `shapes`"), "{e}");
+    expect(
+        r#"{"title": "t", "kind": "quadtree", "bounds": {"min": [0, 0], "max": [4, 4]}, "points": [], "query": {"range": {"min": [0, 0], "max": [1, 1]}, "nearest": [0, 0]}}"#,
+        Some("query"),
+        "",
+    );
+    expect(r#"{"title": "", "kind": "grid"}"#, Some("title"), "must not be empty");
+}
+
+#[test]
+fn legal_edge_cases_load() {
+    for json in [
+        // An empty scene.
+        format!(r#"{{{BSP}, "segments": []}}"#),
+        // Collinear, overlapping, crossing and touching segments, an eye on a line.
+        format!(
+            r#"{{{BSP}, "segments": [
+              {{"name": "A", "a": [0, 0], "b": [4, 0]}}, {{"name": "B", "a": [2, 0], "b": [6, 0]}},
+              {{"name": "C", "a": [1, -1], "b": [1, 1]}}, {{"name": "D", "a": [3, 0], "b": [3, 2]}}]}}"#
+        ),
+        // Points on a cell boundary and several at one spot.
+        r#"{"title": "t", "kind": "quadtree", "bounds": {"min": [0, 0], "max": [4, 4]}, "max_depth": 3,
+            "points": [{"name": "P", "at": [2, 2]}, {"name": "Q", "at": [2, 2]}, {"name": "R", "at": [4, 4]}],
+            "query": {"nearest": [2, 2]}}"#
+            .to_string(),
+        // A ray that misses everything.
+        r#"{"title": "t", "kind": "aabb", "ray": {"origin": [0, 9], "dir": [1, 0]}, "shapes": []}"#.to_string(),
+        format!(r#"{{{GRID}, "ray": {{"origin": [9, 9], "dir": [1, 0]}}}}"#),
+    ] {
+        let l = parse(&json, "ok.json").unwrap_or_else(|e| panic!("{e}"));
+        treestep::run::run(&l).unwrap();
+    }
+}
+
+#[test]
+fn a_cut_that_would_reuse_a_name_is_reported() {
+    let json = format!(
+        r#"{{{BSP}, "segments": [{{"name": "A", "a": [0, 0], "b": [2, 0]}}, {{"name": "C", "a": [1, -1], "b": [1, 1]}}, {{"name": "C+", "a": [5, 5], "b": [6, 6]}}]}}"#
+    );
+    let l = parse(&json, "x.json").unwrap();
+    let e = treestep::run::run(&l).unwrap_err();
+    assert!(e.message.contains("\"C+\""), "{e:?}");
+}
+
+// ----- Through the binary ----------------------------------------------------
+
+fn treestep(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_treestep")).args(args).output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn temp_lesson(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("treestep-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn the_cli_exits_2_with_one_clear_line_for_bad_input() {
+    let (code, out, err) = treestep(&["trace", "no/such/lesson.json"]);
+    assert_eq!(code, 2);
+    assert!(out.is_empty());
+    assert!(err.contains("no/such/lesson.json") && err.contains("cannot read"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+
+    let p = temp_lesson("broken.json", "{\n  \"title\": \"t\",\n  \"kind\": \"grid\",\n  \"cells\": [4, 4,\n}\n");
+    let (code, _, err) = treestep(&["trace", p.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("broken.json:5:1"), "{err}");
+    assert!(!err.contains("panicked"));
+
+    let (code, _, err) = treestep(&["check", "lessons/bsp-painter.json", p.to_str().unwrap()]);
+    assert_eq!(code, 2, "one bad file fails the check");
+    assert!(err.contains("broken.json"), "{err}");
+}
+
+#[test]
+fn the_cli_traces_and_checks_good_lessons() {
+    let (code, out, _) = treestep(&["check", "lessons/bsp-painter.json", "lessons/grid-ray-walk.json"]);
+    assert_eq!(code, 0);
+    assert_eq!(out.lines().count(), 2);
+    let (code, out, _) = treestep(&["trace"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["kind"], "bsp", "the default lesson is the BSP painter");
+    let (code, from_file, _) = treestep(&["trace", "lessons/bsp-painter.json"]);
+    assert_eq!(code, 0);
+    assert_eq!(out, from_file, "the built-in lesson is the shipped file");
+    let (code, _, err) = treestep(&["trace", "--bogus"]);
+    assert_eq!(code, 2, "{err}");
+}
