@@ -286,7 +286,12 @@ mod tests {
 
     #[test]
     fn ray_hits_polygon_boundary_first() {
-        let square = [DVec2::new(1.0, -1.0), DVec2::new(3.0, -1.0), DVec2::new(3.0, 1.0), DVec2::new(1.0, 1.0)];
+        let square = [
+            DVec2::new(1.0, -1.0),
+            DVec2::new(3.0, -1.0),
+            DVec2::new(3.0, 1.0),
+            DVec2::new(1.0, 1.0),
+        ];
         let r = Ray::new(DVec2::ZERO, DVec2::X);
         assert_eq!(r.hit_polygon(&square, f64::INFINITY), Some(1.0));
         let from_inside = Ray::new(DVec2::new(2.0, 0.0), DVec2::X);

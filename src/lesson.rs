@@ -128,10 +128,16 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
                 },
                 (None, Some(root), None) => Tree::Hierarchy(root),
                 (None, Some(_), Some(_)) => {
-                    return Err(at("build", "`build` applies only to `shapes`; a given `root` is used as it is".into()))
+                    return Err(at(
+                        "build",
+                        "`build` applies only to `shapes`; a given `root` is used as it is".into(),
+                    ))
                 }
                 (Some(_), Some(_), _) => {
-                    return Err(at("root", "give either `shapes` (built automatically) or `root` (a hierarchy), not both".into()))
+                    return Err(at(
+                        "root",
+                        "give either `shapes` (built automatically) or `root` (a hierarchy), not both".into(),
+                    ))
                 }
                 (None, None, _) => {
                     return Err(LessonError {
@@ -161,7 +167,10 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
                     ("query", l.query.is_some()),
                 ] {
                     if given {
-                        return Err(at(key, format!("an image lesson takes no `{key}`: the image is the whole scene")));
+                        return Err(at(
+                            key,
+                            format!("an image lesson takes no `{key}`: the image is the whole scene"),
+                        ));
                     }
                 }
                 QuadtreeScene::Image(image)
@@ -174,7 +183,10 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
                 };
                 let capacity = l.capacity.unwrap_or(1);
                 if !(1..=1_000_000).contains(&capacity) {
-                    return Err(at("capacity", format!("capacity {capacity} is out of range (1 to 1000000)")));
+                    return Err(at(
+                        "capacity",
+                        format!("capacity {capacity} is out of range (1 to 1000000)"),
+                    ));
                 }
                 let max_depth = l.max_depth.unwrap_or(DEFAULT_MAX_DEPTH);
                 if max_depth > MAX_QUADTREE_DEPTH {
@@ -313,7 +325,9 @@ impl Serialize for P2 {
 
 fn check_coord<E: de::Error>(v: f64) -> Result<f64, E> {
     if !v.is_finite() || v.abs() > MAX_COORD {
-        return Err(E::custom(format!("coordinate {v} is out of range (at most {MAX_COORD:e} in size)")));
+        return Err(E::custom(format!(
+            "coordinate {v} is out of range (at most {MAX_COORD:e} in size)"
+        )));
     }
     Ok(v)
 }
@@ -335,7 +349,9 @@ impl<'de> Deserialize<'de> for P2 {
                     check_coord::<A::Error>(*slot)?;
                 }
                 if seq.next_element::<de::IgnoredAny>()?.is_some() {
-                    return Err(de::Error::custom("a point needs exactly 2 coordinates [x, y], found more"));
+                    return Err(de::Error::custom(
+                        "a point needs exactly 2 coordinates [x, y], found more",
+                    ));
                 }
                 Ok(P2(DVec2::new(v[0], v[1])))
             }
@@ -454,7 +470,10 @@ impl<'de> Deserialize<'de> for Polygon {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let pts = Vec::<P2>::deserialize(d)?;
         if pts.len() < 3 {
-            return Err(de::Error::custom(format!("a polygon needs at least 3 points, found {}", pts.len())));
+            return Err(de::Error::custom(format!(
+                "a polygon needs at least 3 points, found {}",
+                pts.len()
+            )));
         }
         Ok(Polygon(pts))
     }
@@ -836,7 +855,6 @@ impl TryFrom<RawNode> for NodeIn {
         })
     }
 }
-
 
 // ----- Quadtree -------------------------------------------------------------
 

@@ -10,9 +10,15 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("bsp-construction", include_str!("../lessons/bsp-construction.json")),
     ("bsp-random", include_str!("../lessons/bsp-random.json")),
     ("bsp-least-splits", include_str!("../lessons/bsp-least-splits.json")),
-    ("aabb-ray-tracer-loop", include_str!("../lessons/aabb-ray-tracer-loop.json")),
+    (
+        "aabb-ray-tracer-loop",
+        include_str!("../lessons/aabb-ray-tracer-loop.json"),
+    ),
     ("aabb-tree-ray", include_str!("../lessons/aabb-tree-ray.json")),
-    ("aabb-hierarchy-slop", include_str!("../lessons/aabb-hierarchy-slop.json")),
+    (
+        "aabb-hierarchy-slop",
+        include_str!("../lessons/aabb-hierarchy-slop.json"),
+    ),
     ("aabb-median-split", include_str!("../lessons/aabb-median-split.json")),
     ("quadtree-range", include_str!("../lessons/quadtree-range.json")),
     ("quadtree-nearest", include_str!("../lessons/quadtree-nearest.json")),

@@ -5,7 +5,7 @@ use crate::aabb::{AabbStep, AabbTree, RayHit, RayStats, SceneNode, ShapeDesc};
 use crate::bsp::{BspStep, BspTree, FragId};
 use crate::geom::{Aabb, Ray, Segment};
 use crate::grid::{GridStep, UniformGrid};
-use crate::lesson::{Lesson, NodeBody, NodeIn, QueryIn, QuadtreeScene, Scene, Search, Tree};
+use crate::lesson::{Lesson, NodeBody, NodeIn, QuadtreeScene, QueryIn, Scene, Search, Tree};
 use crate::quadtree::{Located, PointQuadtree, QuadStep, RegionQuadtree, RegionStep};
 use crate::trace::Recorder;
 use serde_json::{json, Map, Value};
@@ -138,7 +138,9 @@ pub fn run(lesson: &Lesson) -> Result<Outcome, RunError> {
             let mut query = Recorder::new();
             let answer = match p.query {
                 QueryIn::Range(r) => PointAnswer::Range(tree.locate_in_rect_with(&r.0, &mut Vec::new(), &mut query)),
-                QueryIn::Nearest(q) => PointAnswer::Nearest(tree.nearest_with(q.0, &mut Default::default(), &mut query)),
+                QueryIn::Nearest(q) => {
+                    PointAnswer::Nearest(tree.nearest_with(q.0, &mut Default::default(), &mut query))
+                }
                 QueryIn::Locate(q) => PointAnswer::Locate(tree.locate_with(q.0, &mut query)),
             };
             Outcome::Points {
@@ -225,7 +227,11 @@ pub fn trace_json(lesson: &Lesson, outcome: &Outcome) -> Value {
                     let id = crate::bsp::NodeId(i);
                     let n = tree.node(id);
                     let name = |c: Option<crate::bsp::NodeId>| c.map(|c| tree.node_name(c).to_string());
-                    let held: Vec<&str> = tree.node_frags(id).iter().map(|&f| tree.frag(f).name.as_str()).collect();
+                    let held: Vec<&str> = tree
+                        .node_frags(id)
+                        .iter()
+                        .map(|&f| tree.frag(f).name.as_str())
+                        .collect();
                     json!({"node": tree.node_name(id), "segments": held, "front": name(n.front), "back": name(n.back)})
                 })
                 .collect();

@@ -44,16 +44,27 @@ fn brute(o: DVec2, d: DVec2, world: &[Vec<DVec2>], max_t: f64) -> Option<(usize,
 fn polygon() -> impl Strategy<Value = Vec<DVec2>> {
     prop_oneof![
         Just(vec![DVec2::new(-1., -1.), DVec2::new(1., -1.), DVec2::new(0., 1.)]),
-        Just(vec![DVec2::new(-1., -1.), DVec2::new(1., -1.), DVec2::new(1., 1.), DVec2::new(-1., 1.)]),
+        Just(vec![
+            DVec2::new(-1., -1.),
+            DVec2::new(1., -1.),
+            DVec2::new(1., 1.),
+            DVec2::new(-1., 1.)
+        ]),
         prop::collection::vec((-2.0..2.0f64, -2.0..2.0f64), 3..7)
             .prop_map(|v| v.into_iter().map(|(x, y)| DVec2::new(x, y)).collect()),
     ]
 }
 
 fn transform() -> impl Strategy<Value = DAffine2> {
-    (-40.0..40.0f64, -40.0..40.0f64, -180.0..180.0f64, 0.2..3.0f64, 0.2..3.0f64, any::<bool>()).prop_map(
-        |(x, y, r, sx, sy, flip)| trs(DVec2::new(x, y), r, DVec2::new(if flip { -sx } else { sx }, sy)),
+    (
+        -40.0..40.0f64,
+        -40.0..40.0f64,
+        -180.0..180.0f64,
+        0.2..3.0f64,
+        0.2..3.0f64,
+        any::<bool>(),
     )
+        .prop_map(|(x, y, r, sx, sy, flip)| trs(DVec2::new(x, y), r, DVec2::new(if flip { -sx } else { sx }, sy)))
 }
 
 fn ray() -> impl Strategy<Value = (DVec2, DVec2, f64)> {
@@ -79,11 +90,20 @@ fn method() -> impl Strategy<Value = BoxMethod> {
     prop_oneof![Just(BoxMethod::Refit), Just(BoxMethod::TransformBox)]
 }
 
-fn agree(tree: &AabbTree, got: Option<treestep::aabb::RayHit>, want: Option<(usize, f64)>) -> Result<(), TestCaseError> {
+fn agree(
+    tree: &AabbTree,
+    got: Option<treestep::aabb::RayHit>,
+    want: Option<(usize, f64)>,
+) -> Result<(), TestCaseError> {
     match (got, want) {
         (None, None) => Ok(()),
         (Some(h), Some((_, t))) => {
-            prop_assert!((h.t - t).abs() <= 1e-9 * t.max(1.0), "t {} against brute force {}", h.t, t);
+            prop_assert!(
+                (h.t - t).abs() <= 1e-9 * t.max(1.0),
+                "t {} against brute force {}",
+                h.t,
+                t
+            );
             let _ = tree;
             Ok(())
         }
@@ -100,15 +120,18 @@ fn hierarchy() -> impl Strategy<Value = SceneNode> {
         polygon: p,
     });
     leaf.prop_recursive(4, 40, 4, |inner| {
-        (prop::collection::vec(inner, 0..4), transform().prop_map(|m| {
-            // Keep nested scenes of a sensible size.
-            DAffine2::from_mat2_translation(m.matrix2 * 0.6, m.translation * 0.3)
-        }))
-        .prop_map(|(children, xf)| SceneNode::Group {
-            name: String::new(),
-            xf,
-            children,
-        })
+        (
+            prop::collection::vec(inner, 0..4),
+            transform().prop_map(|m| {
+                // Keep nested scenes of a sensible size.
+                DAffine2::from_mat2_translation(m.matrix2 * 0.6, m.translation * 0.3)
+            }),
+        )
+            .prop_map(|(children, xf)| SceneNode::Group {
+                name: String::new(),
+                xf,
+                children,
+            })
     })
 }
 
@@ -202,7 +225,12 @@ proptest! {
 
 #[test]
 fn method_two_adds_slop_that_accumulates_under_nested_rotations() {
-    let square = vec![DVec2::new(-1., -1.), DVec2::new(1., -1.), DVec2::new(1., 1.), DVec2::new(-1., 1.)];
+    let square = vec![
+        DVec2::new(-1., -1.),
+        DVec2::new(1., -1.),
+        DVec2::new(1., 1.),
+        DVec2::new(-1., 1.),
+    ];
     let rot = |d: f64| trs(DVec2::ZERO, d, DVec2::ONE);
     let one = SceneNode::Shape {
         name: "S".into(),
@@ -234,7 +262,12 @@ fn method_two_adds_slop_that_accumulates_under_nested_rotations() {
 
 #[test]
 fn a_ray_that_misses_everything_and_an_empty_scene_give_no_hit() {
-    let square = vec![DVec2::new(0., 0.), DVec2::new(1., 0.), DVec2::new(1., 1.), DVec2::new(0., 1.)];
+    let square = vec![
+        DVec2::new(0., 0.),
+        DVec2::new(1., 0.),
+        DVec2::new(1., 1.),
+        DVec2::new(0., 1.),
+    ];
     let descs = vec![ShapeDesc {
         name: "A".into(),
         polygon: square,
@@ -243,7 +276,11 @@ fn a_ray_that_misses_everything_and_an_empty_scene_give_no_hit() {
     let tree = AabbTree::build_median(&descs, SplitAxis::Alternate, BoxMethod::Refit);
     let (hit, stats) = tree.cast_ray(&Ray::new(DVec2::new(-1., 5.), DVec2::X));
     assert_eq!(hit, None);
-    assert_eq!((stats.box_tests, stats.shape_tests), (1, 0), "the box test skips the shape");
+    assert_eq!(
+        (stats.box_tests, stats.shape_tests),
+        (1, 0),
+        "the box test skips the shape"
+    );
     let empty = AabbTree::build_median(&[], SplitAxis::Alternate, BoxMethod::Refit);
     assert_eq!(empty.cast_ray(&Ray::new(DVec2::ZERO, DVec2::X)).0, None);
 }

@@ -21,7 +21,10 @@ fn order_of(tree: &BspTree, eye: [f64; 2], order: Order) -> Vec<String> {
 
 #[test]
 fn the_back_subtree_is_painted_first_when_the_eye_is_in_front() {
-    let tree = BspTree::build([seg("A", [0., 0.], [2., 0.]), seg("B", [0., -1.], [2., -1.])], SplitRule::First);
+    let tree = BspTree::build(
+        [seg("A", [0., 0.], [2., 0.]), seg("B", [0., -1.], [2., -1.])],
+        SplitRule::First,
+    );
     tree.validate().unwrap();
     assert_eq!(order_of(&tree, [1., 1.], Order::BackToFront), ["B", "A"]);
     assert_eq!(order_of(&tree, [1., 1.], Order::FrontToBack), ["A", "B"]);
@@ -31,7 +34,10 @@ fn the_back_subtree_is_painted_first_when_the_eye_is_in_front() {
 
 #[test]
 fn an_eye_on_the_splitting_line_counts_as_in_front() {
-    let tree = BspTree::build([seg("A", [0., 0.], [2., 0.]), seg("B", [0., -1.], [2., -1.])], SplitRule::First);
+    let tree = BspTree::build(
+        [seg("A", [0., 0.], [2., 0.]), seg("B", [0., -1.], [2., -1.])],
+        SplitRule::First,
+    );
     assert_eq!(order_of(&tree, [5., 0.], Order::BackToFront), ["B", "A"]);
 }
 
@@ -48,7 +54,11 @@ fn collinear_segments_stay_at_the_node_after_the_splitter() {
     );
     tree.validate().unwrap();
     let root = tree.root.unwrap();
-    let held: Vec<_> = tree.node_frags(root).iter().map(|&f| tree.frag(f).name.as_str()).collect();
+    let held: Vec<_> = tree
+        .node_frags(root)
+        .iter()
+        .map(|&f| tree.frag(f).name.as_str())
+        .collect();
     assert_eq!(held, ["A", "C", "D"]);
     assert_eq!(order_of(&tree, [0., -3.], Order::BackToFront), ["B", "A", "C", "D"]);
     assert_eq!(order_of(&tree, [0., -3.], Order::FrontToBack), ["D", "C", "A", "B"]);
@@ -56,7 +66,10 @@ fn collinear_segments_stay_at_the_node_after_the_splitter() {
 
 #[test]
 fn a_spanning_segment_is_cut_into_named_front_and_back_pieces() {
-    let tree = BspTree::build([seg("A", [0., 0.], [2., 0.]), seg("C", [1., -1.], [1., 1.])], SplitRule::First);
+    let tree = BspTree::build(
+        [seg("A", [0., 0.], [2., 0.]), seg("C", [1., -1.], [1., 1.])],
+        SplitRule::First,
+    );
     tree.validate().unwrap();
     let frags: Vec<_> = tree.final_fragments().map(|f| tree.frag(f).clone()).collect();
     let plus = frags.iter().find(|f| f.name == "C+").unwrap();
@@ -69,7 +82,11 @@ fn a_spanning_segment_is_cut_into_named_front_and_back_pieces() {
 #[test]
 fn names_compose_when_a_piece_is_cut_again() {
     let tree = BspTree::build(
-        [seg("A", [0., 0.], [4., 0.]), seg("B", [0., 2.], [4., 2.]), seg("C", [1., -1.], [3., 5.])],
+        [
+            seg("A", [0., 0.], [4., 0.]),
+            seg("B", [0., 2.], [4., 2.]),
+            seg("C", [1., -1.], [3., 5.]),
+        ],
         SplitRule::First,
     );
     tree.validate().unwrap();
@@ -89,7 +106,10 @@ fn touching_the_line_at_one_end_is_not_spanning() {
     assert_eq!(class, Class::Front);
     let (class, ..) = treestep::bsp::classify(&line, &Segment::new(DVec2::new(0.5, 1.), DVec2::new(3., -1.)));
     assert_eq!(class, Class::Spanning);
-    let tree = BspTree::build([seg("A", [0., 0.], [1., 0.]), seg("T", [0.5, 0.], [0.5, 1.])], SplitRule::First);
+    let tree = BspTree::build(
+        [seg("A", [0., 0.], [1., 0.]), seg("T", [0.5, 0.], [0.5, 1.])],
+        SplitRule::First,
+    );
     assert_eq!(tree.frags.len(), 2, "nothing was cut");
 }
 

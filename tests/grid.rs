@@ -67,7 +67,10 @@ fn check_walk(g: &UniformGrid, o: DVec2, d: DVec2, max_t: f64) -> Result<(), Tes
         prop_assert!(a >= last - eps, "cells out of order");
         last = a;
     }
-    prop_assert_eq!(rec.steps.iter().filter(|s| matches!(s, GridStep::Visit { .. })).count(), got.len());
+    prop_assert_eq!(
+        rec.steps.iter().filter(|s| matches!(s, GridStep::Visit { .. })).count(),
+        got.len()
+    );
     let ends = matches!(rec.steps.last(), Some(GridStep::Exit { .. }));
     prop_assert!(ends, "the walk ends with an exit step");
     Ok(())
@@ -131,8 +134,17 @@ fn an_origin_on_a_wall_starts_in_the_cell_the_ray_moves_into() {
 #[test]
 fn the_walk_stops_at_max_t_and_at_the_bounds_and_enters_from_outside() {
     let g = UniformGrid::new(Aabb::new(DVec2::ZERO, DVec2::new(4.0, 1.0)), 4, 1);
-    assert_eq!(g.cast_ray(&Ray::with_max_t(DVec2::new(0.5, 0.5), DVec2::X, 1.2)), [[0, 0], [1, 0]]);
+    assert_eq!(
+        g.cast_ray(&Ray::with_max_t(DVec2::new(0.5, 0.5), DVec2::X, 1.2)),
+        [[0, 0], [1, 0]]
+    );
     assert_eq!(g.cast_ray(&Ray::new(DVec2::new(-3.0, 0.5), DVec2::X)).len(), 4);
-    assert!(g.cast_ray(&Ray::new(DVec2::new(-3.0, 2.5), DVec2::X)).is_empty(), "a miss visits nothing");
-    assert!(g.cast_ray(&Ray::new(DVec2::new(5.0, 0.5), DVec2::X)).is_empty(), "pointing away");
+    assert!(
+        g.cast_ray(&Ray::new(DVec2::new(-3.0, 2.5), DVec2::X)).is_empty(),
+        "a miss visits nothing"
+    );
+    assert!(
+        g.cast_ray(&Ray::new(DVec2::new(5.0, 0.5), DVec2::X)).is_empty(),
+        "pointing away"
+    );
 }

@@ -38,8 +38,16 @@ fn malformed_json_reports_line_and_column() {
 
 #[test]
 fn an_unknown_kind_or_field_is_an_error() {
-    expect(r#"{"title": "t", "kind": "octree"}"#, Some("kind"), "unknown variant `octree`");
-    expect(&format!(r#"{{{BSP}, "segments": [], "colour": 1}}"#), Some("colour"), "unknown field `colour`");
+    expect(
+        r#"{"title": "t", "kind": "octree"}"#,
+        Some("kind"),
+        "unknown variant `octree`",
+    );
+    expect(
+        &format!(r#"{{{BSP}, "segments": [], "colour": 1}}"#),
+        Some("colour"),
+        "unknown field `colour`",
+    );
     expect(
         &format!(r#"{{{BSP}, "segments": [{{"name": "A", "a": [0, 0], "b": [1, 0], "c": 1}}]}}"#),
         Some("segments[0].c"),
@@ -64,7 +72,11 @@ fn duplicate_names_are_an_error() {
 
 #[test]
 fn wrong_types_and_coordinate_counts_are_errors() {
-    expect(&format!(r#"{{{BSP}, "segments": "none"}}"#), Some("segments"), "invalid type");
+    expect(
+        &format!(r#"{{{BSP}, "segments": "none"}}"#),
+        Some("segments"),
+        "invalid type",
+    );
     expect(
         &format!(r#"{{{BSP}, "segments": [{{"name": "A", "a": [0, 0, 0], "b": [1, 0]}}]}}"#),
         Some("segments[0].a"),
@@ -75,13 +87,25 @@ fn wrong_types_and_coordinate_counts_are_errors() {
         Some("segments[0].a"),
         "needs 2 coordinates",
     );
-    expect(&format!(r#"{{{GRID}, "ray": {{"origin": ["x", 0], "dir": [1, 0]}}}}"#), Some("ray.origin[0]"), "invalid type");
+    expect(
+        &format!(r#"{{{GRID}, "ray": {{"origin": ["x", 0], "dir": [1, 0]}}}}"#),
+        Some("ray.origin[0]"),
+        "invalid type",
+    );
 }
 
 #[test]
 fn numbers_out_of_range_are_errors() {
-    expect(&format!(r#"{{{GRID}, "ray": {{"origin": [1e400, 0], "dir": [1, 0]}}}}"#), Some("ray.origin[0]"), "out of range");
-    expect(&format!(r#"{{{GRID}, "ray": {{"origin": [1e12, 0], "dir": [1, 0]}}}}"#), Some("ray.origin"), "out of range");
+    expect(
+        &format!(r#"{{{GRID}, "ray": {{"origin": [1e400, 0], "dir": [1, 0]}}}}"#),
+        Some("ray.origin[0]"),
+        "out of range",
+    );
+    expect(
+        &format!(r#"{{{GRID}, "ray": {{"origin": [1e12, 0], "dir": [1, 0]}}}}"#),
+        Some("ray.origin"),
+        "out of range",
+    );
     expect(
         r#"{"title": "t", "kind": "quadtree", "bounds": {"min": [0, 0], "max": [4, 4]}, "points": [], "query": {"locate": [1, 1]}, "capacity": -1}"#,
         Some("capacity"),
@@ -92,12 +116,20 @@ fn numbers_out_of_range_are_errors() {
         Some("max_depth"),
         "out of range",
     );
-    expect(&format!(r#"{{{GRID}, "ray": {{"origin": [1, 1], "dir": [1, 0], "max_t": -2}}}}"#), Some("ray"), "max_t");
+    expect(
+        &format!(r#"{{{GRID}, "ray": {{"origin": [1, 1], "dir": [1, 0], "max_t": -2}}}}"#),
+        Some("ray"),
+        "max_t",
+    );
 }
 
 #[test]
 fn a_ray_with_zero_direction_is_an_error() {
-    expect(&format!(r#"{{{GRID}, "ray": {{"origin": [1, 1], "dir": [0, 0]}}}}"#), Some("ray"), "must not be zero");
+    expect(
+        &format!(r#"{{{GRID}, "ray": {{"origin": [1, 1], "dir": [0, 0]}}}}"#),
+        Some("ray"),
+        "must not be zero",
+    );
 }
 
 #[test]
@@ -110,7 +142,11 @@ fn a_polygon_needs_three_points() {
 #[test]
 fn ragged_or_non_power_of_two_images_are_errors() {
     let img = |rows: &str| format!(r#"{{"title": "t", "kind": "quadtree", "image": [{rows}]}}"#);
-    expect(&img(""), Some("image"), "power-of-two number of rows (1 to 1024), found 0");
+    expect(
+        &img(""),
+        Some("image"),
+        "power-of-two number of rows (1 to 1024), found 0",
+    );
     expect(&img(r###""#..", ".#.", "..#""###), Some("image"), "found 3");
     expect(&img(r###""#.", ".#.""###), Some("image"), "not square");
     expect(&img(r###""#x", ".#""###), Some("image"), "must be `#` or `.`");
@@ -205,7 +241,10 @@ fn a_cut_that_would_reuse_a_name_is_reported() {
 // ----- Through the binary ----------------------------------------------------
 
 fn treestep(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_treestep")).args(args).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_treestep"))
+        .args(args)
+        .output()
+        .unwrap();
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -226,10 +265,16 @@ fn the_cli_exits_2_with_one_clear_line_for_bad_input() {
     let (code, out, err) = treestep(&["trace", "no/such/lesson.json"]);
     assert_eq!(code, 2);
     assert!(out.is_empty());
-    assert!(err.contains("no/such/lesson.json") && err.contains("cannot read"), "{err}");
+    assert!(
+        err.contains("no/such/lesson.json") && err.contains("cannot read"),
+        "{err}"
+    );
     assert_eq!(err.lines().count(), 1, "{err}");
 
-    let p = temp_lesson("broken.json", "{\n  \"title\": \"t\",\n  \"kind\": \"grid\",\n  \"cells\": [4, 4,\n}\n");
+    let p = temp_lesson(
+        "broken.json",
+        "{\n  \"title\": \"t\",\n  \"kind\": \"grid\",\n  \"cells\": [4, 4,\n}\n",
+    );
     let (code, _, err) = treestep(&["trace", p.to_str().unwrap()]);
     assert_eq!(code, 2);
     assert!(err.contains("broken.json:5:1"), "{err}");

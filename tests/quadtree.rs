@@ -24,8 +24,11 @@ fn bounds() -> Aabb {
 /// Points on a half-unit lattice of [0, 16]², so that many lie exactly on the
 /// lines where cells split, and repeats are common.
 fn points() -> impl Strategy<Value = Vec<DVec2>> {
-    prop::collection::vec((0..=32u32, 0..=32u32), 0..120)
-        .prop_map(|v| v.into_iter().map(|(x, y)| DVec2::new(x as f64 * 0.5, y as f64 * 0.5)).collect())
+    prop::collection::vec((0..=32u32, 0..=32u32), 0..120).prop_map(|v| {
+        v.into_iter()
+            .map(|(x, y)| DVec2::new(x as f64 * 0.5, y as f64 * 0.5))
+            .collect()
+    })
 }
 
 fn tree() -> impl Strategy<Value = PointQuadtree> {
@@ -43,9 +46,8 @@ fn rect() -> impl Strategy<Value = Aabb> {
 /// `p` (closed at the outer bounds).
 fn holds(tree: &PointQuadtree, cell: &Aabb, p: DVec2) -> bool {
     let outer = tree.node(tree.root()).bounds;
-    let ok = |a: usize| {
-        p[a] >= cell.min[a] && (p[a] < cell.max[a] || (cell.max[a] == outer.max[a] && p[a] <= outer.max[a]))
-    };
+    let ok =
+        |a: usize| p[a] >= cell.min[a] && (p[a] < cell.max[a] || (cell.max[a] == outer.max[a] && p[a] <= outer.max[a]));
     ok(0) && ok(1)
 }
 
@@ -173,5 +175,8 @@ fn a_region_quadtree_of_a_plain_image_is_one_leaf() {
     let t = RegionQuadtree::build(2, vec![true, false, false, false]);
     assert_eq!(t.leaves().len(), 4);
     assert_eq!(t.node(t.leaves()[0]).name(), "NW");
-    assert_eq!(t.world_box(t.leaves()[0]), Aabb::new(DVec2::new(0., 1.), DVec2::new(1., 2.)));
+    assert_eq!(
+        t.world_box(t.leaves()[0]),
+        Aabb::new(DVec2::new(0., 1.), DVec2::new(1., 2.))
+    );
 }

@@ -63,7 +63,10 @@ impl AabbTree {
             SceneNode::Shape { name, xf, polygon } => self.add_leaf(name.clone(), *xf, polygon, parent, depth),
             SceneNode::Group { name, xf, children } => {
                 let id = self.add_node(name.clone(), *xf, parent, depth);
-                let kids: Vec<NodeId> = children.iter().map(|c| self.add_scene(c, Some(id), depth + 1)).collect();
+                let kids: Vec<NodeId> = children
+                    .iter()
+                    .map(|c| self.add_scene(c, Some(id), depth + 1))
+                    .collect();
                 self.set_children(id, &kids);
                 id
             }
@@ -97,7 +100,17 @@ impl AabbTree {
         let mut groups = 0;
         if !shapes.is_empty() {
             let mut leaf_of = vec![NodeId(0); shapes.len()];
-            let root = tree.split(shapes, &centroids, &mut order, rule, None, 0, &mut groups, &mut leaf_of, t);
+            let root = tree.split(
+                shapes,
+                &centroids,
+                &mut order,
+                rule,
+                None,
+                0,
+                &mut groups,
+                &mut leaf_of,
+                t,
+            );
             tree.root = Some(root);
             for (i, s) in shapes.iter().enumerate() {
                 tree.attach_shape(leaf_of[i], ShapeId(i as u32), &s.polygon);
@@ -145,7 +158,9 @@ impl AabbTree {
         // Quickselect: the median by (coordinate, input index), a total order,
         // so the halves do not depend on how the selection shuffles.
         idx.select_nth_unstable_by(mid, |&p, &q| {
-            centroids[p as usize][a].total_cmp(&centroids[q as usize][a]).then(p.cmp(&q))
+            centroids[p as usize][a]
+                .total_cmp(&centroids[q as usize][a])
+                .then(p.cmp(&q))
         });
         t.step(AabbStep::Split {
             node: id,
@@ -183,7 +198,14 @@ impl AabbTree {
         id
     }
 
-    fn add_leaf(&mut self, name: String, xf: DAffine2, polygon: &[DVec2], parent: Option<NodeId>, depth: u32) -> NodeId {
+    fn add_leaf(
+        &mut self,
+        name: String,
+        xf: DAffine2,
+        polygon: &[DVec2],
+        parent: Option<NodeId>,
+        depth: u32,
+    ) -> NodeId {
         let id = self.add_node(name, xf, parent, depth);
         let sid = ShapeId(self.shapes.len() as u32);
         self.attach_shape(id, sid, polygon);
@@ -235,7 +257,11 @@ impl AabbTree {
                 self.gather(id, n.xf, &mut scratch);
                 Aabb::from_points(scratch.iter().copied())
             };
-            let slop_xf = if n.identity { slop_bb } else { slop_bb.transformed(&n.xf) };
+            let slop_xf = if n.identity {
+                slop_bb
+            } else {
+                slop_bb.transformed(&n.xf)
+            };
             let n = &mut self.nodes[i];
             n.refit = NodeBoxes {
                 bb: refit_bb,

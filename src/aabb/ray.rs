@@ -134,7 +134,14 @@ impl AabbTree {
 }
 
 #[inline]
-fn test_box<T: Tracer<AabbStep>>(ray: &Ray, node: NodeId, frame: BoxFrame, bx: &crate::geom::Aabb, limit: f64, t: &mut T) -> bool {
+fn test_box<T: Tracer<AabbStep>>(
+    ray: &Ray,
+    node: NodeId,
+    frame: BoxFrame,
+    bx: &crate::geom::Aabb,
+    limit: f64,
+    t: &mut T,
+) -> bool {
     let hit = ray.hit_box(bx, limit);
     if T::ENABLED {
         let culled = hit.is_none() && limit < ray.max_t && ray.hit_box(bx, ray.max_t).is_some();

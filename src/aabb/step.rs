@@ -44,8 +44,12 @@ pub enum AabbStep {
     },
 
     // Query.
-    Push { node: NodeId },
-    Pop { node: NodeId },
+    Push {
+        node: NodeId,
+    },
+    Pop {
+        node: NodeId,
+    },
     /// A slab test of the ray against one of `node`'s boxes. On a hit,
     /// `[t0, t1]` is where the ray is inside. `culled` is a miss only because
     /// the box lies beyond the closest hit so far.
@@ -58,11 +62,19 @@ pub enum AabbStep {
         t1: f64,
     },
     /// `ixfRay = Inverse(node.xf) * ray`: the ray enters `node`'s frame.
-    Transform { node: NodeId },
+    Transform {
+        node: NodeId,
+    },
     /// `RayHitGeometry`: the ray against `node`'s polygon.
-    TestShape { node: NodeId, t: Option<f64> },
+    TestShape {
+        node: NodeId,
+        t: Option<f64>,
+    },
     /// `node`'s polygon is the closest hit so far, at `t`.
-    Closest { node: NodeId, t: f64 },
+    Closest {
+        node: NodeId,
+        t: f64,
+    },
 }
 
 impl AabbStep {
@@ -138,4 +150,3 @@ impl TraceStep for AabbStep {
         }
     }
 }
-

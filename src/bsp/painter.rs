@@ -68,7 +68,10 @@ impl BspTree {
             let frags = self.node_frags(id);
             let mut emit = |f: FragId| {
                 out.push(f);
-                t.step(BspStep::Emit { node: splitter, frag: f });
+                t.step(BspStep::Emit {
+                    node: splitter,
+                    frag: f,
+                });
             };
             if far_first {
                 frags.iter().copied().for_each(&mut emit);

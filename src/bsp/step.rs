@@ -33,7 +33,10 @@ pub enum EyeSide {
 pub enum BspStep {
     // Build.
     /// `least_splits` weighs a candidate: its line would cut `splits` others.
-    Candidate { frag: FragId, splits: u32 },
+    Candidate {
+        frag: FragId,
+        splits: u32,
+    },
     /// A list of `count` segments gets a node, with `node` as its splitter.
     Split {
         node: FragId,
@@ -60,15 +63,29 @@ pub enum BspStep {
         at: DVec2,
     },
     /// Nothing lies on the `branch` side of `node`: that child is empty.
-    Empty { node: FragId, branch: Branch },
+    Empty {
+        node: FragId,
+        branch: Branch,
+    },
 
     // Traversal.
     /// The eye is on `side` of the line of `node` (orientation `value`).
-    Side { node: FragId, side: EyeSide, value: f64 },
-    Push { node: FragId },
-    Pop { node: FragId },
+    Side {
+        node: FragId,
+        side: EyeSide,
+        value: f64,
+    },
+    Push {
+        node: FragId,
+    },
+    Pop {
+        node: FragId,
+    },
     /// Fragment `frag`, held at `node`, is output: painted or visited.
-    Emit { node: FragId, frag: FragId },
+    Emit {
+        node: FragId,
+        frag: FragId,
+    },
 }
 
 impl BspStep {
@@ -94,8 +111,16 @@ impl BspStep {
                 parent,
                 branch,
                 count,
-            } => json!({"op": "split", "node": n(node), "parent": parent.as_ref().map(n), "branch": branch, "count": count}),
-            BspStep::Classify { node, frag, class, a, b } => {
+            } => {
+                json!({"op": "split", "node": n(node), "parent": parent.as_ref().map(n), "branch": branch, "count": count})
+            }
+            BspStep::Classify {
+                node,
+                frag,
+                class,
+                a,
+                b,
+            } => {
                 json!({"op": "classify", "node": n(node), "frag": n(frag), "class": class, "a": a, "b": b})
             }
             BspStep::Cut {
@@ -104,7 +129,9 @@ impl BspStep {
                 front,
                 back,
                 at,
-            } => json!({"op": "cut", "node": n(node), "frag": n(frag), "front": n(front), "back": n(back), "at": [at.x, at.y]}),
+            } => {
+                json!({"op": "cut", "node": n(node), "frag": n(frag), "front": n(front), "back": n(back), "at": [at.x, at.y]})
+            }
             BspStep::Empty { node, branch } => json!({"op": "empty", "node": n(node), "branch": branch}),
             BspStep::Side { node, side, value } => json!({"op": "side", "node": n(node), "side": side, "value": value}),
             BspStep::Push { node } => json!({"op": "push", "node": n(node)}),

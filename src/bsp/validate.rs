@@ -16,9 +16,14 @@ impl BspTree {
             for &f in self.node_frags(id) {
                 held[f.0 as usize] += 1;
                 let s = self.frag(f).seg;
-                if !near_zero(&line, &s, orient(line.a, line.b, s.a)) || !near_zero(&line, &s, orient(line.a, line.b, s.b))
+                if !near_zero(&line, &s, orient(line.a, line.b, s.a))
+                    || !near_zero(&line, &s, orient(line.a, line.b, s.b))
                 {
-                    return Err(format!("{} is not on the line of node {}", self.frag(f).name, self.node_name(id)));
+                    return Err(format!(
+                        "{} is not on the line of node {}",
+                        self.frag(f).name,
+                        self.node_name(id)
+                    ));
                 }
                 if self.frag(f).node != Some(id) {
                     return Err(format!("{} does not know its node", self.frag(f).name));

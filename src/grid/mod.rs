@@ -52,11 +52,18 @@ impl UniformGrid {
     pub fn cast_ray_into<T: Tracer<GridStep>>(&self, ray: &Ray, out: &mut Vec<[u32; 2]>, t: &mut T) {
         out.clear();
         let Some((t_start, t_end)) = ray.hit_box(&self.bounds, ray.max_t).filter(|(a, b)| b > a) else {
-            t.step(GridStep::Exit { t: 0.0, why: Exit::Missed });
+            t.step(GridStep::Exit {
+                t: 0.0,
+                why: Exit::Missed,
+            });
             return;
         };
         let leaves_at = ray.hit_box(&self.bounds, f64::INFINITY).map_or(t_end, |(_, e)| e);
-        let why = if leaves_at <= ray.max_t { Exit::Bounds } else { Exit::MaxT };
+        let why = if leaves_at <= ray.max_t {
+            Exit::Bounds
+        } else {
+            Exit::MaxT
+        };
         let n = [self.nx, self.ny];
         let w = self.bounds.size() / glam::DVec2::new(self.nx as f64, self.ny as f64);
         let p = if t_start == 0.0 { ray.origin } else { ray.at(t_start) };
@@ -106,7 +113,10 @@ impl UniformGrid {
             }
             t_cur = t_next;
             if (0..2).any(|a| cell[a] < 0 || cell[a] >= n[a] as i64) {
-                t.step(GridStep::Exit { t: t_cur, why: Exit::Bounds });
+                t.step(GridStep::Exit {
+                    t: t_cur,
+                    why: Exit::Bounds,
+                });
                 return;
             }
         }

@@ -108,7 +108,10 @@ impl PointQuadtree {
                 count: node.points_len,
             });
             // A stable counting sort of the node's points into its quadrants.
-            let (s, e) = (node.points_start as usize, (node.points_start + node.points_len) as usize);
+            let (s, e) = (
+                node.points_start as usize,
+                (node.points_start + node.points_len) as usize,
+            );
             let mid = node.bounds.center();
             let mut counts = [0u32; 4];
             for &p in &tree.order[s..e] {
@@ -191,7 +194,11 @@ impl PointQuadtree {
                     }
                     for (q, &k) in kids.iter().enumerate() {
                         let mid = n.bounds.center();
-                        if self.points_in(k).iter().any(|&p| quadrant(mid, self.points[p as usize]) != q as u32) {
+                        if self
+                            .points_in(k)
+                            .iter()
+                            .any(|&p| quadrant(mid, self.points[p as usize]) != q as u32)
+                        {
                             return Err(format!("a point of {} is in the wrong quadrant", self.node(k).name()));
                         }
                     }

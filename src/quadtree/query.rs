@@ -59,7 +59,12 @@ impl PointQuadtree {
     /// The range query: a depth-first search with an explicit stack. A cell
     /// that does not overlap the rectangle is skipped with everything in it;
     /// in a leaf that does, each point is tested.
-    pub fn locate_in_rect_with<T: Tracer<QuadStep>>(&self, rect: &Aabb, stack: &mut Vec<NodeId>, t: &mut T) -> Vec<u32> {
+    pub fn locate_in_rect_with<T: Tracer<QuadStep>>(
+        &self,
+        rect: &Aabb,
+        stack: &mut Vec<NodeId>,
+        t: &mut T,
+    ) -> Vec<u32> {
         let mut found = Vec::new();
         stack.clear();
         if !self.points.is_empty() {
@@ -121,7 +126,12 @@ impl PointQuadtree {
             });
         };
         if !self.points.is_empty() {
-            push(heap, self.node(self.root()).bounds.distance_squared(q), QuadItem::Node(self.root()), t);
+            push(
+                heap,
+                self.node(self.root()).bounds.distance_squared(q),
+                QuadItem::Node(self.root()),
+                t,
+            );
         }
         while let Some(EntryHeap(e)) = heap.pop() {
             t.step(QuadStep::Dequeue {

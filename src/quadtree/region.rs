@@ -124,7 +124,9 @@ impl RegionQuadtree {
             }
             for q in (0..4).rev() {
                 stack.push(NodeId(first + q));
-                t.step(RegionStep::Push { node: NodeId(first + q) });
+                t.step(RegionStep::Push {
+                    node: NodeId(first + q),
+                });
             }
         }
         tree.pixels = pixels;

@@ -30,23 +30,47 @@ impl QuadItem {
 pub enum QuadStep {
     // Build.
     /// `node` holds `count` points, more than it may: it splits in four.
-    Split { node: NodeId, count: u32 },
+    Split {
+        node: NodeId,
+        count: u32,
+    },
     /// `node` keeps its `count` points as a leaf.
-    Leaf { node: NodeId, count: u32 },
+    Leaf {
+        node: NodeId,
+        count: u32,
+    },
 
     // Range query and location.
-    Push { node: NodeId },
-    Pop { node: NodeId },
+    Push {
+        node: NodeId,
+    },
+    Pop {
+        node: NodeId,
+    },
     /// Does `node`'s cell overlap the query (or hold the query point)?
-    TestCell { node: NodeId, hit: bool },
+    TestCell {
+        node: NodeId,
+        hit: bool,
+    },
     /// Is point `point` inside the query rectangle?
-    TestPoint { point: u32, inside: bool },
+    TestPoint {
+        point: u32,
+        inside: bool,
+    },
     /// Location steps into the quadrant `node`.
-    Descend { node: NodeId },
+    Descend {
+        node: NodeId,
+    },
 
     // Nearest neighbour.
-    Enqueue { item: QuadItem, distance: f64 },
-    Dequeue { item: QuadItem, distance: f64 },
+    Enqueue {
+        item: QuadItem,
+        distance: f64,
+    },
+    Dequeue {
+        item: QuadItem,
+        distance: f64,
+    },
 }
 
 impl QuadStep {
@@ -121,14 +145,27 @@ impl TraceStep for QuadStep {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 #[serde(tag = "op", rename_all = "snake_case")]
 pub enum RegionStep {
-    Push { node: NodeId },
-    Pop { node: NodeId },
+    Push {
+        node: NodeId,
+    },
+    Pop {
+        node: NodeId,
+    },
     /// `filled` of the square's `total` pixels are set.
-    Count { node: NodeId, filled: u32, total: u32 },
+    Count {
+        node: NodeId,
+        filled: u32,
+        total: u32,
+    },
     /// Not uniform: split into four quadrants.
-    Split { node: NodeId },
+    Split {
+        node: NodeId,
+    },
     /// Uniform: a leaf of one colour.
-    Leaf { node: NodeId, value: bool },
+    Leaf {
+        node: NodeId,
+        value: bool,
+    },
 }
 
 impl RegionStep {

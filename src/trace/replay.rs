@@ -318,7 +318,11 @@ mod tests {
 
     #[test]
     fn check_rejects_a_pop_out_of_stack_order() {
-        let steps = vec![S(None, Effect::Push(0)), S(None, Effect::Push(1)), S(None, Effect::Pop(0))];
+        let steps = vec![
+            S(None, Effect::Push(0)),
+            S(None, Effect::Push(1)),
+            S(None, Effect::Pop(0)),
+        ];
         let err = Replay::check(&steps).unwrap_err();
         assert_eq!(err.step, 2);
         let unbalanced = vec![S(None, Effect::Push(0))];

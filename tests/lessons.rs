@@ -1,0 +1,173 @@
+//! Every shipped lesson: it loads, its trace keeps the stack discipline of the
+//! contract, its output is deterministic, and its trace matches the snapshot
+//! (`INSTA_UPDATE=always cargo test` rewrites the snapshots after a deliberate
+//! change; review the diff).
+
+use serde_json::Value;
+use std::collections::HashSet;
+use treestep::lessons::BUILTIN;
+use treestep::run::{run, trace_text, Outcome};
+use treestep::trace::{Replay, TraceStep};
+
+fn traced(name: &str, json: &str) -> (Value, String, Outcome) {
+    let lesson = treestep::lesson::parse(json, name).unwrap_or_else(|e| panic!("{e}"));
+    assert!(!lesson.intro.is_empty(), "{name} has an intro");
+    let outcome = run(&lesson).unwrap();
+    let text = trace_text(&lesson, &outcome);
+    (serde_json::from_str(&text).unwrap(), text, outcome)
+}
+
+#[test]
+fn there_are_shipped_lessons_for_every_structure_and_the_files_match_the_binary() {
+    let kinds: HashSet<String> = BUILTIN
+        .iter()
+        .map(|(n, j)| traced(n, j).0["kind"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(kinds.len(), 4);
+    assert!(BUILTIN.len() >= 10);
+    for (name, json) in BUILTIN {
+        let on_disk = std::fs::read_to_string(format!("lessons/{name}.json")).unwrap();
+        assert_eq!(&on_disk, json);
+    }
+    let mut files: Vec<_> = std::fs::read_dir("lessons")
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    files.sort();
+    assert_eq!(files.len(), BUILTIN.len(), "every lesson file is built in");
+}
+
+#[test]
+fn every_push_is_matched_by_a_pop_in_stack_order_and_bsp_emits_are_the_order() {
+    for (name, json) in BUILTIN {
+        let (v, _, _) = traced(name, json);
+        let mut stack: Vec<String> = Vec::new();
+        for s in v["steps"].as_array().unwrap() {
+            let op = s["op"].as_str().expect("every step has an op");
+            match op {
+                "push" => stack.push(s["node"].as_str().unwrap().to_string()),
+                "pop" => assert_eq!(stack.pop().as_deref(), s["node"].as_str(), "{name}: pop out of order"),
+                _ => {}
+            }
+        }
+        assert!(stack.is_empty(), "{name}: stack not empty at the end");
+        if v["kind"] == "bsp" {
+            let emits: Vec<&Value> = v["steps"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|s| s["op"] == "emit")
+                .map(|s| &s["frag"])
+                .collect();
+            let order: Vec<&Value> = v["order"].as_array().unwrap().iter().collect();
+            assert_eq!(emits, order, "{name}");
+            let mut frags: Vec<&str> = v["fragments"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|f| f["name"].as_str().unwrap())
+                .collect();
+            let mut ord: Vec<&str> = v["order"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|f| f.as_str().unwrap())
+                .collect();
+            frags.sort();
+            ord.sort();
+            assert_eq!(frags, ord, "{name}: each fragment is emitted exactly once");
+        }
+    }
+}
+
+#[test]
+fn any_frame_can_be_rebuilt_by_stepping_and_seeking() {
+    fn check<S: TraceStep>(steps: &[S]) {
+        let n = steps.len();
+        let mut fresh = Vec::new();
+        let mut r = Replay::new(steps);
+        fresh.push(r.state().clone());
+        while r.forward() {
+            fresh.push(r.state().clone());
+        }
+        assert_eq!(fresh.len(), n + 1);
+        let mut rng = treestep::rng::SplitMix64::new(n as u64);
+        for _ in 0..200 {
+            let k = rng.below(n + 1);
+            r.seek(k);
+            assert_eq!(r.state(), &fresh[k], "frame {k} of {n}");
+            if r.back() {
+                assert_eq!(r.state(), &fresh[k - 1]);
+            }
+        }
+    }
+    for (name, json) in BUILTIN {
+        match traced(name, json).2 {
+            Outcome::Bsp { build, query, .. } => {
+                check(&build);
+                check(&query);
+            }
+            Outcome::Aabb { build, query, .. } => {
+                check(&build);
+                check(&query);
+            }
+            Outcome::Points { build, query, .. } => {
+                check(&build);
+                check(&query);
+            }
+            Outcome::Image { steps, .. } => check(&steps),
+            Outcome::Grid { steps, .. } => check(&steps),
+        }
+    }
+}
+
+#[test]
+fn traces_are_deterministic_and_match_their_snapshots() {
+    for (name, json) in BUILTIN {
+        let (_, a, _) = traced(name, json);
+        let (_, b, _) = traced(name, json);
+        assert_eq!(a, b, "{name}: two runs differ");
+        insta::assert_snapshot!(*name, a);
+    }
+}
+
+#[test]
+fn a_million_steps_fit_well_under_100_mb() {
+    use std::mem::size_of;
+    let biggest = [
+        size_of::<treestep::bsp::BspStep>(),
+        size_of::<treestep::aabb::AabbStep>(),
+        size_of::<treestep::quadtree::QuadStep>(),
+        size_of::<treestep::quadtree::RegionStep>(),
+        size_of::<treestep::grid::GridStep>(),
+    ]
+    .into_iter()
+    .max()
+    .unwrap();
+    assert!(biggest <= 40, "a step takes {biggest} bytes");
+    // And a real recording of over a million steps, with its replay's undo log.
+    let segs: Vec<_> = (0..3000)
+        .map(|i| {
+            let f = i as f64;
+            let a = treestep::geom::DVec2::new((f * 7.31) % 100.0, (f * 3.17) % 100.0);
+            (
+                format!("S{i}"),
+                treestep::geom::Segment::new(a, a + treestep::geom::DVec2::new(1.5, (f % 5.0) - 2.0)),
+            )
+        })
+        .collect();
+    let mut rec = treestep::trace::Recorder::new();
+    let tree = treestep::bsp::BspTree::build_traced(segs, treestep::bsp::SplitRule::First, &mut rec);
+    let mut out = Vec::new();
+    while rec.steps.len() < 1_000_000 {
+        tree.paint_order_into(
+            treestep::geom::DVec2::new(50.0, -10.0),
+            Default::default(),
+            &mut out,
+            &mut Vec::new(),
+            &mut rec,
+        );
+    }
+    let bytes = rec.steps.capacity() * size_of::<treestep::bsp::BspStep>();
+    assert!(bytes < 64 << 20, "{} steps take {bytes} bytes", rec.steps.len());
+}
