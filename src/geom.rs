@@ -82,6 +82,9 @@ impl Ray {
     /// Touching the box counts as a hit, so the test never loses a real hit.
     #[inline]
     pub fn hit_box(&self, bx: &Aabb, limit: f64) -> Option<(f64, f64)> {
+        if bx.is_empty() {
+            return None;
+        }
         let mut t0 = 0.0f64;
         let mut t1 = limit;
         for axis in 0..2 {

@@ -312,6 +312,7 @@ mod tests {
             assert_eq!(r.frame(), k);
             assert_eq!(r.state(), &fresh(&steps, k), "frame {k}");
         }
+        r.seek(10);
         assert_eq!(r.state().output, vec![1]);
         assert_eq!(r.state().queue, vec![(7, 2.0)]);
     }
