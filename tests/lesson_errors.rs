@@ -300,3 +300,15 @@ fn the_cli_traces_and_checks_good_lessons() {
     let (code, _, err) = treestep(&["trace", "--bogus"]);
     assert_eq!(code, 2, "{err}");
 }
+
+#[test]
+fn coordinates_are_read_exactly() {
+    // serde_json's fast float parser can be one unit in the last place off;
+    // lessons are read with exact round-trip parsing.
+    let json = format!(r#"{{{GRID}, "ray": {{"origin": [12.290169488970193, 0.1], "dir": [1, 0]}}}}"#);
+    let l = parse(&json, "x.json").unwrap();
+    let treestep::lesson::Scene::Grid(g) = l.scene else {
+        panic!()
+    };
+    assert_eq!(g.ray.origin.0.x, "12.290169488970193".parse::<f64>().unwrap());
+}
