@@ -1,8 +1,9 @@
 //! AABB trees: the ray query against brute force on seeded random scenes, flat
 //! and hierarchical, by both box methods; and the slides' slop.
 
+mod common;
+
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
 use treestep::aabb::{AabbStep, AabbTree, BoxMethod, SceneNode, ShapeDesc, SplitAxis};
 use treestep::geom::{trs, DAffine2, DVec2, Ray};
 use treestep::trace::{Recorder, Replay};
@@ -77,15 +78,6 @@ fn ray() -> impl Strategy<Value = (DVec2, DVec2, f64)> {
         .prop_map(|(x, y, a, m)| (DVec2::new(x, y), DVec2::new(a.cos(), a.sin()) * 1.7, m))
 }
 
-fn config(seed: u64) -> Config {
-    Config {
-        cases: 300,
-        rng_seed: RngSeed::Fixed(seed),
-        failure_persistence: None,
-        ..Config::default()
-    }
-}
-
 fn method() -> impl Strategy<Value = BoxMethod> {
     prop_oneof![Just(BoxMethod::Refit), Just(BoxMethod::TransformBox)]
 }
@@ -154,7 +146,7 @@ fn name_and_flatten(n: &mut SceneNode, m: DAffine2, counter: &mut usize, world: 
 }
 
 proptest! {
-    #![proptest_config(config(0xAABB))]
+    #![proptest_config(common::seeded(0xAABB, 300))]
 
     #[test]
     fn a_flat_tree_finds_the_same_closest_hit_as_brute_force(

@@ -1,8 +1,9 @@
 //! BSP trees: hand-made cases, and seeded random scenes checked against an
 //! independent computation (occlusion along rays from the eye).
 
+mod common;
+
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
 use treestep::bsp::{BspStep, BspTree, Class, FragId, Order, SplitRule};
 use treestep::geom::{DVec2, Segment};
 use treestep::trace::{Recorder, Replay};
@@ -203,17 +204,8 @@ fn rules() -> impl Strategy<Value = SplitRule> {
     ]
 }
 
-fn config(seed: u64) -> Config {
-    Config {
-        cases: 200,
-        rng_seed: RngSeed::Fixed(seed),
-        failure_persistence: None,
-        ..Config::default()
-    }
-}
-
 proptest! {
-    #![proptest_config(config(0xB5B))]
+    #![proptest_config(common::seeded(0xB5B, 200))]
 
     #[test]
     fn the_painters_order_respects_occlusion_from_the_eye((segs, eye) in scene(), rule in rules()) {

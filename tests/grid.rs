@@ -1,8 +1,9 @@
 //! The grid walk against an independent computation: the cells whose interior
 //! the ray passes through for a positive length, in order of entry.
 
+mod common;
+
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
 use treestep::geom::{Aabb, DVec2, Ray};
 use treestep::grid::{GridStep, UniformGrid};
 use treestep::trace::Recorder;
@@ -24,15 +25,6 @@ fn inside(o: DVec2, d: DVec2, max_t: f64, b: &Aabb) -> Option<(f64, f64)> {
         }
     }
     (lo <= hi).then_some((lo, hi))
-}
-
-fn config(seed: u64) -> Config {
-    Config {
-        cases: 400,
-        rng_seed: RngSeed::Fixed(seed),
-        failure_persistence: None,
-        ..Config::default()
-    }
 }
 
 fn check_walk(g: &UniformGrid, o: DVec2, d: DVec2, max_t: f64) -> Result<(), TestCaseError> {
@@ -77,7 +69,7 @@ fn check_walk(g: &UniformGrid, o: DVec2, d: DVec2, max_t: f64) -> Result<(), Tes
 }
 
 proptest! {
-    #![proptest_config(config(0x6D1D))]
+    #![proptest_config(common::seeded(0x6D1D, 400))]
 
     #[test]
     fn the_walk_visits_exactly_the_cells_the_ray_crosses(

@@ -2,20 +2,12 @@
 //! points (many on cell boundaries, some at one spot), and region quadtrees of
 //! random images.
 
+mod common;
+
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
 use treestep::geom::{Aabb, DVec2};
 use treestep::quadtree::{PointQuadtree, QuadStep, RegionQuadtree};
 use treestep::trace::{Recorder, Replay};
-
-fn config(seed: u64) -> Config {
-    Config {
-        cases: 300,
-        rng_seed: RngSeed::Fixed(seed),
-        failure_persistence: None,
-        ..Config::default()
-    }
-}
 
 fn bounds() -> Aabb {
     Aabb::new(DVec2::ZERO, DVec2::splat(16.0))
@@ -52,7 +44,7 @@ fn holds(tree: &PointQuadtree, cell: &Aabb, p: DVec2) -> bool {
 }
 
 proptest! {
-    #![proptest_config(config(0x9A4D))]
+    #![proptest_config(common::seeded(0x9A4D, 300))]
 
     #[test]
     fn range_matches_brute_force(t in tree(), r in rect()) {
