@@ -204,11 +204,6 @@ impl Aabb {
         self.min.x <= o.max.x && o.min.x <= self.max.x && self.min.y <= o.max.y && o.min.y <= self.max.y
     }
 
-    /// Whether `o` lies inside this box (inclusive).
-    pub fn encloses(&self, o: &Aabb) -> bool {
-        o.is_empty() || (self.contains(o.min) && self.contains(o.max))
-    }
-
     /// The four corners, counter-clockwise from `min`.
     pub fn corners(&self) -> [DVec2; 4] {
         [

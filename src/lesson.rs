@@ -405,7 +405,7 @@ impl<'de, T: Deserialize<'de> + Named> Deserialize<'de> for NamedList<T> {
     }
 }
 
-/// A finite number within a range, given by the checking function.
+/// A number within `lo..=hi`; `what` names it in the error.
 fn bounded<'de, D: Deserializer<'de>>(d: D, lo: f64, hi: f64, what: &str) -> Result<f64, D::Error> {
     let v = f64::deserialize(d)?;
     if !(lo..=hi).contains(&v) {

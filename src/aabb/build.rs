@@ -284,7 +284,7 @@ impl AabbTree {
     }
 
     /// All geometry points below `id`, mapped by `m` from `id`'s frame.
-    fn gather(&self, id: NodeId, m: DAffine2, out: &mut Vec<DVec2>) {
+    pub(super) fn gather(&self, id: NodeId, m: DAffine2, out: &mut Vec<DVec2>) {
         match self.node(id).shape {
             Some(s) => out.extend(self.polygon(s).iter().map(|&p| m.transform_point2(p))),
             None => {

@@ -1,7 +1,7 @@
 //! The invariants of an AABB tree.
 
 use super::{AabbTree, NodeId};
-use crate::geom::{Aabb, DVec2};
+use crate::geom::{Aabb, DAffine2, DVec2};
 
 impl AabbTree {
     /// Checks that every box encloses what it bounds, by both methods, that
@@ -16,7 +16,7 @@ impl AabbTree {
             }
             // Method 1 must hold every point of the geometry below, exactly.
             let mut pts = Vec::new();
-            self.gather_points(id, &mut pts);
+            self.gather(id, DAffine2::IDENTITY, &mut pts);
             let world_pts: Vec<DVec2> = pts.iter().map(|&p| n.xf.transform_point2(p)).collect();
             let tol = |b: &Aabb| 1e-9 * (1.0 + b.size().length() + b.min.abs().max(b.max.abs()).max_element());
             let holds = |b: &Aabb, p: &[DVec2]| {
@@ -49,20 +49,5 @@ impl AabbTree {
             }
         }
         Ok(())
-    }
-
-    /// Every polygon point below `id`, in `id`'s frame.
-    fn gather_points(&self, id: NodeId, out: &mut Vec<DVec2>) {
-        match self.node(id).shape {
-            Some(s) => out.extend_from_slice(self.polygon(s)),
-            None => {
-                for &c in self.children(id) {
-                    let mut sub = Vec::new();
-                    self.gather_points(c, &mut sub);
-                    let xf = self.node(c).xf;
-                    out.extend(sub.into_iter().map(|p| xf.transform_point2(p)));
-                }
-            }
-        }
     }
 }

@@ -104,9 +104,4 @@ impl BspTree {
             .map(FragId)
             .filter(|&f| self.frag(f).pieces.is_none())
     }
-
-    /// How many input segments the tree was built from.
-    pub fn input_count(&self) -> usize {
-        self.frags.iter().filter(|f| f.parent.is_none()).count()
-    }
 }

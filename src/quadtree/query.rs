@@ -17,8 +17,9 @@ pub struct Located {
 /// An entry of the nearest-neighbour frontier, ordered so that the heap pops
 /// the smallest distance first; on equal distance cells before points (a cell
 /// may still hold an earlier point at that distance), then lower index.
+/// (Public so that callers can reuse one heap across queries.)
 #[derive(Clone, Copy, Debug)]
-struct Entry {
+pub struct Entry {
     dist2: f64,
     item: QuadItem,
 }
@@ -114,12 +115,12 @@ impl PointQuadtree {
     pub fn nearest_with<T: Tracer<QuadStep>>(
         &self,
         q: DVec2,
-        heap: &mut BinaryHeap<EntryHeap>,
+        heap: &mut BinaryHeap<Entry>,
         t: &mut T,
     ) -> Option<(u32, f64)> {
         heap.clear();
-        let push = |heap: &mut BinaryHeap<EntryHeap>, dist2: f64, item: QuadItem, t: &mut T| {
-            heap.push(EntryHeap(Entry { dist2, item }));
+        let push = |heap: &mut BinaryHeap<Entry>, dist2: f64, item: QuadItem, t: &mut T| {
+            heap.push(Entry { dist2, item });
             t.step(QuadStep::Enqueue {
                 item,
                 distance: dist2.sqrt(),
@@ -133,7 +134,7 @@ impl PointQuadtree {
                 t,
             );
         }
-        while let Some(EntryHeap(e)) = heap.pop() {
+        while let Some(e) = heap.pop() {
             t.step(QuadStep::Dequeue {
                 item: e.item,
                 distance: e.dist2.sqrt(),
@@ -187,8 +188,3 @@ impl PointQuadtree {
         Some(Located { node: id, points })
     }
 }
-
-/// The nearest-neighbour frontier's entry type, for callers that reuse the
-/// heap across queries.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub struct EntryHeap(Entry);

@@ -52,8 +52,8 @@ pub struct RegionQuadtree {
 }
 
 impl RegionQuadtree {
-    /// `rows` are the image, top row first; all the same length as their count,
-    /// which must be a power of two.
+    /// `pixels` are the image row by row, top row first; `side` is a power of
+    /// two.
     pub fn build(side: u32, pixels: Vec<bool>) -> RegionQuadtree {
         Self::build_traced(side, pixels, &mut NoTrace)
     }

@@ -52,18 +52,3 @@ impl<S> Tracer<S> for Recorder<S> {
         self.steps.push(step);
     }
 }
-
-/// Counts steps without keeping them.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Counter {
-    pub steps: usize,
-}
-
-impl<S> Tracer<S> for Counter {
-    const ENABLED: bool = true;
-
-    #[inline]
-    fn step(&mut self, _step: S) {
-        self.steps += 1;
-    }
-}

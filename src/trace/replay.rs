@@ -81,14 +81,6 @@ impl FrameState {
         };
         prev.unwrap_or_default()
     }
-
-    /// The priority queue in the order it would be served: smallest key first,
-    /// then earliest inserted.
-    pub fn queue_sorted(&self) -> Vec<(u32, f64)> {
-        let mut q = self.queue.clone();
-        q.sort_by(|a, b| a.1.total_cmp(&b.1));
-        q
-    }
 }
 
 /// What undoing one step needs to know.
@@ -144,11 +136,6 @@ impl<'a, S: TraceStep> Replay<'a, S> {
 
     pub fn state(&self) -> &FrameState {
         &self.state
-    }
-
-    /// The step that produced the current frame, if any.
-    pub fn last_step(&self) -> Option<&'a S> {
-        self.frame().checked_sub(1).map(|i| &self.steps[i])
     }
 
     /// Apply the next step. False at the end, or if the trace breaks the stack
