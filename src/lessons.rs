@@ -30,3 +30,17 @@ pub const BUILTIN: &[(&str, &str)] = &[
 pub fn builtin(name: &str) -> Option<&'static str> {
     BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, j)| *j)
 }
+
+/// Loads a lesson from a path, or a shipped lesson by name (a file of that
+/// name wins), and runs it.
+pub fn open(arg: Option<&str>) -> Result<(crate::lesson::Lesson, crate::run::Outcome), String> {
+    use std::path::Path;
+    let name = arg.unwrap_or(DEFAULT);
+    let l = match builtin(name) {
+        Some(json) if !Path::new(name).exists() => crate::lesson::parse(json, &format!("builtin:{name}")),
+        _ => crate::lesson::load(Path::new(name)),
+    }
+    .map_err(|e| e.to_string())?;
+    let outcome = crate::run::run(&l).map_err(|e| format!("{name}: field `{}`: {}", e.field, e.message))?;
+    Ok((l, outcome))
+}

@@ -15,11 +15,13 @@
 
 pub mod aabb;
 pub mod bsp;
+pub mod export;
 pub mod geom;
 pub mod grid;
 pub mod lesson;
 pub mod lessons;
 pub mod quadtree;
+pub mod render;
 pub mod rng;
 pub mod run;
 pub mod trace;

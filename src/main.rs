@@ -2,9 +2,11 @@
 
 use clap::{Parser, Subcommand};
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
-use treestep::lesson::{self, Lesson, LessonError};
+use treestep::export::{self, Format, Job};
+use treestep::lesson::{self, Lesson};
+use treestep::render::{Frames, ThemeName};
 use treestep::{lessons, run};
 
 /// treestep: BSP trees, AABB trees, quadtrees and uniform grids, step by step.
@@ -30,6 +32,27 @@ enum Command {
     },
     /// List the shipped lessons.
     Lessons,
+    /// Draw every step as a slide: frame-0001.png onwards, index.json with
+    /// the captions, and contact-sheet.png.
+    Export {
+        /// A lesson file, or the name of a shipped lesson.
+        lesson: String,
+        /// The folder to write. An earlier export there is replaced whole.
+        #[arg(long)]
+        out: PathBuf,
+        /// png or svg.
+        #[arg(long, default_value = "png", value_parser = ["png", "svg"])]
+        format: String,
+        /// WIDTHxHEIGHT, from 320x180 to 7680x4320.
+        #[arg(long, default_value = "1280x720", value_parser = export::parse_size)]
+        size: (u32, u32),
+        /// light (for slides), dark or print.
+        #[arg(long, default_value = "light", value_parser = ["light", "dark", "print"])]
+        theme: String,
+        /// Which frames, numbered from 1 as the files are: 1-20,31.
+        #[arg(long)]
+        frames: Option<String>,
+    },
 }
 
 /// Bad input: exit 2 with one message on stderr.
@@ -40,6 +63,14 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Trace { lesson } => trace(lesson.as_deref()),
         Command::Check { lessons } => check(&lessons),
+        Command::Export {
+            lesson,
+            out,
+            format,
+            size,
+            theme,
+            frames,
+        } => export_lesson(&lesson, out, &format, size, &theme, frames.as_deref()),
         Command::Lessons => {
             let mut out = std::io::stdout().lock();
             for (name, json) in lessons::BUILTIN {
@@ -53,22 +84,8 @@ fn main() -> ExitCode {
     }
 }
 
-/// Loads a lesson from a path, or a shipped lesson by name.
-fn load(arg: Option<&str>) -> Result<Lesson, LessonError> {
-    let name = arg.unwrap_or(lessons::DEFAULT);
-    match lessons::builtin(name) {
-        Some(json) if !Path::new(name).exists() => lesson::parse(json, &format!("builtin:{name}")),
-        _ => lesson::load(Path::new(name)),
-    }
-}
-
 fn run_lesson(arg: Option<&str>) -> Result<(Lesson, run::Outcome), String> {
-    let l = load(arg).map_err(|e| e.to_string())?;
-    let outcome = run::run(&l).map_err(|e| {
-        let file = arg.unwrap_or(lessons::DEFAULT);
-        format!("{file}: field `{}`: {}", e.field, e.message)
-    })?;
-    Ok((l, outcome))
+    lessons::open(arg)
 }
 
 fn trace(arg: Option<&str>) -> ExitCode {
@@ -102,5 +119,50 @@ fn check(paths: &[PathBuf]) -> ExitCode {
         ExitCode::from(BAD_INPUT)
     } else {
         ExitCode::SUCCESS
+    }
+}
+
+fn export_lesson(
+    arg: &str,
+    out: PathBuf,
+    format: &str,
+    size: (u32, u32),
+    theme: &str,
+    frames: Option<&str>,
+) -> ExitCode {
+    let fail = |e: String| {
+        eprintln!("error: {e}");
+        ExitCode::from(BAD_INPUT)
+    };
+    let (l, outcome) = match run_lesson(Some(arg)) {
+        Ok(x) => x,
+        Err(e) => return fail(e),
+    };
+    let count = Frames::new(&l, &outcome).len();
+    let frames = match frames.map(|f| export::parse_frames(f, count)).transpose() {
+        Ok(f) => f,
+        Err(e) => return fail(e),
+    };
+    let job = Job {
+        out,
+        format: Format::parse(format).expect("clap checks the format"),
+        size,
+        theme: ThemeName::parse(theme).expect("clap checks the theme"),
+        frames,
+        progress: true,
+        source: arg.to_string(),
+    };
+    let started = std::time::Instant::now();
+    match export::export(&l, &outcome, &job) {
+        Ok(s) => {
+            eprintln!(
+                "wrote {} frames, index.json and contact-sheet.png to {} in {:.1} s",
+                s.frames,
+                s.dir.display(),
+                started.elapsed().as_secs_f64()
+            );
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(e.to_string()),
     }
 }

@@ -19,7 +19,7 @@ mod step;
 pub use point::{PointQuadtree, QuadNode};
 pub use query::Located;
 pub use region::{RegionNode, RegionQuadtree};
-pub use step::{QuadItem, QuadStep, RegionStep};
+pub use step::{QuadItem, QuadStep, RegionStep, POINT_ITEM};
 
 use serde::Serialize;
 

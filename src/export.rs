@@ -1,0 +1,409 @@
+//! Frames to files: `frame-0001.png` onwards, an `index.json` of captions,
+//! and a contact sheet, rendered on every core and written atomically. The
+//! output folder is built beside the target and renamed into place, so a
+//! failed export leaves nothing half-written and a re-export replaces the
+//! old one whole.
+
+use crate::lesson::Lesson;
+use crate::render::display::{Anchor, Font, Item, Pt, Rect, Text};
+use crate::render::{skia, svg, Frames, Style, ThemeName};
+use crate::run::Outcome;
+use serde_json::json;
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// The smallest and largest frame sizes.
+pub const MIN_SIZE: (u32, u32) = (320, 180);
+pub const MAX_SIZE: (u32, u32) = (7680, 4320);
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    Png,
+    Svg,
+}
+
+impl Format {
+    pub fn parse(s: &str) -> Option<Format> {
+        match s {
+            "png" => Some(Format::Png),
+            "svg" => Some(Format::Svg),
+            _ => None,
+        }
+    }
+
+    pub fn ext(self) -> &'static str {
+        match self {
+            Format::Png => "png",
+            Format::Svg => "svg",
+        }
+    }
+}
+
+/// Why an export could not be done.
+#[derive(Debug, PartialEq, Eq)]
+pub struct ExportError(pub String);
+
+impl fmt::Display for ExportError {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// `WxH`, within [`MIN_SIZE`] and [`MAX_SIZE`].
+pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("size `{s}` is not WIDTHxHEIGHT, e.g. 1280x720"))?;
+    let w: u32 = w
+        .trim()
+        .parse()
+        .map_err(|_| format!("width `{w}` is not a whole number"))?;
+    let h: u32 = h
+        .trim()
+        .parse()
+        .map_err(|_| format!("height `{h}` is not a whole number"))?;
+    if w < MIN_SIZE.0 || h < MIN_SIZE.1 || w > MAX_SIZE.0 || h > MAX_SIZE.1 {
+        return Err(format!(
+            "size {w}x{h} is outside {}x{} to {}x{}",
+            MIN_SIZE.0, MIN_SIZE.1, MAX_SIZE.0, MAX_SIZE.1
+        ));
+    }
+    Ok((w, h))
+}
+
+/// A frame list like `1-20,31` (1-based, as the files are numbered) into
+/// sorted, distinct 0-based frame indices, checked against `count` frames.
+pub fn parse_frames(s: &str, count: usize) -> Result<Vec<usize>, String> {
+    let mut out = Vec::new();
+    for part in s.split(',').map(str::trim) {
+        let num = |x: &str| -> Result<usize, String> {
+            x.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("`{x}` in --frames is not a frame number"))
+        };
+        let (a, b) = match part.split_once('-') {
+            Some((a, b)) => (num(a)?, num(b)?),
+            None => {
+                let a = num(part)?;
+                (a, a)
+            }
+        };
+        if a == 0 || b < a {
+            return Err(format!("`{part}` in --frames is not a range of frames from 1"));
+        }
+        if b > count {
+            return Err(format!("frame {b} is beyond the trace, which has {count} frames"));
+        }
+        out.extend(a - 1..b);
+    }
+    out.sort_unstable();
+    out.dedup();
+    Ok(out)
+}
+
+/// What to export.
+#[derive(Clone, Debug)]
+pub struct Job {
+    pub out: PathBuf,
+    pub format: Format,
+    pub size: (u32, u32),
+    pub theme: ThemeName,
+    /// 0-based frames; `None` for all.
+    pub frames: Option<Vec<usize>>,
+    /// Show a progress bar on stderr (it hides itself off a terminal).
+    pub progress: bool,
+    /// Where the lesson came from, for index.json.
+    pub source: String,
+}
+
+/// What an export wrote.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Summary {
+    pub frames: usize,
+    pub dir: PathBuf,
+}
+
+/// The file name of a 0-based frame.
+pub fn frame_file(i: usize, f: Format) -> String {
+    format!("frame-{:04}.{}", i + 1, f.ext())
+}
+
+/// Renders one frame in the job's format.
+pub fn render_frame(frames: &mut Frames, i: usize, style: &Style, format: Format) -> Vec<u8> {
+    frames.seek(i);
+    let list = frames.draw(style);
+    match format {
+        Format::Png => skia::encode_png(&skia::render(&list)),
+        Format::Svg => svg::render(&list).into_bytes(),
+    }
+}
+
+const MARK: &str = "treestep export";
+
+/// Whether `dir` may be replaced: absent, empty, or an earlier export.
+fn replaceable(dir: &Path) -> Result<bool, ExportError> {
+    match std::fs::read_dir(dir) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(false),
+        Err(e) => Err(ExportError(format!(
+            "{}: cannot read the output folder: {e}",
+            dir.display()
+        ))),
+        Ok(mut entries) => {
+            if entries.next().is_none() {
+                return Ok(true);
+            }
+            let index = std::fs::read_to_string(dir.join("index.json")).unwrap_or_default();
+            let ours = serde_json::from_str::<serde_json::Value>(&index)
+                .ok()
+                .is_some_and(|v| v["generator"] == MARK);
+            if ours {
+                Ok(true)
+            } else {
+                Err(ExportError(format!(
+                    "{}: the folder is not empty and was not written by treestep export; choose another --out",
+                    dir.display()
+                )))
+            }
+        }
+    }
+}
+
+/// Exports the frames of one run of a lesson.
+pub fn export(lesson: &Lesson, outcome: &Outcome, job: &Job) -> Result<Summary, ExportError> {
+    let count = Frames::new(lesson, outcome).len();
+    let wanted: Vec<usize> = match &job.frames {
+        Some(f) => {
+            if let Some(&bad) = f.iter().find(|&&i| i >= count) {
+                return Err(ExportError(format!(
+                    "frame {} is beyond the trace, which has {count} frames",
+                    bad + 1
+                )));
+            }
+            f.clone()
+        }
+        None => (0..count).collect(),
+    };
+    let (w, h) = job.size;
+    if w < MIN_SIZE.0 || h < MIN_SIZE.1 || w > MAX_SIZE.0 || h > MAX_SIZE.1 {
+        return Err(ExportError(format!("size {w}x{h} is outside 320x180 to 7680x4320")));
+    }
+    let dir = job.out.clone();
+    let exists = replaceable(&dir)?;
+    let name = dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "export".into());
+    let parent = dir
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&tmp);
+    std::fs::create_dir_all(&tmp)
+        .map_err(|e| ExportError(format!("{}: cannot create the output folder: {e}", dir.display())))?;
+    let result = write_all(lesson, outcome, job, &wanted, &tmp);
+    if let Err(e) = result {
+        let _ = std::fs::remove_dir_all(&tmp);
+        return Err(e);
+    }
+    // Swap the new folder in.
+    let old = parent.join(format!(".{name}.old-{}", std::process::id()));
+    if exists {
+        std::fs::rename(&dir, &old).map_err(|e| {
+            let _ = std::fs::remove_dir_all(&tmp);
+            ExportError(format!("{}: cannot replace the old export: {e}", dir.display()))
+        })?;
+    }
+    if let Err(e) = std::fs::rename(&tmp, &dir) {
+        if exists {
+            let _ = std::fs::rename(&old, &dir);
+        }
+        let _ = std::fs::remove_dir_all(&tmp);
+        return Err(ExportError(format!(
+            "{}: cannot write the output folder: {e}",
+            dir.display()
+        )));
+    }
+    if exists {
+        let _ = std::fs::remove_dir_all(&old);
+    }
+    Ok(Summary {
+        frames: wanted.len(),
+        dir,
+    })
+}
+
+fn io_err(p: &Path, e: std::io::Error) -> ExportError {
+    ExportError(format!("{}: {e}", p.display()))
+}
+
+fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tmp: &Path) -> Result<(), ExportError> {
+    let style = Style {
+        width: job.size.0,
+        height: job.size.1,
+        theme: job.theme.theme(),
+        hot: None,
+    };
+    let bar = if job.progress {
+        let b = indicatif::ProgressBar::new(wanted.len() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames, {eta} left")
+                .expect("the template is valid")
+                .progress_chars("=> "),
+        );
+        b.set_message("exporting");
+        b
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let workers = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(wanted.len().max(1));
+    let next = AtomicUsize::new(0);
+    let failure: Mutex<Option<ExportError>> = Mutex::new(None);
+    let captions: Mutex<Vec<(usize, String)>> = Mutex::new(Vec::new());
+    const CHUNK: usize = 8;
+    std::thread::scope(|s| {
+        for _ in 0..workers {
+            s.spawn(|| {
+                let mut frames = Frames::new(lesson, outcome);
+                loop {
+                    let start = next.fetch_add(CHUNK, Ordering::Relaxed);
+                    if start >= wanted.len() || failure.lock().map_or(true, |f| f.is_some()) {
+                        break;
+                    }
+                    for &i in &wanted[start..(start + CHUNK).min(wanted.len())] {
+                        let bytes = render_frame(&mut frames, i, &style, job.format);
+                        let p = tmp.join(frame_file(i, job.format));
+                        if let Err(e) = std::fs::write(&p, bytes) {
+                            if let Ok(mut f) = failure.lock() {
+                                f.get_or_insert(io_err(&p, e));
+                            }
+                            return;
+                        }
+                        if let Ok(mut c) = captions.lock() {
+                            c.push((i, frames.caption()));
+                        }
+                        bar.inc(1);
+                    }
+                }
+            });
+        }
+    });
+    bar.finish_and_clear();
+    if let Some(e) = failure.into_inner().ok().flatten() {
+        return Err(e);
+    }
+    let mut captions = captions.into_inner().unwrap_or_default();
+    captions.sort();
+    // index.json
+    let mut frames = Frames::new(lesson, outcome);
+    let entries: Vec<serde_json::Value> = captions
+        .iter()
+        .map(|(i, cap)| {
+            frames.seek(*i);
+            json!({
+                "frame": i + 1,
+                "file": frame_file(*i, job.format),
+                "phase": match frames.phase() {
+                    crate::render::Phase::Intro => "scene",
+                    crate::render::Phase::Build => "build",
+                    crate::render::Phase::Query => "query",
+                },
+                "caption": cap,
+            })
+        })
+        .collect();
+    let index = json!({
+        "generator": MARK,
+        "version": env!("CARGO_PKG_VERSION"),
+        "lesson": job.source,
+        "title": lesson.title,
+        "size": [job.size.0, job.size.1],
+        "theme": job.theme.name(),
+        "format": job.format.ext(),
+        "contact_sheet": "contact-sheet.png",
+        "frames": entries,
+    });
+    let text = serde_json::to_string_pretty(&index).expect("JSON values serialize") + "\n";
+    let p = tmp.join("index.json");
+    std::fs::write(&p, text).map_err(|e| io_err(&p, e))?;
+    let sheet = contact_sheet(lesson, outcome, wanted, job.theme);
+    let p = tmp.join("contact-sheet.png");
+    std::fs::write(&p, sheet).map_err(|e| io_err(&p, e))?;
+    Ok(())
+}
+
+/// Every frame as a numbered thumbnail on one page.
+pub fn contact_sheet(lesson: &Lesson, outcome: &Outcome, wanted: &[usize], theme: ThemeName) -> Vec<u8> {
+    // Thumbnails shrink for long lessons, so that the sheet stays one page.
+    let (tw, th) = if wanted.len() <= 100 {
+        (320u32, 180u32)
+    } else {
+        (192, 108)
+    };
+    let cols = (wanted.len() as f64 * 0.75).sqrt().ceil().clamp(1.0, 32.0) as u32;
+    let rows = (wanted.len() as u32).div_ceil(cols).max(1);
+    let (gap, label) = (12u32, 20u32);
+    let w = cols * (tw + gap) + gap;
+    let h = 44 + rows * (th + label + gap) + gap;
+    let th_ = theme.theme();
+    let style = Style {
+        width: tw,
+        height: th,
+        theme: th_.clone(),
+        hot: None,
+    };
+    let mut sheet = crate::render::DisplayList::new(w, h, th_.background);
+    sheet.push(Item::Text(Text {
+        pos: Pt::new(gap as f32, 14.0),
+        text: format!("{} — {} frames", lesson.title, wanted.len()),
+        size: 20.0,
+        anchor: Anchor::TopLeft,
+        font: Font::Sans,
+        color: th_.text,
+    }));
+    let mut pm = skia::render(&sheet);
+    let mut frames = Frames::new(lesson, outcome);
+    for (k, &i) in wanted.iter().enumerate() {
+        let (c, r) = (k as u32 % cols, k as u32 / cols);
+        let x = gap + c * (tw + gap);
+        let y = 44 + r * (th + label + gap);
+        frames.seek(i);
+        let thumb = skia::render(&frames.draw(&style));
+        pm.draw_pixmap(
+            x as i32,
+            y as i32,
+            thumb.as_ref(),
+            &tiny_skia::PixmapPaint::default(),
+            tiny_skia::Transform::identity(),
+            None,
+        );
+        let mut lab = crate::render::DisplayList::new(tw, label, th_.background);
+        lab.push(Item::Rect {
+            rect: Rect::new(0.0, 0.0, tw as f32, label as f32),
+            fill: Some(th_.background),
+            stroke: None,
+        });
+        lab.push(Item::Text(Text {
+            pos: Pt::new(0.0, 3.0),
+            text: format!("{}", i + 1),
+            size: 13.0,
+            anchor: Anchor::TopLeft,
+            font: Font::Mono,
+            color: th_.muted,
+        }));
+        let l = skia::render(&lab);
+        pm.draw_pixmap(
+            x as i32,
+            (y + th) as i32,
+            l.as_ref(),
+            &tiny_skia::PixmapPaint::default(),
+            tiny_skia::Transform::identity(),
+            None,
+        );
+    }
+    skia::encode_png(&pm)
+}

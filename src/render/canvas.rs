@@ -1,0 +1,232 @@
+//! Drawing helpers over a [`DisplayList`]: shapes with the theme's styles,
+//! markers, and labels placed so that no two texts overlap.
+
+use super::display::{Anchor, DisplayList, Font, Item, Pt, Rect, Rgba, Stroke, Text};
+use super::text;
+use super::theme::Theme;
+use crate::geom::{Aabb, DVec2};
+
+/// A marker drawn on a tested item, so that the outcome does not depend on
+/// colour alone.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Marker {
+    /// A filled dot: passed, or found.
+    Dot,
+    /// A cross: failed.
+    Cross,
+    /// A ring: looked at.
+    Ring,
+    /// A diamond: the answer (the closest hit).
+    Diamond,
+}
+
+/// A display list being drawn, with the theme and the boxes of the texts
+/// placed so far.
+pub struct Canvas<'t> {
+    pub list: DisplayList,
+    pub theme: &'t Theme,
+    placed: Vec<Rect>,
+}
+
+impl<'t> Canvas<'t> {
+    pub fn new(width: u32, height: u32, theme: &'t Theme) -> Self {
+        Canvas {
+            list: DisplayList::new(width, height, theme.background),
+            theme,
+            placed: Vec::new(),
+        }
+    }
+
+    pub fn line(&mut self, a: Pt, b: Pt, stroke: Stroke) {
+        self.list.push(Item::Line { a, b, stroke });
+    }
+
+    pub fn polyline(&mut self, points: Vec<Pt>, closed: bool, stroke: Stroke) {
+        if points.len() >= 2 {
+            self.list.push(Item::Polyline { points, closed, stroke });
+        }
+    }
+
+    pub fn polygon(&mut self, points: Vec<Pt>, fill: Rgba, stroke: Option<Stroke>) {
+        if points.len() >= 3 {
+            self.list.push(Item::Polygon { points, fill, stroke });
+        }
+    }
+
+    pub fn rect(&mut self, rect: Rect, fill: Option<Rgba>, stroke: Option<Stroke>) {
+        self.list.push(Item::Rect { rect, fill, stroke });
+    }
+
+    pub fn circle(&mut self, center: Pt, radius: f32, fill: Option<Rgba>, stroke: Option<Stroke>) {
+        self.list.push(Item::Circle {
+            center,
+            radius,
+            fill,
+            stroke,
+        });
+    }
+
+    pub fn arrow(&mut self, a: Pt, b: Pt, stroke: Stroke, head: f32) {
+        if a.distance(b) > 1e-3 {
+            self.list.push(Item::Arrow { a, b, stroke, head });
+        }
+    }
+
+    pub fn marker(&mut self, m: Marker, p: Pt, r: f32, color: Rgba) {
+        let bg = self.theme.background;
+        match m {
+            Marker::Dot => self.circle(p, r, Some(color), Some(Stroke::new(bg, 1.0))),
+            Marker::Ring => self.circle(p, r, None, Some(Stroke::new(color, 1.6))),
+            Marker::Cross => {
+                let d = r * 0.8;
+                for (a, b) in [(Pt::new(-d, -d), Pt::new(d, d)), (Pt::new(-d, d), Pt::new(d, -d))] {
+                    self.line(p + a, p + b, Stroke::new(bg, 4.0));
+                    self.line(p + a, p + b, Stroke::new(color, 2.2));
+                }
+            }
+            Marker::Diamond => {
+                let pts = vec![
+                    p + Pt::new(0.0, -r * 1.3),
+                    p + Pt::new(r * 1.3, 0.0),
+                    p + Pt::new(0.0, r * 1.3),
+                    p + Pt::new(-r * 1.3, 0.0),
+                ];
+                self.polygon(pts, color, Some(Stroke::new(bg, 1.2)));
+            }
+        }
+    }
+
+    /// Whether a box is free of every text placed so far.
+    pub fn is_free(&self, r: &Rect) -> bool {
+        !self.placed.iter().any(|p| p.overlaps(r))
+    }
+
+    /// Reserves a box so that no label is placed over it.
+    pub fn reserve(&mut self, r: Rect) {
+        self.placed.push(r);
+    }
+
+    /// Text at a fixed place. The layout guarantees it is free; it is
+    /// recorded so that labels keep away from it.
+    pub fn text(&mut self, pos: Pt, s: &str, size: f32, anchor: Anchor, font: Font, color: Rgba) -> Rect {
+        let t = Text {
+            pos,
+            text: s.to_string(),
+            size,
+            anchor,
+            font,
+            color,
+        };
+        let r = text::text_box(&t);
+        self.placed.push(r);
+        self.list.push(Item::Text(t));
+        r
+    }
+
+    /// A label at the first of `spots` where it fits inside `within` and
+    /// overlaps no text placed so far, on a backing that keeps it readable
+    /// over lines. Returns where it went, or `None` if it fits nowhere.
+    pub fn label(&mut self, spots: &[(Pt, Anchor)], s: &str, size: f32, color: Rgba, within: &Rect) -> Option<Rect> {
+        let m = text::measure(Font::Sans, size, s);
+        for &(pos, anchor) in spots {
+            let (fx, fy) = anchor.fractions();
+            let r = Rect::new(pos.x - fx * m.x, pos.y - fy * m.y, m.x, m.y);
+            let padded = r.inset(-1.5);
+            if within.encloses(&padded) && self.is_free(&padded) {
+                self.rect(padded, Some(self.theme.background.alpha(215)), None);
+                self.text(pos, s, size, anchor, Font::Sans, color);
+                self.placed.pop();
+                self.placed.push(padded);
+                return Some(r);
+            }
+        }
+        None
+    }
+
+    /// The eight spots around a point, nearest first, for [`Canvas::label`].
+    pub fn spots_around(p: Pt, d: f32) -> [(Pt, Anchor); 8] {
+        let k = d * 0.75;
+        [
+            (p + Pt::new(d, 0.0), Anchor::CenterLeft),
+            (p + Pt::new(0.0, -d), Anchor::TopCenter),
+            (p + Pt::new(-d, 0.0), Anchor::CenterRight),
+            (p + Pt::new(0.0, d), Anchor::TopCenter),
+            (p + Pt::new(k, -k), Anchor::CenterLeft),
+            (p + Pt::new(-k, -k), Anchor::CenterRight),
+            (p + Pt::new(k, k), Anchor::CenterLeft),
+            (p + Pt::new(-k, k), Anchor::CenterRight),
+        ]
+        .map(|(q, a)| {
+            // TopCenter above a point means the box ends at the spot.
+            if a == Anchor::TopCenter && q.y < p.y {
+                (q - Pt::new(0.0, text::line_height(Font::Sans, 12.0)), a)
+            } else {
+                (q, a)
+            }
+        })
+    }
+
+    pub fn finish(self) -> DisplayList {
+        self.list
+    }
+}
+
+/// World to screen: a uniform scale that fits a world box into a screen
+/// rectangle, centred, with y pointing up in the world.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct View {
+    pub world: Aabb,
+    pub screen: Rect,
+    pub scale: f64,
+    offset: DVec2,
+}
+
+impl View {
+    /// Fits `world` (grown by `margin` of its size) into `screen`.
+    pub fn fit(world: Aabb, screen: Rect, margin: f64) -> View {
+        let mut w = if world.is_empty() {
+            Aabb::new(DVec2::new(-1.0, -1.0), DVec2::new(1.0, 1.0))
+        } else {
+            world
+        };
+        let size = (w.max - w.min).max(DVec2::splat(1e-9));
+        let pad = size.max_element() * margin;
+        w.min -= DVec2::splat(pad);
+        w.max += DVec2::splat(pad);
+        let size = w.max - w.min;
+        let scale = (screen.width() as f64 / size.x).min(screen.height() as f64 / size.y);
+        let c = (w.min + w.max) * 0.5;
+        let sc = screen.center();
+        let mut v = View {
+            world: w,
+            screen,
+            scale,
+            offset: DVec2::new(sc.x as f64 - c.x * scale, sc.y as f64 + c.y * scale),
+        };
+        // The world box seen: the whole screen rectangle.
+        let a = v.to_world(Pt::new(screen.min.x, screen.max.y));
+        let b = v.to_world(Pt::new(screen.max.x, screen.min.y));
+        v.world = Aabb::new(a, b);
+        v
+    }
+
+    pub fn to_screen(&self, p: DVec2) -> Pt {
+        Pt::new(
+            (self.offset.x + p.x * self.scale) as f32,
+            (self.offset.y - p.y * self.scale) as f32,
+        )
+    }
+
+    pub fn to_world(&self, p: Pt) -> DVec2 {
+        DVec2::new(
+            (p.x as f64 - self.offset.x) / self.scale,
+            (self.offset.y - p.y as f64) / self.scale,
+        )
+    }
+
+    pub fn rect(&self, b: &Aabb) -> Rect {
+        let a = self.to_screen(b.min);
+        let c = self.to_screen(b.max);
+        Rect::from_min_max(Pt::new(a.x, c.y), Pt::new(c.x, a.y))
+    }
+}

@@ -1,0 +1,340 @@
+//! The frame layout: where the scene, the tree, the stack, the output, the
+//! pseudo-code and the caption go, and how the panels other than the scene
+//! and the tree are drawn. Everything is laid out at 1280×720 or larger and
+//! then scaled, so a frame looks the same at every size.
+
+use super::canvas::Canvas;
+use super::display::{Anchor, Font, Pt, Rect, Stroke};
+use super::text;
+
+/// The logical size that the layout is designed at.
+pub const BASE: (f32, f32) = (1280.0, 720.0);
+
+const M: f32 = 14.0;
+const GAP: f32 = 12.0;
+const TITLE: f32 = 13.0;
+
+/// The panels of a frame, in logical pixels.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Layout {
+    pub width: f32,
+    pub height: f32,
+    pub header: Rect,
+    pub scene: Rect,
+    pub stack: Rect,
+    pub output: Rect,
+    pub tree: Rect,
+    pub code: Rect,
+    pub caption: Rect,
+}
+
+impl Layout {
+    /// The layout for a frame of `w × h` pixels, and the scale from logical
+    /// pixels to real ones.
+    pub fn new(w: u32, h: u32) -> (Layout, f32) {
+        let s = (w as f32 / BASE.0).min(h as f32 / BASE.1);
+        let (lw, lh) = (w as f32 / s, h as f32 / s);
+        let header = Rect::new(M, M, lw - 2.0 * M, 30.0);
+        let caption = Rect::new(M, lh - M - 62.0, lw - 2.0 * M, 62.0);
+        let top = header.max.y + 8.0;
+        let bottom = caption.min.y - GAP;
+        let body_h = bottom - top;
+        let scene_w = (lw * 0.49).round();
+        let scene = Rect::new(M, top, scene_w, body_h);
+        let mid_x = scene.max.x + GAP;
+        let mid_w = 150.0;
+        let stack_h = (body_h * 0.5).round();
+        let stack = Rect::new(mid_x, top, mid_w, stack_h - GAP / 2.0);
+        let output = Rect::new(mid_x, top + stack_h + GAP / 2.0, mid_w, body_h - stack_h - GAP / 2.0);
+        let right_x = mid_x + mid_w + GAP;
+        let right_w = lw - M - right_x;
+        let tree_h = (body_h * 0.47).round();
+        let tree = Rect::new(right_x, top, right_w, tree_h - GAP / 2.0);
+        let code = Rect::new(right_x, top + tree_h + GAP / 2.0, right_w, body_h - tree_h - GAP / 2.0);
+        (
+            Layout {
+                width: lw,
+                height: lh,
+                header,
+                scene,
+                stack,
+                output,
+                tree,
+                code,
+                caption,
+            },
+            s,
+        )
+    }
+}
+
+/// A panel's background and title; returns the area left for its content.
+pub fn panel(c: &mut Canvas, r: Rect, title: &str) -> Rect {
+    let th = c.theme.clone();
+    c.rect(r, Some(th.panel), Some(Stroke::new(th.panel_edge, 1.0)));
+    let t = text::ellipsize(Font::Sans, TITLE, title, r.width() - 16.0);
+    c.text(
+        r.min + Pt::new(8.0, 6.0),
+        &t,
+        TITLE,
+        Anchor::TopLeft,
+        Font::Sans,
+        th.muted,
+    );
+    Rect::from_min_max(r.min + Pt::new(8.0, 26.0), r.max - Pt::new(8.0, 8.0))
+}
+
+/// The header: lesson title on the left, the step counter on the right.
+pub fn header(c: &mut Canvas, r: Rect, title: &str, counter: &str) {
+    let th = c.theme.clone();
+    let cw = text::width(Font::Sans, 15.0, counter);
+    c.text(
+        Pt::new(r.max.x, r.center().y),
+        counter,
+        15.0,
+        Anchor::CenterRight,
+        Font::Sans,
+        th.muted,
+    );
+    let t = text::ellipsize(Font::Sans, 20.0, title, r.width() - cw - 24.0);
+    c.text(
+        Pt::new(r.min.x, r.center().y),
+        &t,
+        20.0,
+        Anchor::CenterLeft,
+        Font::Sans,
+        th.text,
+    );
+}
+
+/// The caption: the step narrated in plain words, on up to two lines (three,
+/// smaller, if it is long).
+pub fn caption(c: &mut Canvas, r: Rect, s: &str) {
+    let th = c.theme.clone();
+    c.rect(r, Some(th.panel), Some(Stroke::new(th.panel_edge, 1.0)));
+    let inner = r.inset(10.0);
+    let (mut size, mut lines) = (18.0, text::wrap(Font::Sans, 18.0, s, inner.width()));
+    if lines.len() > 2 {
+        size = 14.5;
+        lines = text::wrap(Font::Sans, size, s, inner.width());
+    }
+    let lh = text::line_height(Font::Sans, size);
+    let max = ((inner.height() / lh).floor() as usize).max(1);
+    if lines.len() > max {
+        lines.truncate(max);
+        let last = lines[max - 1].clone() + " …";
+        lines[max - 1] = text::ellipsize(Font::Sans, size, &last, inner.width());
+    }
+    let y0 = inner.center().y - lh * lines.len() as f32 / 2.0;
+    for (i, l) in lines.iter().enumerate() {
+        c.text(
+            Pt::new(inner.min.x, y0 + i as f32 * lh),
+            l,
+            size,
+            Anchor::TopLeft,
+            Font::Sans,
+            th.text,
+        );
+    }
+}
+
+/// One entry of the stack or queue column.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Entry {
+    pub name: String,
+    /// The priority queue's key, shown beside the name.
+    pub key: Option<f64>,
+}
+
+/// The depth-first stack (top first, the top marked) or the priority queue
+/// (nearest first, the next marked).
+pub fn stack(c: &mut Canvas, r: Rect, title: &str, top_word: &str, entries_top_first: &[Entry]) {
+    let th = c.theme.clone();
+    let inner = panel(c, r, title);
+    let row = 24.0;
+    let fits = ((inner.height() / row).floor() as usize).max(1);
+    let n = entries_top_first.len();
+    let shown = if n > fits { fits - 1 } else { n };
+    if n == 0 {
+        c.text(inner.min, "(empty)", 13.0, Anchor::TopLeft, Font::Sans, th.muted);
+    }
+    for (i, e) in entries_top_first.iter().take(shown).enumerate() {
+        let b = Rect::new(inner.min.x, inner.min.y + i as f32 * row, inner.width(), row - 4.0);
+        let top = i == 0;
+        let stroke = if top {
+            Stroke::new(th.active, 2.2)
+        } else {
+            Stroke::new(th.panel_edge, 1.0)
+        };
+        c.rect(b, Some(th.background), Some(stroke));
+        let key_w = match e.key {
+            Some(k) => {
+                let r = c.text(
+                    Pt::new(b.max.x - 6.0, b.center().y),
+                    &fmt_num(k),
+                    12.0,
+                    Anchor::CenterRight,
+                    Font::Mono,
+                    th.muted,
+                );
+                r.width() + 6.0
+            }
+            None => 0.0,
+        };
+        let tag_w = if top {
+            let r = c.text(
+                Pt::new(b.max.x - 6.0 - key_w, b.center().y),
+                top_word,
+                11.0,
+                Anchor::CenterRight,
+                Font::Sans,
+                th.active,
+            );
+            r.width() + 6.0
+        } else {
+            0.0
+        };
+        let name = text::ellipsize(Font::Sans, 14.0, &e.name, b.width() - 12.0 - key_w - tag_w);
+        c.text(
+            Pt::new(b.min.x + 6.0, b.center().y),
+            &name,
+            14.0,
+            Anchor::CenterLeft,
+            Font::Sans,
+            th.text,
+        );
+    }
+    if shown < n {
+        let y = inner.min.y + shown as f32 * row + 2.0;
+        c.text(
+            Pt::new(inner.min.x + 4.0, y),
+            &format!("… {} more below", n - shown),
+            12.0,
+            Anchor::TopLeft,
+            Font::Sans,
+            th.muted,
+        );
+    }
+}
+
+/// The output so far, numbered from 1, in columns; the newest is bold-framed.
+/// If it does not fit, the earliest are summarised.
+pub fn output(c: &mut Canvas, r: Rect, title: &str, items: &[String], newest: bool) {
+    let th = c.theme.clone();
+    let inner = panel(c, r, title);
+    let row = 19.0;
+    let rows = ((inner.height() / row).floor() as usize).max(1);
+    let n = items.len();
+    if n == 0 {
+        c.text(inner.min, "(nothing yet)", 13.0, Anchor::TopLeft, Font::Sans, th.muted);
+        return;
+    }
+    // Two columns only if the names fit in half the width.
+    let widest = items
+        .iter()
+        .map(|s| text::width(Font::Sans, 14.0, s))
+        .fold(0.0, f32::max);
+    let cols = if n > rows && widest + 34.0 <= inner.width() / 2.0 {
+        2
+    } else {
+        1
+    };
+    let cap = rows * cols;
+    let (skip, slots) = if n > cap { (n - (cap - 1), cap - 1) } else { (0, n) };
+    let col_w = inner.width() / cols as f32;
+    let mut slot = 0;
+    if skip > 0 {
+        let s = text::ellipsize(Font::Sans, 12.0, &format!("… 1–{skip} above"), col_w - 4.0);
+        c.text(inner.min, &s, 12.0, Anchor::TopLeft, Font::Sans, th.muted);
+        slot = 1;
+    }
+    for (k, s) in items.iter().enumerate().skip(skip).take(slots) {
+        let (col, rr) = (slot / rows, slot % rows);
+        let p = Pt::new(inner.min.x + col as f32 * col_w, inner.min.y + rr as f32 * row);
+        let num = format!("{}", k + 1);
+        let nr = c.text(
+            p + Pt::new(24.0, 0.0),
+            &num,
+            12.0,
+            Anchor::TopRight,
+            Font::Mono,
+            th.muted,
+        );
+        let name = text::ellipsize(Font::Sans, 14.0, s, col_w - 34.0);
+        let tr = c.text(
+            Pt::new(nr.max.x + 6.0, p.y - 1.0),
+            &name,
+            14.0,
+            Anchor::TopLeft,
+            Font::Sans,
+            th.text,
+        );
+        if newest && k + 1 == n {
+            c.line(
+                Pt::new(tr.min.x, tr.max.y),
+                Pt::new(tr.max.x, tr.max.y),
+                Stroke::new(th.current, 2.0),
+            );
+        }
+        slot += 1;
+    }
+}
+
+/// Pseudo-code, with the line the step runs highlighted and pointed at.
+pub fn code(c: &mut Canvas, r: Rect, title: &str, lines: &[&str], current: Option<usize>) {
+    let th = c.theme.clone();
+    let inner = panel(c, r, title);
+    let mut size = 13.0;
+    let widest = lines
+        .iter()
+        .map(|l| text::width(Font::Mono, 1.0, l))
+        .fold(0.0, f32::max);
+    if widest * size > inner.width() - 18.0 {
+        size = ((inner.width() - 18.0) / widest).max(8.0);
+    }
+    let row = (text::line_height(Font::Mono, size) + 3.0).min(inner.height() / lines.len().max(1) as f32);
+    for (i, l) in lines.iter().enumerate() {
+        let y = inner.min.y + i as f32 * row;
+        if y + row > inner.max.y + 1.0 {
+            break;
+        }
+        if current == Some(i) {
+            c.rect(
+                Rect::new(inner.min.x, y, inner.width(), row),
+                Some(th.code_highlight),
+                None,
+            );
+            let m = Pt::new(inner.min.x + 3.0, y + row / 2.0);
+            c.polygon(
+                vec![m + Pt::new(0.0, -5.0), m + Pt::new(8.0, 0.0), m + Pt::new(0.0, 5.0)],
+                th.current,
+                None,
+            );
+        }
+        let l = text::ellipsize(Font::Mono, size, l, inner.width() - 18.0);
+        if !l.trim().is_empty() {
+            c.text(
+                Pt::new(inner.min.x + 16.0, y + row / 2.0),
+                &l,
+                size,
+                Anchor::CenterLeft,
+                Font::Mono,
+                th.text,
+            );
+        }
+    }
+}
+
+/// A number as the slides print it: at most three decimals, no trailing zeros.
+pub fn fmt_num(x: f64) -> String {
+    if !x.is_finite() {
+        return if x > 0.0 { "∞".into() } else { "–".into() };
+    }
+    let s = format!("{x:.3}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.to_string()
+    }
+}

@@ -1,0 +1,660 @@
+//! Frames of quadtree lessons. Points: the cells, the points, the query
+//! rectangle or point, the visited cells shaded, and for nearest-neighbour
+//! search the queue with its distances. Images: the pixels and the uniform
+//! leaves.
+
+use super::canvas::{Canvas, Marker, View};
+use super::display::{Dash, Pt, Rect, Stroke};
+use super::frame::{Phase, StepCtx};
+use super::layout::{self, fmt_num, Entry, Layout};
+use super::tree::{self, EdgeKind, Look, TreeNode};
+use crate::geom::DVec2;
+use crate::lesson::{Lesson, QuadtreeScene, QueryIn, Scene};
+use crate::quadtree::{NodeId, PointQuadtree, QuadStep, RegionQuadtree, RegionStep, POINT_ITEM, QUADRANTS};
+use crate::run::Outcome;
+use crate::trace::Mark;
+
+const BUILD: &[&str] = &[
+    "Build(cell)   // all points start in the root",
+    "  if cell holds <= capacity points",
+    "     or cell is at the maximum depth: a leaf",
+    "  else split it into NW, NE, SW, SE",
+    "    (east: x >= mid, north: y >= mid)",
+    "    move each point into its quadrant",
+    "    Build each quadrant",
+];
+const RANGE: &[&str] = &[
+    "RangeQuery(rect)",
+    "  push root",
+    "  while the stack is not empty",
+    "    cell = pop",
+    "    if cell does not overlap rect: skip it",
+    "    if cell is a leaf",
+    "      for each point: inside rect? output it",
+    "    else push its non-empty children",
+];
+const NEAREST: &[&str] = &[
+    "Nearest(q)   // best first",
+    "  enqueue root at its distance from q",
+    "  while the queue is not empty",
+    "    item = dequeue the nearest",
+    "    if item is a point: it is the answer",
+    "    if item is a leaf: enqueue its points",
+    "    else enqueue its children (box distance)",
+];
+const LOCATE: &[&str] = &[
+    "Locate(q)",
+    "  cell = root",
+    "  while cell is split",
+    "    cell = the quadrant that holds q",
+    "  report cell and its points",
+];
+const IMAGE: &[&str] = &[
+    "Build(square)",
+    "  count its set pixels (summed-area table)",
+    "  if all are set or none: a leaf of one colour",
+    "  else split into NW, NE, SW, SE",
+    "    Build each quadrant",
+];
+
+fn point_scene(l: &Lesson) -> &crate::lesson::PointScene {
+    match &l.scene {
+        Scene::Quadtree(QuadtreeScene::Points(p)) => p,
+        _ => unreachable!("a point quadtree outcome"),
+    }
+}
+
+fn parts(o: &Outcome) -> (&PointQuadtree, &[String]) {
+    match o {
+        Outcome::Points { tree, names, .. } => (tree, names),
+        _ => unreachable!("a point quadtree outcome"),
+    }
+}
+
+/// The last quadrant of a node's path: the tree shows the rest.
+fn short(tree: &PointQuadtree, id: NodeId) -> String {
+    let n = tree.node(id);
+    if n.depth == 0 {
+        "root".into()
+    } else {
+        QUADRANTS[((n.path >> (2 * (n.depth as u32 - 1))) & 3) as usize].to_string()
+    }
+}
+
+fn item_name(tree: &PointQuadtree, names: &[String], code: u32) -> String {
+    if code & POINT_ITEM != 0 {
+        format!("point {}", names[(code & !POINT_ITEM) as usize])
+    } else {
+        tree.node(NodeId(code)).name()
+    }
+}
+
+pub fn caption(l: &Lesson, o: &Outcome, cx: &StepCtx<QuadStep>) -> String {
+    let (tree, names) = parts(o);
+    let p = point_scene(l);
+    let n = |id: NodeId| tree.node(id).name();
+    let Some(step) = cx.step else {
+        return l.intro.clone();
+    };
+    let mut s = match *step {
+        QuadStep::Split { node, count } => format!(
+            "Cell {} holds {count} points, more than its capacity of {}: split it into four quadrants.",
+            n(node),
+            p.capacity
+        ),
+        QuadStep::Leaf { node, count } => {
+            if count as usize > p.capacity as usize {
+                format!(
+                    "Cell {} is at the maximum depth {}: it stays a leaf with {count} points.",
+                    n(node),
+                    p.max_depth
+                )
+            } else {
+                format!(
+                    "Cell {} holds {count} point{}: a leaf.",
+                    n(node),
+                    if count == 1 { "" } else { "s" }
+                )
+            }
+        }
+        QuadStep::Push { node } => format!("Push cell {}.", n(node)),
+        QuadStep::Pop { node } => format!("Pop cell {}.", n(node)),
+        QuadStep::TestCell { node, hit } => match (p.query, hit) {
+            (QueryIn::Range(_), true) => format!("Cell {} overlaps the query rectangle: look inside.", n(node)),
+            (QueryIn::Range(_), false) => format!(
+                "Cell {} does not overlap the query rectangle: skip it and all it holds.",
+                n(node)
+            ),
+            (_, true) => format!("Cell {} holds the query point.", n(node)),
+            (_, false) => format!("Cell {} does not hold the query point.", n(node)),
+        },
+        QuadStep::TestPoint { point, inside } => format!(
+            "Point {} is {} the rectangle{}",
+            names[point as usize],
+            if inside { "inside" } else { "outside" },
+            if inside { ": output it." } else { "." }
+        ),
+        QuadStep::Descend { node } => format!("The query point lies in quadrant {}: go down into it.", n(node)),
+        QuadStep::Enqueue { item, distance } => format!(
+            "Enqueue {} at distance {}.",
+            item_name(tree, names, code(item)),
+            fmt_num(distance)
+        ),
+        QuadStep::Dequeue { item, distance } => match item {
+            crate::quadtree::QuadItem::Point(pt) => format!(
+                "Dequeue point {} at distance {}: nothing left in the queue is nearer, so it is the nearest point.",
+                names[pt as usize],
+                fmt_num(distance)
+            ),
+            crate::quadtree::QuadItem::Node(id) => format!(
+                "Dequeue cell {}, the nearest item at distance {}: open it.",
+                n(id),
+                fmt_num(distance)
+            ),
+        },
+    };
+    if cx.is_last() && cx.phase == Phase::Query {
+        s.push_str(&match p.query {
+            QueryIn::Range(_) => format!(" Done: {} points found.", cx.query.output.len()),
+            QueryIn::Nearest(_) => " Done.".into(),
+            QueryIn::Locate(_) => " Done.".into(),
+        });
+    }
+    s
+}
+
+fn code(i: crate::quadtree::QuadItem) -> u32 {
+    match i {
+        crate::quadtree::QuadItem::Node(n) => n.0,
+        crate::quadtree::QuadItem::Point(p) => p | POINT_ITEM,
+    }
+}
+
+pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<QuadStep>, hot: Option<u32>) {
+    let th = c.theme.clone();
+    let (tree, names) = parts(o);
+    let p = point_scene(l);
+    let inner = layout::panel(c, lay.scene, "Scene");
+    let root = tree.node(tree.root()).bounds;
+    let view = View::fit(root, inner, 0.03);
+    let sp = |q: DVec2| view.to_screen(q);
+
+    // Which cells exist in this frame: the root and the children of every
+    // split so far.
+    let mut exists = vec![cx.built(); tree.nodes.len()];
+    exists[0] = true;
+    if !cx.built() {
+        for s in cx.build_steps {
+            if let QuadStep::Split { node, .. } = *s {
+                if let Some(k) = tree.node(node).children() {
+                    for c in k {
+                        exists[c.0 as usize] = true;
+                    }
+                }
+            }
+        }
+    }
+    let step_item = cx.step.and_then(crate::trace::TraceStep::item);
+    let opened: Vec<u32> = cx
+        .query_steps
+        .iter()
+        .filter_map(|s| match *s {
+            QuadStep::Dequeue {
+                item: crate::quadtree::QuadItem::Node(n),
+                ..
+            } => Some(n.0),
+            _ => None,
+        })
+        .collect();
+    // Cells: shaded by the query's marks.
+    for (i, n) in tree.nodes.iter().enumerate() {
+        if !exists[i] {
+            continue;
+        }
+        let r = view.rect(&n.bounds);
+        let q = cx.query;
+        let code = i as u32;
+        let fill = match q.mark(code) {
+            Mark::Hit | Mark::Visited => Some(th.tint(th.front, 0.28)),
+            Mark::Miss => Some(th.tint(th.miss, 0.12)),
+            _ if opened.contains(&code) => Some(th.tint(th.front, 0.28)),
+            _ => None,
+        };
+        // Shade leaves (and skipped cells); a split cell is seen through its leaves.
+        if let Some(f) = fill.filter(|_| n.is_leaf() || q.mark(code) == Mark::Miss) {
+            c.rect(r, Some(f), None);
+        }
+        c.list.targets.push((r, code));
+    }
+    for (i, n) in tree.nodes.iter().enumerate() {
+        if exists[i] {
+            let r = view.rect(&n.bounds);
+            let st = if cx.query.mark(i as u32) == Mark::Miss {
+                Stroke::new(th.miss, 1.2).dashed(Dash::Dashed)
+            } else if cx.query.queue.iter().any(|&(c, _)| c == i as u32) {
+                Stroke::new(th.active, 2.0).dashed(Dash::Dashed)
+            } else {
+                Stroke::new(th.muted, 1.0)
+            };
+            c.rect(r, None, Some(st));
+        }
+    }
+    if let Some(code) = step_item
+        .filter(|&c| c & POINT_ITEM == 0)
+        .or(hot.filter(|&h| h & POINT_ITEM == 0))
+    {
+        if let Some(n) = tree.nodes.get(code as usize) {
+            c.rect(view.rect(&n.bounds), None, Some(Stroke::new(th.current, 3.0)));
+        }
+    }
+    // The query.
+    let query_pt = match p.query {
+        QueryIn::Range(r) => {
+            c.rect(view.rect(&r.0), None, Some(Stroke::new(th.ray, 2.4)));
+            let rr = view.rect(&r.0);
+            c.reserve(Rect::new(rr.min.x, rr.min.y - 1.0, 1.0, 1.0));
+            None
+        }
+        QueryIn::Nearest(q) | QueryIn::Locate(q) => Some(q.0),
+    };
+    if let (Some(q), QueryIn::Nearest(_)) = (query_pt, p.query) {
+        // The search radius: the distance of the last item dequeued.
+        let rad = cx.query_steps.iter().rev().find_map(|s| match *s {
+            QuadStep::Dequeue { distance, .. } => Some(distance),
+            _ => None,
+        });
+        if let Some(d) = rad.filter(|&d| d > 0.0) {
+            c.circle(
+                sp(q),
+                (d * view.scale) as f32,
+                None,
+                Some(Stroke::new(th.ray, 1.4).dashed(Dash::Dashed)),
+            );
+        }
+    }
+    // Points.
+    let found: Vec<u32> = cx
+        .query
+        .output
+        .iter()
+        .filter(|&&c| c & POINT_ITEM != 0)
+        .map(|&c| c & !POINT_ITEM)
+        .collect();
+    let nearest = cx.query_steps.iter().rev().find_map(|s| match *s {
+        QuadStep::Dequeue {
+            item: crate::quadtree::QuadItem::Point(pt),
+            ..
+        } => Some(pt),
+        _ => None,
+    });
+    let mut order: Vec<usize> = (0..tree.points.len()).collect();
+    order.sort_by_key(|&i| (step_item != Some(i as u32 | POINT_ITEM), i));
+    for &i in &order {
+        let q = sp(tree.points[i]);
+        let code = i as u32 | POINT_ITEM;
+        let is_cur = step_item == Some(code) || hot == Some(code);
+        if is_cur {
+            c.circle(q, 8.0, None, Some(Stroke::new(th.current, 2.5)));
+        }
+        if found.contains(&(i as u32)) || nearest == Some(i as u32) {
+            c.marker(Marker::Dot, q, 5.0, th.done);
+        } else if cx.query.mark(code) == Mark::Miss {
+            c.marker(Marker::Cross, q, 4.5, th.miss);
+        } else {
+            c.circle(q, 3.6, Some(th.background), Some(Stroke::new(th.ink, 1.6)));
+        }
+        c.reserve(Rect::from_min_max(q - Pt::splat(4.0), q + Pt::splat(4.0)));
+        c.list
+            .targets
+            .push((Rect::from_min_max(q - Pt::splat(6.0), q + Pt::splat(6.0)), code));
+    }
+    if let Some(q) = query_pt {
+        let s = sp(q);
+        c.marker(Marker::Diamond, s, 5.0, th.ray);
+        c.reserve(Rect::from_min_max(s - Pt::splat(7.0), s + Pt::splat(7.0)));
+        c.label(&Canvas::spots_around(s, 10.0), "q", 13.0, th.ray, &inner);
+    }
+    if tree.points.len() <= 200 {
+        for &i in &order {
+            let q = sp(tree.points[i]);
+            let col = if step_item == Some(i as u32 | POINT_ITEM) {
+                th.current
+            } else {
+                th.text
+            };
+            c.label(&Canvas::spots_around(q, 7.0), &names[i], 12.0, col, &inner);
+        }
+    }
+
+    // Tree.
+    let area = layout::panel(c, lay.tree, "Quadtree   (children NW, NE, SW, SE)");
+    let nodes: Vec<TreeNode> = (0..tree.nodes.len())
+        .map(|i| TreeNode {
+            label: short(tree, NodeId(i as u32)),
+            children: tree
+                .node(NodeId(i as u32))
+                .children()
+                .map(|k| k.iter().map(|c| c.0 as usize).collect())
+                .unwrap_or_default(),
+            edge: EdgeKind::Plain,
+            code: i as u32,
+        })
+        .collect();
+    let looks: Vec<Look> = (0..tree.nodes.len())
+        .map(|i| {
+            let code = i as u32;
+            let q = cx.query;
+            let (fill, ring, marker) = match q.mark(code) {
+                Mark::Hit | Mark::Visited => (
+                    th.tint(th.front, 0.45),
+                    Stroke::new(th.hit, 2.0),
+                    Some((Marker::Dot, th.hit)),
+                ),
+                Mark::Miss => (
+                    th.background,
+                    Stroke::new(th.miss, 2.0).dashed(Dash::Dashed),
+                    Some((Marker::Cross, th.miss)),
+                ),
+                _ if q.stack.contains(&code) || q.queue.iter().any(|&(c, _)| c == code) => {
+                    (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None)
+                }
+                _ if cx.phase != Phase::Query && cx.build.output.contains(&code) => {
+                    (th.tint(th.ink, 0.2), Stroke::new(th.ink, 1.4), None)
+                }
+                _ => (th.background, Stroke::new(th.ink, 1.4), None),
+            };
+            Look {
+                visible: exists[i],
+                fill,
+                ring,
+                marker,
+                current: step_item == Some(code),
+                hot: hot == Some(code),
+            }
+        })
+        .collect();
+    tree::draw(c, area, &nodes, Some(0), false, &looks);
+
+    // Stack or queue, output, code.
+    let query_side = cx.phase == Phase::Query;
+    if matches!(p.query, QueryIn::Nearest(_)) {
+        let mut q = cx.query.queue.clone();
+        q.sort_by(|a, b| a.1.total_cmp(&b.1));
+        let entries: Vec<Entry> = q
+            .iter()
+            .map(|&(code, d)| Entry {
+                name: item_name(tree, names, code),
+                key: Some(d),
+            })
+            .collect();
+        layout::stack(c, lay.stack, "Queue (nearest first)", "next", &entries);
+    } else {
+        let entries: Vec<Entry> = cx
+            .query
+            .stack
+            .iter()
+            .rev()
+            .map(|&code| Entry {
+                name: tree.node(NodeId(code)).name(),
+                key: None,
+            })
+            .collect();
+        let title = if matches!(p.query, QueryIn::Locate(_)) {
+            "Stack (not used)"
+        } else {
+            "Stack (top first)"
+        };
+        layout::stack(c, lay.stack, title, "top", &entries);
+    }
+    if query_side {
+        let (title, out): (&str, Vec<String>) = match p.query {
+            QueryIn::Range(_) => (
+                "Points found",
+                found.iter().map(|&i| names[i as usize].clone()).collect(),
+            ),
+            QueryIn::Nearest(_) => (
+                "Nearest point",
+                nearest.map(|i| names[i as usize].clone()).into_iter().collect(),
+            ),
+            QueryIn::Locate(_) => (
+                "Cells on the way down",
+                cx.query_steps
+                    .iter()
+                    .filter_map(|s| match *s {
+                        QuadStep::Descend { node } => Some(tree.node(node).name()),
+                        _ => None,
+                    })
+                    .collect(),
+            ),
+        };
+        layout::output(c, lay.output, title, &out, true);
+    } else {
+        let out: Vec<String> = cx.build.output.iter().map(|&c| tree.node(NodeId(c)).name()).collect();
+        layout::output(
+            c,
+            lay.output,
+            "Leaves made",
+            &out,
+            matches!(cx.step, Some(QuadStep::Leaf { .. })),
+        );
+    }
+    let (code_lines, title, line) = if !query_side {
+        let line = cx.step.map(|s| match s {
+            QuadStep::Split { .. } => 3,
+            _ => 1,
+        });
+        (BUILD, "Pseudo-code: building the quadtree", line)
+    } else {
+        match p.query {
+            QueryIn::Range(_) => (
+                RANGE,
+                "Pseudo-code: range query",
+                cx.step.map(|s| match s {
+                    QuadStep::Push { node } if node.0 == 0 => 1,
+                    QuadStep::Push { .. } => 7,
+                    QuadStep::Pop { .. } => 3,
+                    QuadStep::TestCell { .. } => 4,
+                    _ => 6,
+                }),
+            ),
+            QueryIn::Nearest(_) => (
+                NEAREST,
+                "Pseudo-code: nearest neighbour, best first",
+                cx.step.map(|s| match s {
+                    QuadStep::Enqueue {
+                        item: crate::quadtree::QuadItem::Point(_),
+                        ..
+                    } => 5,
+                    QuadStep::Enqueue { item, .. } if code(*item) == 0 => 1,
+                    QuadStep::Enqueue { .. } => 6,
+                    QuadStep::Dequeue {
+                        item: crate::quadtree::QuadItem::Point(_),
+                        ..
+                    } => 4,
+                    _ => 3,
+                }),
+            ),
+            QueryIn::Locate(_) => (
+                LOCATE,
+                "Pseudo-code: locate a point",
+                cx.step.map(|s| match s {
+                    QuadStep::Descend { .. } => 3,
+                    _ => {
+                        if cx.is_last() {
+                            4
+                        } else {
+                            1
+                        }
+                    }
+                }),
+            ),
+        }
+    };
+    layout::code(c, lay.code, title, code_lines, line);
+}
+
+pub fn image_caption(l: &Lesson, tree: &RegionQuadtree, cx: &StepCtx<RegionStep>) -> String {
+    let n = |id: NodeId| tree.node(id).name();
+    let Some(step) = cx.step else {
+        return l.intro.clone();
+    };
+    let mut s = match *step {
+        RegionStep::Push { node } => format!("Push square {}.", n(node)),
+        RegionStep::Pop { node } => format!("Pop square {}.", n(node)),
+        RegionStep::Count { node, filled, total } => {
+            format!("Square {} has {filled} of its {total} pixels set.", n(node))
+        }
+        RegionStep::Split { node } => format!(
+            "Square {} is mixed, neither all set nor all clear: split it into four quadrants.",
+            n(node)
+        ),
+        RegionStep::Leaf { node, value } => format!(
+            "Square {} is uniform ({}): one leaf stands for {}.",
+            n(node),
+            if value { "all set" } else { "all clear" },
+            match tree.node(node).size {
+                1 => "its one pixel".to_string(),
+                s => format!("all its {} pixels", s * s),
+            }
+        ),
+    };
+    if cx.is_last() {
+        s.push_str(&format!(
+            " Done: {} leaves instead of {} pixels.",
+            cx.build.output.len(),
+            tree.side * tree.side
+        ));
+    }
+    s
+}
+
+pub fn draw_image(c: &mut Canvas, lay: &Layout, tree: &RegionQuadtree, cx: &StepCtx<RegionStep>, hot: Option<u32>) {
+    let th = c.theme.clone();
+    let inner = layout::panel(c, lay.scene, "Image");
+    let root = tree.world_box(NodeId(0));
+    let view = View::fit(root, inner, 0.03);
+    let side = tree.side;
+    // Pixels.
+    for row in 0..side {
+        for col in 0..side {
+            if tree.pixel(col, row) {
+                let b = crate::geom::Aabb::new(
+                    DVec2::new(col as f64, (side - row - 1) as f64),
+                    DVec2::new(col as f64 + 1.0, (side - row) as f64),
+                );
+                c.rect(view.rect(&b), Some(th.tint(th.ink, 0.75)), None);
+            }
+        }
+    }
+    // Leaves made so far, outlined; the squares on the stack, dashed.
+    let step_item = cx.step.and_then(crate::trace::TraceStep::item);
+    for &code in &cx.build.output {
+        let r = view.rect(&tree.world_box(NodeId(code)));
+        c.rect(r, None, Some(Stroke::new(th.hit, 2.0)));
+    }
+    for &code in &cx.build.stack {
+        let r = view.rect(&tree.world_box(NodeId(code)));
+        c.rect(r, None, Some(Stroke::new(th.active, 1.4).dashed(Dash::Dashed)));
+    }
+    for (i, _) in tree.nodes.iter().enumerate() {
+        c.list
+            .targets
+            .push((view.rect(&tree.world_box(NodeId(i as u32))), i as u32));
+    }
+    if let Some(code) = step_item.or(hot) {
+        let r = view.rect(&tree.world_box(NodeId(code)));
+        c.rect(r, None, Some(Stroke::new(th.current, 3.0)));
+    }
+    let outline = view.rect(&root);
+    c.rect(outline, None, Some(Stroke::new(th.muted, 1.0)));
+
+    // Tree: only squares visited so far.
+    let area = layout::panel(c, lay.tree, "Region quadtree   (children NW, NE, SW, SE)");
+    let nodes: Vec<TreeNode> = (0..tree.nodes.len())
+        .map(|i| {
+            let n = tree.node(NodeId(i as u32));
+            TreeNode {
+                label: if n.depth == 0 {
+                    "root".into()
+                } else {
+                    QUADRANTS[((n.path >> (2 * (n.depth as u32 - 1))) & 3) as usize].to_string()
+                },
+                children: n
+                    .children()
+                    .map(|k| k.iter().map(|c| c.0 as usize).collect())
+                    .unwrap_or_default(),
+                edge: EdgeKind::Plain,
+                code: i as u32,
+            }
+        })
+        .collect();
+    let looks: Vec<Look> = (0..tree.nodes.len())
+        .map(|i| {
+            let code = i as u32;
+            let b = cx.build;
+            let n = tree.node(NodeId(code));
+            let (fill, ring, marker) = if b.output.contains(&code) {
+                let f = if n.value() {
+                    th.tint(th.ink, 0.75)
+                } else {
+                    th.background
+                };
+                (f, Stroke::new(th.hit, 2.0), None)
+            } else if b.stack.contains(&code) {
+                (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None)
+            } else if b.mark(code) == Mark::Miss {
+                (
+                    th.panel,
+                    Stroke::new(th.ink, 1.4).dashed(Dash::Dashed),
+                    Some((Marker::Ring, th.ink)),
+                )
+            } else {
+                (th.background, Stroke::new(th.ink, 1.4), None)
+            };
+            Look {
+                visible: b.mark(code) != Mark::Untested || b.stack.contains(&code) || b.output.contains(&code),
+                fill,
+                ring,
+                marker,
+                current: step_item == Some(code),
+                hot: hot == Some(code),
+            }
+        })
+        .collect();
+    tree::draw(c, area, &nodes, Some(0), false, &looks);
+    let entries: Vec<Entry> = cx
+        .build
+        .stack
+        .iter()
+        .rev()
+        .map(|&code| Entry {
+            name: tree.node(NodeId(code)).name(),
+            key: None,
+        })
+        .collect();
+    layout::stack(c, lay.stack, "Stack (top first)", "top", &entries);
+    let out: Vec<String> = cx
+        .build
+        .output
+        .iter()
+        .map(|&code| {
+            let n = tree.node(NodeId(code));
+            format!("{} {}", n.name(), if n.value() { "#" } else { "." })
+        })
+        .collect();
+    layout::output(
+        c,
+        lay.output,
+        "Leaves (# set, . clear)",
+        &out,
+        matches!(cx.step, Some(RegionStep::Leaf { .. })),
+    );
+    let line = cx.step.map(|s| match s {
+        RegionStep::Count { .. } => 1,
+        RegionStep::Leaf { .. } => 2,
+        RegionStep::Split { .. } => 3,
+        RegionStep::Push { .. } => 4,
+        RegionStep::Pop { .. } => 0,
+    });
+    layout::code(c, lay.code, "Pseudo-code: a region quadtree of pixels", IMAGE, line);
+}

@@ -1,0 +1,155 @@
+//! `treestep export` through the binary: what it writes, and every way it
+//! refuses, with exit 2 and nothing half-written.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_treestep"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("treestep-export-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn export(args: &[&str]) -> std::process::Output {
+    bin().arg("export").args(args).output().unwrap()
+}
+
+fn files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn exports_every_frame_with_an_index_and_a_contact_sheet() {
+    let d = tmp("all");
+    let out = d.join("slides");
+    let o = export(&["lessons/grid-ray-walk.json", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let trace = bin().args(["trace", "lessons/grid-ray-walk.json"]).output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&trace.stdout).unwrap();
+    let steps = v["steps"].as_array().unwrap().len();
+    let names = files(&out);
+    let frames: Vec<&String> = names.iter().filter(|n| n.starts_with("frame-")).collect();
+    assert_eq!(frames.len(), steps + 1, "the scene, then one frame per step");
+    assert_eq!(frames[0], "frame-0001.png");
+    assert!(names.contains(&"index.json".to_string()) && names.contains(&"contact-sheet.png".to_string()));
+    let index: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("index.json")).unwrap()).unwrap();
+    let entries = index["frames"].as_array().unwrap();
+    assert_eq!(entries.len(), steps + 1);
+    assert_eq!(entries[3]["file"], "frame-0004.png");
+    assert!(entries.iter().all(|e| !e["caption"].as_str().unwrap().is_empty()));
+    let png = std::fs::read(out.join("frame-0001.png")).unwrap();
+    let (w, h, _) = treestep::render::skia::decode_png(&png).unwrap();
+    assert_eq!((w, h), (1280, 720));
+    // Nothing else is left beside the output.
+    assert_eq!(files(&d), vec!["slides".to_string()]);
+}
+
+#[test]
+fn two_exports_are_byte_identical_and_a_re_export_replaces_the_old() {
+    let d = tmp("twice");
+    let (a, b) = (d.join("a"), d.join("b"));
+    for out in [&a, &b] {
+        let o = export(&["bsp-painter", "--out", out.to_str().unwrap(), "--size", "640x360"]);
+        assert!(o.status.success());
+    }
+    for f in files(&a) {
+        assert_eq!(
+            std::fs::read(a.join(&f)).unwrap(),
+            std::fs::read(b.join(&f)).unwrap(),
+            "{f}"
+        );
+    }
+    // Re-export a few frames over `a`: the old frames are gone.
+    let o = export(&[
+        "bsp-painter",
+        "--out",
+        a.to_str().unwrap(),
+        "--frames",
+        "1-3,10",
+        "--format",
+        "svg",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        files(&a),
+        vec![
+            "contact-sheet.png",
+            "frame-0001.svg",
+            "frame-0002.svg",
+            "frame-0003.svg",
+            "frame-0010.svg",
+            "index.json"
+        ]
+    );
+    assert_eq!(files(&d), vec!["a".to_string(), "b".to_string()]);
+}
+
+fn refused(args: &[&str], needle: &str) {
+    let o = export(args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn bad_requests_are_refused_with_exit_2_and_nothing_written() {
+    let d = tmp("bad");
+    let out = d.join("out");
+    let o = out.to_str().unwrap();
+    refused(&["bsp-painter", "--out", o, "--frames", "1-500"], "beyond the trace");
+    refused(&["bsp-painter", "--out", o, "--frames", "0"], "from 1");
+    refused(&["bsp-painter", "--out", o, "--frames", "x"], "not a frame number");
+    refused(
+        &["bsp-painter", "--out", o, "--size", "100x100"],
+        "outside 320x180 to 7680x4320",
+    );
+    refused(&["bsp-painter", "--out", o, "--size", "8000x4320"], "outside");
+    refused(&["bsp-painter", "--out", o, "--size", "wide"], "WIDTHxHEIGHT");
+    refused(&["bsp-painter", "--out", o, "--format", "gif"], "gif");
+    refused(&["bsp-painter", "--out", o, "--theme", "neon"], "neon");
+    refused(&["no-such-lesson.json", "--out", o], "no-such-lesson.json");
+    assert!(files(&d).is_empty(), "nothing is written: {:?}", files(&d));
+    // A folder that cannot be created: under a file.
+    std::fs::write(d.join("file"), "x").unwrap();
+    refused(
+        &["bsp-painter", "--out", d.join("file/out").to_str().unwrap()],
+        "file/out: cannot",
+    );
+    // A folder of someone else's files is not replaced.
+    std::fs::create_dir_all(d.join("mine")).unwrap();
+    std::fs::write(d.join("mine/notes.txt"), "keep me").unwrap();
+    refused(
+        &["bsp-painter", "--out", d.join("mine").to_str().unwrap()],
+        "not written by treestep export",
+    );
+    assert_eq!(std::fs::read_to_string(d.join("mine/notes.txt")).unwrap(), "keep me");
+    assert_eq!(files(&d), vec!["file".to_string(), "mine".to_string()]);
+}
+
+#[test]
+fn a_folder_that_cannot_be_written_is_an_error_not_a_panic() {
+    let d = tmp("ro");
+    let mut perm = std::fs::metadata(&d).unwrap().permissions();
+    std::os::unix::fs::PermissionsExt::set_mode(&mut perm, 0o555);
+    std::fs::set_permissions(&d, perm).unwrap();
+    if std::fs::write(d.join("probe"), "x").is_ok() {
+        // Running as root: permissions do not stop us, so there is nothing to test.
+        return;
+    }
+    refused(
+        &["bsp-painter", "--out", d.join("out").to_str().unwrap()],
+        "cannot create",
+    );
+}

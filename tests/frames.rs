@@ -1,0 +1,361 @@
+//! Frames: golden PNGs, SVG that parses, labels that never overlap, glyphs
+//! that exist, and the eye's screen strip against ray casting.
+
+mod common;
+
+use proptest::prelude::*;
+use std::path::PathBuf;
+use treestep::bsp::{BspTree, Order, SplitRule};
+use treestep::geom::{DVec2, Ray, Segment};
+use treestep::lesson::{self, Lesson};
+use treestep::render::display::{DisplayList, Item};
+use treestep::render::{skia, strip_angles, strip_owners, svg, text, Frames, Style, ThemeName};
+use treestep::run::{self, Outcome};
+
+fn shipped() -> Vec<(String, Lesson, Outcome)> {
+    treestep::lessons::BUILTIN
+        .iter()
+        .map(|(name, json)| {
+            let l = lesson::parse(json, name).unwrap();
+            let o = run::run(&l).unwrap();
+            (name.to_string(), l, o)
+        })
+        .collect()
+}
+
+fn style(w: u32, h: u32, theme: ThemeName) -> Style {
+    Style {
+        width: w,
+        height: h,
+        theme: theme.theme(),
+        hot: None,
+    }
+}
+
+/// Every pair of texts is apart, and every text is inside the frame.
+fn check_texts(list: &DisplayList, what: &str) {
+    let boxes: Vec<(treestep::render::display::Rect, &str)> = list
+        .items
+        .iter()
+        .filter_map(|it| match it {
+            Item::Text(t) => Some((text::text_box(t), t.text.as_str())),
+            _ => None,
+        })
+        .collect();
+    let frame = treestep::render::display::Rect::new(0.0, 0.0, list.width as f32, list.height as f32);
+    for (i, (a, s)) in boxes.iter().enumerate() {
+        assert!(
+            frame.encloses(&a.inset(0.5)),
+            "{what}: text {s:?} leaves the frame at {a:?}"
+        );
+        for (b, t) in &boxes[i + 1..] {
+            // Half a pixel of tolerance for boxes that only touch.
+            assert!(
+                !a.inset(0.5).overlaps(&b.inset(0.5)),
+                "{what}: {s:?} at {a:?} overlaps {t:?} at {b:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn no_label_overlaps_in_any_frame_of_any_lesson() {
+    for (name, l, o) in shipped() {
+        let mut f = Frames::new(&l, &o);
+        for i in 0..f.len() {
+            f.seek(i);
+            check_texts(
+                &f.draw(&style(1280, 720, ThemeName::Light)),
+                &format!("{name} frame {}", i + 1),
+            );
+        }
+    }
+}
+
+#[test]
+fn every_character_drawn_has_a_glyph() {
+    for (name, l, o) in shipped() {
+        let mut f = Frames::new(&l, &o);
+        for i in [0, f.len() / 3, f.len() / 2, f.len() - 1] {
+            f.seek(i);
+            for it in &f.draw(&style(1280, 720, ThemeName::Light)).items {
+                if let Item::Text(t) = it {
+                    for ch in t.text.chars() {
+                        assert!(
+                            text::has_glyph(t.font, ch),
+                            "{name}: no glyph for {ch:?} in {:?}",
+                            t.text
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn frames_do_not_depend_on_the_path_taken_to_them() {
+    // Seeking backwards, forwards and jumping give the same picture.
+    for (_, l, o) in shipped().into_iter().take(6) {
+        let st = style(640, 360, ThemeName::Light);
+        let mut a = Frames::new(&l, &o);
+        let mut b = Frames::new(&l, &o);
+        let n = a.len();
+        a.seek(n - 1);
+        for i in (0..n).rev().step_by(7) {
+            a.seek(i);
+            b.seek(0);
+            b.seek(i);
+            assert_eq!(a.draw(&st), b.draw(&st));
+            assert_eq!(a.caption(), b.caption());
+        }
+    }
+}
+
+fn golden_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
+}
+
+/// Golden PNGs, compared exactly. `TREESTEP_UPDATE_GOLDEN=1` rewrites them;
+/// on a mismatch the actual image and a diff are written beside the golden.
+#[test]
+fn golden_frames() {
+    let update = std::env::var_os("TREESTEP_UPDATE_GOLDEN").is_some();
+    let mut failures = Vec::new();
+    for (name, l, o) in shipped() {
+        let mut f = Frames::new(&l, &o);
+        let n = f.len();
+        let picks = [(n / 2, ThemeName::Light), (n - 1, ThemeName::Dark)];
+        for (i, theme) in picks {
+            f.seek(i);
+            let pm = skia::render(&f.draw(&style(480, 270, theme)));
+            let png = skia::encode_png_with(&pm, png::Compression::High);
+            let file = golden_dir().join(format!("{name}-{:04}-{}.png", i + 1, theme.name()));
+            if update {
+                std::fs::write(&file, &png).unwrap();
+                continue;
+            }
+            let Ok(want) = std::fs::read(&file) else {
+                failures.push(format!(
+                    "{}: missing (run with TREESTEP_UPDATE_GOLDEN=1)",
+                    file.display()
+                ));
+                continue;
+            };
+            // Compared pixel for pixel, so that a new PNG encoder cannot fail it.
+            let (w, h, a) = skia::decode_png(&png).unwrap();
+            let (wb, hb, b) = skia::decode_png(&want).unwrap_or((0, 0, Vec::new()));
+            if (w, h, &a) != (wb, hb, &b) {
+                let actual = file.with_extension("actual.png");
+                std::fs::write(&actual, &png).unwrap();
+                let diff = diff_image(w, h, &a, &b);
+                std::fs::write(file.with_extension("diff.png"), diff).unwrap();
+                failures.push(format!("{}: differs; see {}", file.display(), actual.display()));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "golden frames:\n{}", failures.join("\n"));
+}
+
+/// Differing pixels in red over a faded copy of the actual image.
+fn diff_image(w: u32, h: u32, a: &[u8], b: &[u8]) -> Vec<u8> {
+    let mut pm = tiny_skia::Pixmap::new(w, h).unwrap();
+    for (k, px) in pm.data_mut().chunks_exact_mut(4).enumerate() {
+        let (pa, pb) = (&a[3 * k..3 * k + 3], b.get(3 * k..3 * k + 3).unwrap_or(&[0, 0, 0]));
+        let v = if pa == pb {
+            let g = 200 + (pa.iter().map(|&c| c as u32).sum::<u32>() / 3 / 5) as u8;
+            [g, g, g, 255]
+        } else {
+            [255, 0, 0, 255]
+        };
+        px.copy_from_slice(&v);
+    }
+    skia::encode_png(&pm)
+}
+
+#[test]
+fn svg_frames_parse_and_keep_their_text() {
+    for (name, l, o) in shipped() {
+        let mut f = Frames::new(&l, &o);
+        for i in [0, f.len() / 2, f.len() - 1] {
+            f.seek(i);
+            let list = f.draw(&style(1280, 720, ThemeName::Print));
+            let doc_text = svg::render(&list);
+            let doc = roxmltree::Document::parse(&doc_text).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let root = doc.root_element();
+            assert_eq!(root.tag_name().name(), "svg");
+            assert_eq!(root.attribute("width"), Some("1280"));
+            let texts: Vec<String> = root
+                .descendants()
+                .filter(|n| n.has_tag_name("text"))
+                .map(|n| n.text().unwrap_or("").to_string())
+                .collect();
+            let want: Vec<String> = list
+                .items
+                .iter()
+                .filter_map(|it| match it {
+                    Item::Text(t) => Some(t.text.clone()),
+                    _ => None,
+                })
+                .collect();
+            assert_eq!(texts, want, "{name}: every text item is a <text> element");
+            let shapes = root.descendants().filter(|n| n.is_element()).count();
+            assert!(
+                shapes > list.items.len(),
+                "{name}: one element per item, plus the background"
+            );
+        }
+    }
+}
+
+#[test]
+fn png_and_svg_are_byte_identical_across_runs() {
+    for (_, l, _) in shipped().into_iter().step_by(3) {
+        let render = || {
+            let o2 = run::run(&l).unwrap();
+            let mut f = Frames::new(&l, &o2);
+            f.seek(f.len() / 2);
+            let list = f.draw(&style(800, 450, ThemeName::Light));
+            (skia::encode_png(&skia::render(&list)), svg::render(&list))
+        };
+        assert_eq!(render(), render());
+    }
+}
+
+#[test]
+fn sizes_scale_the_same_picture() {
+    let (_, l, o) = shipped().into_iter().next().unwrap();
+    let mut f = Frames::new(&l, &o);
+    f.seek(30);
+    for (w, h) in [(320, 180), (1920, 1080), (1000, 1000), (7680, 4320)] {
+        let list = f.draw(&style(w, h, ThemeName::Light));
+        assert_eq!((list.width, list.height), (w, h));
+        check_texts(&list, &format!("{w}x{h}"));
+    }
+}
+
+/// A BSP lesson of `n` random segments.
+fn random_bsp(n: usize, seed: u64) -> String {
+    let mut r = treestep::rng::SplitMix64::new(seed);
+    let segs: Vec<String> = (0..n)
+        .map(|i| {
+            let x = r.unit() * 100.0;
+            let y = r.unit() * 100.0;
+            let a = r.unit() * std::f64::consts::TAU;
+            let len = 3.0 + r.unit() * 12.0;
+            format!(
+                r#"{{"name": "S{i}", "a": [{:.3}, {:.3}], "b": [{:.3}, {:.3}]}}"#,
+                x,
+                y,
+                x + len * a.cos(),
+                y + len * a.sin()
+            )
+        })
+        .collect();
+    format!(
+        r#"{{"title": "Fifty segments", "kind": "bsp", "intro": "A crowded scene.", "segments": [{}], "eye": [50, 50], "splitter": {{"rule": "random", "seed": 3}}}}"#,
+        segs.join(",")
+    )
+}
+
+#[test]
+fn fifty_segments_stay_readable() {
+    let json = random_bsp(50, 7);
+    let l = lesson::parse(&json, "fifty.json").unwrap();
+    let o = run::run(&l).unwrap();
+    let Outcome::Bsp { tree, .. } = &o else { unreachable!() };
+    let mut f = Frames::new(&l, &o);
+    let last = f.len() - 1;
+    for i in (0..f.len()).step_by(25).chain([last]) {
+        f.seek(i);
+        check_texts(
+            &f.draw(&style(1280, 720, ThemeName::Light)),
+            &format!("frame {}", i + 1),
+        );
+    }
+    f.seek(last);
+    let list = f.draw(&style(1280, 720, ThemeName::Light));
+    let finals: Vec<String> = tree.final_fragments().map(|id| tree.frag(id).name.clone()).collect();
+    let labelled = finals
+        .iter()
+        .filter(|name| {
+            list.items.iter().any(|it| match it {
+                Item::Text(t) => t.text.starts_with(&format!("{name} (")),
+                _ => false,
+            })
+        })
+        .count();
+    assert!(
+        labelled * 10 >= finals.len() * 7,
+        "only {labelled} of {} fragments labelled",
+        finals.len()
+    );
+}
+
+fn seg_strategy() -> impl Strategy<Value = Vec<(i32, i32, i32, i32)>> {
+    prop::collection::vec((-20..20i32, -20..20i32, -20..20i32, -20..20i32), 1..25)
+}
+
+proptest! {
+    #![proptest_config(common::seeded(0x5_7219, 120))]
+
+    /// Once every fragment is painted, each column of the strip shows the
+    /// fragment that a ray from the eye in that direction meets first.
+    #[test]
+    fn the_final_strip_shows_what_the_eye_sees(raw in seg_strategy(), ex in -25..25i32, ey in -25..25i32, ftb in any::<bool>()) {
+        let segs: Vec<(String, Segment)> = raw
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| (s.0, s.1) != (s.2, s.3))
+            .map(|(i, s)| (format!("S{i}"), Segment::new(DVec2::new(s.0 as f64, s.1 as f64), DVec2::new(s.2 as f64, s.3 as f64))))
+            .collect();
+        let eye = DVec2::new(ex as f64 + 0.37, ey as f64 + 0.61);
+        let tree = BspTree::build(segs, SplitRule::First);
+        let order = if ftb { Order::FrontToBack } else { Order::BackToFront };
+        let painted = tree.paint_order(eye, order);
+        let finals: Vec<Segment> = tree.final_fragments().map(|f| tree.frag(f).seg).collect();
+        let angles = strip_angles(&finals, eye, 400);
+        let owners = strip_owners(&tree, eye, &painted, !ftb, &angles);
+        for (&th, owner) in angles.iter().zip(&owners) {
+            let ray = Ray::new(eye, DVec2::new(th.cos(), th.sin()));
+            let mut hits: Vec<(f64, u32)> = tree
+                .final_fragments()
+                .filter_map(|f| ray.hit_segment(&tree.frag(f).seg, f64::INFINITY).map(|t| (t, f.0)))
+                .collect();
+            hits.sort_by(|a, b| a.0.total_cmp(&b.0));
+            // Skip directions through an end point or a tie, where either is right.
+            if hits.len() >= 2 && hits[1].0 - hits[0].0 < 1e-6 {
+                continue;
+            }
+            let near_end = tree.final_fragments().any(|f| {
+                let s = tree.frag(f).seg;
+                [s.a, s.b].iter().any(|&p| {
+                    let d = p - eye;
+                    (d.y.atan2(d.x) - th).rem_euclid(std::f64::consts::TAU).min((th - d.y.atan2(d.x)).rem_euclid(std::f64::consts::TAU)) < 1e-6
+                })
+            });
+            if near_end {
+                continue;
+            }
+            prop_assert_eq!(owner.map(|f| f.0), hits.first().map(|h| h.1), "direction {}", th);
+        }
+    }
+}
+
+#[test]
+#[should_panic(expected = "overlaps")]
+fn the_overlap_check_catches_overlapping_texts() {
+    use treestep::render::display::{Anchor, Font, Pt, Rgba, Text};
+    let mut list = DisplayList::new(200, 100, Rgba::rgb(255, 255, 255));
+    for x in [10.0, 20.0] {
+        list.push(Item::Text(Text {
+            pos: Pt::new(x, 10.0),
+            text: "label".into(),
+            size: 14.0,
+            anchor: Anchor::TopLeft,
+            font: Font::Sans,
+            color: Rgba::rgb(0, 0, 0),
+        }));
+    }
+    check_texts(&list, "two labels");
+}
