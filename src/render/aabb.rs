@@ -646,7 +646,7 @@ fn draw_lists(c: &mut Canvas, lay: &Layout, tree: &AabbTree, cx: &StepCtx<AabbSt
                 _ => None,
             })
             .collect();
-        layout::stack(c, lay.stack, "Boxes fitted: slop of (2)", "new", &entries);
+        layout::stack(c, lay.stack, "Slop of method (2)", "new", &entries);
         let out: Vec<String> = cx.build.output.iter().map(|&i| n(i)).collect();
         layout::output(
             c,

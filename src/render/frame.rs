@@ -136,7 +136,13 @@ impl<'a> Frames<'a> {
         const NONE_R: &[crate::quadtree::RegionStep] = &[];
         let inner = match outcome {
             Outcome::Bsp { build, query, .. } => Inner::Bsp(Phased::new(build, query)),
-            Outcome::Aabb { build, query, .. } => Inner::Aabb(Phased::new(build, query)),
+            // The ray tracer loop does not use the tree: no build frames.
+            Outcome::Aabb { build, query, .. } => match &lesson.scene {
+                crate::lesson::Scene::Aabb(a) if a.search == crate::lesson::Search::BruteForce => {
+                    Inner::Aabb(Phased::new(&[], query))
+                }
+                _ => Inner::Aabb(Phased::new(build, query)),
+            },
             Outcome::Points { build, query, .. } => Inner::Points(Phased::new(build, query)),
             Outcome::Image { steps, .. } => Inner::Image(Phased::new(steps, NONE_R)),
             Outcome::Grid { steps, .. } => Inner::Grid(Phased::new(NONE_G, steps)),

@@ -4,7 +4,7 @@
 //! leaves.
 
 use super::canvas::{Canvas, Marker, View};
-use super::display::{Dash, Pt, Rect, Stroke};
+use super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
 use super::frame::{Phase, StepCtx};
 use super::layout::{self, fmt_num, Entry, Layout};
 use super::tree::{self, EdgeKind, Look, TreeNode};
@@ -231,7 +231,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
             let r = view.rect(&n.bounds);
             let st = if cx.query.mark(i as u32) == Mark::Miss {
                 Stroke::new(th.miss, 1.2).dashed(Dash::Dashed)
-            } else if cx.query.queue.iter().any(|&(c, _)| c == i as u32) {
+            } else if cx.query.queue.iter().any(|&(c, _)| c == i as u32) || cx.query.stack.contains(&(i as u32)) {
                 Stroke::new(th.active, 2.0).dashed(Dash::Dashed)
             } else {
                 Stroke::new(th.muted, 1.0)
@@ -250,9 +250,23 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
     // The query.
     let query_pt = match p.query {
         QueryIn::Range(r) => {
-            c.rect(view.rect(&r.0), None, Some(Stroke::new(th.ray, 2.4)));
             let rr = view.rect(&r.0);
-            c.reserve(Rect::new(rr.min.x, rr.min.y - 1.0, 1.0, 1.0));
+            c.rect(rr, None, Some(Stroke::new(th.background, 5.0)));
+            c.rect(rr, None, Some(Stroke::new(th.ray, 3.0)));
+            for p in [rr.min, rr.max, Pt::new(rr.min.x, rr.max.y), Pt::new(rr.max.x, rr.min.y)] {
+                c.rect(
+                    Rect::from_min_max(p - Pt::splat(3.5), p + Pt::splat(3.5)),
+                    Some(th.ray),
+                    None,
+                );
+            }
+            let spots = [
+                (Pt::new(rr.min.x, rr.min.y - 6.0), Anchor::TopLeft),
+                (Pt::new(rr.min.x, rr.max.y + 6.0), Anchor::TopLeft),
+            ];
+            let h = super::text::line_height(Font::Sans, 12.0);
+            let spots = [(spots[0].0 - Pt::new(0.0, h), spots[0].1), spots[1]];
+            c.label(&spots, "query", 12.0, th.ray, &inner);
             None
         }
         QueryIn::Nearest(q) | QueryIn::Locate(q) => Some(q.0),
