@@ -116,6 +116,8 @@ pub struct Job {
     pub progress: bool,
     /// Where the lesson came from, for index.json.
     pub source: String,
+    /// Counts the frames written, for a progress display elsewhere.
+    pub counter: Option<std::sync::Arc<AtomicUsize>>,
 }
 
 /// What an export wrote.
@@ -287,6 +289,9 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
                             c.push((i, frames.caption()));
                         }
                         bar.inc(1);
+                        if let Some(c) = &job.counter {
+                            c.fetch_add(1, Ordering::Relaxed);
+                        }
                     }
                 }
             });

@@ -26,6 +26,7 @@ pub const MAX_COORD: f64 = 1e9;
 pub struct Lesson {
     pub title: String,
     pub intro: String,
+    #[serde(flatten)]
     pub scene: Scene,
 }
 
@@ -713,6 +714,7 @@ impl SplitterIn {
 /// An AABB lesson: a tree (built from shapes, or given), and a ray.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct AabbScene {
+    #[serde(flatten)]
     pub tree: Tree,
     pub ray: RayIn,
     pub boxes: BoxMethod,
@@ -720,13 +722,28 @@ pub struct AabbScene {
 }
 
 /// Where an AABB lesson's tree comes from.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Tree {
     /// Built automatically by median split.
     Shapes { shapes: NamedList<ShapeIn>, build: BuildIn },
     /// Given as a scene hierarchy.
     Hierarchy(NodeIn),
+}
+
+/// As a lesson file has it: `shapes` and `build`, or `root`.
+impl Serialize for Tree {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(None)?;
+        match self {
+            Tree::Shapes { shapes, build } => {
+                m.serialize_entry("shapes", shapes)?;
+                m.serialize_entry("build", build)?;
+            }
+            Tree::Hierarchy(root) => m.serialize_entry("root", root)?,
+        }
+        m.end()
+    }
 }
 
 /// How the ray is tested.
@@ -859,11 +876,25 @@ impl TryFrom<RawNode> for NodeIn {
 // ----- Quadtree -------------------------------------------------------------
 
 /// A quadtree lesson: points and a query, or a pixel image.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(untagged)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum QuadtreeScene {
     Points(PointScene),
     Image(ImageIn),
+}
+
+/// As a lesson file has it: the point scene's fields, or `image`.
+impl Serialize for QuadtreeScene {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        match self {
+            QuadtreeScene::Points(p) => p.serialize(s),
+            QuadtreeScene::Image(im) => {
+                let mut m = s.serialize_map(Some(1))?;
+                m.serialize_entry("image", im)?;
+                m.end()
+            }
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize)]

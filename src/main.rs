@@ -13,8 +13,9 @@ use treestep::{lessons, run};
 #[derive(Parser)]
 #[command(name = "treestep", version, about)]
 struct Cli {
+    /// Without a command, open the sandbox window on the built-in lesson.
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Subcommand)]
@@ -60,7 +61,16 @@ const BAD_INPUT: u8 = 2;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {
+    let Some(command) = cli.command else {
+        return match treestep::app::run() {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("{e}");
+                ExitCode::FAILURE
+            }
+        };
+    };
+    match command {
         Command::Trace { lesson } => trace(lesson.as_deref()),
         Command::Check { lessons } => check(&lessons),
         Command::Export {
@@ -151,6 +161,7 @@ fn export_lesson(
         frames,
         progress: true,
         source: arg.to_string(),
+        counter: None,
     };
     let started = std::time::Instant::now();
     match export::export(&l, &outcome, &job) {

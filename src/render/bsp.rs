@@ -391,6 +391,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, tree: &BspTree, cx: &StepC
     let mut world = Aabb::from_points(tree.frags.iter().flat_map(|f| [f.seg.a, f.seg.b]));
     world = world.grown(eye);
     let view = View::fit(world, view_r, 0.06);
+    c.list.scene = Some(view.map());
     let regions = regions(tree, &view.world);
 
     // Which nodes exist, and which fragments, in this frame.

@@ -210,6 +210,15 @@ impl View {
         v
     }
 
+    /// The map for [`DisplayList::scene`].
+    pub fn map(&self) -> super::display::SceneMap {
+        super::display::SceneMap {
+            scale: self.scale,
+            offset: [self.offset.x, self.offset.y],
+            area: self.screen,
+        }
+    }
+
     pub fn to_screen(&self, p: DVec2) -> Pt {
         Pt::new(
             (self.offset.x + p.x * self.scale) as f32,

@@ -212,6 +212,33 @@ pub struct DisplayList {
     /// Areas that stand for an item of the structure (a node, a point, a
     /// cell), with its replay code, so that a view can tell what is hovered.
     pub targets: Vec<(Rect, u32)>,
+    /// How the scene's world maps to this list's pixels, for views that let
+    /// the user point at the scene.
+    pub scene: Option<SceneMap>,
+}
+
+/// `screen = offset + (x, -y) · scale`, inside `area`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SceneMap {
+    pub scale: f64,
+    pub offset: [f64; 2],
+    pub area: Rect,
+}
+
+impl SceneMap {
+    pub fn to_screen(&self, p: glam::DVec2) -> Pt {
+        Pt::new(
+            (self.offset[0] + p.x * self.scale) as f32,
+            (self.offset[1] - p.y * self.scale) as f32,
+        )
+    }
+
+    pub fn to_world(&self, p: Pt) -> glam::DVec2 {
+        glam::DVec2::new(
+            (p.x as f64 - self.offset[0]) / self.scale,
+            (self.offset[1] - p.y as f64) / self.scale,
+        )
+    }
 }
 
 impl DisplayList {
@@ -222,6 +249,7 @@ impl DisplayList {
             background,
             items: Vec::new(),
             targets: Vec::new(),
+            scene: None,
         }
     }
 
@@ -278,6 +306,12 @@ impl DisplayList {
         for (r, _) in &mut self.targets {
             sp(&mut r.min);
             sp(&mut r.max);
+        }
+        if let Some(m) = &mut self.scene {
+            m.scale *= s as f64;
+            m.offset = [m.offset[0] * s as f64, m.offset[1] * s as f64];
+            sp(&mut m.area.min);
+            sp(&mut m.area.max);
         }
         self.width = width;
         self.height = height;

@@ -9,7 +9,11 @@ use super::theme::Theme;
 use super::{aabb, bsp, grid, quadtree};
 use crate::lesson::Lesson;
 use crate::run::Outcome;
-use crate::trace::{FrameState, Replay, TraceStep};
+use crate::trace::{Effect, FrameState, Replay, TraceStep};
+
+fn is_pop(e: Effect) -> bool {
+    matches!(e, Effect::Pop(_) | Effect::Dequeue(_))
+}
 
 /// Which part of the lesson a frame belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -40,6 +44,27 @@ impl<'a, S: TraceStep> Phased<'a, S> {
 
     fn len(&self) -> usize {
         1 + self.build_steps.len() + self.query_steps.len()
+    }
+
+    /// The next pop or dequeue after this frame (or, in a trace with
+    /// neither, the next emit), as (frame, item).
+    fn next_event(&self) -> Option<(usize, u32)> {
+        let b = self.build_steps.len();
+        let f = self.build.frame() + self.query.frame();
+        let all = self.build_steps.iter().chain(self.query_steps);
+        let (build_has, query_has) = (
+            self.build_steps.iter().any(|s| is_pop(s.effect())),
+            self.query_steps.iter().any(|s| is_pop(s.effect())),
+        );
+        all.enumerate().skip(f).find_map(|(i, s)| {
+            let pops = if i < b { build_has } else { query_has };
+            let hit = if pops {
+                is_pop(s.effect())
+            } else {
+                matches!(s.effect(), Effect::Emit(_))
+            };
+            hit.then(|| s.item().map(|it| (i + 1, it))).flatten()
+        })
     }
 
     fn seek(&mut self, f: usize) {
@@ -163,6 +188,32 @@ impl<'a> Frames<'a> {
 
     pub fn is_empty(&self) -> bool {
         false
+    }
+
+    /// The number of build steps and of query steps that the frames show.
+    pub fn phase_lengths(&self) -> (usize, usize) {
+        fn l<S>(p: &Phased<'_, S>) -> (usize, usize) {
+            (p.build_steps.len(), p.query_steps.len())
+        }
+        match &self.inner {
+            Inner::Bsp(p) => l(p),
+            Inner::Aabb(p) => l(p),
+            Inner::Points(p) => l(p),
+            Inner::Image(p) => l(p),
+            Inner::Grid(p) => l(p),
+        }
+    }
+
+    /// The step predict mode asks about: the next pop or dequeue (or visit),
+    /// as (its frame, its item).
+    pub fn next_event(&self) -> Option<(usize, u32)> {
+        match &self.inner {
+            Inner::Bsp(p) => p.next_event(),
+            Inner::Aabb(p) => p.next_event(),
+            Inner::Points(p) => p.next_event(),
+            Inner::Image(p) => p.next_event(),
+            Inner::Grid(p) => p.next_event(),
+        }
     }
 
     /// Moves to frame `f` (clamped to the last).

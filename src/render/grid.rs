@@ -92,6 +92,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, o: &Outcome, cx: &StepCtx<GridStep>, h
         world = world.grown(ray.at(ray.max_t));
     }
     let view = View::fit(world, inner, 0.04);
+    c.list.scene = Some(view.map());
     let sp = |p: DVec2| view.to_screen(p);
     let visits: Vec<([u32; 2], f64, f64)> = cx
         .query_steps

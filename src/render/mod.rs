@@ -7,6 +7,7 @@ mod aabb;
 mod bsp;
 pub mod canvas;
 pub mod display;
+pub mod egui;
 pub mod frame;
 mod grid;
 pub mod layout;

@@ -177,6 +177,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
     let inner = layout::panel(c, lay.scene, "Scene");
     let root = tree.node(tree.root()).bounds;
     let view = View::fit(root, inner, 0.03);
+    c.list.scene = Some(view.map());
     let sp = |q: DVec2| view.to_screen(q);
 
     // Which cells exist in this frame: the root and the children of every
@@ -547,6 +548,7 @@ pub fn draw_image(c: &mut Canvas, lay: &Layout, tree: &RegionQuadtree, cx: &Step
     let inner = layout::panel(c, lay.scene, "Image");
     let root = tree.world_box(NodeId(0));
     let view = View::fit(root, inner, 0.03);
+    c.list.scene = Some(view.map());
     let side = tree.side;
     // Pixels.
     for row in 0..side {

@@ -1,0 +1,328 @@
+//! Editing a lesson's scene: what can be dragged, added and deleted. Every
+//! edit goes through [`checked`], which writes the lesson out and reads it
+//! back with the same validation as a file, so an edit can never make a
+//! lesson the command line would refuse.
+
+use crate::geom::{Aabb, DVec2};
+use crate::lesson::{self, Lesson, Name, PointIn, QuadtreeScene, QueryIn, Scene, SegmentIn, ShapeIn, Tree, P2};
+
+/// Something in the scene that can be dragged.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+pub enum Handle {
+    /// An end of segment `i`.
+    SegA(usize),
+    SegB(usize),
+    Eye,
+    RayOrigin,
+    /// The tip of the ray's direction arrow.
+    RayDir,
+    Point(usize),
+    QueryMin,
+    QueryMax,
+    QueryPoint,
+    /// Shape `i` of a flat AABB scene, by its centre.
+    Shape(usize),
+}
+
+/// What a click on empty space does.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Tool {
+    /// Drag handles; click a pixel to flip it.
+    #[default]
+    Move,
+    /// Press and drag to draw a segment, or click to place a point or shape.
+    Add,
+    /// Click an element to delete it.
+    Delete,
+}
+
+fn centroid(p: &[DVec2]) -> DVec2 {
+    p.iter().fold(DVec2::ZERO, |a, &b| a + b) / p.len().max(1) as f64
+}
+
+fn shape_center(s: &ShapeIn) -> DVec2 {
+    s.transform.affine().transform_point2(centroid(&s.polygon.points()))
+}
+
+/// The length at which the ray's direction handle is drawn, for a scene of
+/// this size.
+pub fn ray_handle_len(world: &Aabb) -> f64 {
+    (world.size().max_element() * 0.15).max(1e-6)
+}
+
+/// Every handle and where it is, in world coordinates.
+pub fn handles(l: &Lesson, world: &Aabb) -> Vec<(Handle, DVec2)> {
+    let mut v = Vec::new();
+    let ray = |v: &mut Vec<(Handle, DVec2)>, r: &lesson::RayIn| {
+        v.push((Handle::RayOrigin, r.origin.0));
+        let d = r.dir.0.normalize_or_zero() * ray_handle_len(world);
+        v.push((Handle::RayDir, r.origin.0 + d));
+    };
+    match &l.scene {
+        Scene::Bsp(b) => {
+            for (i, s) in b.segments.0.iter().enumerate() {
+                v.push((Handle::SegA(i), s.a.0));
+                v.push((Handle::SegB(i), s.b.0));
+            }
+            v.push((Handle::Eye, b.eye.0));
+        }
+        Scene::Aabb(a) => {
+            if let Tree::Shapes { shapes, .. } = &a.tree {
+                for (i, s) in shapes.0.iter().enumerate() {
+                    v.push((Handle::Shape(i), shape_center(s)));
+                }
+            }
+            ray(&mut v, &a.ray);
+        }
+        Scene::Quadtree(QuadtreeScene::Points(p)) => {
+            for (i, q) in p.points.0.iter().enumerate() {
+                v.push((Handle::Point(i), q.at.0));
+            }
+            match p.query {
+                QueryIn::Range(r) => {
+                    v.push((Handle::QueryMin, r.0.min));
+                    v.push((Handle::QueryMax, r.0.max));
+                }
+                QueryIn::Nearest(q) | QueryIn::Locate(q) => v.push((Handle::QueryPoint, q.0)),
+            }
+        }
+        Scene::Quadtree(QuadtreeScene::Image(_)) => {}
+        Scene::Grid(g) => ray(&mut v, &g.ray),
+    }
+    v
+}
+
+/// Moves a handle to `to`. The caller checks the result with [`checked`].
+pub fn drag(l: &mut Lesson, h: Handle, to: DVec2, world: &Aabb) {
+    let set_ray = |r: &mut lesson::RayIn| match h {
+        Handle::RayOrigin => r.origin = P2(to),
+        Handle::RayDir => {
+            let d = to - r.origin.0;
+            if d.length() > 1e-9 {
+                // Keep the length of the direction, so that max_t keeps its meaning.
+                let len = r.dir.0.length();
+                r.dir = P2(d.normalize() * len);
+            }
+        }
+        _ => {}
+    };
+    match &mut l.scene {
+        Scene::Bsp(b) => match h {
+            Handle::SegA(i) => b.segments.0[i].a = P2(to),
+            Handle::SegB(i) => b.segments.0[i].b = P2(to),
+            Handle::Eye => b.eye = P2(to),
+            _ => {}
+        },
+        Scene::Aabb(a) => match h {
+            Handle::Shape(i) => {
+                if let Tree::Shapes { shapes, .. } = &mut a.tree {
+                    let s = &mut shapes.0[i];
+                    let d = to - shape_center(s);
+                    s.transform.translate = P2(s.transform.translate.0 + d);
+                }
+            }
+            _ => set_ray(&mut a.ray),
+        },
+        Scene::Quadtree(QuadtreeScene::Points(p)) => {
+            let b = p.bounds.0;
+            // Points stay inside the bounds.
+            let inside = to.clamp(b.min, b.max - (b.max - b.min) * 1e-9);
+            match (h, &mut p.query) {
+                (Handle::Point(i), _) => p.points.0[i].at = P2(inside),
+                (Handle::QueryMin, QueryIn::Range(r)) => r.0.min = to.min(r.0.max - DVec2::splat(1e-6)),
+                (Handle::QueryMax, QueryIn::Range(r)) => r.0.max = to.max(r.0.min + DVec2::splat(1e-6)),
+                (Handle::QueryPoint, QueryIn::Nearest(q) | QueryIn::Locate(q)) => *q = P2(to),
+                _ => {}
+            }
+        }
+        Scene::Quadtree(QuadtreeScene::Image(_)) => {}
+        Scene::Grid(g) => set_ray(&mut g.ray),
+    }
+    let _ = world;
+}
+
+fn fresh_name(prefix: &str, taken: impl Fn(&str) -> bool) -> String {
+    (1..)
+        .map(|k| format!("{prefix}{k}"))
+        .find(|n| !taken(n))
+        .expect("some name is free")
+}
+
+/// Adds a segment from `a` to `b` (BSP scenes).
+pub fn add_segment(l: &mut Lesson, a: DVec2, b: DVec2) -> bool {
+    let Scene::Bsp(s) = &mut l.scene else { return false };
+    let name = fresh_name("S", |n| s.segments.0.iter().any(|x| x.name.0 == n));
+    s.segments.0.push(SegmentIn {
+        name: Name(name),
+        a: P2(a),
+        b: P2(b),
+    });
+    true
+}
+
+/// Adds what a click adds in this kind of scene: a point (quadtrees) or a
+/// small square shape (flat AABB scenes). `size` is the scene's size.
+pub fn add_at(l: &mut Lesson, at: DVec2, size: f64) -> bool {
+    match &mut l.scene {
+        Scene::Quadtree(QuadtreeScene::Points(p)) => {
+            let name = fresh_name("P", |n| p.points.0.iter().any(|x| x.name.0 == n));
+            p.points.0.push(PointIn {
+                name: Name(name),
+                at: P2(at),
+            });
+            true
+        }
+        Scene::Aabb(a) => {
+            let Tree::Shapes { shapes, .. } = &mut a.tree else {
+                return false;
+            };
+            let name = fresh_name("N", |n| shapes.0.iter().any(|x| x.name.0 == n));
+            let h = (size * 0.03).max(1e-3);
+            let sq = [(-h, -h), (h, -h), (h, h), (-h, h)].map(|(x, y)| P2(DVec2::new(x, y)));
+            let mut s: ShapeIn = serde_json::from_value(serde_json::json!({
+                "name": name,
+                "polygon": sq.iter().map(|p| [p.0.x, p.0.y]).collect::<Vec<_>>(),
+            }))
+            .expect("a square is a valid shape");
+            s.transform.translate = P2(at);
+            shapes.0.push(s);
+            true
+        }
+        _ => false,
+    }
+}
+
+/// Deletes the element a handle belongs to. The eye, the ray and the query
+/// cannot be deleted.
+pub fn delete(l: &mut Lesson, h: Handle) -> bool {
+    match (&mut l.scene, h) {
+        (Scene::Bsp(b), Handle::SegA(i) | Handle::SegB(i)) => {
+            b.segments.0.remove(i);
+            true
+        }
+        (Scene::Quadtree(QuadtreeScene::Points(p)), Handle::Point(i)) => {
+            p.points.0.remove(i);
+            true
+        }
+        (Scene::Aabb(a), Handle::Shape(i)) => match &mut a.tree {
+            Tree::Shapes { shapes, .. } => {
+                shapes.0.remove(i);
+                true
+            }
+            _ => false,
+        },
+        _ => false,
+    }
+}
+
+/// Flips the pixel at a world point of an image lesson.
+pub fn toggle_pixel(l: &mut Lesson, at: DVec2) -> bool {
+    let Scene::Quadtree(QuadtreeScene::Image(im)) = &mut l.scene else {
+        return false;
+    };
+    let side = im.side as f64;
+    if at.x < 0.0 || at.y < 0.0 || at.x >= side || at.y >= side {
+        return false;
+    }
+    let col = at.x as usize;
+    let row = (side - at.y) as usize;
+    let i = row.min(im.side as usize - 1) * im.side as usize + col;
+    im.pixels[i] = !im.pixels[i];
+    true
+}
+
+/// The lesson as JSON, as a lesson file has it.
+pub fn to_json(l: &Lesson) -> String {
+    serde_json::to_string_pretty(l).expect("a lesson serializes") + "\n"
+}
+
+/// The lesson after an edit, validated as if read from a file.
+pub fn checked(l: &Lesson) -> Result<Lesson, String> {
+    lesson::parse(&to_json(l), "the edited scene").map_err(|e| e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shipped(name: &str) -> Lesson {
+        lesson::parse(crate::lessons::builtin(name).unwrap(), name).unwrap()
+    }
+
+    #[test]
+    fn every_shipped_lesson_round_trips_through_json() {
+        for (name, json) in crate::lessons::BUILTIN {
+            let l = lesson::parse(json, name).unwrap();
+            assert_eq!(checked(&l).unwrap(), l, "{name}");
+        }
+    }
+
+    #[test]
+    fn dragging_moves_exactly_the_handle() {
+        let mut l = shipped("bsp-painter");
+        let w = Aabb::new(DVec2::ZERO, DVec2::splat(10.0));
+        let before = handles(&l, &w);
+        drag(&mut l, Handle::Eye, DVec2::new(3.0, 9.5), &w);
+        let after = handles(&l, &w);
+        for ((h, p), (h2, q)) in before.iter().zip(&after) {
+            assert_eq!(h, h2);
+            if *h == Handle::Eye {
+                assert_eq!(*q, DVec2::new(3.0, 9.5));
+            } else {
+                assert_eq!(p, q);
+            }
+        }
+    }
+
+    #[test]
+    fn a_zero_length_segment_is_refused() {
+        let mut l = shipped("bsp-painter");
+        let w = Aabb::new(DVec2::ZERO, DVec2::splat(10.0));
+        let Scene::Bsp(b) = &l.scene else { unreachable!() };
+        let a = b.segments.0[0].a.0;
+        drag(&mut l, Handle::SegB(0), a, &w);
+        let e = checked(&l).unwrap_err();
+        assert!(e.contains("segments[0]"), "{e}");
+    }
+
+    #[test]
+    fn add_and_delete() {
+        let mut l = shipped("bsp-painter");
+        assert!(add_segment(&mut l, DVec2::new(1.0, 1.0), DVec2::new(2.0, 1.5)));
+        let l2 = checked(&l).unwrap();
+        let Scene::Bsp(b) = &l2.scene else { unreachable!() };
+        assert_eq!(b.segments.0.len(), 8);
+        assert_eq!(b.segments.0[7].name.0, "S1");
+        assert!(delete(&mut l, Handle::SegA(7)));
+        assert_eq!(checked(&l).unwrap(), shipped("bsp-painter"));
+
+        let mut q = shipped("quadtree-range");
+        let n = handles(&q, &Aabb::EMPTY).len();
+        assert!(add_at(&mut q, DVec2::new(1.0, 1.0), 10.0));
+        checked(&q).unwrap();
+        assert_eq!(handles(&q, &Aabb::EMPTY).len(), n + 1);
+        assert!(!delete(&mut q, Handle::QueryMin), "the query stays");
+
+        let mut a = shipped("aabb-tree-ray");
+        assert!(add_at(&mut a, DVec2::new(3.0, 3.0), 10.0));
+        checked(&a).unwrap();
+    }
+
+    #[test]
+    fn points_stay_inside_the_bounds() {
+        let mut q = shipped("quadtree-range");
+        drag(&mut q, Handle::Point(0), DVec2::new(1e6, -1e6), &Aabb::EMPTY);
+        checked(&q).unwrap();
+    }
+
+    #[test]
+    fn pixels_flip() {
+        let mut im = shipped("quadtree-image");
+        let before = checked(&im).unwrap();
+        assert!(toggle_pixel(&mut im, DVec2::new(0.5, 0.5)));
+        assert_ne!(checked(&im).unwrap(), before);
+        assert!(toggle_pixel(&mut im, DVec2::new(0.5, 0.5)));
+        assert_eq!(checked(&im).unwrap(), before);
+        assert!(!toggle_pixel(&mut im, DVec2::new(-1.0, 0.5)));
+    }
+}

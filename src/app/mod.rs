@@ -1,0 +1,674 @@
+//! The sandbox: an eframe window on a lesson. The canvas draws the same
+//! [`DisplayList`](crate::render::DisplayList) as the slides, through the
+//! egui backend; [`state::Session`] holds everything else as plain data.
+
+pub mod edit;
+pub mod player;
+pub mod state;
+
+use crate::export::{self, Format};
+use crate::render::display::{DisplayList, Pt};
+use crate::render::{skia, svg, Style, ThemeName};
+use edit::{Handle, Tool};
+use eframe::egui::{self, Key, Modifiers, Pos2, Sense};
+use state::{Session, Verdict};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
+
+/// How close (in points) the pointer must be to grab a handle.
+const GRAB: f32 = 10.0;
+
+/// A whole-lesson export running in the background.
+struct ExportRun {
+    done: Arc<AtomicUsize>,
+    total: usize,
+    result: Arc<Mutex<Option<Result<String, String>>>>,
+}
+
+/// What the pointer is doing on the canvas.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Gesture {
+    Dragging(Handle),
+    /// Drawing a new segment from this world point.
+    Drawing(crate::geom::DVec2),
+}
+
+/// The eframe app: the session plus what only the window needs.
+pub struct TreestepApp {
+    pub session: Session,
+    /// Follow the system's light or dark setting unless the user chose.
+    pub dark: Option<bool>,
+    pub path: String,
+    pub export_dir: String,
+    gesture: Option<Gesture>,
+    hot: Option<u32>,
+    last: Option<(DisplayList, Pos2)>,
+    export: Option<ExportRun>,
+    pub status: Option<String>,
+}
+
+impl TreestepApp {
+    /// The app on the autosaved session if there is one, else on the default
+    /// lesson.
+    pub fn new(autosave: Option<PathBuf>) -> Self {
+        let restored = autosave.as_deref().and_then(Session::restore_from);
+        let session = restored.unwrap_or_else(|| {
+            let mut s = Session::builtin(crate::lessons::DEFAULT).expect("the default lesson runs");
+            if let Some(p) = &autosave {
+                s.autosave_to(p.clone());
+            }
+            s
+        });
+        TreestepApp {
+            session,
+            dark: None,
+            path: String::new(),
+            export_dir: "treestep-export".into(),
+            gesture: None,
+            hot: None,
+            last: None,
+            export: None,
+            status: None,
+        }
+    }
+
+    fn theme(&self, ctx: &egui::Context) -> ThemeName {
+        let dark = self.dark.unwrap_or_else(|| ctx.global_style().visuals.dark_mode);
+        if dark {
+            ThemeName::Dark
+        } else {
+            ThemeName::Light
+        }
+    }
+
+    fn keys(&mut self, ctx: &egui::Context) {
+        if ctx.egui_wants_keyboard_input() {
+            return;
+        }
+        let s = &mut self.session;
+        ctx.input_mut(|i| {
+            if i.consume_key(Modifiers::NONE, Key::Space) {
+                s.player.toggle();
+            }
+            if i.consume_key(Modifiers::NONE, Key::ArrowRight) {
+                s.player.forward();
+            }
+            if i.consume_key(Modifiers::NONE, Key::ArrowLeft) {
+                s.player.back();
+            }
+            if i.consume_key(Modifiers::NONE, Key::Home) {
+                s.player.first();
+            }
+            if i.consume_key(Modifiers::NONE, Key::End) {
+                s.player.last();
+            }
+            if i.consume_key(Modifiers::NONE, Key::Plus)
+                || i.consume_key(Modifiers::NONE, Key::Equals)
+                || i.consume_key(Modifiers::SHIFT, Key::Equals)
+            {
+                s.player.faster();
+            }
+            if i.consume_key(Modifiers::NONE, Key::Minus) {
+                s.player.slower();
+            }
+            if i.consume_key(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z) || i.consume_key(Modifiers::COMMAND, Key::Y)
+            {
+                s.redo();
+            }
+            if i.consume_key(Modifiers::COMMAND, Key::Z) {
+                s.undo();
+            }
+        });
+    }
+
+    fn dropped_files(&mut self, ctx: &egui::Context) {
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .filter(|p| !p.as_os_str().is_empty())
+                .collect()
+        });
+        if let Some(p) = dropped.into_iter().next() {
+            self.session.open_file(&p);
+            self.path = p.display().to_string();
+        }
+    }
+
+    fn controls(&mut self, ui: &mut egui::Ui) {
+        let s = &mut self.session;
+        ui.horizontal(|ui| {
+            if ui.button("|< First").clicked() {
+                s.player.first();
+            }
+            if ui.button("< Back").clicked() {
+                s.player.back();
+            }
+            let play = if s.player.is_playing() { "Pause" } else { "Play" };
+            if ui.button(play).clicked() {
+                s.player.toggle();
+            }
+            if ui.button("Forward >").clicked() {
+                s.player.forward();
+            }
+            if ui.button("Last >|").clicked() {
+                s.player.last();
+            }
+            ui.separator();
+            if ui.button("-").on_hover_text("Slower (-)").clicked() {
+                s.player.slower();
+            }
+            ui.label(format!("{} steps/s", s.player.speed()));
+            if ui.button("+").on_hover_text("Faster (+)").clicked() {
+                s.player.faster();
+            }
+            ui.separator();
+            let mut f = s.player.frame() + 1;
+            let n = s.player.frames();
+            let label = ui.label("Frame");
+            let slider = ui
+                .add(egui::Slider::new(&mut f, 1..=n).clamping(egui::SliderClamping::Always))
+                .labelled_by(label.id);
+            if slider.changed() {
+                s.player.seek(f - 1);
+            }
+        });
+    }
+
+    fn side_panel(&mut self, ui: &mut egui::Ui) {
+        ui.heading("treestep");
+        ui.label(egui::RichText::new(&self.session.lesson.title).strong());
+        ui.separator();
+        ui.label("Lessons");
+        for (name, _) in crate::lessons::BUILTIN {
+            let on = self.session.source == *name;
+            if ui.selectable_label(on, *name).clicked() && !on {
+                self.session.open_builtin(name);
+            }
+        }
+        ui.separator();
+        ui.horizontal(|ui| {
+            let l = ui.label("File");
+            ui.add(
+                egui::TextEdit::singleline(&mut self.path)
+                    .hint_text("lesson.json")
+                    .desired_width(150.0),
+            )
+            .labelled_by(l.id);
+        });
+        ui.horizontal(|ui| {
+            if ui.button("Open").clicked() {
+                let p = PathBuf::from(self.path.trim());
+                self.session.open_file(&p);
+            }
+            if ui.button("Save").clicked() {
+                let p = PathBuf::from(self.path.trim());
+                if self.session.save_file(&p).is_ok() {
+                    self.status = Some(format!("saved {}", p.display()));
+                }
+            }
+        });
+        ui.small("Or drop a lesson file on the window.");
+        ui.separator();
+        ui.label("Edit the scene");
+        ui.horizontal(|ui| {
+            let t = &mut self.session.tool;
+            ui.selectable_value(t, Tool::Move, "Move");
+            ui.selectable_value(t, Tool::Add, "Add");
+            ui.selectable_value(t, Tool::Delete, "Delete");
+        });
+        ui.small(match self.session.tool {
+            Tool::Move => "Drag the handles: ends of segments, the eye, the ray, points, shapes.",
+            Tool::Add => "Drag to draw a segment, or click to add a point or shape.",
+            Tool::Delete => "Click an element to delete it (right-click works in any tool).",
+        });
+        ui.horizontal(|ui| {
+            if ui
+                .add_enabled(self.session.can_undo(), egui::Button::new("Undo"))
+                .clicked()
+            {
+                self.session.undo();
+            }
+            if ui
+                .add_enabled(self.session.can_redo(), egui::Button::new("Redo"))
+                .clicked()
+            {
+                self.session.redo();
+            }
+        });
+        self.options(ui);
+        ui.separator();
+        ui.checkbox(&mut self.session.predict, "Predict mode")
+            .on_hover_text("Click the node you think is popped (or visited) next.");
+        if self.session.predict {
+            let sc = self.session.score;
+            ui.label(format!("Score: {} of {}", sc.right, sc.tried));
+            match &self.session.verdict {
+                Some(Verdict::Right(m)) => {
+                    ui.colored_label(egui::Color32::from_rgb(0x00, 0x9E, 0x73), format!("Right: {m}"));
+                }
+                Some(Verdict::Wrong(m)) => {
+                    ui.colored_label(egui::Color32::from_rgb(0xD5, 0x5E, 0x00), format!("No: {m}"));
+                }
+                None => {
+                    ui.small("Which node is popped next? Click it in the tree or the scene.");
+                }
+            }
+        }
+        ui.separator();
+        self.export_ui(ui);
+        ui.separator();
+        ui.horizontal(|ui| {
+            ui.label("Theme");
+            let mut d = self.dark;
+            ui.selectable_value(&mut d, None, "System");
+            ui.selectable_value(&mut d, Some(false), "Light");
+            ui.selectable_value(&mut d, Some(true), "Dark");
+            self.dark = d;
+        });
+        ui.separator();
+        ui.label("Keys");
+        ui.small("Space: play or pause\nLeft, Right arrows: step back, forward\nHome, End: first, last frame\n+ and -: faster, slower\nCtrl+Z: undo · Ctrl+Shift+Z: redo");
+    }
+
+    fn options(&mut self, ui: &mut egui::Ui) {
+        use crate::lesson::{QuadtreeScene, RuleName, Scene, Tree};
+        let mut l = self.session.lesson.clone();
+        let mut changed = false;
+        match &mut l.scene {
+            Scene::Bsp(b) => {
+                ui.horizontal(|ui| {
+                    ui.label("Splitter");
+                    for (r, name) in [
+                        (RuleName::First, "first"),
+                        (RuleName::Random, "random"),
+                        (RuleName::LeastSplits, "least splits"),
+                    ] {
+                        changed |= ui.selectable_value(&mut b.splitter.rule, r, name).changed();
+                    }
+                });
+                if b.splitter.rule == RuleName::Random {
+                    ui.horizontal(|ui| {
+                        let l = ui.label("Seed");
+                        changed |= ui
+                            .add(egui::DragValue::new(&mut b.splitter.seed))
+                            .labelled_by(l.id)
+                            .changed();
+                    });
+                }
+                ui.horizontal(|ui| {
+                    ui.label("Order");
+                    use crate::bsp::Order;
+                    changed |= ui
+                        .selectable_value(&mut b.order, Order::BackToFront, "back to front")
+                        .changed();
+                    changed |= ui
+                        .selectable_value(&mut b.order, Order::FrontToBack, "front to back")
+                        .changed();
+                });
+            }
+            Scene::Quadtree(QuadtreeScene::Points(p)) => {
+                ui.horizontal(|ui| {
+                    let l = ui.label("Capacity");
+                    changed |= ui
+                        .add(egui::DragValue::new(&mut p.capacity).range(1..=64))
+                        .labelled_by(l.id)
+                        .changed();
+                    let l = ui.label("Max depth");
+                    changed |= ui
+                        .add(egui::DragValue::new(&mut p.max_depth).range(0..=16))
+                        .labelled_by(l.id)
+                        .changed();
+                });
+            }
+            Scene::Aabb(a) => {
+                use crate::aabb::{BoxMethod, SplitAxis};
+                ui.horizontal(|ui| {
+                    ui.label("Boxes");
+                    changed |= ui
+                        .selectable_value(&mut a.boxes, BoxMethod::Refit, "method 1")
+                        .changed();
+                    changed |= ui
+                        .selectable_value(&mut a.boxes, BoxMethod::TransformBox, "method 2")
+                        .changed();
+                });
+                if let Tree::Shapes { build, .. } = &mut a.tree {
+                    ui.horizontal(|ui| {
+                        ui.label("Split");
+                        changed |= ui
+                            .selectable_value(&mut build.split, SplitAxis::Alternate, "alternate")
+                            .changed();
+                        changed |= ui
+                            .selectable_value(&mut build.split, SplitAxis::LongestAxis, "longest axis")
+                            .changed();
+                    });
+                }
+            }
+            _ => {}
+        }
+        if changed {
+            self.session.edit(|x| {
+                *x = l;
+                true
+            });
+        }
+    }
+
+    fn export_ui(&mut self, ui: &mut egui::Ui) {
+        ui.label("Export");
+        ui.horizontal(|ui| {
+            let l = ui.label("Folder");
+            ui.add(egui::TextEdit::singleline(&mut self.export_dir).desired_width(150.0))
+                .labelled_by(l.id);
+        });
+        ui.horizontal(|ui| {
+            if ui.button("Frame PNG").clicked() {
+                self.export_frame(ui.ctx(), Format::Png);
+            }
+            if ui.button("Frame SVG").clicked() {
+                self.export_frame(ui.ctx(), Format::Svg);
+            }
+            let busy = self.export.is_some();
+            if ui.add_enabled(!busy, egui::Button::new("Whole lesson")).clicked() {
+                self.export_lesson(ui.ctx());
+            }
+        });
+        if let Some(run) = &self.export {
+            let done = run.done.load(Ordering::Relaxed);
+            ui.add(
+                egui::ProgressBar::new(done as f32 / run.total.max(1) as f32)
+                    .text(format!("{done}/{} frames", run.total)),
+            );
+            ui.ctx().request_repaint_after(std::time::Duration::from_millis(100));
+            let finished = run.result.lock().ok().and_then(|mut r| r.take());
+            if let Some(r) = finished {
+                match r {
+                    Ok(m) => self.status = Some(m),
+                    Err(e) => self.session.error = Some(e),
+                }
+                self.export = None;
+            }
+        }
+        if let Some(s) = &self.status {
+            ui.small(s);
+        }
+    }
+
+    fn folder(&self) -> PathBuf {
+        let d = self.export_dir.trim();
+        PathBuf::from(if d.is_empty() { "treestep-export" } else { d })
+    }
+
+    fn export_frame(&mut self, ctx: &egui::Context, format: Format) {
+        let dir = self.folder();
+        let f = self.session.frames();
+        let list = f.draw(&Style {
+            width: 1280,
+            height: 720,
+            theme: self.theme(ctx).theme(),
+            hot: None,
+        });
+        let bytes = match format {
+            Format::Png => skia::encode_png(&skia::render(&list)),
+            Format::Svg => svg::render(&list).into_bytes(),
+        };
+        let name = format!(
+            "{}-{}",
+            slug(&self.session.source),
+            export::frame_file(f.frame(), format)
+        );
+        let path = dir.join(name);
+        let r = std::fs::create_dir_all(&dir).and_then(|_| state::write_atomic(&path, &bytes));
+        match r {
+            Ok(()) => self.status = Some(format!("wrote {}", path.display())),
+            Err(e) => self.session.error = Some(format!("{}: cannot write: {e}", path.display())),
+        }
+    }
+
+    fn export_lesson(&mut self, ctx: &egui::Context) {
+        let out = self.folder().join(slug(&self.session.source));
+        let lesson = self.session.lesson.clone();
+        let outcome = self.session.outcome.clone();
+        let total = crate::render::Frames::new(&lesson, &outcome).len();
+        let done = Arc::new(AtomicUsize::new(0));
+        let result = Arc::new(Mutex::new(None));
+        let job = export::Job {
+            out: out.clone(),
+            format: Format::Png,
+            size: (1280, 720),
+            theme: self.theme(ctx),
+            frames: None,
+            progress: false,
+            source: self.session.source.clone(),
+            counter: Some(done.clone()),
+        };
+        let r2 = result.clone();
+        let ctx2 = ctx.clone();
+        std::thread::spawn(move || {
+            let r = export::export(&lesson, &outcome, &job)
+                .map(|s| format!("wrote {} frames to {}", s.frames, s.dir.display()))
+                .map_err(|e| e.to_string());
+            if let Ok(mut slot) = r2.lock() {
+                *slot = Some(r);
+            }
+            ctx2.request_repaint();
+        });
+        self.export = Some(ExportRun { done, total, result });
+    }
+
+    /// The scene canvas: draw the frame, and handle hover, drags and clicks.
+    fn canvas(&mut self, ui: &mut egui::Ui) {
+        let size = ui.available_size();
+        let (w, h) = (size.x.max(320.0), size.y.max(180.0));
+        let (resp, painter) = ui.allocate_painter(egui::vec2(w, h), Sense::click_and_drag());
+        let origin = resp.rect.min;
+        let theme = self.theme(ui.ctx());
+        let style = Style {
+            width: w.round() as u32,
+            height: h.round() as u32,
+            theme: theme.theme(),
+            hot: self.hot,
+        };
+        let list = self.session.frames().draw(&style);
+        crate::render::egui::paint(&painter, &list, origin);
+
+        let local = |p: Pos2| Pt::new(p.x - origin.x, p.y - origin.y);
+        let pointer = resp.hover_pos().map(local);
+        self.hot = pointer.and_then(|p| list.target_at(p));
+        let world_box = list
+            .scene
+            .map(|m| {
+                crate::geom::Aabb::new(
+                    m.to_world(Pt::new(m.area.min.x, m.area.max.y)),
+                    m.to_world(Pt::new(m.area.max.x, m.area.min.y)),
+                )
+            })
+            .unwrap_or(crate::geom::Aabb::EMPTY);
+        let hs = edit::handles(&self.session.lesson, &world_box);
+        let near_handle = |p: Pt| -> Option<Handle> {
+            let m = list.scene?;
+            hs.iter()
+                .copied()
+                .map(|(h, w)| (h, m.to_screen(w).distance(p)))
+                .filter(|&(_, d)| d <= GRAB)
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .map(|(h, _)| h)
+        };
+        // Handles, so students see what they can drag.
+        if let Some(m) = list.scene {
+            let hov = pointer.and_then(near_handle);
+            for &(hd, wp) in &hs {
+                let sp = m.to_screen(wp);
+                if !m.area.contains(sp) {
+                    continue;
+                }
+                let c = if Some(hd) == hov {
+                    egui::Color32::from_rgb(0xCC, 0x79, 0xA7)
+                } else {
+                    egui::Color32::from_gray(140)
+                };
+                painter.circle_stroke(origin + egui::vec2(sp.x, sp.y), 5.0, egui::Stroke::new(1.5, c));
+            }
+            if hov.is_some() {
+                ui.ctx().set_cursor_icon(egui::CursorIcon::Grab);
+            }
+        }
+        let Some(m) = list.scene else {
+            self.last = Some((list, origin));
+            return;
+        };
+        let to_world = |p: Pos2| m.to_world(local(p));
+
+        if resp.drag_started() {
+            // Where the button went down, not where the drag was noticed.
+            let start = ui.input(|i| i.pointer.press_origin()).or(resp.interact_pointer_pos());
+            if let Some(p) = start {
+                match (self.session.tool, near_handle(local(p))) {
+                    (Tool::Move | Tool::Add, Some(h)) if self.session.tool == Tool::Move || h != Handle::Eye => {
+                        self.session.begin_drag();
+                        self.gesture = Some(Gesture::Dragging(h));
+                    }
+                    (Tool::Add, _) => self.gesture = Some(Gesture::Drawing(to_world(p))),
+                    _ => {}
+                }
+            }
+        }
+        if resp.dragged() {
+            if let (Some(Gesture::Dragging(h)), Some(p)) = (self.gesture, resp.interact_pointer_pos()) {
+                self.session.drag(h, to_world(p), &world_box);
+            }
+            if let (Some(Gesture::Drawing(a)), Some(p)) = (self.gesture, resp.interact_pointer_pos()) {
+                let (sa, sb) = (m.to_screen(a), local(p));
+                painter.line_segment(
+                    [origin + egui::vec2(sa.x, sa.y), origin + egui::vec2(sb.x, sb.y)],
+                    egui::Stroke::new(2.0, egui::Color32::from_rgb(0xCC, 0x79, 0xA7)),
+                );
+            }
+        }
+        if resp.drag_stopped() {
+            match self.gesture.take() {
+                Some(Gesture::Dragging(_)) => self.session.end_drag(),
+                Some(Gesture::Drawing(a)) => {
+                    if let Some(p) = resp.interact_pointer_pos() {
+                        let b = to_world(p);
+                        if m.to_screen(a).distance(local(p)) > 4.0 {
+                            self.session.edit(|l| edit::add_segment(l, a, b));
+                        }
+                    }
+                }
+                None => {}
+            }
+        }
+        if resp.clicked() {
+            if let Some(p) = resp.interact_pointer_pos() {
+                let lp = local(p);
+                if self.session.predict {
+                    if let Some(code) = list.target_at(lp) {
+                        self.session.predict_click(code);
+                    }
+                } else {
+                    match self.session.tool {
+                        Tool::Delete => {
+                            if let Some(h) = near_handle(lp) {
+                                self.session.edit(|l| edit::delete(l, h));
+                            }
+                        }
+                        Tool::Add if m.area.contains(lp) => {
+                            let size = world_box.size().max_element();
+                            let w = to_world(p);
+                            self.session.edit(|l| edit::add_at(l, w, size));
+                        }
+                        _ if m.area.contains(lp) => {
+                            let w = to_world(p);
+                            self.session.edit(|l| edit::toggle_pixel(l, w));
+                        }
+                        _ => {}
+                    }
+                }
+            }
+        }
+        if resp.secondary_clicked() {
+            if let Some(h) = resp.interact_pointer_pos().and_then(|p| near_handle(local(p))) {
+                self.session.edit(|l| edit::delete(l, h));
+            }
+        }
+        self.last = Some((list, origin));
+    }
+
+    /// The frame last drawn on the canvas, and where (for tests).
+    pub fn last_frame(&self) -> Option<&(DisplayList, Pos2)> {
+        self.last.as_ref()
+    }
+}
+
+fn slug(s: &str) -> String {
+    let base = std::path::Path::new(s)
+        .file_stem()
+        .map(|x| x.to_string_lossy().into_owned())
+        .unwrap_or_else(|| s.to_string());
+    base.chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '_' })
+        .collect()
+}
+
+impl eframe::App for TreestepApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        self.keys(&ctx);
+        self.dropped_files(&ctx);
+        let dt = ctx.input(|i| i.stable_dt) as f64;
+        self.session.player.tick(dt.min(0.25));
+        if let Some(t) = self.session.player.until_next() {
+            ctx.request_repaint_after(std::time::Duration::from_secs_f64(t.max(0.005)));
+        }
+        egui::Panel::right("controls")
+            .resizable(true)
+            .default_size(250.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
+            });
+        egui::Panel::bottom("playback").show(ui, |ui| {
+            if let Some(e) = &self.session.error {
+                ui.colored_label(egui::Color32::from_rgb(0xD5, 0x5E, 0x00), format!("Error: {e}"));
+            }
+            self.controls(ui);
+        });
+        egui::CentralPanel::default().show(ui, |ui| self.canvas(ui));
+    }
+
+    fn on_exit(&mut self, _gl: Option<&eframe::glow::Context>) {
+        self.session.save_now();
+    }
+}
+
+/// Opens the window. Fails with a message (not a panic) when there is no
+/// display.
+pub fn run() -> Result<(), String> {
+    let no_display = std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none();
+    if no_display && cfg!(target_os = "linux") {
+        return Err(no_display_message());
+    }
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("treestep")
+            .with_inner_size([1400.0, 860.0])
+            .with_min_inner_size([800.0, 500.0]),
+        persist_window: true,
+        ..Default::default()
+    };
+    let autosave = state::autosave_path();
+    eframe::run_native(
+        "treestep",
+        options,
+        Box::new(move |_cc| Ok(Box::new(TreestepApp::new(autosave)))),
+    )
+    .map_err(|e| format!("{e}\n{}", no_display_message()))
+}
+
+fn no_display_message() -> String {
+    "treestep: no display to open the sandbox window on. To make slides without a window, run \
+     `treestep export LESSON --out DIR` (see `treestep export --help`)."
+        .to_string()
+}

@@ -1,0 +1,196 @@
+//! The sandbox, driven through AccessKit with egui_kittest (no GPU, no
+//! window): it opens on the default lesson, keys move the step, dragging the
+//! eye across a splitter changes the painter's order, a segment can be added
+//! and undone, and a bad file shows its error without losing anything.
+
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use treestep::app::TreestepApp;
+use treestep::bsp::FragId;
+use treestep::lesson::Scene;
+use treestep::run::Outcome;
+
+fn harness() -> Harness<'static, TreestepApp> {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1400.0, 860.0))
+        .build_eframe(|_cc| TreestepApp::new(None));
+    h.run();
+    h
+}
+
+fn order(app: &TreestepApp) -> Vec<String> {
+    let Outcome::Bsp { tree, order, .. } = &app.session.outcome else {
+        panic!("a BSP lesson")
+    };
+    order.iter().map(|&f: &FragId| tree.frag(f).name.clone()).collect()
+}
+
+/// Where a world point is on the screen, from the frame last drawn.
+fn screen(app: &TreestepApp, p: glam::DVec2) -> egui::Pos2 {
+    let (list, origin) = app.last_frame().expect("a frame was drawn");
+    let s = list.scene.expect("the scene has a map").to_screen(p);
+    *origin + egui::vec2(s.x, s.y)
+}
+
+fn drag(h: &mut Harness<'static, TreestepApp>, from: egui::Pos2, to: egui::Pos2) {
+    h.hover_at(from);
+    h.run();
+    h.drag_at(from);
+    h.run();
+    for k in 1..=8 {
+        let t = k as f32 / 8.0;
+        h.hover_at(from + (to - from) * t);
+        h.run();
+    }
+    h.drop_at(to);
+    h.run();
+}
+
+#[test]
+fn opens_on_the_default_lesson() {
+    let h = harness();
+    assert_eq!(h.state().session.source, treestep::lessons::DEFAULT);
+    h.get_by_label("BSP painter's order from an eye");
+    h.get_by_label("Play");
+    assert_eq!(h.state().session.player.frame(), 0);
+}
+
+#[test]
+fn keys_move_the_step() {
+    let mut h = harness();
+    h.key_press(egui::Key::ArrowRight);
+    h.run();
+    h.key_press(egui::Key::ArrowRight);
+    h.run();
+    assert_eq!(h.state().session.player.frame(), 2);
+    h.key_press(egui::Key::ArrowLeft);
+    h.run();
+    assert_eq!(h.state().session.player.frame(), 1);
+    h.key_press(egui::Key::Space);
+    h.run_steps(2);
+    assert!(h.state().session.player.is_playing());
+    h.key_press(egui::Key::Space);
+    h.run();
+    assert!(!h.state().session.player.is_playing());
+    h.key_press(egui::Key::End);
+    h.run();
+    let p = &h.state().session.player;
+    assert_eq!(p.frame() + 1, p.frames());
+    h.key_press(egui::Key::Home);
+    h.run();
+    assert_eq!(h.state().session.player.frame(), 0);
+    // Buttons do the same.
+    h.get_by_label("Forward >").click();
+    h.run();
+    assert_eq!(h.state().session.player.frame(), 1);
+}
+
+#[test]
+fn shortcuts_do_not_fire_while_typing() {
+    let mut h = harness();
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("File").type_text("x y");
+    h.run();
+    h.key_press(egui::Key::ArrowRight);
+    h.run();
+    assert_eq!(h.state().session.player.frame(), 0);
+    assert!(!h.state().session.player.is_playing());
+}
+
+#[test]
+fn dragging_the_eye_across_a_splitter_changes_the_order() {
+    let mut h = harness();
+    let before = order(h.state());
+    let Scene::Bsp(b) = &h.state().session.lesson.scene else {
+        panic!()
+    };
+    let eye = b.eye.0;
+    // The eye is below A's line (y = 5); take it above, to (6, 9).
+    assert!(eye.y < 5.0);
+    let from = screen(h.state(), eye);
+    let to = screen(h.state(), glam::DVec2::new(6.0, 9.0));
+    drag(&mut h, from, to);
+    let Scene::Bsp(b) = &h.state().session.lesson.scene else {
+        panic!()
+    };
+    assert!(b.eye.0.y > 5.0, "the eye moved: {:?}", b.eye.0);
+    let after = order(h.state());
+    assert_ne!(before, after, "the painter's order changes");
+    // One drag is one undo step.
+    h.get_by_label("Undo").click();
+    h.run();
+    assert_eq!(order(h.state()), before);
+}
+
+#[test]
+fn adding_a_segment_and_undoing_it() {
+    let mut h = harness();
+    let count = |h: &Harness<TreestepApp>| match &h.state().session.lesson.scene {
+        Scene::Bsp(b) => b.segments.0.len(),
+        _ => 0,
+    };
+    assert_eq!(count(&h), 7);
+    h.get_by_label("Add").click();
+    h.run();
+    let a = screen(h.state(), glam::DVec2::new(6.5, 1.5));
+    let b = screen(h.state(), glam::DVec2::new(8.5, 2.0));
+    drag(&mut h, a, b);
+    assert_eq!(count(&h), 8, "{:?}", h.state().session.error);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert_eq!(count(&h), 7);
+    h.get_by_label("Redo").click();
+    h.run();
+    assert_eq!(count(&h), 8);
+}
+
+#[test]
+fn a_bad_file_shows_its_error_and_keeps_the_scene() {
+    let dir = std::env::temp_dir().join(format!("treestep-app-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.json");
+    std::fs::write(
+        &bad,
+        "{\n  \"title\": \"x\",\n  \"kind\": \"bsp\",\n  \"segments\": [\n",
+    )
+    .unwrap();
+    let mut h = harness();
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("File").type_text(bad.to_str().unwrap());
+    h.run();
+    h.get_by_label("Open").click();
+    h.run();
+    let err = h.state().session.error.clone().expect("an error is shown");
+    assert!(err.contains("bad.json:"), "{err}");
+    h.get_by_label_contains("bad.json:");
+    assert_eq!(h.state().session.source, "bsp-painter", "the lesson is kept");
+}
+
+#[test]
+fn every_shipped_lesson_opens_from_the_list() {
+    let mut h = harness();
+    for (name, _) in treestep::lessons::BUILTIN {
+        h.get_by_label(name).click();
+        h.run();
+        assert_eq!(h.state().session.source, *name);
+        assert!(h.state().session.error.is_none());
+        assert!(h.state().last_frame().is_some());
+    }
+}
+
+#[test]
+fn predict_mode_scores_the_next_pop() {
+    let mut h = harness();
+    h.get_by_label("Predict mode").click();
+    h.run();
+    let (frame, want) = h.state().session.next_event().expect("a pop is ahead");
+    h.state_mut().session.predict_click(want);
+    assert_eq!(h.state().session.score.right, 1);
+    assert_eq!(h.state().session.player.frame(), frame);
+    let (_, want2) = h.state().session.next_event().unwrap();
+    h.state_mut().session.predict_click(want2 ^ 1);
+    assert_eq!(h.state().session.score.tried, 2);
+    assert_eq!(h.state().session.score.right, 1);
+}
