@@ -33,6 +33,9 @@ enum Command {
     },
     /// List the shipped lessons.
     Lessons,
+    /// Open the sandbox window on a lesson file or a shipped lesson (bare
+    /// `treestep` reopens the last session, or the default lesson).
+    Open { lesson: String },
     /// Draw every step as a slide: frame-0001.png onwards, index.json with
     /// the captions, and contact-sheet.png.
     Export {
@@ -62,7 +65,7 @@ const BAD_INPUT: u8 = 2;
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let Some(command) = cli.command else {
-        return match treestep::app::run() {
+        return match treestep::app::run(None) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
                 eprintln!("{e}");
@@ -81,6 +84,13 @@ fn main() -> ExitCode {
             theme,
             frames,
         } => export_lesson(&lesson, out, &format, size, &theme, frames.as_deref()),
+        Command::Open { lesson } => match treestep::app::run(Some(&lesson)) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(BAD_INPUT)
+            }
+        },
         Command::Lessons => {
             let mut out = std::io::stdout().lock();
             for (name, json) in lessons::BUILTIN {

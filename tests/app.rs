@@ -194,3 +194,56 @@ fn predict_mode_scores_the_next_pop() {
     assert_eq!(h.state().session.score.tried, 2);
     assert_eq!(h.state().session.score.right, 1);
 }
+
+#[test]
+fn jumping_to_the_traversal_skips_the_build() {
+    let mut h = harness();
+    h.get_by_label("Traversal").click();
+    h.run();
+    assert!(h.state().session.in_query());
+    let f = h.state().session.player.frame();
+    h.key_press(egui::Key::ArrowLeft);
+    h.run();
+    assert!(
+        !h.state().session.in_query(),
+        "the frame before is the end of the build"
+    );
+    assert_eq!(h.state().session.player.frame(), f - 1);
+}
+
+#[test]
+fn edits_are_autosaved_and_come_back() {
+    let dir = std::env::temp_dir().join(format!("treestep-autosave-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let path = dir.join("autosave.json");
+    let mut app = TreestepApp::new(Some(path.clone()));
+    app.session.open_builtin("quadtree-range");
+    assert!(app
+        .session
+        .edit(|l| treestep::app::edit::add_at(l, glam::DVec2::new(1.0, 1.0), 10.0)));
+    app.session.player.seek(5);
+    app.session.save_now();
+    let edited = app.session.lesson.clone();
+    drop(app);
+    let back = TreestepApp::new(Some(path.clone()));
+    assert_eq!(back.session.source, "quadtree-range");
+    assert_eq!(back.session.lesson, edited, "the edit survives a restart");
+    assert_eq!(back.session.player.frame(), 5);
+    // A damaged autosave falls back to the default lesson.
+    std::fs::write(&path, "{ not json").unwrap();
+    let fresh = TreestepApp::new(Some(path));
+    assert_eq!(fresh.session.source, treestep::lessons::DEFAULT);
+}
+
+#[test]
+fn without_a_display_the_app_points_to_export() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_treestep"))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("treestep export"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}

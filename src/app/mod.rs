@@ -165,6 +165,24 @@ impl TreestepApp {
                 s.player.faster();
             }
             ui.separator();
+            let (build, query) = s.frames().phase_lengths();
+            if build > 0 && query > 0 {
+                if ui
+                    .button("Build")
+                    .on_hover_text("Jump to the first build step")
+                    .clicked()
+                {
+                    s.player.seek(1);
+                }
+                if ui
+                    .button("Traversal")
+                    .on_hover_text("Jump to the first step of the query")
+                    .clicked()
+                {
+                    s.player.seek(build + 1);
+                }
+                ui.separator();
+            }
             let mut f = s.player.frame() + 1;
             let n = s.player.frames();
             let label = ui.label("Frame");
@@ -645,7 +663,16 @@ impl eframe::App for TreestepApp {
 
 /// Opens the window. Fails with a message (not a panic) when there is no
 /// display.
-pub fn run() -> Result<(), String> {
+/// With `lesson`, the window opens on it (a file or a shipped lesson's
+/// name); without, on the last session or the default lesson.
+pub fn run(lesson: Option<&str>) -> Result<(), String> {
+    let opened = match lesson {
+        Some(name) => {
+            let (l, o) = crate::lessons::open(Some(name))?;
+            Some((name.to_string(), l, o))
+        }
+        None => None,
+    };
     let no_display = std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none();
     if no_display && cfg!(target_os = "linux") {
         return Err(no_display_message());
@@ -662,7 +689,16 @@ pub fn run() -> Result<(), String> {
     eframe::run_native(
         "treestep",
         options,
-        Box::new(move |_cc| Ok(Box::new(TreestepApp::new(autosave)))),
+        Box::new(move |_cc| {
+            let mut app = TreestepApp::new(autosave.clone());
+            if let Some((name, l, o)) = opened {
+                app.session = Session::from_run(name, l, o);
+                if let Some(p) = autosave {
+                    app.session.autosave_to(p);
+                }
+            }
+            Ok(Box::new(app))
+        }),
     )
     .map_err(|e| format!("{e}\n{}", no_display_message()))
 }

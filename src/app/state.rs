@@ -65,6 +65,11 @@ impl Session {
         Ok(Session::with(name.to_string(), l, o))
     }
 
+    /// A session on a lesson already run.
+    pub fn from_run(source: String, lesson: Lesson, outcome: Outcome) -> Session {
+        Session::with(source, lesson, outcome)
+    }
+
     fn with(source: String, lesson: Lesson, outcome: Outcome) -> Session {
         let frames = Frames::new(&lesson, &outcome).len();
         Session {
