@@ -14,6 +14,7 @@ fn frames(c: &mut Criterion) {
         height: 720,
         theme: ThemeName::Light.theme(),
         hot: None,
+        split: Default::default(),
     };
     let n = Frames::new(&lesson, &outcome).len();
     let mut g = c.benchmark_group("frames_1280x720");
@@ -66,5 +67,51 @@ fn frames(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, frames);
+/// What one drag costs in the app on a large scene: the edit is validated,
+/// the scene rebuilt and re-traced, and the frame drawn (display list only;
+/// egui paints it).
+fn app_edit(c: &mut Criterion) {
+    use treestep::app::edit::Handle;
+    use treestep::geom::{Aabb, DVec2};
+    let mut r = treestep::rng::SplitMix64::new(11);
+    for n in [1000usize, 3000] {
+        let segs: Vec<String> = (0..n)
+            .map(|i| {
+                let (x, y) = (r.unit() * 1000.0, r.unit() * 1000.0);
+                let a = r.unit() * std::f64::consts::TAU;
+                format!(
+                    r#"{{"name": "S{i}", "a": [{x}, {y}], "b": [{}, {}]}}"#,
+                    x + 20.0 * a.cos(),
+                    y + 20.0 * a.sin()
+                )
+            })
+            .collect();
+        let json = format!(
+            r#"{{"title": "big", "kind": "bsp", "segments": [{}], "eye": [500, 500], "splitter": {{"rule": "random", "seed": 1}}}}"#,
+            segs.join(",")
+        );
+        let lesson = treestep::lesson::parse(&json, "big").unwrap();
+        let outcome = treestep::run::run(&lesson).unwrap();
+        let mut s = treestep::app::state::Session::from_run("big".into(), lesson, outcome);
+        let world = Aabb::new(DVec2::ZERO, DVec2::splat(1000.0));
+        s.player.last();
+        let style = Style {
+            width: 1000,
+            height: 700,
+            theme: ThemeName::Dark.theme(),
+            hot: None,
+            split: Default::default(),
+        };
+        let mut k = 0.0;
+        c.bench_function(&format!("app_edit/bsp_{n}/drag_eye_and_draw"), |b| {
+            b.iter(|| {
+                k += 1.0;
+                s.drag(Handle::Eye, DVec2::new(400.0 + k % 200.0, 500.0), &world);
+                s.frames().draw(&style).items.len()
+            })
+        });
+    }
+}
+
+criterion_group!(benches, frames, app_edit);
 criterion_main!(benches);

@@ -247,3 +247,17 @@ fn without_a_display_the_app_points_to_export() {
     assert!(err.contains("treestep export"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn the_panels_resize_by_dragging_their_gaps() {
+    let mut h = harness();
+    let before = h.state().split;
+    let (list, origin) = h.state().last_frame().unwrap().clone();
+    let (lay, s) = treestep::render::layout::Layout::with_split(list.width, list.height, before);
+    let gap = origin + egui::vec2((lay.scene.max.x + 6.0) * s, lay.scene.center().y * s);
+    drag(&mut h, gap, gap + egui::vec2(-120.0, 0.0));
+    let after = h.state().split;
+    assert!(after.scene < before.scene - 0.05, "{before:?} -> {after:?}");
+    // The scene was not edited by the drag.
+    assert!(!h.state().session.can_undo());
+}

@@ -9,7 +9,7 @@ use treestep::bsp::{BspTree, Order, SplitRule};
 use treestep::geom::{DVec2, Ray, Segment};
 use treestep::lesson::{self, Lesson};
 use treestep::render::display::{DisplayList, Item};
-use treestep::render::{skia, strip_angles, strip_owners, svg, text, Frames, Style, ThemeName};
+use treestep::render::{skia, strip_angles, strip_columns, strip_owners, svg, text, Frames, Style, ThemeName};
 use treestep::run::{self, Outcome};
 
 fn shipped() -> Vec<(String, Lesson, Outcome)> {
@@ -29,6 +29,7 @@ fn style(w: u32, h: u32, theme: ThemeName) -> Style {
         height: h,
         theme: theme.theme(),
         hot: None,
+        split: Default::default(),
     }
 }
 
@@ -358,4 +359,42 @@ fn the_overlap_check_catches_overlapping_texts() {
         }));
     }
     check_texts(&list, "two labels");
+}
+
+/// Whether the direction at angle `th` from `eye` passes through `s`
+/// (written independently of the library).
+fn sees(s: &Segment, eye: DVec2, th: f64) -> bool {
+    let (a, b) = (s.a - eye, s.b - eye);
+    let u = DVec2::new(th.cos(), th.sin());
+    let w = a.x * b.y - a.y * b.x;
+    w != 0.0 && (a.x * u.y - a.y * u.x) * w >= 0.0 && (u.x * b.y - u.y * b.x) * w >= 0.0
+}
+
+proptest! {
+    #![proptest_config(common::seeded(0x5_7220, 120))]
+
+    /// Testing only the columns near each fragment finds exactly what testing
+    /// every column finds, for any prefix of the painter's order.
+    #[test]
+    fn strip_columns_match_testing_every_column(raw in seg_strategy(), ex in -25..25i32, ey in -25..25i32, cut in 0usize..100) {
+        let segs: Vec<(String, Segment)> = raw
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| (s.0, s.1) != (s.2, s.3))
+            .map(|(i, s)| (format!("S{i}"), Segment::new(DVec2::new(s.0 as f64, s.1 as f64), DVec2::new(s.2 as f64, s.3 as f64))))
+            .collect();
+        let eye = DVec2::new(ex as f64 + 0.37, ey as f64 + 0.61);
+        let tree = BspTree::build(segs, SplitRule::First);
+        let order = tree.paint_order(eye, Order::BackToFront);
+        let painted = &order[..cut.min(order.len())];
+        let finals: Vec<Segment> = tree.final_fragments().map(|f| tree.frag(f).seg).collect();
+        let angles = strip_angles(&finals, eye, 300);
+        let got = strip_columns(&tree, eye, painted, &angles);
+        for (c, &th) in angles.iter().enumerate() {
+            let hits: Vec<u32> = painted.iter().filter(|f| sees(&tree.frag(**f).seg, eye, th)).map(|f| f.0).collect();
+            prop_assert_eq!(got.count[c] as usize, hits.len(), "column {}", c);
+            prop_assert_eq!(got.last[c].map(|f| f.0), hits.last().copied());
+            prop_assert_eq!(got.first[c].map(|f| f.0), hits.first().copied());
+        }
+    }
 }

@@ -46,6 +46,18 @@ pub struct TreestepApp {
     last: Option<(DisplayList, Pos2)>,
     export: Option<ExportRun>,
     pub status: Option<String>,
+    /// Where the canvas's panels divide; drag the gaps to change it.
+    pub split: crate::render::Split,
+    resizing: Option<Divider>,
+}
+
+/// A gap between canvas panels that can be dragged.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Divider {
+    /// Between the scene and the stack column.
+    Scene,
+    /// Between the tree and the pseudo-code.
+    Tree,
 }
 
 impl TreestepApp {
@@ -70,6 +82,8 @@ impl TreestepApp {
             last: None,
             export: None,
             status: None,
+            split: Default::default(),
+            resizing: None,
         }
     }
 
@@ -427,6 +441,7 @@ impl TreestepApp {
             height: 720,
             theme: self.theme(ctx).theme(),
             hot: None,
+            split: Default::default(),
         });
         let bytes = match format {
             Format::Png => skia::encode_png(&skia::render(&list)),
@@ -488,6 +503,7 @@ impl TreestepApp {
             height: h.round() as u32,
             theme: theme.theme(),
             hot: self.hot,
+            split: self.split,
         };
         let list = self.session.frames().draw(&style);
         crate::render::egui::paint(&painter, &list, origin);
@@ -532,6 +548,47 @@ impl TreestepApp {
             if hov.is_some() {
                 ui.ctx().set_cursor_icon(egui::CursorIcon::Grab);
             }
+        }
+        // The gaps between panels: drag them to resize.
+        let (lay, sc) = crate::render::layout::Layout::with_split(style.width, style.height, self.split);
+        let gap_x = (lay.scene.max.x + 6.0) * sc;
+        let gap_y = (lay.tree.max.y + 6.0) * sc;
+        let tree_x = (lay.tree.min.x * sc, lay.tree.max.x * sc);
+        let on_divider = |p: Pt| -> Option<Divider> {
+            if (p.x - gap_x).abs() <= 5.0 && p.y > lay.scene.min.y * sc && p.y < lay.scene.max.y * sc {
+                Some(Divider::Scene)
+            } else if (p.y - gap_y).abs() <= 5.0 && p.x > tree_x.0 && p.x < tree_x.1 {
+                Some(Divider::Tree)
+            } else {
+                None
+            }
+        };
+        match pointer.and_then(on_divider).or(self.resizing) {
+            Some(Divider::Scene) => ui.ctx().set_cursor_icon(egui::CursorIcon::ResizeHorizontal),
+            Some(Divider::Tree) => ui.ctx().set_cursor_icon(egui::CursorIcon::ResizeVertical),
+            None => {}
+        }
+        if resp.drag_started() {
+            let start = ui.input(|i| i.pointer.press_origin()).map(local);
+            self.resizing = start.and_then(on_divider);
+        }
+        if let Some(d) = self.resizing {
+            if let Some(p) = resp.interact_pointer_pos().map(local) {
+                match d {
+                    Divider::Scene => self.split.scene = p.x / sc / lay.width,
+                    Divider::Tree => {
+                        let top = lay.tree.min.y;
+                        let body = lay.code.max.y - top;
+                        self.split.tree = (p.y / sc - top) / body;
+                    }
+                }
+                self.split = self.split.clamped();
+            }
+            if resp.drag_stopped() {
+                self.resizing = None;
+            }
+            self.last = Some((list, origin));
+            return;
         }
         let Some(m) = list.scene else {
             self.last = Some((list, origin));
@@ -656,6 +713,13 @@ impl eframe::App for TreestepApp {
         egui::CentralPanel::default().show(ui, |ui| self.canvas(ui));
     }
 
+    /// The window's own settings (its size is kept by eframe itself).
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, "split", &self.split);
+        eframe::set_value(storage, "dark", &self.dark);
+        self.session.save_now();
+    }
+
     fn on_exit(&mut self, _gl: Option<&eframe::glow::Context>) {
         self.session.save_now();
     }
@@ -689,8 +753,12 @@ pub fn run(lesson: Option<&str>) -> Result<(), String> {
     eframe::run_native(
         "treestep",
         options,
-        Box::new(move |_cc| {
+        Box::new(move |cc| {
             let mut app = TreestepApp::new(autosave.clone());
+            if let Some(st) = cc.storage {
+                app.split = eframe::get_value(st, "split").unwrap_or_default();
+                app.dark = eframe::get_value(st, "dark").unwrap_or_default();
+            }
             if let Some((name, l, o)) = opened {
                 app.session = Session::from_run(name, l, o);
                 if let Some(p) = autosave {

@@ -258,7 +258,8 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
     c.list.scene = Some(view.map());
     let sp = |p: DVec2| view.to_screen(p);
 
-    let fitted = |id: NodeId| cx.built() || cx.build.output.contains(&id.0);
+    let fitted_at = cx.build.output_places();
+    let fitted = |id: NodeId| cx.built() || fitted_at.contains_key(&id.0);
     let step_node = cx.step.map(|s| match *s {
         AabbStep::Split { node, .. }
         | AabbStep::Fit { node, .. }

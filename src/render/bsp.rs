@@ -341,6 +341,68 @@ pub fn strip_angles(segments: &[Segment], eye: DVec2, columns: usize) -> Vec<f64
         .collect()
 }
 
+/// What the strip's columns hold once `painted` is painted: the last
+/// fragment painted in each, the first, and how many were.
+pub struct StripColumns {
+    pub last: Vec<Option<FragId>>,
+    pub first: Vec<Option<FragId>>,
+    pub count: Vec<u32>,
+}
+
+/// Paints `painted`, in order, onto the columns at `angles` (as made by
+/// [`strip_angles`]). Each fragment tests only the columns near its angular
+/// extent; the test itself is exact.
+pub fn strip_columns(tree: &BspTree, eye: DVec2, painted: &[FragId], angles: &[f64]) -> StripColumns {
+    let n = angles.len();
+    let mut out = StripColumns {
+        last: vec![None; n],
+        first: vec![None; n],
+        count: vec![0; n],
+    };
+    if n == 0 {
+        return out;
+    }
+    use std::f64::consts::TAU;
+    // angles[i] = start + span - (i + 0.5) / n * span
+    let span = if n > 1 {
+        (angles[0] - angles[n - 1]) * n as f64 / (n as f64 - 1.0)
+    } else {
+        TAU
+    };
+    let start = angles[n - 1] - 0.5 / n as f64 * span;
+    let column = |p: DVec2| {
+        let d = p - eye;
+        let phi = (d.y.atan2(d.x) - start).rem_euclid(TAU);
+        ((span - phi) / span * n as f64 - 0.5, phi)
+    };
+    for &f in painted {
+        let seg = tree.frag(f).seg;
+        let ((ca, pa), (cb, pb)) = (column(seg.a), column(seg.b));
+        let (lo, hi) = (ca.min(cb).floor() as i64 - 1, ca.max(cb).ceil() as i64 + 1);
+        let mut visit = |c: usize| {
+            let th = angles[c];
+            if covers(&seg, eye, DVec2::new(th.cos(), th.sin())) {
+                out.last[c] = Some(f);
+                out.first[c].get_or_insert(f);
+                out.count[c] += 1;
+            }
+        };
+        if (pa - pb).abs() <= std::f64::consts::PI {
+            for c in lo.max(0)..=hi.min(n as i64 - 1) {
+                visit(c as usize);
+            }
+        } else {
+            // The short arc crosses the strip's start: the columns outside.
+            for c in (0..=lo.min(n as i64 - 1) + 2).chain((hi - 2).max(0)..n as i64) {
+                if c >= 0 && (c as usize) < n {
+                    visit(c as usize);
+                }
+            }
+        }
+    }
+    out
+}
+
 /// Which painted fragment each column of the strip shows. Back to front,
 /// later fragments paint over earlier ones; front to back, a column once
 /// covered keeps its first fragment.
@@ -351,18 +413,12 @@ pub fn strip_owners(
     later_wins: bool,
     angles: &[f64],
 ) -> Vec<Option<FragId>> {
-    angles
-        .iter()
-        .map(|&th| {
-            let u = DVec2::new(th.cos(), th.sin());
-            let hit = |&f: &FragId| covers(&tree.frag(f).seg, eye, u);
-            if later_wins {
-                painted.iter().rev().copied().find(hit)
-            } else {
-                painted.iter().copied().find(hit)
-            }
-        })
-        .collect()
+    let c = strip_columns(tree, eye, painted, angles);
+    if later_wins {
+        c.last
+    } else {
+        c.first
+    }
 }
 
 fn seg_spots(a: Pt, b: Pt, m: Pt) -> Vec<(Pt, Anchor)> {
@@ -396,7 +452,8 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, tree: &BspTree, cx: &StepC
 
     // Which nodes exist, and which fragments, in this frame.
     let built = cx.built();
-    let node_made = |id: NodeId| built || cx.build.output.contains(&tree.splitter(id).0);
+    let made = cx.build.output_places();
+    let node_made = |id: NodeId| built || made.contains_key(&tree.splitter(id).0);
     let mut live: Vec<FragId> = if built {
         tree.final_fragments().collect()
     } else {
@@ -467,6 +524,11 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, tree: &BspTree, cx: &StepC
     } else {
         Vec::new()
     };
+    let painted_at = if cx.phase == Phase::Query {
+        cx.query.output_places()
+    } else {
+        Default::default()
+    };
     let cur_frag = cx.step.and_then(|s| match *s {
         BspStep::Classify { frag, .. } | BspStep::Cut { frag, .. } | BspStep::Candidate { frag, .. } => Some(frag),
         BspStep::Emit { frag, .. } => Some(frag),
@@ -477,7 +539,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, tree: &BspTree, cx: &StepC
     for &f in &live {
         let fr = tree.frag(f);
         let (a, bb) = (sp(fr.seg.a), sp(fr.seg.b));
-        let num = painted.iter().position(|&p| p == f);
+        let num = painted_at.get(&f.0).copied();
         let is_cur = cur_frag == Some(f) || hot == Some(f.0);
         if is_cur {
             c.line(a, bb, Stroke::new(th.current.alpha(110), 9.0));
@@ -523,8 +585,10 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, tree: &BspTree, cx: &StepC
     c.reserve(Rect::from_min_max(e - Pt::splat(9.0), e + Pt::splat(9.0)));
     // Labels: the current fragment first, then the painted, then the rest.
     c.label(&Canvas::spots_around(e, 12.0), "eye", 13.0, th.ray, &view_r);
-    labels.sort_by_key(|(f, _)| (cur_frag != Some(*f), !painted.contains(f), f.0));
-    for (f, s) in &labels {
+    labels.sort_by_key(|(f, _)| (cur_frag != Some(*f), !painted_at.contains_key(&f.0), f.0));
+    // A view holds a few hundred labels at most: trying thousands more only
+    // costs time, so the current, the painted and the first others go first.
+    for (f, s) in labels.iter().take(400) {
         let fr = tree.frag(*f);
         let m = text::measure(Font::Sans, 13.0, s);
         let spots = seg_spots(sp(fr.seg.a), sp(fr.seg.b), m);
@@ -581,7 +645,8 @@ fn draw_strip(
     let segs: Vec<Segment> = live.iter().map(|&f| tree.frag(f).seg).collect();
     let angles = strip_angles(&segs, eye, cols);
     let later_wins = order == Order::BackToFront;
-    let owners = strip_owners(tree, eye, painted, later_wins, &angles);
+    let columns = strip_columns(tree, eye, painted, &angles);
+    let owners = if later_wins { &columns.last } else { &columns.first };
     // Overdraw: columns that more than one painted fragment covers.
     let mut i = 0;
     while i < cols {
@@ -611,9 +676,7 @@ fn draw_strip(
     }
     // Under the bar: where paint went over paint.
     let mut over = 0;
-    for (k, &th_) in angles.iter().enumerate() {
-        let u = DVec2::new(th_.cos(), th_.sin());
-        let n = painted.iter().filter(|&&f| covers(&tree.frag(f).seg, eye, u)).count();
+    for (k, &n) in columns.count.iter().enumerate() {
         if n > 1 {
             over += 1;
             let x = bar.min.x + k as f32 + 0.5;
@@ -676,13 +739,15 @@ fn draw_tree(
             }
         })
         .collect();
+    let pending = cx.query.pending();
+    let saved_at = cx.query.output_places();
     let looks: Vec<Look> = (0..tree.nodes.len())
         .map(|i| {
             let id = NodeId(i as u32);
             let code = tree.splitter(id).0;
             let q = cx.query;
-            let on_stack = q.stack.contains(&code);
-            let saved = q.output.contains(&code);
+            let on_stack = pending.contains(&code);
+            let saved = saved_at.contains_key(&code);
             let (fill, ring, marker) = if saved {
                 (
                     th.tint(th.hit, 0.55),

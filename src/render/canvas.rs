@@ -20,12 +20,46 @@ pub enum Marker {
     Diamond,
 }
 
+/// The boxes of the texts placed so far, bucketed on a coarse grid so that a
+/// frame with thousands of labels places each in constant time.
+#[derive(Default)]
+struct Placed {
+    boxes: Vec<Rect>,
+    buckets: std::collections::HashMap<(i32, i32), Vec<u32>>,
+}
+
+const BUCKET: f32 = 48.0;
+
+impl Placed {
+    fn cells(r: &Rect) -> impl Iterator<Item = (i32, i32)> {
+        let (x0, y0) = ((r.min.x / BUCKET).floor() as i32, (r.min.y / BUCKET).floor() as i32);
+        let (x1, y1) = ((r.max.x / BUCKET).floor() as i32, (r.max.y / BUCKET).floor() as i32);
+        (x0..=x1).flat_map(move |x| (y0..=y1).map(move |y| (x, y)))
+    }
+
+    fn push(&mut self, r: Rect) {
+        let i = self.boxes.len() as u32;
+        self.boxes.push(r);
+        for c in Self::cells(&r) {
+            self.buckets.entry(c).or_default().push(i);
+        }
+    }
+
+    fn is_free(&self, r: &Rect) -> bool {
+        Self::cells(r).all(|c| {
+            self.buckets
+                .get(&c)
+                .is_none_or(|v| v.iter().all(|&i| !self.boxes[i as usize].overlaps(r)))
+        })
+    }
+}
+
 /// A display list being drawn, with the theme and the boxes of the texts
 /// placed so far.
 pub struct Canvas<'t> {
     pub list: DisplayList,
     pub theme: &'t Theme,
-    placed: Vec<Rect>,
+    placed: Placed,
 }
 
 impl<'t> Canvas<'t> {
@@ -33,7 +67,7 @@ impl<'t> Canvas<'t> {
         Canvas {
             list: DisplayList::new(width, height, theme.background),
             theme,
-            placed: Vec::new(),
+            placed: Placed::default(),
         }
     }
 
@@ -98,7 +132,7 @@ impl<'t> Canvas<'t> {
 
     /// Whether a box is free of every text placed so far.
     pub fn is_free(&self, r: &Rect) -> bool {
-        !self.placed.iter().any(|p| p.overlaps(r))
+        self.placed.is_free(r)
     }
 
     /// Reserves a box so that no label is placed over it.
@@ -123,6 +157,19 @@ impl<'t> Canvas<'t> {
         r
     }
 
+    /// As [`Canvas::text`], recording `keep_off` instead of the text's box.
+    fn text_reserving(&mut self, pos: Pt, s: &str, size: f32, anchor: Anchor, color: Rgba, keep_off: Rect) {
+        self.placed.push(keep_off);
+        self.list.push(Item::Text(Text {
+            pos,
+            text: s.to_string(),
+            size,
+            anchor,
+            font: Font::Sans,
+            color,
+        }));
+    }
+
     /// A label at the first of `spots` where it fits inside `within` and
     /// overlaps no text placed so far, on a backing that keeps it readable
     /// over lines. Returns where it went, or `None` if it fits nowhere.
@@ -134,9 +181,7 @@ impl<'t> Canvas<'t> {
             let padded = r.inset(-1.5);
             if within.encloses(&padded) && self.is_free(&padded) {
                 self.rect(padded, Some(self.theme.background.alpha(215)), None);
-                self.text(pos, s, size, anchor, Font::Sans, color);
-                self.placed.pop();
-                self.placed.push(padded);
+                self.text_reserving(pos, s, size, anchor, color, padded);
                 return Some(r);
             }
         }

@@ -141,6 +141,35 @@ pub struct Style {
     pub theme: Theme,
     /// A hovered item (a replay code) to highlight everywhere it appears.
     pub hot: Option<u32>,
+    /// Where the panels divide.
+    pub split: Split,
+}
+
+/// The panel divisions, as fractions: the scene's share of the width, and
+/// the tree's share of the height beside it.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Split {
+    pub scene: f32,
+    pub tree: f32,
+}
+
+impl Default for Split {
+    fn default() -> Self {
+        Split {
+            scene: 0.49,
+            tree: 0.47,
+        }
+    }
+}
+
+impl Split {
+    /// Kept within bounds that leave every panel usable.
+    pub fn clamped(self) -> Split {
+        Split {
+            scene: self.scene.clamp(0.3, 0.62),
+            tree: self.tree.clamp(0.2, 0.8),
+        }
+    }
 }
 
 /// What every drawer hands to the shared panels.
@@ -279,7 +308,7 @@ impl<'a> Frames<'a> {
 
     /// Draws the frame shown now.
     pub fn draw(&self, style: &Style) -> DisplayList {
-        let (lay, s) = Layout::new(style.width, style.height);
+        let (lay, s) = Layout::with_split(style.width, style.height, style.split);
         let mut c = Canvas::new(lay.width.ceil() as u32, lay.height.ceil() as u32, &style.theme);
         let caption = self.caption();
         let phase = match self.phase() {

@@ -32,6 +32,12 @@ impl Layout {
     /// The layout for a frame of `w × h` pixels, and the scale from logical
     /// pixels to real ones.
     pub fn new(w: u32, h: u32) -> (Layout, f32) {
+        Self::with_split(w, h, super::frame::Split::default())
+    }
+
+    /// As [`Layout::new`], with the panels divided where `split` says.
+    pub fn with_split(w: u32, h: u32, split: super::frame::Split) -> (Layout, f32) {
+        let split = split.clamped();
         let s = (w as f32 / BASE.0).min(h as f32 / BASE.1);
         let (lw, lh) = (w as f32 / s, h as f32 / s);
         let header = Rect::new(M, M, lw - 2.0 * M, 30.0);
@@ -39,7 +45,7 @@ impl Layout {
         let top = header.max.y + 8.0;
         let bottom = caption.min.y - GAP;
         let body_h = bottom - top;
-        let scene_w = (lw * 0.49).round();
+        let scene_w = (lw * split.scene).round();
         let scene = Rect::new(M, top, scene_w, body_h);
         let mid_x = scene.max.x + GAP;
         let mid_w = 150.0;
@@ -48,7 +54,7 @@ impl Layout {
         let output = Rect::new(mid_x, top + stack_h + GAP / 2.0, mid_w, body_h - stack_h - GAP / 2.0);
         let right_x = mid_x + mid_w + GAP;
         let right_w = lw - M - right_x;
-        let tree_h = (body_h * 0.47).round();
+        let tree_h = (body_h * split.tree).round();
         let tree = Rect::new(right_x, top, right_w, tree_h - GAP / 2.0);
         let code = Rect::new(right_x, top + tree_h + GAP / 2.0, right_w, body_h - tree_h - GAP / 2.0);
         (

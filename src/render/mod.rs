@@ -18,7 +18,7 @@ pub mod text;
 pub mod theme;
 pub mod tree;
 
-pub use bsp::{strip_angles, strip_owners};
+pub use bsp::{strip_angles, strip_columns, strip_owners, StripColumns};
 pub use display::DisplayList;
-pub use frame::{Frames, Phase, Style};
+pub use frame::{Frames, Phase, Split, Style};
 pub use theme::{Theme, ThemeName};

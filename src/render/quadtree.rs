@@ -207,6 +207,9 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
             _ => None,
         })
         .collect();
+    let opened_set: std::collections::HashSet<u32> = opened.iter().copied().collect();
+    let pending = cx.query.pending();
+    let leaves_made = cx.build.output_places();
     // Cells: shaded by the query's marks.
     for (i, n) in tree.nodes.iter().enumerate() {
         if !exists[i] {
@@ -218,7 +221,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
         let fill = match q.mark(code) {
             Mark::Hit | Mark::Visited => Some(th.tint(th.front, 0.28)),
             Mark::Miss => Some(th.tint(th.miss, 0.12)),
-            _ if opened.contains(&code) => Some(th.tint(th.front, 0.28)),
+            _ if opened_set.contains(&code) => Some(th.tint(th.front, 0.28)),
             _ => None,
         };
         // Shade leaves (and skipped cells); a split cell is seen through its leaves.
@@ -232,7 +235,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
             let r = view.rect(&n.bounds);
             let st = if cx.query.mark(i as u32) == Mark::Miss {
                 Stroke::new(th.miss, 1.2).dashed(Dash::Dashed)
-            } else if cx.query.queue.iter().any(|&(c, _)| c == i as u32) || cx.query.stack.contains(&(i as u32)) {
+            } else if pending.contains(&(i as u32)) {
                 Stroke::new(th.active, 2.0).dashed(Dash::Dashed)
             } else {
                 Stroke::new(th.muted, 1.0)
@@ -302,6 +305,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
         } => Some(pt),
         _ => None,
     });
+    let found_set: std::collections::HashSet<u32> = found.iter().copied().collect();
     let mut order: Vec<usize> = (0..tree.points.len()).collect();
     order.sort_by_key(|&i| (step_item != Some(i as u32 | POINT_ITEM), i));
     for &i in &order {
@@ -311,7 +315,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
         if is_cur {
             c.circle(q, 8.0, None, Some(Stroke::new(th.current, 2.5)));
         }
-        if found.contains(&(i as u32)) || nearest == Some(i as u32) {
+        if found_set.contains(&(i as u32)) || nearest == Some(i as u32) {
             c.marker(Marker::Dot, q, 5.0, th.done);
         } else if cx.query.mark(code) == Mark::Miss {
             c.marker(Marker::Cross, q, 4.5, th.miss);
@@ -370,10 +374,8 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
                     Stroke::new(th.miss, 2.0).dashed(Dash::Dashed),
                     Some((Marker::Cross, th.miss)),
                 ),
-                _ if q.stack.contains(&code) || q.queue.iter().any(|&(c, _)| c == code) => {
-                    (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None)
-                }
-                _ if cx.phase != Phase::Query && cx.build.output.contains(&code) => {
+                _ if pending.contains(&code) => (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None),
+                _ if cx.phase != Phase::Query && leaves_made.contains_key(&code) => {
                     (th.tint(th.ink, 0.2), Stroke::new(th.ink, 1.4), None)
                 }
                 _ => (th.background, Stroke::new(th.ink, 1.4), None),

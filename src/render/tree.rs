@@ -153,7 +153,10 @@ pub fn draw(c: &mut Canvas, area: Rect, nodes: &[TreeNode], root: Option<usize>,
     let mut order: Vec<usize> = (0..nodes.len()).filter(|&i| looks[i].visible).collect();
     order.sort_by_key(|&i| (!looks[i].current, pos[i].1, (pos[i].0 * 2.0) as i64));
     let size = if rad >= 7.0 { 12.0 } else { 10.5 };
-    for i in order {
+    // Nodes packed closer than a short label can only be labelled here and
+    // there: try the current node and a few hundred others.
+    let budget = if dx < 8.0 { 1 } else { 300 };
+    for i in order.into_iter().take(budget) {
         let p = at(i);
         let d = rad + 2.5;
         let spots = [

@@ -69,6 +69,25 @@ pub struct FrameState {
 }
 
 impl FrameState {
+    /// Each output item's place in the output (the first, if repeated), for
+    /// drawing a frame without a search per item.
+    pub fn output_places(&self) -> HashMap<u32, usize> {
+        let mut m = HashMap::with_capacity(self.output.len());
+        for (i, &it) in self.output.iter().enumerate() {
+            m.entry(it).or_insert(i);
+        }
+        m
+    }
+
+    /// The items on the stack or in the queue.
+    pub fn pending(&self) -> std::collections::HashSet<u32> {
+        self.stack
+            .iter()
+            .copied()
+            .chain(self.queue.iter().map(|q| q.0))
+            .collect()
+    }
+
     pub fn mark(&self, item: u32) -> Mark {
         self.marks.get(&item).copied().unwrap_or_default()
     }
