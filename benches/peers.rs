@@ -163,6 +163,18 @@ fn quadtree(c: &mut Criterion) {
     let mut range = c.benchmark_group("quadtree_range");
     range.sample_size(10);
     range.bench_function(BenchmarkId::new("treestep", n), |b| {
+        let (mut stack, mut found) = (Vec::new(), Vec::new());
+        b.iter(|| {
+            rects
+                .iter()
+                .map(|q| {
+                    qt.locate_in_rect_into(q, &mut found, &mut stack, &mut NoTrace);
+                    found.len()
+                })
+                .sum::<usize>()
+        })
+    });
+    range.bench_function(BenchmarkId::new("treestep_sorted", n), |b| {
         let mut stack = Vec::new();
         b.iter(|| {
             rects

@@ -159,6 +159,7 @@ impl BspTree {
             for &f in std::iter::once(&splitter).chain(&on) {
                 tree.frags[f.0 as usize].node = Some(id);
             }
+            tree.node_lines.push(tree.frags[splitter.0 as usize].line);
             tree.nodes.push(Node {
                 frags_start,
                 frags_len: 1 + on.len() as u32,

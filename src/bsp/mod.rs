@@ -65,6 +65,9 @@ pub struct BspTree {
     pub frags: Vec<Fragment>,
     pub nodes: Vec<Node>,
     node_frags: Vec<FragId>,
+    /// Each node's splitting line, beside the nodes, so that a traversal
+    /// reads 32 bytes per node and not a whole fragment.
+    node_lines: Vec<Segment>,
     pub root: Option<NodeId>,
 }
 
@@ -89,8 +92,9 @@ impl BspTree {
     }
 
     /// The splitting line of a node.
+    #[inline]
     pub fn line(&self, id: NodeId) -> Segment {
-        self.frag(self.splitter(id)).line
+        self.node_lines[id.0 as usize]
     }
 
     /// The node's name: its splitter's name.

@@ -49,23 +49,25 @@ impl BspTree {
                 let line = self.line(id);
                 let value = orient(line.a, line.b, eye);
                 let eye_front = value >= 0.0;
-                let splitter = self.splitter(id);
-                t.step(BspStep::Side {
-                    node: splitter,
-                    side: if eye_front { EyeSide::Front } else { EyeSide::Back },
-                    value,
-                });
+                if T::ENABLED {
+                    let splitter = self.splitter(id);
+                    t.step(BspStep::Side {
+                        node: splitter,
+                        side: if eye_front { EyeSide::Front } else { EyeSide::Back },
+                        value,
+                    });
+                    t.step(BspStep::Push { node: splitter });
+                }
                 stack.push((id, eye_front));
-                t.step(BspStep::Push { node: splitter });
                 // Back to front: go first to the side the eye is not on.
                 cur = if eye_front == far_first { node.back } else { node.front };
             }
             let Some((id, eye_front)) = stack.pop() else {
                 break;
             };
-            let splitter = self.splitter(id);
-            t.step(BspStep::Pop { node: splitter });
             let frags = self.node_frags(id);
+            let splitter = frags[0];
+            t.step(BspStep::Pop { node: splitter });
             let mut emit = |f: FragId| {
                 out.push(f);
                 t.step(BspStep::Emit {

@@ -13,6 +13,12 @@ impl BspTree {
         for (i, node) in self.nodes.iter().enumerate() {
             let id = NodeId(i as u32);
             let line = self.line(id);
+            if line != self.frag(self.splitter(id)).line {
+                return Err(format!(
+                    "node {} keeps a line that is not its splitter's",
+                    self.node_name(id)
+                ));
+            }
             for &f in self.node_frags(id) {
                 held[f.0 as usize] += 1;
                 let s = self.frag(f).seg;

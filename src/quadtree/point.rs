@@ -43,6 +43,9 @@ pub struct PointQuadtree {
     pub points: Vec<DVec2>,
     /// Point indices grouped by node.
     order: Vec<u32>,
+    /// The points in `order`'s order: a leaf's points lie side by side, so a
+    /// query scans them without jumping about.
+    packed: Vec<DVec2>,
     pub capacity: usize,
     pub max_depth: u8,
 }
@@ -89,6 +92,7 @@ impl PointQuadtree {
             }],
             points,
             order: (0..n).collect(),
+            packed: Vec::new(),
             capacity: capacity.max(1),
             max_depth,
         };
@@ -143,7 +147,19 @@ impl PointQuadtree {
             }
             work.extend((0..4).rev().map(|q| NodeId(first + q)));
         }
+        tree.packed = tree.order.iter().map(|&p| tree.points[p as usize]).collect();
         tree
+    }
+
+    /// A node's points as (index, position), side by side in memory.
+    #[inline]
+    pub fn points_at(&self, id: NodeId) -> impl Iterator<Item = (u32, DVec2)> + '_ {
+        let n = self.node(id);
+        let r = n.points_start as usize..(n.points_start + n.points_len) as usize;
+        self.order[r.clone()]
+            .iter()
+            .copied()
+            .zip(self.packed[r].iter().copied())
     }
 
     pub fn node(&self, id: NodeId) -> &QuadNode {
@@ -164,6 +180,15 @@ impl PointQuadtree {
     /// cell, leaves are small enough or at the maximum depth, and split cells
     /// needed splitting.
     pub fn validate(&self) -> Result<(), String> {
+        if self.packed.len() != self.order.len()
+            || self
+                .order
+                .iter()
+                .zip(&self.packed)
+                .any(|(&p, &at)| self.points[p as usize] != at)
+        {
+            return Err("the packed points do not match the points in order".into());
+        }
         let mut seen = vec![false; self.points.len()];
         for (i, n) in self.nodes.iter().enumerate() {
             let id = NodeId(i as u32);

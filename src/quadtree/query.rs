@@ -67,6 +67,22 @@ impl PointQuadtree {
         t: &mut T,
     ) -> Vec<u32> {
         let mut found = Vec::new();
+        self.locate_in_rect_into(rect, &mut found, stack, t);
+        found.sort_unstable();
+        found
+    }
+
+    /// The range query into `found`, in the order the search meets the
+    /// points (what [`Self::locate_in_rect_with`] sorts). `found` and
+    /// `stack` are reusable across calls.
+    pub fn locate_in_rect_into<T: Tracer<QuadStep>>(
+        &self,
+        rect: &Aabb,
+        found: &mut Vec<u32>,
+        stack: &mut Vec<NodeId>,
+        t: &mut T,
+    ) {
+        found.clear();
         stack.clear();
         if !self.points.is_empty() {
             stack.push(self.root());
@@ -82,8 +98,8 @@ impl PointQuadtree {
             }
             match node.children() {
                 None => {
-                    for &p in self.points_in(id) {
-                        let inside = rect.contains(self.points[p as usize]);
+                    for (p, at) in self.points_at(id) {
+                        let inside = rect.contains(at);
                         t.step(QuadStep::TestPoint { point: p, inside });
                         if inside {
                             found.push(p);
@@ -100,8 +116,6 @@ impl PointQuadtree {
                 }
             }
         }
-        found.sort_unstable();
-        found
     }
 
     /// The nearest point to `q` and its distance; on a tie, the earliest point.
@@ -143,8 +157,8 @@ impl PointQuadtree {
                 QuadItem::Point(p) => return Some((p, e.dist2.sqrt())),
                 QuadItem::Node(id) => match self.node(id).children() {
                     None => {
-                        for &p in self.points_in(id) {
-                            push(heap, self.points[p as usize].distance_squared(q), QuadItem::Point(p), t);
+                        for (p, at) in self.points_at(id) {
+                            push(heap, at.distance_squared(q), QuadItem::Point(p), t);
                         }
                     }
                     Some(kids) => {
