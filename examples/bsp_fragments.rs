@@ -44,7 +44,9 @@ fn main() {
             least
         );
     }
+    let (aabb, bsp) = trace_overhead_steps();
     println!();
+    println!("steps recorded by trace_overhead: aabb_ray {aabb}, bsp_painter {bsp}");
     println!(
         "bytes per recorded step: BspStep {}, AabbStep {}, QuadStep {}, GridStep {}",
         std::mem::size_of::<treestep::bsp::BspStep>(),
@@ -52,4 +54,50 @@ fn main() {
         std::mem::size_of::<treestep::quadtree::QuadStep>(),
         std::mem::size_of::<treestep::grid::GridStep>()
     );
+}
+
+/// The number of steps the `trace_overhead` benchmarks record, to turn their
+/// times into a cost per step.
+fn trace_overhead_steps() -> (usize, usize) {
+    use treestep::trace::Recorder;
+    let tree = BspTree::build(segments(1000, 6), SplitRule::Random { seed: 7 });
+    let mut r = SplitMix64::new(8);
+    let eyes: Vec<DVec2> = (0..100)
+        .map(|_| DVec2::new(r.unit() * 1000.0, r.unit() * 1000.0))
+        .collect();
+    let mut rec = Recorder::new();
+    let (mut out, mut stack) = (Vec::new(), Vec::new());
+    for &e in &eyes {
+        tree.paint_order_into(e, treestep::bsp::Order::BackToFront, &mut out, &mut stack, &mut rec);
+    }
+    let bsp = rec.steps.len();
+    // The AABB scene of the benchmark: 10,000 boxes, 1,000 rays.
+    let mut r = SplitMix64::new(1);
+    let descs: Vec<treestep::aabb::ShapeDesc> = (0..10_000)
+        .map(|i| {
+            let size = DVec2::new(1.0 + 9.0 * r.unit(), 1.0 + 9.0 * r.unit());
+            let min = DVec2::new(r.unit() * (1000.0 - size.x), r.unit() * (1000.0 - size.y));
+            let b = treestep::geom::Aabb::new(min, min + size);
+            treestep::aabb::ShapeDesc {
+                name: format!("b{i}"),
+                polygon: b.corners().to_vec(),
+                xf: treestep::geom::DAffine2::IDENTITY,
+            }
+        })
+        .collect();
+    let tree = treestep::aabb::AabbTree::build_median(
+        &descs,
+        treestep::aabb::SplitAxis::LongestAxis,
+        treestep::aabb::BoxMethod::Refit,
+    );
+    let mut r = SplitMix64::new(2);
+    let mut rec = Recorder::new();
+    let mut st = Vec::new();
+    for _ in 0..1000 {
+        let o = DVec2::new(r.unit() * 1000.0, r.unit() * 1000.0);
+        let a = r.unit() * std::f64::consts::TAU;
+        let ray = treestep::geom::Ray::new(o, DVec2::new(a.cos(), a.sin()));
+        tree.cast_ray_with(&ray, &mut st, &mut rec);
+    }
+    (rec.steps.len(), bsp)
 }
