@@ -398,3 +398,60 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn a_hovered_node_is_highlighted_in_the_tree_and_the_stack() {
+    let (_, l, o) = shipped().into_iter().find(|(n, _, _)| n == "bsp-painter").unwrap();
+    let mut f = Frames::new(&l, &o);
+    // The first frame of the traversal with two nodes on the stack.
+    let (build, query) = f.phase_lengths();
+    let mut found = None;
+    for i in build + 1..=build + query {
+        f.seek(i);
+        let list = f.draw(&style(1280, 720, ThemeName::Light));
+        let (lay, _) = treestep::render::layout::Layout::new(1280, 720);
+        let second_row = treestep::render::display::Pt::new(lay.stack.center().x, lay.stack.min.y + 62.0);
+        if let Some(code) = list.target_at(second_row) {
+            found = Some((i, code));
+            break;
+        }
+    }
+    let (i, code) = found.expect("some frame has a stack");
+    f.seek(i);
+    let plain = f.draw(&style(1280, 720, ThemeName::Light));
+    let mut hot_style = style(1280, 720, ThemeName::Light);
+    hot_style.hot = Some(code);
+    let hot = f.draw(&hot_style);
+    assert_ne!(plain, hot, "hovering changes the picture");
+    // Every place the node stands (tree disc, stack row) is a target with its code.
+    let places = hot.targets.iter().filter(|(_, c)| *c == code).count();
+    assert!(
+        places >= 3,
+        "the node is in the scene, the tree and the stack: {places}"
+    );
+    let highlight = theme_current();
+    let rings = hot
+        .items
+        .iter()
+        .filter(|it| match it {
+            Item::Rect { stroke: Some(s), .. } | Item::Circle { stroke: Some(s), .. } => s.color == highlight,
+            _ => false,
+        })
+        .count();
+    let rings_plain = plain
+        .items
+        .iter()
+        .filter(|it| match it {
+            Item::Rect { stroke: Some(s), .. } | Item::Circle { stroke: Some(s), .. } => s.color == highlight,
+            _ => false,
+        })
+        .count();
+    assert!(
+        rings >= rings_plain + 2,
+        "highlighted in the tree and the stack: {rings_plain} -> {rings}"
+    );
+}
+
+fn theme_current() -> treestep::render::display::Rgba {
+    ThemeName::Light.theme().current
+}

@@ -612,7 +612,11 @@ fn draw_lists(c: &mut Canvas, lay: &Layout, tree: &AabbTree, cx: &StepCtx<AabbSt
             .stack
             .iter()
             .rev()
-            .map(|&i| Entry { name: n(i), key: None })
+            .map(|&i| Entry {
+                name: n(i),
+                key: None,
+                code: Some(i),
+            })
             .collect();
         let title = if brute { "Stack (not used)" } else { "Stack (top first)" };
         layout::stack(c, lay.stack, title, "top", &entries);
@@ -644,6 +648,7 @@ fn draw_lists(c: &mut Canvas, lay: &Layout, tree: &AabbTree, cx: &StepCtx<AabbSt
                 } => Some(Entry {
                     name: n(node.0),
                     key: Some((transformed_area - refit_area).max(0.0)),
+                    code: Some(node.0),
                 }),
                 _ => None,
             })

@@ -788,7 +788,11 @@ fn draw_lists(c: &mut Canvas, lay: &Layout, l: &Lesson, tree: &BspTree, cx: &Ste
             .stack
             .iter()
             .rev()
-            .map(|&f| Entry { name: n(f), key: None })
+            .map(|&f| Entry {
+                name: n(f),
+                key: None,
+                code: Some(f),
+            })
             .collect();
         layout::stack(c, lay.stack, "Stack (top first)", "top", &entries);
         let out: Vec<String> = cx.query.output.iter().map(|&f| n(f)).collect();
@@ -796,11 +800,12 @@ fn draw_lists(c: &mut Canvas, lay: &Layout, l: &Lesson, tree: &BspTree, cx: &Ste
             Order::BackToFront => "Painted, back to front",
             Order::FrontToBack => "Visited, front to back",
         };
-        layout::output(
+        layout::output_coded(
             c,
             lay.output,
             title,
             &out,
+            &cx.query.output,
             matches!(cx.step, Some(BspStep::Emit { .. })),
         );
     } else {
@@ -828,11 +833,13 @@ fn draw_lists(c: &mut Canvas, lay: &Layout, l: &Lesson, tree: &BspTree, cx: &Ste
                         entries.push(Entry {
                             name: format!("{}  {w}", n(frag.0)),
                             key: None,
+                            code: None,
                         });
                     }
                     BspStep::Cut { front, back, .. } => entries.push(Entry {
                         name: format!("→ {}, {}", n(front.0), n(back.0)),
                         key: None,
+                        code: None,
                     }),
                     _ => {}
                 }

@@ -59,6 +59,8 @@ impl Placed {
 pub struct Canvas<'t> {
     pub list: DisplayList,
     pub theme: &'t Theme,
+    /// The hovered item, highlighted wherever it appears.
+    pub hot: Option<u32>,
     placed: Placed,
 }
 
@@ -67,6 +69,7 @@ impl<'t> Canvas<'t> {
         Canvas {
             list: DisplayList::new(width, height, theme.background),
             theme,
+            hot: None,
             placed: Placed::default(),
         }
     }

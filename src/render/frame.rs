@@ -310,6 +310,7 @@ impl<'a> Frames<'a> {
     pub fn draw(&self, style: &Style) -> DisplayList {
         let (lay, s) = Layout::with_split(style.width, style.height, style.split);
         let mut c = Canvas::new(lay.width.ceil() as u32, lay.height.ceil() as u32, &style.theme);
+        c.hot = style.hot;
         let caption = self.caption();
         let phase = match self.phase() {
             Phase::Intro => "the scene",

@@ -229,7 +229,14 @@ pub fn draw(c: &mut Canvas, lay: &Layout, o: &Outcome, cx: &StepCtx<GridStep>, h
             e.push(("tMaxY".into(), t));
         }
         e.sort_by(|a, b| a.1.total_cmp(&b.1));
-        entries = e.into_iter().map(|(name, t)| Entry { name, key: Some(t) }).collect();
+        entries = e
+            .into_iter()
+            .map(|(name, t)| Entry {
+                name,
+                key: Some(t),
+                code: None,
+            })
+            .collect();
     }
     layout::stack(c, lay.stack, "Next walls", "next", &entries);
     let out: Vec<String> = visits.iter().map(|(c, _, _)| format!("({}, {})", c[0], c[1])).collect();

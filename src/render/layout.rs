@@ -150,6 +150,8 @@ pub struct Entry {
     pub name: String,
     /// The priority queue's key, shown beside the name.
     pub key: Option<f64>,
+    /// The replay item it stands for, to highlight and point at.
+    pub code: Option<u32>,
 }
 
 /// The depth-first stack (top first, the top marked) or the priority queue
@@ -172,7 +174,12 @@ pub fn stack(c: &mut Canvas, r: Rect, title: &str, top_word: &str, entries_top_f
         } else {
             Stroke::new(th.panel_edge, 1.0)
         };
+        let hot = e.code.is_some() && e.code == c.hot;
+        let stroke = if hot { Stroke::new(th.current, 2.6) } else { stroke };
         c.rect(b, Some(th.background), Some(stroke));
+        if let Some(code) = e.code {
+            c.list.targets.push((b, code));
+        }
         let key_w = match e.key {
             Some(k) => {
                 let r = c.text(
@@ -226,6 +233,12 @@ pub fn stack(c: &mut Canvas, r: Rect, title: &str, top_word: &str, entries_top_f
 /// The output so far, numbered from 1, in columns; the newest is bold-framed.
 /// If it does not fit, the earliest are summarised.
 pub fn output(c: &mut Canvas, r: Rect, title: &str, items: &[String], newest: bool) {
+    output_coded(c, r, title, items, &[], newest)
+}
+
+/// As [`output`], with each item's replay code (aligned with `items`), so
+/// that a hovered item is highlighted and can be pointed at.
+pub fn output_coded(c: &mut Canvas, r: Rect, title: &str, items: &[String], codes: &[u32], newest: bool) {
     let th = c.theme.clone();
     let inner = panel(c, r, title);
     let row = 19.0;
@@ -275,6 +288,13 @@ pub fn output(c: &mut Canvas, r: Rect, title: &str, items: &[String], newest: bo
             Font::Sans,
             th.text,
         );
+        if let Some(&code) = codes.get(k) {
+            let row_r = Rect::from_min_max(Pt::new(nr.min.x, tr.min.y), Pt::new(tr.max.x, tr.max.y));
+            c.list.targets.push((row_r, code));
+            if c.hot == Some(code) {
+                c.rect(row_r.inset(-2.0), None, Some(Stroke::new(th.current, 1.8)));
+            }
+        }
         if newest && k + 1 == n {
             c.line(
                 Pt::new(tr.min.x, tr.max.y),

@@ -402,6 +402,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
             .map(|&(code, d)| Entry {
                 name: item_name(tree, names, code),
                 key: Some(d),
+                code: Some(code),
             })
             .collect();
         layout::stack(c, lay.stack, "Queue (nearest first)", "next", &entries);
@@ -414,6 +415,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
             .map(|&code| Entry {
                 name: tree.node(NodeId(code)).name(),
                 key: None,
+                code: Some(code),
             })
             .collect();
         let title = if matches!(p.query, QueryIn::Locate(_)) {
@@ -648,6 +650,7 @@ pub fn draw_image(c: &mut Canvas, lay: &Layout, tree: &RegionQuadtree, cx: &Step
         .map(|&code| Entry {
             name: tree.node(NodeId(code)).name(),
             key: None,
+            code: Some(code),
         })
         .collect();
     layout::stack(c, lay.stack, "Stack (top first)", "top", &entries);
