@@ -14,7 +14,7 @@ use crate::run::Outcome;
 const WALK: &[&str] = &[
     "Walk(ray)   // Amanatides & Woo",
     "  find the first cell the ray enters",
-    "  tMaxX, tMaxY = t at the next vertical, horizontal wall",
+    "  tMaxX, tMaxY = t at the next x wall, y wall",
     "  while inside the grid and t <= max_t",
     "    visit cell",
     "    if tMaxX < tMaxY: step in x; tMaxX += tDeltaX",
