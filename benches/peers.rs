@@ -99,6 +99,17 @@ fn aabb(c: &mut Criterion) {
                 hits
             })
         });
+        q.bench_with_input(BenchmarkId::new("treestep_near_first", n), &n, |b, _| {
+            let mut stack = Vec::new();
+            b.iter(|| {
+                let mut hits = 0usize;
+                for r in &rs {
+                    let order = treestep::aabb::ChildOrder::NearFirst;
+                    hits += tree.cast_ray_ordered(r, order, &mut stack, &mut NoTrace).0.is_some() as usize;
+                }
+                hits
+            })
+        });
         q.bench_with_input(BenchmarkId::new("parry2d", n), &n, |b, _| {
             b.iter(|| {
                 let mut hits = 0usize;

@@ -755,6 +755,8 @@ pub enum Search {
     Tree,
     /// The ray tracer loop: every object in the scene.
     BruteForce,
+    /// RayHitSubTree, visiting the child whose box the ray enters first first.
+    TreeNearFirst,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]

@@ -4,7 +4,7 @@
 mod common;
 
 use proptest::prelude::*;
-use treestep::aabb::{AabbStep, AabbTree, BoxMethod, SceneNode, ShapeDesc, SplitAxis};
+use treestep::aabb::{AabbStep, AabbTree, BoxMethod, ChildOrder, SceneNode, ShapeDesc, SplitAxis};
 use treestep::geom::{trs, DAffine2, DVec2, Ray};
 use treestep::trace::{Recorder, Replay};
 
@@ -166,6 +166,10 @@ proptest! {
             let (hit, stats) = tree.cast_ray(&r);
             agree(&tree, hit, brute(o, d, &world, max_t))?;
             prop_assert!(stats.shape_tests as usize <= shapes.len());
+            // Nearest child first finds the same hit, with no more shape tests than there are shapes.
+            let (nhit, nstats) = tree.cast_ray_ordered(&r, ChildOrder::NearFirst, &mut Vec::new(), &mut treestep::trace::NoTrace);
+            prop_assert_eq!(nhit, hit);
+            prop_assert!(nstats.shape_tests as usize <= shapes.len());
             let (bhit, bstats) = tree.cast_ray_brute(&r, &mut treestep::trace::NoTrace);
             agree(&tree, bhit, brute(o, d, &world, max_t))?;
             prop_assert_eq!(bstats.shape_tests as usize, shapes.len());
@@ -187,6 +191,8 @@ proptest! {
             let (hit, _) = tree.cast_ray(&r);
             let want = brute(o, d, &world, max_t);
             agree(&tree, hit, want)?;
+            let (nhit, _) = tree.cast_ray_ordered(&r, ChildOrder::NearFirst, &mut Vec::new(), &mut treestep::trace::NoTrace);
+            agree(&tree, nhit, want)?;
             if let (Some(h), Some((i, _))) = (hit, want) {
                 // The same polygon, unless another lies at the same t.
                 let ti = first_crossing(o, d, &world[h.shape.0 as usize], max_t).unwrap();
@@ -212,6 +218,12 @@ proptest! {
         let shapes_tested = rec.steps.iter().filter(|s| matches!(s, AabbStep::TestShape { .. })).count();
         prop_assert_eq!(boxes, stats.box_tests as usize);
         prop_assert_eq!(shapes_tested, stats.shape_tests as usize);
+        let mut rec = Recorder::new();
+        let near = tree.cast_ray_ordered(&r, ChildOrder::NearFirst, &mut Vec::new(), &mut rec);
+        prop_assert_eq!(near.0, hit);
+        Replay::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
+        let boxes = rec.steps.iter().filter(|s| matches!(s, AabbStep::TestBox { .. })).count();
+        prop_assert_eq!(boxes, near.1.box_tests as usize);
     }
 }
 
@@ -292,4 +304,35 @@ fn equally_close_hits_go_to_the_earlier_shape() {
     let (hit, _) = tree.cast_ray(&Ray::new(DVec2::ZERO, DVec2::X));
     let hit = hit.unwrap();
     assert_eq!((tree.node(hit.node).name.as_str(), hit.t), ("B", 2.0));
+}
+
+#[test]
+fn near_first_finds_the_closest_hit_with_fewer_shape_tests() {
+    // Three triangles in a row; the ray comes from the right.
+    let tri = |x: f64| vec![DVec2::new(x, 0.0), DVec2::new(x + 1.0, 0.0), DVec2::new(x + 1.0, 1.0)];
+    let descs: Vec<ShapeDesc> = [0.0, 3.0, 6.0]
+        .iter()
+        .enumerate()
+        .map(|(i, &x)| ShapeDesc {
+            name: format!("T{i}"),
+            polygon: tri(x),
+            xf: DAffine2::IDENTITY,
+        })
+        .collect();
+    let tree = AabbTree::build_median(&descs, SplitAxis::Alternate, BoxMethod::Refit);
+    let r = Ray::new(DVec2::new(10.0, 0.5), DVec2::new(-1.0, 0.0));
+    let (stored, s) = tree.cast_ray(&r);
+    let (near, n) = tree.cast_ray_ordered(
+        &r,
+        ChildOrder::NearFirst,
+        &mut Vec::new(),
+        &mut treestep::trace::NoTrace,
+    );
+    assert_eq!(stored, near);
+    assert_eq!(near.unwrap().t, 3.0);
+    assert_eq!(
+        (s.shape_tests, n.shape_tests),
+        (3, 1),
+        "near first tests only the triangle it hits"
+    );
 }

@@ -22,7 +22,7 @@ mod step;
 mod validate;
 
 pub use build::{SceneNode, ShapeDesc, SplitAxis};
-pub use ray::{RayHit, RayStats};
+pub use ray::{ChildOrder, RayHit, RayStats};
 pub use step::{AabbStep, Axis, BoxFrame};
 
 use crate::geom::{Aabb, DAffine2, DVec2};

@@ -47,6 +47,17 @@ impl RayHit {
     }
 }
 
+/// The order in which RayHitSubTree visits a group's children.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ChildOrder {
+    /// As stored, the slides' "Foreach child in node.children".
+    #[default]
+    AsStored,
+    /// The child whose box the ray enters first, first: its hit is found
+    /// early, and then prunes every box beyond it.
+    NearFirst,
+}
+
 impl AabbTree {
     /// The closest hit of the ray, walking the tree.
     pub fn cast_ray(&self, ray: &Ray) -> (Option<RayHit>, RayStats) {
@@ -58,6 +69,17 @@ impl AabbTree {
     pub fn cast_ray_with<T: Tracer<AabbStep>>(
         &self,
         ray: &Ray,
+        stack: &mut Vec<(NodeId, Ray)>,
+        t: &mut T,
+    ) -> (Option<RayHit>, RayStats) {
+        self.cast_ray_ordered(ray, ChildOrder::AsStored, stack, t)
+    }
+
+    /// RayHitSubTree with the children of each group visited in `order`.
+    pub fn cast_ray_ordered<T: Tracer<AabbStep>>(
+        &self,
+        ray: &Ray,
+        order: ChildOrder,
         stack: &mut Vec<(NodeId, Ray)>,
         t: &mut T,
     ) -> (Option<RayHit>, RayStats) {
@@ -99,9 +121,38 @@ impl AabbTree {
                     }
                 }
                 None => {
-                    for &c in self.children(id).iter().rev() {
-                        stack.push((c, local));
-                        t.step(AabbStep::Push { node: c });
+                    let kids = self.children(id);
+                    match order {
+                        ChildOrder::AsStored => {
+                            for &c in kids.iter().rev() {
+                                stack.push((c, local));
+                                t.step(AabbStep::Push { node: c });
+                            }
+                        }
+                        ChildOrder::NearFirst => {
+                            // Pushed farthest first, so that the nearest is popped first.
+                            let entry = |c: NodeId| {
+                                local
+                                    .hit_box(&self.boxes(c).xf_bb, limit)
+                                    .map_or(f64::INFINITY, |h| h.0)
+                            };
+                            let from = stack.len();
+                            for &c in kids {
+                                stack.push((c, local));
+                            }
+                            if kids.len() == 2 {
+                                if entry(kids[0]) < entry(kids[1]) {
+                                    stack.swap(from, from + 1);
+                                }
+                            } else {
+                                stack[from..].sort_by(|a, b| entry(b.0).total_cmp(&entry(a.0)));
+                            }
+                            if T::ENABLED {
+                                for i in from..stack.len() {
+                                    t.step(AabbStep::Push { node: stack[i].0 });
+                                }
+                            }
+                        }
                     }
                 }
             }

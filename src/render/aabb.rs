@@ -397,7 +397,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
     }
 
     draw_tree(c, lay, tree, cx, &fitted, step_node, hot, brute);
-    draw_lists(c, lay, tree, cx, brute);
+    draw_lists(c, lay, l, tree, cx, brute);
 }
 
 /// Cuts a screen segment at the rectangle's edge (from a point inside it).
@@ -603,7 +603,7 @@ fn draw_tree(
     tree::draw(c, area, &nodes, tree.root.map(|r| r.0 as usize), false, &looks);
 }
 
-fn draw_lists(c: &mut Canvas, lay: &Layout, tree: &AabbTree, cx: &StepCtx<AabbStep>, brute: bool) {
+fn draw_lists(c: &mut Canvas, lay: &Layout, l: &Lesson, tree: &AabbTree, cx: &StepCtx<AabbStep>, brute: bool) {
     let n = |id: u32| tree.node(NodeId(id)).name.clone();
     let query_side = cx.phase == Phase::Query || (cx.phase == Phase::Intro && cx.all_build.is_empty());
     if query_side {
@@ -700,5 +700,16 @@ fn draw_lists(c: &mut Canvas, lay: &Layout, tree: &AabbTree, cx: &StepCtx<AabbSt
         });
         (RAY_HIT_SUBTREE, "Pseudo-code: ray test against the bound tree", line)
     };
-    layout::code(c, lay.code, title, code, line);
+    let near_first = code == RAY_HIT_SUBTREE && search(l) == Search::TreeNearFirst;
+    let lines: Vec<&str> = code
+        .iter()
+        .map(|&s| {
+            if near_first && s.contains("Foreach child") {
+                "        Foreach child, the box the ray enters first first"
+            } else {
+                s
+            }
+        })
+        .collect();
+    layout::code(c, lay.code, title, &lines, line);
 }
