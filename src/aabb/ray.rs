@@ -148,8 +148,8 @@ impl AabbTree {
                                 stack[from..].sort_by(|a, b| entry(b.0).total_cmp(&entry(a.0)));
                             }
                             if T::ENABLED {
-                                for i in from..stack.len() {
-                                    t.step(AabbStep::Push { node: stack[i].0 });
+                                for &(c, _) in &stack[from..] {
+                                    t.step(AabbStep::Push { node: c });
                                 }
                             }
                         }
