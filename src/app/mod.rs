@@ -241,6 +241,26 @@ impl TreestepApp {
                     self.status = Some(format!("saved {}", p.display()));
                 }
             }
+            // The desktop's own file dialog (through the XDG portal on Linux).
+            if ui.button("Browse…").clicked() {
+                if let Some(p) = rfd::FileDialog::new().add_filter("lesson", &["json"]).pick_file() {
+                    self.path = p.display().to_string();
+                    self.session.open_file(&p);
+                }
+            }
+            if ui.button("Save as…").clicked() {
+                let name = format!("{}.json", slug(&self.session.source));
+                if let Some(p) = rfd::FileDialog::new()
+                    .add_filter("lesson", &["json"])
+                    .set_file_name(name)
+                    .save_file()
+                {
+                    self.path = p.display().to_string();
+                    if self.session.save_file(&p).is_ok() {
+                        self.status = Some(format!("saved {}", p.display()));
+                    }
+                }
+            }
         });
         ui.small("Or drop a lesson file on the window.");
         ui.separator();
