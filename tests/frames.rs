@@ -293,6 +293,22 @@ fn fifty_segments_stay_readable() {
     );
 }
 
+/// A tree of lattice segments (zero-length ones dropped) and an eye off the
+/// lattice, so that it is never on a line.
+fn scene(raw: &[(i32, i32, i32, i32)], ex: i32, ey: i32) -> (BspTree, DVec2) {
+    let p = |x: i32, y: i32| DVec2::new(x as f64, y as f64);
+    let segs: Vec<(String, Segment)> = raw
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| (s.0, s.1) != (s.2, s.3))
+        .map(|(i, s)| (format!("S{i}"), Segment::new(p(s.0, s.1), p(s.2, s.3))))
+        .collect();
+    (
+        BspTree::build(segs, SplitRule::First),
+        DVec2::new(ex as f64 + 0.37, ey as f64 + 0.61),
+    )
+}
+
 fn seg_strategy() -> impl Strategy<Value = Vec<(i32, i32, i32, i32)>> {
     prop::collection::vec((-20..20i32, -20..20i32, -20..20i32, -20..20i32), 1..25)
 }
@@ -304,14 +320,7 @@ proptest! {
     /// fragment that a ray from the eye in that direction meets first.
     #[test]
     fn the_final_strip_shows_what_the_eye_sees(raw in seg_strategy(), ex in -25..25i32, ey in -25..25i32, ftb in any::<bool>()) {
-        let segs: Vec<(String, Segment)> = raw
-            .iter()
-            .enumerate()
-            .filter(|(_, s)| (s.0, s.1) != (s.2, s.3))
-            .map(|(i, s)| (format!("S{i}"), Segment::new(DVec2::new(s.0 as f64, s.1 as f64), DVec2::new(s.2 as f64, s.3 as f64))))
-            .collect();
-        let eye = DVec2::new(ex as f64 + 0.37, ey as f64 + 0.61);
-        let tree = BspTree::build(segs, SplitRule::First);
+        let (tree, eye) = scene(&raw, ex, ey);
         let order = if ftb { Order::FrontToBack } else { Order::BackToFront };
         let painted = tree.paint_order(eye, order);
         let finals: Vec<Segment> = tree.final_fragments().map(|f| tree.frag(f).seg).collect();
@@ -377,14 +386,7 @@ proptest! {
     /// every column finds, for any prefix of the painter's order.
     #[test]
     fn strip_columns_match_testing_every_column(raw in seg_strategy(), ex in -25..25i32, ey in -25..25i32, cut in 0usize..100) {
-        let segs: Vec<(String, Segment)> = raw
-            .iter()
-            .enumerate()
-            .filter(|(_, s)| (s.0, s.1) != (s.2, s.3))
-            .map(|(i, s)| (format!("S{i}"), Segment::new(DVec2::new(s.0 as f64, s.1 as f64), DVec2::new(s.2 as f64, s.3 as f64))))
-            .collect();
-        let eye = DVec2::new(ex as f64 + 0.37, ey as f64 + 0.61);
-        let tree = BspTree::build(segs, SplitRule::First);
+        let (tree, eye) = scene(&raw, ex, ey);
         let order = tree.paint_order(eye, Order::BackToFront);
         let painted = &order[..cut.min(order.len())];
         let finals: Vec<Segment> = tree.final_fragments().map(|f| tree.frag(f).seg).collect();

@@ -72,13 +72,30 @@ fn parts(o: &Outcome) -> (&PointQuadtree, &[String]) {
 }
 
 /// The last quadrant of a node's path: the tree shows the rest.
-fn short(tree: &PointQuadtree, id: NodeId) -> String {
-    let n = tree.node(id);
-    if n.depth == 0 {
+fn short(depth: u8, path: u32) -> String {
+    if depth == 0 {
         "root".into()
     } else {
-        QUADRANTS[((n.path >> (2 * (n.depth as u32 - 1))) & 3) as usize].to_string()
+        QUADRANTS[((path >> (2 * (depth as u32 - 1))) & 3) as usize].to_string()
     }
+}
+
+/// The diagram's nodes for a quadtree: the last quadrant of each path as the
+/// label, and the four children.
+fn quad_nodes(count: usize, node: impl Fn(NodeId) -> (u8, u32, Option<[NodeId; 4]>)) -> Vec<TreeNode> {
+    (0..count)
+        .map(|i| {
+            let (depth, path, kids) = node(NodeId(i as u32));
+            TreeNode {
+                label: short(depth, path),
+                children: kids
+                    .map(|k| k.iter().map(|c| c.0 as usize).collect())
+                    .unwrap_or_default(),
+                edge: EdgeKind::Plain,
+                code: i as u32,
+            }
+        })
+        .collect()
 }
 
 fn item_name(tree: &PointQuadtree, names: &[String], code: u32) -> String {
@@ -347,18 +364,10 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
 
     // Tree.
     let area = layout::panel(c, lay.tree, "Quadtree   (children NW, NE, SW, SE)");
-    let nodes: Vec<TreeNode> = (0..tree.nodes.len())
-        .map(|i| TreeNode {
-            label: short(tree, NodeId(i as u32)),
-            children: tree
-                .node(NodeId(i as u32))
-                .children()
-                .map(|k| k.iter().map(|c| c.0 as usize).collect())
-                .unwrap_or_default(),
-            edge: EdgeKind::Plain,
-            code: i as u32,
-        })
-        .collect();
+    let nodes = quad_nodes(tree.nodes.len(), |id| {
+        let n = tree.node(id);
+        (n.depth, n.path, n.children())
+    });
     let looks: Vec<Look> = (0..tree.nodes.len())
         .map(|i| {
             let code = i as u32;
@@ -590,24 +599,10 @@ pub fn draw_image(c: &mut Canvas, lay: &Layout, tree: &RegionQuadtree, cx: &Step
 
     // Tree: only squares visited so far.
     let area = layout::panel(c, lay.tree, "Region quadtree   (children NW, NE, SW, SE)");
-    let nodes: Vec<TreeNode> = (0..tree.nodes.len())
-        .map(|i| {
-            let n = tree.node(NodeId(i as u32));
-            TreeNode {
-                label: if n.depth == 0 {
-                    "root".into()
-                } else {
-                    QUADRANTS[((n.path >> (2 * (n.depth as u32 - 1))) & 3) as usize].to_string()
-                },
-                children: n
-                    .children()
-                    .map(|k| k.iter().map(|c| c.0 as usize).collect())
-                    .unwrap_or_default(),
-                edge: EdgeKind::Plain,
-                code: i as u32,
-            }
-        })
-        .collect();
+    let nodes = quad_nodes(tree.nodes.len(), |id| {
+        let n = tree.node(id);
+        (n.depth, n.path, n.children())
+    });
     let looks: Vec<Look> = (0..tree.nodes.len())
         .map(|i| {
             let code = i as u32;
