@@ -72,7 +72,7 @@ fn frames(c: &mut Criterion) {
 /// egui paints it).
 fn app_edit(c: &mut Criterion) {
     use treestep::app::edit::Handle;
-    use treestep::geom::{Aabb, DVec2};
+    use treestep::geom::DVec2;
     let mut r = treestep::rng::SplitMix64::new(11);
     for n in [1000usize, 3000] {
         let segs: Vec<String> = (0..n)
@@ -93,7 +93,6 @@ fn app_edit(c: &mut Criterion) {
         let lesson = treestep::lesson::parse(&json, "big").unwrap();
         let outcome = treestep::run::run(&lesson).unwrap();
         let mut s = treestep::app::state::Session::from_run("big".into(), lesson, outcome);
-        let world = Aabb::new(DVec2::ZERO, DVec2::splat(1000.0));
         s.player.last();
         let style = Style {
             width: 1000,
@@ -106,7 +105,7 @@ fn app_edit(c: &mut Criterion) {
         c.bench_function(&format!("app_edit/bsp_{n}/drag_eye_and_draw"), |b| {
             b.iter(|| {
                 k += 1.0;
-                s.drag(Handle::Eye, DVec2::new(400.0 + k % 200.0, 500.0), &world);
+                s.drag(Handle::Eye, DVec2::new(400.0 + k % 200.0, 500.0));
                 s.frames().draw(&style).items.len()
             })
         });

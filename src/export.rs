@@ -266,7 +266,7 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
         .min(wanted.len().max(1));
     let next = AtomicUsize::new(0);
     let failure: Mutex<Option<ExportError>> = Mutex::new(None);
-    let captions: Mutex<Vec<(usize, String)>> = Mutex::new(Vec::new());
+    let captions: Mutex<Vec<(usize, &str, String)>> = Mutex::new(Vec::new());
     const CHUNK: usize = 8;
     std::thread::scope(|s| {
         for _ in 0..workers {
@@ -287,7 +287,7 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
                             return;
                         }
                         if let Ok(mut c) = captions.lock() {
-                            c.push((i, frames.caption()));
+                            c.push((i, frames.phase().name(), frames.caption()));
                         }
                         bar.inc(1);
                         if let Some(c) = &job.counter {
@@ -304,20 +304,13 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
     }
     let mut captions = captions.into_inner().unwrap_or_default();
     captions.sort();
-    // index.json
-    let mut frames = Frames::new(lesson, outcome);
     let entries: Vec<serde_json::Value> = captions
         .iter()
-        .map(|(i, cap)| {
-            frames.seek(*i);
+        .map(|(i, phase, cap)| {
             json!({
                 "frame": i + 1,
                 "file": frame_file(*i, job.format),
-                "phase": match frames.phase() {
-                    crate::render::Phase::Intro => "scene",
-                    crate::render::Phase::Build => "build",
-                    crate::render::Phase::Query => "query",
-                },
+                "phase": phase,
                 "caption": cap,
             })
         })

@@ -432,22 +432,16 @@ fn a_hovered_node_is_highlighted_in_the_tree_and_the_stack() {
         "the node is in the scene, the tree and the stack: {places}"
     );
     let highlight = theme_current();
-    let rings = hot
-        .items
-        .iter()
-        .filter(|it| match it {
-            Item::Rect { stroke: Some(s), .. } | Item::Circle { stroke: Some(s), .. } => s.color == highlight,
-            _ => false,
-        })
-        .count();
-    let rings_plain = plain
-        .items
-        .iter()
-        .filter(|it| match it {
-            Item::Rect { stroke: Some(s), .. } | Item::Circle { stroke: Some(s), .. } => s.color == highlight,
-            _ => false,
-        })
-        .count();
+    let rings_in = |list: &DisplayList| {
+        list.items
+            .iter()
+            .filter(|it| match it {
+                Item::Rect { stroke: Some(s), .. } | Item::Circle { stroke: Some(s), .. } => s.color == highlight,
+                _ => false,
+            })
+            .count()
+    };
+    let (rings, rings_plain) = (rings_in(&hot), rings_in(&plain));
     assert!(
         rings >= rings_plain + 2,
         "highlighted in the tree and the stack: {rings_plain} -> {rings}"

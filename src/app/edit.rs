@@ -93,7 +93,7 @@ pub fn handles(l: &Lesson, world: &Aabb) -> Vec<(Handle, DVec2)> {
 }
 
 /// Moves a handle to `to`. The caller checks the result with [`checked`].
-pub fn drag(l: &mut Lesson, h: Handle, to: DVec2, world: &Aabb) {
+pub fn drag(l: &mut Lesson, h: Handle, to: DVec2) {
     let set_ray = |r: &mut lesson::RayIn| match h {
         Handle::RayOrigin => r.origin = P2(to),
         Handle::RayDir => {
@@ -138,7 +138,6 @@ pub fn drag(l: &mut Lesson, h: Handle, to: DVec2, world: &Aabb) {
         Scene::Quadtree(QuadtreeScene::Image(_)) => {}
         Scene::Grid(g) => set_ray(&mut g.ray),
     }
-    let _ = world;
 }
 
 fn fresh_name(prefix: &str, taken: impl Fn(&str) -> bool) -> String {
@@ -262,7 +261,7 @@ mod tests {
         let mut l = shipped("bsp-painter");
         let w = Aabb::new(DVec2::ZERO, DVec2::splat(10.0));
         let before = handles(&l, &w);
-        drag(&mut l, Handle::Eye, DVec2::new(3.0, 9.5), &w);
+        drag(&mut l, Handle::Eye, DVec2::new(3.0, 9.5));
         let after = handles(&l, &w);
         for ((h, p), (h2, q)) in before.iter().zip(&after) {
             assert_eq!(h, h2);
@@ -277,10 +276,9 @@ mod tests {
     #[test]
     fn a_zero_length_segment_is_refused() {
         let mut l = shipped("bsp-painter");
-        let w = Aabb::new(DVec2::ZERO, DVec2::splat(10.0));
         let Scene::Bsp(b) = &l.scene else { unreachable!() };
         let a = b.segments.0[0].a.0;
-        drag(&mut l, Handle::SegB(0), a, &w);
+        drag(&mut l, Handle::SegB(0), a);
         let e = checked(&l).unwrap_err();
         assert!(e.contains("segments[0]"), "{e}");
     }
@@ -311,7 +309,7 @@ mod tests {
     #[test]
     fn points_stay_inside_the_bounds() {
         let mut q = shipped("quadtree-range");
-        drag(&mut q, Handle::Point(0), DVec2::new(1e6, -1e6), &Aabb::EMPTY);
+        drag(&mut q, Handle::Point(0), DVec2::new(1e6, -1e6));
         checked(&q).unwrap();
     }
 

@@ -632,7 +632,7 @@ impl TreestepApp {
         }
         if resp.dragged() {
             if let (Some(Gesture::Dragging(h)), Some(p)) = (self.gesture, resp.interact_pointer_pos()) {
-                self.session.drag(h, to_world(p), &world_box);
+                self.session.drag(h, to_world(p));
             }
             if let (Some(Gesture::Drawing(a)), Some(p)) = (self.gesture, resp.interact_pointer_pos()) {
                 let (sa, sb) = (m.to_screen(a), local(p));

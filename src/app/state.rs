@@ -5,7 +5,7 @@
 
 use super::edit::{self, Handle, Tool};
 use super::player::Player;
-use crate::geom::{Aabb, DVec2};
+use crate::geom::DVec2;
 use crate::lesson::{self, Lesson};
 use crate::render::{Frames, Phase};
 use crate::run::{self, Outcome};
@@ -194,10 +194,9 @@ impl Session {
     }
 
     /// Moves a handle during a drag: the scene re-runs at once.
-    pub fn drag(&mut self, h: Handle, to: DVec2, world: &Aabb) {
-        let world = *world;
+    pub fn drag(&mut self, h: Handle, to: DVec2) {
         self.try_edit(|l| {
-            edit::drag(l, h, to, &world);
+            edit::drag(l, h, to);
             true
         });
     }

@@ -260,16 +260,8 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
 
     let fitted_at = cx.build.output_places();
     let fitted = |id: NodeId| cx.built() || fitted_at.contains_key(&id.0);
-    let step_node = cx.step.map(|s| match *s {
-        AabbStep::Split { node, .. }
-        | AabbStep::Fit { node, .. }
-        | AabbStep::Push { node }
-        | AabbStep::Pop { node }
-        | AabbStep::TestBox { node, .. }
-        | AabbStep::Transform { node }
-        | AabbStep::TestShape { node, .. }
-        | AabbStep::Closest { node, .. } => node,
-    });
+    // Every AABB step's replay item is its node.
+    let step_node = cx.step.and_then(crate::trace::TraceStep::item).map(NodeId);
 
     // The current node's xfBB, shaded: between it and BB lies the slop.
     if let Some(id) = step_node.filter(|&id| fitted(id) && !brute) {
@@ -607,17 +599,7 @@ fn draw_lists(c: &mut Canvas, lay: &Layout, l: &Lesson, tree: &AabbTree, cx: &St
     let n = |id: u32| tree.node(NodeId(id)).name.clone();
     let query_side = cx.phase == Phase::Query || (cx.phase == Phase::Intro && cx.all_build.is_empty());
     if query_side {
-        let entries: Vec<Entry> = cx
-            .query
-            .stack
-            .iter()
-            .rev()
-            .map(|&i| Entry {
-                name: n(i),
-                key: None,
-                code: Some(i),
-            })
-            .collect();
+        let entries = layout::stack_entries(&cx.query.stack, n);
         let title = if brute { "Stack (not used)" } else { "Stack (top first)" };
         layout::stack(c, lay.stack, title, "top", &entries);
         let out: Vec<String> = cx

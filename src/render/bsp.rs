@@ -783,17 +783,7 @@ fn draw_lists(c: &mut Canvas, lay: &Layout, l: &Lesson, tree: &BspTree, cx: &Ste
         RuleName::LeastSplits => "least splits".to_string(),
     };
     if cx.phase == Phase::Query || (cx.phase == Phase::Intro && cx.all_build.is_empty()) {
-        let entries: Vec<Entry> = cx
-            .query
-            .stack
-            .iter()
-            .rev()
-            .map(|&f| Entry {
-                name: n(f),
-                key: None,
-                code: Some(f),
-            })
-            .collect();
+        let entries = layout::stack_entries(&cx.query.stack, n);
         layout::stack(c, lay.stack, "Stack (top first)", "top", &entries);
         let out: Vec<String> = cx.query.output.iter().map(|&f| n(f)).collect();
         let title = match b.order {
@@ -862,10 +852,7 @@ fn draw_lists(c: &mut Canvas, lay: &Layout, l: &Lesson, tree: &BspTree, cx: &Ste
     }
     // Pseudo-code.
     let (code, line, title) = if cx.phase == Phase::Query || (cx.phase == Phase::Intro && cx.all_build.is_empty()) {
-        let (far, near) = match b.order {
-            Order::BackToFront => ("on the far side from", "on the same side as"),
-            Order::FrontToBack => ("on the same side as", "on the far side from"),
-        };
+        let (far, near) = order_words(b.order);
         let lines: Vec<String> = PAINT_CODE
             .iter()
             .map(|s| s.replace("{far}", far).replace("{near}", near))

@@ -24,6 +24,17 @@ pub enum Phase {
     Query,
 }
 
+impl Phase {
+    /// As `index.json` names it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::Intro => "scene",
+            Phase::Build => "build",
+            Phase::Query => "query",
+        }
+    }
+}
+
 /// A build and a query trace, replayed in sequence.
 pub struct Phased<'a, S> {
     build: Replay<'a, S>,
@@ -170,11 +181,6 @@ impl Split {
             tree: self.tree.clamp(0.2, 0.8),
         }
     }
-}
-
-/// What every drawer hands to the shared panels.
-pub struct Chrome {
-    pub caption: String,
 }
 
 /// A cursor over the frames of one run of a lesson.

@@ -154,6 +154,19 @@ pub struct Entry {
     pub code: Option<u32>,
 }
 
+/// Entries for a stack kept bottom first: top first, each named by `name`.
+pub fn stack_entries(stack: &[u32], name: impl Fn(u32) -> String) -> Vec<Entry> {
+    stack
+        .iter()
+        .rev()
+        .map(|&code| Entry {
+            name: name(code),
+            key: None,
+            code: Some(code),
+        })
+        .collect()
+}
+
 /// The depth-first stack (top first, the top marked) or the priority queue
 /// (nearest first, the next marked).
 pub fn stack(c: &mut Canvas, r: Rect, title: &str, top_word: &str, entries_top_first: &[Entry]) {

@@ -416,17 +416,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
             .collect();
         layout::stack(c, lay.stack, "Queue (nearest first)", "next", &entries);
     } else {
-        let entries: Vec<Entry> = cx
-            .query
-            .stack
-            .iter()
-            .rev()
-            .map(|&code| Entry {
-                name: tree.node(NodeId(code)).name(),
-                key: None,
-                code: Some(code),
-            })
-            .collect();
+        let entries = layout::stack_entries(&cx.query.stack, |code| tree.node(NodeId(code)).name());
         let title = if matches!(p.query, QueryIn::Locate(_)) {
             "Stack (not used)"
         } else {
@@ -637,17 +627,7 @@ pub fn draw_image(c: &mut Canvas, lay: &Layout, tree: &RegionQuadtree, cx: &Step
         })
         .collect();
     tree::draw(c, area, &nodes, Some(0), false, &looks);
-    let entries: Vec<Entry> = cx
-        .build
-        .stack
-        .iter()
-        .rev()
-        .map(|&code| Entry {
-            name: tree.node(NodeId(code)).name(),
-            key: None,
-            code: Some(code),
-        })
-        .collect();
+    let entries = layout::stack_entries(&cx.build.stack, |code| tree.node(NodeId(code)).name());
     layout::stack(c, lay.stack, "Stack (top first)", "top", &entries);
     let out: Vec<String> = cx
         .build
