@@ -4,7 +4,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
-use treestep::aabb::{AabbTree, BoxMethod, ShapeDesc, SplitAxis};
+use treestep::aabb::{AabbTree, BoxMethod, ChildOrder, RayScratch, ShapeDesc, SplitAxis};
 use treestep::bsp::{BspTree, Order, SplitRule};
 use treestep::geom::{Aabb, DAffine2, DVec2, Ray, Segment};
 use treestep::grid::UniformGrid;
@@ -89,38 +89,46 @@ fn aabb(c: &mut Criterion) {
                 parry2d_f64::query::Ray::new(Vector::new(r.origin.x, r.origin.y), Vector::new(r.dir.x, r.dir.y))
             })
             .collect();
-        q.bench_with_input(BenchmarkId::new("treestep", n), &n, |b, _| {
-            let mut stack = Vec::new();
-            b.iter(|| {
-                let mut hits = 0usize;
-                for r in &rs {
-                    hits += tree.cast_ray_with(r, &mut stack, &mut NoTrace).0.is_some() as usize;
-                }
-                hits
+        // `treestep` visits the nearer child first, as parry does;
+        // `treestep_as_stored` keeps the slides' child order (the lessons').
+        for (id, order) in [
+            ("treestep", ChildOrder::NearFirst),
+            ("treestep_as_stored", ChildOrder::AsStored),
+        ] {
+            q.bench_with_input(BenchmarkId::new(id, n), &n, |b, _| {
+                let mut scratch = RayScratch::default();
+                b.iter(|| {
+                    let mut hits = 0usize;
+                    for r in &rs {
+                        hits += tree.cast_ray_ordered(r, order, &mut scratch, &mut NoTrace).0.is_some() as usize;
+                    }
+                    hits
+                })
+            });
+        }
+        // treestep hits a polygon's boundary (a ray from inside a box hits
+        // where it leaves), so parry casts against hollow boxes too
+        // (`solid = false`); the two must agree on every ray.
+        let parry_hit = |r: &parry2d_f64::query::Ray| {
+            bvh.cast_ray(r, f64::MAX, |leaf, best| {
+                pa[leaf as usize].cast_local_ray(r, best, false)
             })
-        });
-        q.bench_with_input(BenchmarkId::new("treestep_near_first", n), &n, |b, _| {
-            let mut stack = Vec::new();
-            b.iter(|| {
-                let mut hits = 0usize;
-                for r in &rs {
-                    let order = treestep::aabb::ChildOrder::NearFirst;
-                    hits += tree.cast_ray_ordered(r, order, &mut stack, &mut NoTrace).0.is_some() as usize;
-                }
-                hits
-            })
-        });
+            .map(|(_, t)| t)
+        };
+        let mut scratch = RayScratch::default();
+        for (r, pr) in rs.iter().zip(&prays) {
+            let ours = tree
+                .cast_ray_ordered(r, ChildOrder::NearFirst, &mut scratch, &mut NoTrace)
+                .0;
+            let (a, b) = (ours.map(|h| h.t), parry_hit(pr));
+            assert!(
+                a.zip(b)
+                    .map_or(a.is_none() && b.is_none(), |(a, b)| (a - b).abs() <= 1e-9 * a.max(1.0)),
+                "treestep {a:?} and parry {b:?} disagree"
+            );
+        }
         q.bench_with_input(BenchmarkId::new("parry2d", n), &n, |b, _| {
-            b.iter(|| {
-                let mut hits = 0usize;
-                for r in &prays {
-                    let hit = bvh.cast_ray(r, f64::MAX, |leaf, best| {
-                        pa[leaf as usize].cast_local_ray(r, best, true)
-                    });
-                    hits += hit.is_some() as usize;
-                }
-                hits
-            })
+            b.iter(|| prays.iter().filter(|r| parry_hit(r).is_some()).count())
         });
         if n == 10_000 {
             q.bench_with_input(BenchmarkId::new("brute_force", n), &n, |b, _| {
@@ -344,7 +352,7 @@ fn trace_overhead(c: &mut Criterion) {
     let mut g = c.benchmark_group("trace_overhead");
     g.sample_size(10);
     g.bench_function("notrace/aabb_ray", |b| {
-        let mut stack = Vec::new();
+        let mut stack = RayScratch::default();
         b.iter(|| {
             rs.iter()
                 .filter(|r| tree.cast_ray_with(r, &mut stack, &mut NoTrace).0.is_some())
@@ -352,7 +360,7 @@ fn trace_overhead(c: &mut Criterion) {
         })
     });
     g.bench_function("recorded/aabb_ray", |b| {
-        let mut stack = Vec::new();
+        let mut stack = RayScratch::default();
         let mut rec = Recorder::new();
         b.iter(|| {
             rec.steps.clear();

@@ -92,7 +92,7 @@ fn trace_overhead_steps() -> (usize, usize) {
     );
     let mut r = SplitMix64::new(2);
     let mut rec = Recorder::new();
-    let mut st = Vec::new();
+    let mut st = treestep::aabb::RayScratch::default();
     for _ in 0..1000 {
         let o = DVec2::new(r.unit() * 1000.0, r.unit() * 1000.0);
         let a = r.unit() * std::f64::consts::TAU;

@@ -121,16 +121,30 @@ impl Ray {
             return None;
         }
         let w = s.a - self.origin;
-        let t = w.perp_dot(e) / denom;
-        let u = w.perp_dot(self.dir) / denom;
-        (t > 0.0 && t <= limit && (0.0..=1.0).contains(&u)).then_some(t)
+        let (tn, un) = (w.perp_dot(e), w.perp_dot(self.dir));
+        // `0 <= u <= 1` and `t > 0` for u = un / denom, t = tn / denom, decided
+        // before dividing; most edges fail here.
+        let (tn_pos, un_pos, d) = if denom < 0.0 {
+            (-tn, -un, -denom)
+        } else {
+            (tn, un, denom)
+        };
+        if !(tn_pos > 0.0 && (0.0..=d).contains(&un_pos)) {
+            return None;
+        }
+        let t = tn / denom;
+        (t > 0.0 && t <= limit).then_some(t)
     }
 
     /// The first crossing of the closed polygon's boundary, for `0 < t <= limit`.
     pub fn hit_polygon(&self, polygon: &[DVec2], limit: f64) -> Option<f64> {
+        let (Some(&first), Some(&last)) = (polygon.first(), polygon.last()) else {
+            return None;
+        };
+        let closing = std::iter::once((last, first));
+        let edges = polygon.windows(2).map(|w| (w[0], w[1])).chain(closing);
         let mut best: Option<f64> = None;
-        for (k, &a) in polygon.iter().enumerate() {
-            let b = polygon[(k + 1) % polygon.len()];
+        for (a, b) in edges {
             if let Some(t) = self.hit_segment(&Segment::new(a, b), limit) {
                 if best.is_none_or(|bt| t < bt) {
                     best = Some(t);
@@ -148,6 +162,13 @@ impl Ray {
 pub struct Aabb {
     pub min: DVec2,
     pub max: DVec2,
+}
+
+/// The empty box.
+impl Default for Aabb {
+    fn default() -> Self {
+        Aabb::EMPTY
+    }
 }
 
 impl Aabb {

@@ -118,10 +118,13 @@ pub fn run(lesson: &Lesson) -> Result<Outcome, RunError> {
             let ray = a.ray.ray();
             let mut query = Recorder::new();
             let (hit, stats) = match a.search {
-                Search::Tree => tree.cast_ray_with(&ray, &mut Vec::new(), &mut query),
-                Search::TreeNearFirst => {
-                    tree.cast_ray_ordered(&ray, crate::aabb::ChildOrder::NearFirst, &mut Vec::new(), &mut query)
-                }
+                Search::Tree => tree.cast_ray_with(&ray, &mut Default::default(), &mut query),
+                Search::TreeNearFirst => tree.cast_ray_ordered(
+                    &ray,
+                    crate::aabb::ChildOrder::NearFirst,
+                    &mut Default::default(),
+                    &mut query,
+                ),
                 Search::BruteForce => tree.cast_ray_brute(&ray, &mut query),
             };
             Outcome::Aabb {

@@ -4,7 +4,7 @@
 mod common;
 
 use proptest::prelude::*;
-use treestep::aabb::{AabbStep, AabbTree, BoxMethod, ChildOrder, SceneNode, ShapeDesc, SplitAxis};
+use treestep::aabb::{AabbStep, AabbTree, BoxMethod, ChildOrder, RayScratch, SceneNode, ShapeDesc, SplitAxis};
 use treestep::geom::{trs, DAffine2, DVec2, Ray};
 use treestep::trace::{Recorder, Replay};
 
@@ -167,7 +167,7 @@ proptest! {
             agree(&tree, hit, brute(o, d, &world, max_t))?;
             prop_assert!(stats.shape_tests as usize <= shapes.len());
             // Nearest child first finds the same hit, with no more shape tests than there are shapes.
-            let (nhit, nstats) = tree.cast_ray_ordered(&r, ChildOrder::NearFirst, &mut Vec::new(), &mut treestep::trace::NoTrace);
+            let (nhit, nstats) = tree.cast_ray_ordered(&r, ChildOrder::NearFirst, &mut RayScratch::default(), &mut treestep::trace::NoTrace);
             prop_assert_eq!(nhit, hit);
             prop_assert!(nstats.shape_tests as usize <= shapes.len());
             let (bhit, bstats) = tree.cast_ray_brute(&r, &mut treestep::trace::NoTrace);
@@ -191,7 +191,7 @@ proptest! {
             let (hit, _) = tree.cast_ray(&r);
             let want = brute(o, d, &world, max_t);
             agree(&tree, hit, want)?;
-            let (nhit, _) = tree.cast_ray_ordered(&r, ChildOrder::NearFirst, &mut Vec::new(), &mut treestep::trace::NoTrace);
+            let (nhit, _) = tree.cast_ray_ordered(&r, ChildOrder::NearFirst, &mut RayScratch::default(), &mut treestep::trace::NoTrace);
             agree(&tree, nhit, want)?;
             if let (Some(h), Some((i, _))) = (hit, want) {
                 // The same polygon, unless another lies at the same t.
@@ -211,7 +211,7 @@ proptest! {
         let tree = AabbTree::build_median(&descs, SplitAxis::Alternate, BoxMethod::Refit);
         let mut rec = Recorder::new();
         let r = Ray::with_max_t(o, d, max_t);
-        let (hit, stats) = tree.cast_ray_with(&r, &mut Vec::new(), &mut rec);
+        let (hit, stats) = tree.cast_ray_with(&r, &mut RayScratch::default(), &mut rec);
         prop_assert_eq!((hit, stats), tree.cast_ray(&r), "tracing does not change the answer");
         Replay::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
         let boxes = rec.steps.iter().filter(|s| matches!(s, AabbStep::TestBox { .. })).count();
@@ -219,7 +219,7 @@ proptest! {
         prop_assert_eq!(boxes, stats.box_tests as usize);
         prop_assert_eq!(shapes_tested, stats.shape_tests as usize);
         let mut rec = Recorder::new();
-        let near = tree.cast_ray_ordered(&r, ChildOrder::NearFirst, &mut Vec::new(), &mut rec);
+        let near = tree.cast_ray_ordered(&r, ChildOrder::NearFirst, &mut RayScratch::default(), &mut rec);
         prop_assert_eq!(near.0, hit);
         Replay::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
         let boxes = rec.steps.iter().filter(|s| matches!(s, AabbStep::TestBox { .. })).count();
@@ -325,7 +325,7 @@ fn near_first_finds_the_closest_hit_with_fewer_shape_tests() {
     let (near, n) = tree.cast_ray_ordered(
         &r,
         ChildOrder::NearFirst,
-        &mut Vec::new(),
+        &mut RayScratch::default(),
         &mut treestep::trace::NoTrace,
     );
     assert_eq!(stored, near);

@@ -74,6 +74,9 @@ proptest! {
         let mut rec = Recorder::new();
         let got = t.nearest_with(q, &mut Default::default(), &mut rec);
         prop_assert_eq!(got, want, "nearest, ties to the earliest point");
+        // Untraced, the search queues less (nothing that ranks after the best
+        // point queued) and must still give the same answer.
+        prop_assert_eq!(t.nearest(q), want, "untraced nearest");
         Replay::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
         // The queue is served in order of distance.
         let served: Vec<f64> = rec.steps.iter().filter_map(|s| match s {

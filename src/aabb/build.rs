@@ -91,6 +91,11 @@ impl AabbTree {
             method,
             ..AabbTree::default()
         };
+        let nodes = (2 * shapes.len()).saturating_sub(1);
+        tree.nodes.reserve_exact(nodes);
+        tree.child_list.reserve_exact(nodes.saturating_sub(1));
+        tree.points.reserve_exact(shapes.iter().map(|s| s.polygon.len()).sum());
+        tree.shapes.reserve_exact(shapes.len());
         let centroids: Vec<DVec2> = shapes
             .iter()
             .map(|s| Aabb::from_points(s.polygon.iter().map(|&p| s.xf.transform_point2(p))).center())
@@ -185,7 +190,6 @@ impl AabbTree {
         self.nodes.push(Node {
             name,
             xf,
-            inv_xf: xf.inverse(),
             identity: is_identity(&xf),
             refit: empty,
             transformed: empty,
@@ -281,6 +285,7 @@ impl AabbTree {
             let node = self.shapes[s].node;
             self.shapes[s].world_to_local = self.to_world(node).inverse();
         }
+        self.pack();
     }
 
     /// All geometry points below `id`, mapped by `m` from `id`'s frame.

@@ -17,12 +17,13 @@
 //! available for display.
 
 mod build;
+mod packed;
 mod ray;
 mod step;
 mod validate;
 
 pub use build::{SceneNode, ShapeDesc, SplitAxis};
-pub use ray::{ChildOrder, RayHit, RayStats};
+pub use ray::{ChildOrder, RayHit, RayScratch, RayStats};
 pub use step::{AabbStep, Axis, BoxFrame};
 
 use crate::geom::{Aabb, DAffine2, DVec2};
@@ -58,8 +59,6 @@ pub struct Node {
     pub name: String,
     /// Maps this node's frame into its parent's.
     pub xf: DAffine2,
-    /// The inverse of `xf`, used to bring the ray into this node's frame.
-    pub inv_xf: DAffine2,
     /// Whether `xf` is exactly the identity (then `BB == xfBB`).
     pub identity: bool,
     /// The boxes by method 1.
@@ -96,10 +95,17 @@ pub struct AabbTree {
     points: Vec<DVec2>,
     pub shapes: Vec<Shape>,
     pub root: Option<NodeId>,
-    pub method: BoxMethod,
+    method: BoxMethod,
+    /// What the ray query reads, packed tight (see [`packed`]).
+    packed: packed::Packed,
 }
 
 impl AabbTree {
+    /// Which method's boxes the ray query tests.
+    pub fn method(&self) -> BoxMethod {
+        self.method
+    }
+
     pub fn node(&self, id: NodeId) -> &Node {
         &self.nodes[id.0 as usize]
     }
@@ -134,8 +140,11 @@ impl AabbTree {
         let mut m = DAffine2::IDENTITY;
         let mut cur = Some(id);
         while let Some(c) = cur {
-            m = self.node(c).xf * m;
-            cur = self.node(c).parent;
+            let n = self.node(c);
+            if !n.identity {
+                m = n.xf * m;
+            }
+            cur = n.parent;
         }
         m
     }

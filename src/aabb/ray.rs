@@ -13,12 +13,18 @@
 //!         ray.collisionInfo.update(ixfRay)
 //! ```
 //!
-//! The recursion runs on an explicit stack of (node, ray in the parent's
-//! frame), children in their stored order. Affine maps keep the ray parameter
-//! t, so hits found in different frames compare directly, and a box that starts
-//! beyond the closest hit so far is skipped. Where `xf` is the identity the
-//! second box test would repeat the first, so it is not made.
+//! The recursion runs on an explicit stack. Affine maps keep the ray
+//! parameter t, so hits found in different frames compare directly, and a box
+//! that starts beyond the closest hit so far is skipped. Where `xf` is the
+//! identity the second box test would repeat the first, so it is not made.
+//!
+//! Each child's `xfBB` is tested once, when its parent pushes it, and the
+//! slab interval rides on the stack; the pop compares it with the closest hit
+//! found since. The trace still shows that test at the pop, where the
+//! pseudo-code makes it, with the same numbers. Untraced, a child whose box
+//! the ray misses is not pushed at all.
 
+use super::packed::{prefetch, NONE};
 use super::{AabbStep, AabbTree, BoxFrame, NodeId, ShapeId};
 use crate::geom::Ray;
 use crate::trace::{NoTrace, Tracer};
@@ -58,21 +64,61 @@ pub enum ChildOrder {
     NearFirst,
 }
 
+/// Working space for [`AabbTree::cast_ray_with`], reusable across calls so
+/// that a query allocates nothing.
+#[derive(Clone, Debug, Default)]
+pub struct RayScratch {
+    stack: Vec<Entry>,
+    /// The ray in each frame entered so far; entries point into it.
+    rays: Vec<Ray>,
+}
+
+/// A pushed node (by its packed slot) with its `xfBB` slab interval against
+/// the ray in its parent's frame (`t0` is NaN where the ray misses the box).
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    slot: u32,
+    ray: u32,
+    t0: f64,
+    t1: f64,
+}
+
+impl Entry {
+    /// The slab test of `bx`, up to the ray's own end.
+    #[inline]
+    fn tested(slot: u32, ray_ix: u32, ray: &Ray, bx: &crate::geom::Aabb) -> Entry {
+        let (t0, t1) = ray.hit_box(bx, ray.max_t).unwrap_or((f64::NAN, f64::NAN));
+        Entry {
+            slot,
+            ray: ray_ix,
+            t0,
+            t1,
+        }
+    }
+
+    /// Where the ray enters the box, if before `limit`: the same answer as
+    /// testing the box again with `limit` as the ray's end.
+    #[inline]
+    fn entry_before(&self, limit: f64) -> Option<f64> {
+        (self.t0 <= limit).then_some(self.t0)
+    }
+}
+
 impl AabbTree {
     /// The closest hit of the ray, walking the tree.
     pub fn cast_ray(&self, ray: &Ray) -> (Option<RayHit>, RayStats) {
-        self.cast_ray_with(ray, &mut Vec::new(), &mut NoTrace)
+        self.cast_ray_with(ray, &mut RayScratch::default(), &mut NoTrace)
     }
 
     /// [`AabbTree::cast_ray`], reporting every push, pop, box test, transform
-    /// and shape test. `stack` is working space, reusable across calls.
+    /// and shape test.
     pub fn cast_ray_with<T: Tracer<AabbStep>>(
         &self,
         ray: &Ray,
-        stack: &mut Vec<(NodeId, Ray)>,
+        scratch: &mut RayScratch,
         t: &mut T,
     ) -> (Option<RayHit>, RayStats) {
-        self.cast_ray_ordered(ray, ChildOrder::AsStored, stack, t)
+        self.cast_ray_ordered(ray, ChildOrder::AsStored, scratch, t)
     }
 
     /// RayHitSubTree with the children of each group visited in `order`.
@@ -80,79 +126,112 @@ impl AabbTree {
         &self,
         ray: &Ray,
         order: ChildOrder,
-        stack: &mut Vec<(NodeId, Ray)>,
+        scratch: &mut RayScratch,
         t: &mut T,
     ) -> (Option<RayHit>, RayStats) {
         let mut stats = RayStats::default();
         let mut best: Option<RayHit> = None;
+        let RayScratch { stack, rays } = scratch;
         stack.clear();
-        if let Some(root) = self.root {
-            stack.push((root, *ray));
-            t.step(AabbStep::Push { node: root });
-        }
-        while let Some((id, ray)) = stack.pop() {
-            t.step(AabbStep::Pop { node: id });
-            let node = self.node(id);
-            let boxes = self.boxes(id);
-            let limit = best.map_or(ray.max_t, |b| b.t.min(ray.max_t));
+        rays.clear();
+        rays.push(*ray);
+        let max_t = ray.max_t;
+        let p = &self.packed;
+        if let Some(root) = p.root() {
             stats.box_tests += 1;
-            if !test_box(&ray, id, BoxFrame::XfBb, &boxes.xf_bb, limit, t) {
+            let s = &p.slots[root as usize];
+            let e = Entry::tested(root, 0, ray, &s.xf_bb);
+            if T::ENABLED || e.entry_before(max_t).is_some() {
+                stack.push(e);
+                t.step(AabbStep::Push {
+                    node: self.slot_node(root),
+                });
+            }
+        }
+        while let Some(e) = stack.pop() {
+            let h = p.slots[e.slot as usize];
+            let id = self.slot_node(e.slot);
+            t.step(AabbStep::Pop { node: id });
+            let limit = best.map_or(max_t, |b| b.t.min(max_t));
+            let entered = e.entry_before(limit);
+            if T::ENABLED {
+                let (t0, t1) = entered.map_or((f64::NAN, f64::NAN), |t0| (t0, e.t1.min(limit)));
+                t.step(AabbStep::TestBox {
+                    node: id,
+                    frame: BoxFrame::XfBb,
+                    hit: entered.is_some(),
+                    culled: entered.is_none() && !e.t0.is_nan(),
+                    t0,
+                    t1,
+                });
+            }
+            if entered.is_none() {
                 continue;
             }
-            let local = if node.identity {
-                ray
-            } else {
+            let mut ray_ix = e.ray;
+            let mut local = rays[e.ray as usize];
+            if h.frame != NONE {
                 t.step(AabbStep::Transform { node: id });
                 stats.box_tests += 1;
-                let local = ray.transformed(&node.inv_xf);
-                if !test_box(&local, id, BoxFrame::Bb, &boxes.bb, limit, t) {
+                let f = &p.frames[h.frame as usize];
+                local = local.transformed(&f.inv_xf);
+                if !test_box(&local, id, BoxFrame::Bb, &f.bb, limit, t) {
                     continue;
                 }
-                local
-            };
-            match node.shape {
-                Some(shape) => {
-                    stats.shape_tests += 1;
-                    let hit = local.hit_polygon(self.polygon(shape), limit);
-                    t.step(AabbStep::TestShape { node: id, t: hit });
-                    if let Some(th) = hit.filter(|&th| RayHit::beats(th, shape, &best)) {
-                        best = Some(RayHit { node: id, shape, t: th });
-                        t.step(AabbStep::Closest { node: id, t: th });
+                if h.shape == NONE {
+                    rays.push(local);
+                    ray_ix = rays.len() as u32 - 1;
+                }
+            }
+            let span = h.first as usize..(h.first + h.len) as usize;
+            if h.shape != NONE {
+                let shape = ShapeId(h.shape);
+                stats.shape_tests += 1;
+                let hit = local.hit_polygon(&self.points[span], limit);
+                t.step(AabbStep::TestShape { node: id, t: hit });
+                if let Some(th) = hit.filter(|&th| RayHit::beats(th, shape, &best)) {
+                    best = Some(RayHit { node: id, shape, t: th });
+                    t.step(AabbStep::Closest { node: id, t: th });
+                }
+                continue;
+            }
+            // A group: test each child's xfBB now, push those that can still
+            // hold the closest hit (all of them, when tracing).
+            let from = stack.len();
+            for (k, kid) in p.slots[span.clone()].iter().enumerate().rev() {
+                stats.box_tests += 1;
+                let slot = span.start as u32 + k as u32;
+                let ce = Entry::tested(slot, ray_ix, &local, &kid.xf_bb);
+                if T::ENABLED || ce.entry_before(limit).is_some() {
+                    match kid.shape {
+                        NONE => p.slots.get(kid.first as usize).map(prefetch),
+                        _ => self.points.get(kid.first as usize).map(prefetch),
+                    };
+                    stack.push(ce);
+                    if order == ChildOrder::AsStored {
+                        t.step(AabbStep::Push {
+                            node: self.slot_node(slot),
+                        });
                     }
                 }
-                None => {
-                    let kids = self.children(id);
-                    match order {
-                        ChildOrder::AsStored => {
-                            for &c in kids.iter().rev() {
-                                stack.push((c, local));
-                                t.step(AabbStep::Push { node: c });
-                            }
-                        }
-                        ChildOrder::NearFirst => {
-                            // Pushed farthest first, so that the nearest is popped first.
-                            let entry = |c: NodeId| {
-                                local
-                                    .hit_box(&self.boxes(c).xf_bb, limit)
-                                    .map_or(f64::INFINITY, |h| h.0)
-                            };
-                            let from = stack.len();
-                            for &c in kids {
-                                stack.push((c, local));
-                            }
-                            if kids.len() == 2 {
-                                if entry(kids[0]) < entry(kids[1]) {
-                                    stack.swap(from, from + 1);
-                                }
-                            } else {
-                                stack[from..].sort_by(|a, b| entry(b.0).total_cmp(&entry(a.0)));
-                            }
-                            if T::ENABLED {
-                                for &(c, _) in &stack[from..] {
-                                    t.step(AabbStep::Push { node: c });
-                                }
-                            }
-                        }
+            }
+            if order == ChildOrder::NearFirst {
+                // Pushed last to first; the nearest goes on top, and on a tie
+                // the earlier child.
+                let key = |e: &Entry| e.entry_before(limit).unwrap_or(f64::INFINITY);
+                let pushed = &mut stack[from..];
+                if pushed.len() == 2 {
+                    if key(&pushed[0]) < key(&pushed[1]) {
+                        pushed.swap(0, 1);
+                    }
+                } else {
+                    pushed.sort_by(|a, b| key(b).total_cmp(&key(a)));
+                }
+                if T::ENABLED {
+                    for e in &stack[from..] {
+                        t.step(AabbStep::Push {
+                            node: self.slot_node(e.slot),
+                        });
                     }
                 }
             }

@@ -48,6 +48,9 @@ impl AabbTree {
                 return Err(format!("shape {i} and node {} disagree", self.node(s.node).name));
             }
         }
+        if !self.packed_agrees() {
+            return Err("the ray query's packed copy disagrees with the nodes".into());
+        }
         Ok(())
     }
 }

@@ -18,14 +18,17 @@ pub struct QuadNode {
 }
 
 impl QuadNode {
+    #[inline]
     pub fn is_leaf(&self) -> bool {
         self.first_child == 0
     }
 
+    #[inline]
     pub fn children(&self) -> Option<[NodeId; 4]> {
         (!self.is_leaf()).then(|| std::array::from_fn(|q| NodeId(self.first_child + q as u32)))
     }
 
+    #[inline]
     pub fn point_count(&self) -> usize {
         self.points_len as usize
     }
@@ -162,10 +165,12 @@ impl PointQuadtree {
             .zip(self.packed[r].iter().copied())
     }
 
+    #[inline]
     pub fn node(&self, id: NodeId) -> &QuadNode {
         &self.nodes[id.0 as usize]
     }
 
+    #[inline]
     pub fn root(&self) -> NodeId {
         NodeId(0)
     }

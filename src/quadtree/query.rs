@@ -18,36 +18,54 @@ pub struct Located {
 /// the smallest distance first; on equal distance cells before points (a cell
 /// may still hold an earlier point at that distance), then lower index.
 /// (Public so that callers can reuse one heap across queries.)
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Entry {
-    dist2: f64,
-    item: QuadItem,
+    /// The squared distance's bits (a float that is not negative orders as
+    /// its bits), then 1 for a point, then the index: one integer compare,
+    /// and the item itself in the low bits.
+    key: u128,
 }
 
 impl Entry {
-    fn rank(&self) -> (u8, u32) {
-        match self.item {
-            QuadItem::Node(n) => (0, n.0),
-            QuadItem::Point(p) => (1, p),
+    #[inline]
+    fn new(dist2: f64, item: QuadItem) -> Entry {
+        debug_assert!(dist2 >= 0.0 && dist2.is_sign_positive());
+        let rank = match item {
+            QuadItem::Node(n) => n.0 as u128,
+            QuadItem::Point(p) => 1 << 32 | p as u128,
+        };
+        Entry {
+            key: (dist2.to_bits() as u128) << 64 | rank,
+        }
+    }
+
+    #[inline]
+    fn dist2(&self) -> f64 {
+        f64::from_bits((self.key >> 64) as u64)
+    }
+
+    #[inline]
+    fn item(&self) -> QuadItem {
+        let index = self.key as u32;
+        if self.key >> 32 & 1 == 1 {
+            QuadItem::Point(index)
+        } else {
+            QuadItem::Node(NodeId(index))
         }
     }
 }
 
-impl PartialEq for Entry {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o) == Ordering::Equal
-    }
-}
-impl Eq for Entry {}
 impl PartialOrd for Entry {
+    #[inline]
     fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
         Some(self.cmp(o))
     }
 }
 impl Ord for Entry {
     /// Reversed, so that `BinaryHeap` (a max-heap) serves the nearest first.
+    #[inline]
     fn cmp(&self, o: &Self) -> Ordering {
-        o.dist2.total_cmp(&self.dist2).then_with(|| o.rank().cmp(&self.rank()))
+        o.key.cmp(&self.key)
     }
 }
 
@@ -126,6 +144,10 @@ impl PointQuadtree {
     /// Best-first search: a priority queue of cells and points keyed by their
     /// distance from `q`. The first point to come off the queue is the
     /// nearest, since everything left is at least as far.
+    ///
+    /// Untraced, nothing is enqueued that ranks after the best point already
+    /// queued: that point comes off first, so it could never be served. The
+    /// trace shows the whole queue.
     pub fn nearest_with<T: Tracer<QuadStep>>(
         &self,
         q: DVec2,
@@ -133,8 +155,27 @@ impl PointQuadtree {
         t: &mut T,
     ) -> Option<(u32, f64)> {
         heap.clear();
-        let push = |heap: &mut BinaryHeap<Entry>, dist2: f64, item: QuadItem, t: &mut T| {
-            heap.push(Entry { dist2, item });
+        // The best point queued so far, as a heap entry (the heap's `Ord` is
+        // reversed: a greater entry is served earlier).
+        let mut best: Option<Entry> = None;
+        if !T::ENABLED {
+            // The leaf that holds `q` is at distance 0, so it is always opened
+            // and its points queued: start from the best of them.
+            best = self.descend(q, &mut NoTrace).and_then(|leaf| {
+                self.points_at(leaf)
+                    .map(|(p, at)| Entry::new(at.distance_squared(q), QuadItem::Point(p)))
+                    .max()
+            });
+        }
+        let mut push = |heap: &mut BinaryHeap<Entry>, dist2: f64, item: QuadItem, t: &mut T| {
+            let e = Entry::new(dist2, item);
+            if !T::ENABLED && best.is_some_and(|b| e < b) {
+                return;
+            }
+            if matches!(item, QuadItem::Point(_)) && best.is_none_or(|b| e > b) {
+                best = Some(e);
+            }
+            heap.push(e);
             t.step(QuadStep::Enqueue {
                 item,
                 distance: dist2.sqrt(),
@@ -149,12 +190,13 @@ impl PointQuadtree {
             );
         }
         while let Some(e) = heap.pop() {
+            let item = e.item();
             t.step(QuadStep::Dequeue {
-                item: e.item,
-                distance: e.dist2.sqrt(),
+                item,
+                distance: e.dist2().sqrt(),
             });
-            match e.item {
-                QuadItem::Point(p) => return Some((p, e.dist2.sqrt())),
+            match item {
+                QuadItem::Point(p) => return Some((p, e.dist2().sqrt())),
                 QuadItem::Node(id) => match self.node(id).children() {
                     None => {
                         for (p, at) in self.points_at(id) {
@@ -183,6 +225,19 @@ impl PointQuadtree {
     /// Point location: from the root, step into the quadrant that holds `p`
     /// until a leaf.
     pub fn locate_with<T: Tracer<QuadStep>>(&self, p: DVec2, t: &mut T) -> Option<Located> {
+        let id = self.descend(p, t)?;
+        t.step(QuadStep::Leaf {
+            node: id,
+            count: self.node(id).point_count() as u32,
+        });
+        let mut points = self.points_in(id).to_vec();
+        points.sort_unstable();
+        Some(Located { node: id, points })
+    }
+
+    /// The leaf whose cell holds `p` (by the quadrant rule), or `None`
+    /// outside the bounds.
+    fn descend<T: Tracer<QuadStep>>(&self, p: DVec2, t: &mut T) -> Option<NodeId> {
         let mut id = self.root();
         let inside = self.node(id).bounds.contains(p);
         t.step(QuadStep::TestCell { node: id, hit: inside });
@@ -193,12 +248,6 @@ impl PointQuadtree {
             id = kids[quadrant(self.node(id).bounds.center(), p) as usize];
             t.step(QuadStep::Descend { node: id });
         }
-        t.step(QuadStep::Leaf {
-            node: id,
-            count: self.node(id).point_count() as u32,
-        });
-        let mut points = self.points_in(id).to_vec();
-        points.sort_unstable();
-        Some(Located { node: id, points })
+        Some(id)
     }
 }

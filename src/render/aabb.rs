@@ -103,7 +103,7 @@ pub fn caption(l: &Lesson, o: &Outcome, cx: &StepCtx<AabbStep>) -> String {
                 fmt_num(refit_area),
                 fmt_num(transformed_area),
                 fmt_num(slop.max(0.0)),
-                method_words(tree.method)
+                method_words(tree.method())
             )
         }
         AabbStep::Push { node } => match tree.node(node).parent {
@@ -371,7 +371,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
         format!(
             "box tests {boxes} · shape tests {shapes} · brute force: {} shape tests · {}",
             tree.shapes.len(),
-            match tree.method {
+            match tree.method() {
                 BoxMethod::Refit => "method (1)",
                 BoxMethod::TransformBox => "method (2)",
             }
@@ -650,7 +650,7 @@ fn draw_lists(c: &mut Canvas, lay: &Layout, l: &Lesson, tree: &AabbTree, cx: &St
             AabbStep::Split { .. } => 2,
             AabbStep::Fit { node, .. } if tree.node(*node).shape.is_some() => 1,
             _ => {
-                if tree.method == BoxMethod::Refit {
+                if tree.method() == BoxMethod::Refit {
                     7
                 } else {
                     8

@@ -1,0 +1,121 @@
+//! The ray query's copy of the tree: only what RayHitSubTree reads, packed
+//! tight, so that a query over 100,000 boxes stays in the cache.
+//!
+//! A [`super::Node`] carries names, both box methods and both transforms for
+//! display (hundreds of bytes). The query needs a node's children (or its
+//! polygon), its transform if it has one, and each child's `xfBB`, which sits
+//! beside its siblings' so that a group tests all its children from one place.
+
+use super::{AabbTree, NodeId};
+use crate::geom::{Aabb, DAffine2};
+
+/// No transform, or no shape.
+pub(super) const NONE: u32 = u32::MAX;
+
+/// A node as the query sees it, with its `xfBB`: 48 bytes. Slots sit in
+/// `child_list` order, so a group's children are side by side: testing them
+/// reads one run of memory, and popping one reads what its test just brought
+/// in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Slot {
+    pub xf_bb: Aabb,
+    /// A group: its children's slots. A leaf: its polygon in `points`.
+    pub first: u32,
+    pub len: u32,
+    /// Index into `Packed::frames`, or [`NONE`] where `xf` is the identity.
+    pub frame: u32,
+    /// The leaf's shape, or [`NONE`] for a group.
+    pub shape: u32,
+}
+
+/// A transformed node's inverse transform and its own-frame box `BB`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Frame {
+    pub inv_xf: DAffine2,
+    pub bb: Aabb,
+}
+
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(super) struct Packed {
+    /// One slot per entry of `child_list`, then the root's.
+    pub slots: Vec<Slot>,
+    pub frames: Vec<Frame>,
+}
+
+impl Packed {
+    /// The root's slot (the last), if there is a root.
+    pub fn root(&self) -> Option<u32> {
+        self.slots.len().checked_sub(1).map(|i| i as u32)
+    }
+}
+
+impl AabbTree {
+    /// The node in a packed slot.
+    #[inline]
+    pub(super) fn slot_node(&self, slot: u32) -> NodeId {
+        // No panic path, so that an untraced query that never needs the
+        // node does not load it.
+        let root = self.root.unwrap_or(NodeId(u32::MAX));
+        self.child_list.get(slot as usize).copied().unwrap_or(root)
+    }
+
+    /// Packs the query's copy, once the boxes are fitted.
+    pub(super) fn pack(&mut self) {
+        let mut frames = Vec::new();
+        let mut slot = |id: NodeId| {
+            let n = self.node(id);
+            let frame = if n.identity {
+                NONE
+            } else {
+                frames.push(Frame {
+                    inv_xf: n.xf.inverse(),
+                    bb: self.boxes(id).bb,
+                });
+                frames.len() as u32 - 1
+            };
+            let (first, len, shape) = match n.shape {
+                Some(s) => {
+                    let sh = self.shape(s);
+                    (sh.points_start, sh.points_len, s.0)
+                }
+                None => (n.children_start, n.children_len, NONE),
+            };
+            Slot {
+                xf_bb: self.boxes(id).xf_bb,
+                first,
+                len,
+                frame,
+                shape,
+            }
+        };
+        let slots = self
+            .child_list
+            .iter()
+            .copied()
+            .chain(self.root)
+            .map(&mut slot)
+            .collect();
+        self.packed = Packed { slots, frames };
+    }
+
+    /// Whether the packed copy says what the nodes say (for `validate`).
+    pub(super) fn packed_agrees(&self) -> bool {
+        let mut fresh = self.clone();
+        fresh.pack();
+        fresh.packed == self.packed
+    }
+}
+
+/// Asks the CPU to start loading `x` into the cache, so that a node's
+/// children (or its polygon) arrive while its siblings are tested. A hint
+/// only: it changes no result.
+#[inline(always)]
+pub(super) fn prefetch<T>(x: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch reads nothing the program sees and cannot fault.
+    unsafe {
+        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>((x as *const T).cast());
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = x;
+}
