@@ -90,7 +90,7 @@ pub fn run(lesson: &Lesson) -> Result<Outcome, RunError> {
             }
             let mut query = Recorder::new();
             let mut order = Vec::new();
-            tree.paint_order_into(b.eye.0, b.order, &mut order, &mut Vec::new(), &mut query);
+            tree.paint_order_into(b.eye.0, b.order, &mut order, &mut Default::default(), &mut query);
             Outcome::Bsp {
                 tree,
                 build: build.steps,
@@ -252,7 +252,7 @@ pub fn trace_json(lesson: &Lesson, outcome: &Outcome) -> Value {
             hit,
             stats,
         } => {
-            let hit = hit.map(|h| json!({"name": tree.node(h.node).name, "t": h.t, "point": pt(ray.at(h.t))}));
+            let hit = hit.map(|h| json!({"name": tree.name(h.node), "t": h.t, "point": pt(ray.at(h.t))}));
             m.insert("hit".into(), hit.unwrap_or(Value::Null));
             m.insert("box_tests".into(), json!(stats.box_tests));
             m.insert("shape_tests".into(), json!(stats.shape_tests));
@@ -265,10 +265,10 @@ pub fn trace_json(lesson: &Lesson, outcome: &Outcome) -> Value {
                     let kids: Vec<&str> = tree
                         .children(crate::aabb::NodeId(i as u32))
                         .iter()
-                        .map(|&c| tree.node(c).name.as_str())
+                        .map(|&c| tree.name(c))
                         .collect();
                     json!({
-                        "node": n.name,
+                        "node": tree.name(crate::aabb::NodeId(i as u32)),
                         "children": kids,
                         "bb": bx(&n.refit.bb),
                         "xf_bb": bx(&n.refit.xf_bb),

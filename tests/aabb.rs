@@ -303,7 +303,7 @@ fn equally_close_hits_go_to_the_earlier_shape() {
     let tree = AabbTree::build_median(&descs, SplitAxis::Alternate, BoxMethod::Refit);
     let (hit, _) = tree.cast_ray(&Ray::new(DVec2::ZERO, DVec2::X));
     let hit = hit.unwrap();
-    assert_eq!((tree.node(hit.node).name.as_str(), hit.t), ("B", 2.0));
+    assert_eq!((tree.name(hit.node), hit.t), ("B", 2.0));
 }
 
 #[test]

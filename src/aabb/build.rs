@@ -60,9 +60,9 @@ impl AabbTree {
 
     fn add_scene(&mut self, s: &SceneNode, parent: Option<NodeId>, depth: u32) -> NodeId {
         match s {
-            SceneNode::Shape { name, xf, polygon } => self.add_leaf(name.clone(), *xf, polygon, parent, depth),
+            SceneNode::Shape { name, xf, polygon } => self.add_leaf(name, *xf, polygon, parent, depth),
             SceneNode::Group { name, xf, children } => {
-                let id = self.add_node(name.clone(), *xf, parent, depth);
+                let id = self.add_node(name, *xf, parent, depth);
                 let kids: Vec<NodeId> = children
                     .iter()
                     .map(|c| self.add_scene(c, Some(id), depth + 1))
@@ -114,6 +114,7 @@ impl AabbTree {
                 0,
                 &mut groups,
                 &mut leaf_of,
+                &mut Vec::with_capacity(shapes.len()),
                 t,
             );
             tree.root = Some(root);
@@ -136,15 +137,16 @@ impl AabbTree {
         depth: u32,
         groups: &mut u32,
         leaf_of: &mut [NodeId],
+        keys: &mut Vec<u128>,
         t: &mut T,
     ) -> NodeId {
         if let [only] = *idx {
             let s = &shapes[only as usize];
-            let id = self.add_node(s.name.clone(), s.xf, parent, depth);
+            let id = self.add_node(&s.name, s.xf, parent, depth);
             leaf_of[only as usize] = id;
             return id;
         }
-        let id = self.add_node(format!("#{groups}"), DAffine2::IDENTITY, parent, depth);
+        let id = self.add_node(format_args!("#{groups}"), DAffine2::IDENTITY, parent, depth);
         *groups += 1;
         let axis = match rule {
             SplitAxis::Alternate if depth % 2 == 0 => Axis::X,
@@ -161,12 +163,18 @@ impl AabbTree {
         let a = axis as usize;
         let mid = idx.len() / 2;
         // Quickselect: the median by (coordinate, input index), a total order,
-        // so the halves do not depend on how the selection shuffles.
-        idx.select_nth_unstable_by(mid, |&p, &q| {
-            centroids[p as usize][a]
-                .total_cmp(&centroids[q as usize][a])
-                .then(p.cmp(&q))
-        });
+        // so the halves do not depend on how the selection shuffles. Each key
+        // is that pair in one integer, so the selection compares integers
+        // side by side in memory.
+        keys.clear();
+        keys.extend(
+            idx.iter()
+                .map(|&i| (total_order(centroids[i as usize][a]) as u128) << 32 | i as u128),
+        );
+        keys.select_nth_unstable(mid);
+        for (i, &k) in idx.iter_mut().zip(keys.iter()) {
+            *i = k as u32;
+        }
         t.step(AabbStep::Split {
             node: id,
             axis,
@@ -175,14 +183,40 @@ impl AabbTree {
             right: (idx.len() - mid) as u32,
         });
         let (lo, hi) = idx.split_at_mut(mid);
-        let l = self.split(shapes, centroids, lo, rule, Some(id), depth + 1, groups, leaf_of, t);
-        let r = self.split(shapes, centroids, hi, rule, Some(id), depth + 1, groups, leaf_of, t);
+        let l = self.split(
+            shapes,
+            centroids,
+            lo,
+            rule,
+            Some(id),
+            depth + 1,
+            groups,
+            leaf_of,
+            keys,
+            t,
+        );
+        let r = self.split(
+            shapes,
+            centroids,
+            hi,
+            rule,
+            Some(id),
+            depth + 1,
+            groups,
+            leaf_of,
+            keys,
+            t,
+        );
         self.set_children(id, &[l, r]);
         id
     }
 
-    fn add_node(&mut self, name: String, xf: DAffine2, parent: Option<NodeId>, depth: u32) -> NodeId {
+    fn add_node(&mut self, name: impl std::fmt::Display, xf: DAffine2, parent: Option<NodeId>, depth: u32) -> NodeId {
         let id = NodeId(self.nodes.len() as u32);
+        let start = self.names.len() as u32;
+        // Writing to a String cannot fail.
+        let _ = std::fmt::Write::write_fmt(&mut self.names, format_args!("{name}"));
+        let name = (start, self.names.len() as u32);
         let empty = NodeBoxes {
             bb: Aabb::EMPTY,
             xf_bb: Aabb::EMPTY,
@@ -202,14 +236,7 @@ impl AabbTree {
         id
     }
 
-    fn add_leaf(
-        &mut self,
-        name: String,
-        xf: DAffine2,
-        polygon: &[DVec2],
-        parent: Option<NodeId>,
-        depth: u32,
-    ) -> NodeId {
+    fn add_leaf(&mut self, name: &str, xf: DAffine2, polygon: &[DVec2], parent: Option<NodeId>, depth: u32) -> NodeId {
         let id = self.add_node(name, xf, parent, depth);
         let sid = ShapeId(self.shapes.len() as u32);
         self.attach_shape(id, sid, polygon);
@@ -281,9 +308,14 @@ impl AabbTree {
                 transformed_area: slop_xf.area(),
             });
         }
-        for s in 0..self.shapes.len() {
-            let node = self.shapes[s].node;
-            self.shapes[s].world_to_local = self.to_world(node).inverse();
+        // Each node's map to the world, parents first (ids are in preorder).
+        let mut world = Vec::with_capacity(self.nodes.len());
+        for n in &self.nodes {
+            let up = n.parent.map_or(DAffine2::IDENTITY, |p| world[p.0 as usize]);
+            world.push(if n.identity { up } else { up * n.xf });
+        }
+        for s in &mut self.shapes {
+            s.world_to_local = world[s.node.0 as usize].inverse();
         }
         self.pack();
     }
@@ -297,6 +329,42 @@ impl AabbTree {
                     let cm = if self.node(c).identity { m } else { m * self.node(c).xf };
                     self.gather(c, cm, out);
                 }
+            }
+        }
+    }
+}
+
+/// `x`'s bits, mapped so that unsigned order is `f64::total_cmp`'s order.
+#[inline]
+fn total_order(x: f64) -> u64 {
+    let b = x.to_bits() as i64;
+    let b = b ^ ((((b >> 63) as u64) >> 1) as i64);
+    (b as u64) ^ (1 << 63)
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn total_order_agrees_with_total_cmp() {
+        let xs = [
+            f64::NEG_INFINITY,
+            -1e300,
+            -2.5,
+            -1e-310,
+            -0.0,
+            0.0,
+            1e-310,
+            3.0,
+            1e300,
+            f64::INFINITY,
+        ];
+        for a in xs {
+            for b in xs {
+                assert_eq!(
+                    super::total_order(a).cmp(&super::total_order(b)),
+                    a.total_cmp(&b),
+                    "{a} vs {b}"
+                );
             }
         }
     }

@@ -56,7 +56,8 @@ pub struct NodeBoxes {
 /// A group node (children) or a geometry node (a polygon).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Node {
-    pub name: String,
+    /// Where its name lies in [`AabbTree::names`]; see [`AabbTree::name`].
+    name: (u32, u32),
     /// Maps this node's frame into its parent's.
     pub xf: DAffine2,
     /// Whether `xf` is exactly the identity (then `BB == xfBB`).
@@ -91,6 +92,8 @@ pub struct Shape {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct AabbTree {
     pub nodes: Vec<Node>,
+    /// Every node's name, end to end (one allocation, not one per node).
+    names: String,
     child_list: Vec<NodeId>,
     points: Vec<DVec2>,
     pub shapes: Vec<Shape>,
@@ -108,6 +111,13 @@ impl AabbTree {
 
     pub fn node(&self, id: NodeId) -> &Node {
         &self.nodes[id.0 as usize]
+    }
+
+    /// A node's name: the lesson's, or `#k` for the k-th group a median
+    /// split made.
+    pub fn name(&self, id: NodeId) -> &str {
+        let (a, b) = self.node(id).name;
+        &self.names[a as usize..b as usize]
     }
 
     pub fn children(&self, id: NodeId) -> &[NodeId] {

@@ -83,7 +83,7 @@ impl AabbStep {
     }
 
     pub fn to_json(&self, tree: &AabbTree) -> Value {
-        let n = |id: &NodeId| tree.node(*id).name.as_str();
+        let n = |id: &NodeId| tree.name(*id);
         match self {
             AabbStep::Split {
                 node,

@@ -12,7 +12,7 @@ impl AabbTree {
             let id = NodeId(i as u32);
             let kids = self.children(id);
             if n.shape.is_some() && !kids.is_empty() {
-                return Err(format!("{} has both a polygon and children", n.name));
+                return Err(format!("{} has both a polygon and children", self.name(id)));
             }
             // Method 1 must hold every point of the geometry below, exactly.
             let mut pts = Vec::new();
@@ -24,28 +24,42 @@ impl AabbTree {
                 p.iter().all(|q| Aabb::new(b.min - e, b.max + e).contains(*q))
             };
             if !holds(&n.refit.bb, &pts) || !holds(&n.refit.xf_bb, &world_pts) {
-                return Err(format!("the method 1 boxes of {} do not hold its geometry", n.name));
+                return Err(format!(
+                    "the method 1 boxes of {} do not hold its geometry",
+                    self.name(id)
+                ));
             }
             if !holds(&n.transformed.xf_bb, &n.refit.xf_bb.corners()) && !n.refit.xf_bb.is_empty() {
-                return Err(format!("method 2 is tighter than method 1 at {}", n.name));
+                return Err(format!("method 2 is tighter than method 1 at {}", self.name(id)));
             }
             let tight = Aabb::from_points(pts.iter().copied());
             if !pts.is_empty() && (tight.min - n.refit.bb.min).abs().max_element() > tol(&tight) {
-                return Err(format!("the method 1 box of {} is not tight", n.name));
+                return Err(format!("the method 1 box of {} is not tight", self.name(id)));
             }
             for &c in kids {
                 let cn = self.node(c);
                 if cn.parent != Some(id) {
-                    return Err(format!("{} has the wrong parent", cn.name));
+                    return Err(format!("{} has the wrong parent", self.name(c)));
+                }
+                if c <= id {
+                    return Err(format!(
+                        "{} comes before its parent {} (ids are in preorder)",
+                        self.name(c),
+                        self.name(id)
+                    ));
                 }
                 if !holds(&n.transformed.bb, &cn.transformed.xf_bb.corners()) && !cn.transformed.xf_bb.is_empty() {
-                    return Err(format!("the method 2 box of {} does not hold {}", n.name, cn.name));
+                    return Err(format!(
+                        "the method 2 box of {} does not hold {}",
+                        self.name(id),
+                        self.name(c)
+                    ));
                 }
             }
         }
         for (i, s) in self.shapes.iter().enumerate() {
             if self.node(s.node).shape.map(|x| x.0 as usize) != Some(i) {
-                return Err(format!("shape {i} and node {} disagree", self.node(s.node).name));
+                return Err(format!("shape {i} and node {} disagree", self.name(s.node)));
             }
         }
         if !self.packed_agrees() {

@@ -70,7 +70,7 @@ fn method_words(m: BoxMethod) -> &'static str {
 
 pub fn caption(l: &Lesson, o: &Outcome, cx: &StepCtx<AabbStep>) -> String {
     let (tree, _) = parts(o);
-    let n = |id: NodeId| tree.node(id).name.clone();
+    let n = |id: NodeId| tree.name(id).to_string();
     let brute = search(l) == Search::BruteForce;
     let Some(step) = cx.step else {
         return l.intro.clone();
@@ -360,7 +360,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
         let mut spots = vec![(p, Anchor::Center)];
         spots.extend(Canvas::spots_around(p, 10.0));
         let col = if step_node == Some(*node) { th.current } else { th.text };
-        c.label(&spots, &tree.node(*node).name, 13.0, col, &view_r);
+        c.label(&spots, tree.name(*node), 13.0, col, &view_r);
     }
 
     // Counters against brute force.
@@ -453,7 +453,7 @@ fn draw_local(c: &mut Canvas, side: &Rect, tree: &AabbTree, ray: &Ray, id: NodeI
     let h = (w * 0.9).min(side.height() - 150.0).max(60.0);
     let r = Rect::new(side.min.x, side.max.y - h, w, h);
     c.rect(r, Some(th.panel), Some(Stroke::new(th.current, 1.4)));
-    let title = format!("ixfRay in {}'s frame", tree.node(id).name);
+    let title = format!("ixfRay in {}'s frame", tree.name(id));
     let title = super::text::ellipsize(Font::Sans, 11.0, &title, w - 8.0);
     c.text(
         r.min + Pt::new(5.0, 3.0),
@@ -549,7 +549,7 @@ fn draw_tree(
     let area = layout::panel(c, lay.tree, title);
     let nodes: Vec<TreeNode> = (0..tree.nodes.len())
         .map(|i| TreeNode {
-            label: tree.nodes[i].name.clone(),
+            label: tree.name(NodeId(i as u32)).to_string(),
             children: tree.children(NodeId(i as u32)).iter().map(|k| k.0 as usize).collect(),
             edge: EdgeKind::Plain,
             code: i as u32,
@@ -596,7 +596,7 @@ fn draw_tree(
 }
 
 fn draw_lists(c: &mut Canvas, lay: &Layout, l: &Lesson, tree: &AabbTree, cx: &StepCtx<AabbStep>, brute: bool) {
-    let n = |id: u32| tree.node(NodeId(id)).name.clone();
+    let n = |id: u32| tree.name(NodeId(id)).to_string();
     let query_side = cx.phase == Phase::Query || (cx.phase == Phase::Intro && cx.all_build.is_empty());
     if query_side {
         let entries = layout::stack_entries(&cx.query.stack, n);
