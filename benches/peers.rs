@@ -297,7 +297,7 @@ fn bsp(c: &mut Criterion) {
         let tree = BspTree::build(segments(n, 6), SplitRule::Random { seed: 7 });
         let eyes = points(100, 8);
         paint.bench_with_input(BenchmarkId::new("treestep", n), &n, |b, _| {
-            let (mut out, mut stack) = (Vec::new(), Vec::new());
+            let (mut out, mut stack) = (Vec::new(), treestep::bsp::PaintScratch::default());
             b.iter(|| {
                 let mut total = 0;
                 for &e in &eyes {
@@ -370,7 +370,7 @@ fn trace_overhead(c: &mut Criterion) {
         })
     });
     g.bench_function("notrace/bsp_painter", |b| {
-        let (mut out, mut stack) = (Vec::new(), Vec::new());
+        let (mut out, mut stack) = (Vec::new(), treestep::bsp::PaintScratch::default());
         b.iter(|| {
             for &e in &eyes {
                 bsp.paint_order_into(e, Order::BackToFront, &mut out, &mut stack, &mut NoTrace);
@@ -379,7 +379,7 @@ fn trace_overhead(c: &mut Criterion) {
         })
     });
     g.bench_function("recorded/bsp_painter", |b| {
-        let (mut out, mut stack) = (Vec::new(), Vec::new());
+        let (mut out, mut stack) = (Vec::new(), treestep::bsp::PaintScratch::default());
         let mut rec = Recorder::new();
         b.iter(|| {
             rec.steps.clear();

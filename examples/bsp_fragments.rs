@@ -66,7 +66,7 @@ fn trace_overhead_steps() -> (usize, usize) {
         .map(|_| DVec2::new(r.unit() * 1000.0, r.unit() * 1000.0))
         .collect();
     let mut rec = Recorder::new();
-    let (mut out, mut stack) = (Vec::new(), Vec::new());
+    let (mut out, mut stack) = (Vec::new(), treestep::bsp::PaintScratch::default());
     for &e in &eyes {
         tree.paint_order_into(e, treestep::bsp::Order::BackToFront, &mut out, &mut stack, &mut rec);
     }

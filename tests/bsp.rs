@@ -162,7 +162,13 @@ fn an_empty_scene_has_an_empty_order_and_no_steps() {
     let tree = BspTree::build_traced(Vec::<(String, Segment)>::new(), SplitRule::First, &mut rec);
     tree.validate().unwrap();
     let mut out = Vec::new();
-    tree.paint_order_into(DVec2::ZERO, Order::BackToFront, &mut out, &mut Vec::new(), &mut rec);
+    tree.paint_order_into(
+        DVec2::ZERO,
+        Order::BackToFront,
+        &mut out,
+        &mut Default::default(),
+        &mut rec,
+    );
     assert!(out.is_empty() && rec.steps.is_empty());
 }
 
@@ -278,7 +284,7 @@ proptest! {
         let tree = BspTree::build_traced(segs, rule, &mut rec);
         let order = if ftb { Order::FrontToBack } else { Order::BackToFront };
         let mut out = Vec::new();
-        tree.paint_order_into(eye, order, &mut out, &mut Vec::new(), &mut rec);
+        tree.paint_order_into(eye, order, &mut out, &mut Default::default(), &mut rec);
         let end = Replay::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
         let emits: Vec<FragId> = rec.steps.iter().filter_map(|s| match s {
             BspStep::Emit { frag, .. } => Some(*frag),

@@ -164,7 +164,7 @@ fn a_million_steps_fit_well_under_100_mb() {
             treestep::geom::DVec2::new(50.0, -10.0),
             Default::default(),
             &mut out,
-            &mut Vec::new(),
+            &mut Default::default(),
             &mut rec,
         );
     }

@@ -184,6 +184,7 @@ impl BspTree {
                 branch: Branch::Front,
             });
         }
+        tree.pack_walk();
         tree
     }
 

@@ -15,7 +15,7 @@ mod step;
 mod validate;
 
 pub use build::{classify, Class, SplitRule};
-pub use painter::Order;
+pub use painter::{Order, PaintScratch};
 pub use step::{Branch, BspStep, EyeSide};
 
 use crate::geom::Segment;
@@ -68,6 +68,11 @@ pub struct BspTree {
     /// Each node's splitting line, beside the nodes, so that a traversal
     /// reads 32 bytes per node and not a whole fragment.
     node_lines: Vec<Segment>,
+    /// What the visibility traversal reads at each node, 16 bytes, with one
+    /// more entry at the end standing for "no node" (see `painter`).
+    walk: Vec<painter::Walk>,
+    /// The number of levels: the traversal's stack never holds more.
+    height: u32,
     pub root: Option<NodeId>,
 }
 

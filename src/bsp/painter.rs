@@ -20,68 +20,155 @@ pub enum Order {
     FrontToBack,
 }
 
+/// A node as the traversal sees it. Index `nodes.len()` is "no node": its
+/// children are itself, so the walk can read past a missing child without
+/// asking first.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(super) struct Walk {
+    /// Front, back.
+    kids: [u32; 2],
+    frags_start: u32,
+    frags_len: u32,
+}
+
+/// Working space for [`BspTree::paint_order_into`], reusable across calls.
+#[derive(Clone, Debug, Default)]
+pub struct PaintScratch {
+    /// (node, its near side); entry 0 is a sentinel.
+    stack: Vec<(u32, u32)>,
+    /// The eye's side value for every node's line, for the trace.
+    sides: Vec<f64>,
+    /// Every node's far and near child for this eye.
+    next: Vec<[u32; 2]>,
+}
+
 impl BspTree {
+    /// Packs the traversal's copy of the nodes, once built.
+    pub(super) fn pack_walk(&mut self) {
+        let none = self.nodes.len() as u32;
+        let kid = |k: Option<NodeId>| k.map_or(none, |k| k.0);
+        self.walk = self
+            .nodes
+            .iter()
+            .map(|n| Walk {
+                kids: [kid(n.front), kid(n.back)],
+                frags_start: n.frags_start,
+                frags_len: n.frags_len,
+            })
+            .chain([Walk {
+                kids: [none, none],
+                ..Walk::default()
+            }])
+            .collect();
+        self.height = self.nodes.iter().map(|n| n.depth + 1).max().unwrap_or(0);
+    }
+
     /// The fragments in visibility order from `eye`.
     pub fn paint_order(&self, eye: DVec2, order: Order) -> Vec<FragId> {
-        let mut out = Vec::with_capacity(self.frags.len());
-        self.paint_order_into(eye, order, &mut out, &mut Vec::new(), &mut NoTrace);
+        let mut out = Vec::new();
+        self.paint_order_into(eye, order, &mut out, &mut PaintScratch::default(), &mut NoTrace);
         out
     }
 
     /// The traversal itself, reporting each side test, push, pop and emit.
-    /// `out` receives the order; `stack` is working space, reusable across
-    /// calls.
+    /// `out` receives the order.
+    ///
+    /// Each turn of the loop does one of the slides' two moves: at a node,
+    /// push it and go to its far side; at no node, pop, save the popped node's
+    /// segments, and go to its near side. Which move is a coin toss for the
+    /// CPU, so both are worked out and the right one kept (no branch to
+    /// guess); the eye's side of every line is found first, in one pass.
     pub fn paint_order_into<T: Tracer<BspStep>>(
         &self,
         eye: DVec2,
         order: Order,
         out: &mut Vec<FragId>,
-        stack: &mut Vec<(NodeId, bool)>,
+        scratch: &mut PaintScratch,
         t: &mut T,
     ) {
-        out.clear();
-        stack.clear();
+        let PaintScratch { stack, sides, next } = scratch;
+        let none = self.nodes.len() as u32;
+        // Back to front: far side first. kids[0] is the front, so for an eye in
+        // front the far side is kids[1].
         let far_first = order == Order::BackToFront;
-        let mut cur = self.root;
+        sides.clear();
+        next.clear();
+        for (l, w) in self.node_lines.iter().zip(&self.walk) {
+            let v = orient(l.a, l.b, eye);
+            if T::ENABLED {
+                sides.push(v);
+            }
+            let [front, back] = w.kids;
+            next.push(if (v >= 0.0) == far_first {
+                [back, front]
+            } else {
+                [front, back]
+            });
+        }
+        next.push([none, none]);
+        stack.clear();
+        stack.resize(self.height as usize + 2, (none, none));
+        // One spare slot: a turn that pushes also writes a fragment it drops.
+        out.clear();
+        out.resize(self.node_frags.len() + 1, FragId(0));
+        let (mut cur, mut sp, mut op) = (self.root.map_or(none, |r| r.0), 1usize, 0usize);
+        // Plain slices, so that the loop keeps them in registers.
+        let (stack, out_s, next, walk, node_frags) = (
+            &mut stack[..],
+            &mut out[..],
+            &next[..],
+            &self.walk[..],
+            &self.node_frags[..],
+        );
         loop {
-            while let Some(id) = cur {
-                let node = self.node(id);
-                let line = self.line(id);
-                let value = orient(line.a, line.b, eye);
-                let eye_front = value >= 0.0;
-                if T::ENABLED {
-                    let splitter = self.splitter(id);
+            let at_node = cur != none;
+            if !at_node & (sp == 1) {
+                break;
+            }
+            let [far, near] = next[cur as usize];
+            stack[sp] = (cur, near);
+            let (top, up) = stack[sp - 1];
+            let w = walk[top as usize];
+            let first = if far_first { 0 } else { w.frags_len.saturating_sub(1) };
+            out_s[op] = node_frags[(w.frags_start + first) as usize];
+            if T::ENABLED {
+                if at_node {
+                    let splitter = node_frags[walk[cur as usize].frags_start as usize];
+                    let value = sides[cur as usize];
+                    let side = if value >= 0.0 { EyeSide::Front } else { EyeSide::Back };
                     t.step(BspStep::Side {
                         node: splitter,
-                        side: if eye_front { EyeSide::Front } else { EyeSide::Back },
+                        side,
                         value,
                     });
                     t.step(BspStep::Push { node: splitter });
+                } else {
+                    let splitter = node_frags[w.frags_start as usize];
+                    t.step(BspStep::Pop { node: splitter });
+                    t.step(BspStep::Emit {
+                        node: splitter,
+                        frag: out_s[op],
+                    });
                 }
-                stack.push((id, eye_front));
-                // Back to front: go first to the side the eye is not on.
-                cur = if eye_front == far_first { node.back } else { node.front };
             }
-            let Some((id, eye_front)) = stack.pop() else {
-                break;
-            };
-            let frags = self.node_frags(id);
-            let splitter = frags[0];
-            t.step(BspStep::Pop { node: splitter });
-            let mut emit = |f: FragId| {
-                out.push(f);
-                t.step(BspStep::Emit {
-                    node: splitter,
-                    frag: f,
-                });
-            };
-            if far_first {
-                frags.iter().copied().for_each(&mut emit);
-            } else {
-                frags.iter().rev().copied().for_each(&mut emit);
+            if !at_node & (w.frags_len > 1) {
+                // The rest of the collinear fragments (rare).
+                let frags = &node_frags[w.frags_start as usize..(w.frags_start + w.frags_len) as usize];
+                let n = frags.len();
+                for k in 1..n {
+                    let f = if far_first { frags[k] } else { frags[n - 1 - k] };
+                    op += 1;
+                    out_s[op] = f;
+                    t.step(BspStep::Emit {
+                        node: frags[0],
+                        frag: f,
+                    });
+                }
             }
-            let node = self.node(id);
-            cur = if eye_front == far_first { node.front } else { node.back };
+            op += !at_node as usize;
+            cur = if at_node { far } else { up };
+            sp = if at_node { sp + 1 } else { sp - 1 };
         }
+        out.truncate(op);
     }
 }

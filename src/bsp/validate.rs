@@ -68,6 +68,11 @@ impl BspTree {
                 None => {}
             }
         }
+        let mut fresh = self.clone();
+        fresh.pack_walk();
+        if (&fresh.walk, fresh.height) != (&self.walk, self.height) {
+            return Err("the traversal's packed copy disagrees with the nodes".into());
+        }
         Ok(())
     }
 
