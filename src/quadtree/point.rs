@@ -94,11 +94,14 @@ impl PointQuadtree {
                 points_len: n,
             }],
             points,
-            order: (0..n).collect(),
+            order: Vec::new(),
             packed: Vec::new(),
             capacity: capacity.max(1),
             max_depth,
         };
+        // Each point travels with its index, so the sorts below read memory
+        // in order instead of looking every point up.
+        let mut items: Vec<(u32, DVec2)> = tree.points.iter().enumerate().map(|(i, &p)| (i as u32, p)).collect();
         let mut scratch = Vec::new();
         let mut work = vec![NodeId(0)];
         while let Some(id) = work.pop() {
@@ -121,19 +124,19 @@ impl PointQuadtree {
             );
             let mid = node.bounds.center();
             let mut counts = [0u32; 4];
-            for &p in &tree.order[s..e] {
-                counts[quadrant(mid, tree.points[p as usize]) as usize] += 1;
+            for &(_, at) in &items[s..e] {
+                counts[quadrant(mid, at) as usize] += 1;
             }
             scratch.clear();
-            scratch.extend_from_slice(&tree.order[s..e]);
+            scratch.extend_from_slice(&items[s..e]);
             let mut offs = [0u32; 4];
             for q in 1..4 {
                 offs[q] = offs[q - 1] + counts[q - 1];
             }
             let starts = offs;
-            for &p in &scratch {
-                let q = quadrant(mid, tree.points[p as usize]) as usize;
-                tree.order[s + offs[q] as usize] = p;
+            for &(p, at) in &scratch {
+                let q = quadrant(mid, at) as usize;
+                items[s + offs[q] as usize] = (p, at);
                 offs[q] += 1;
             }
             let first = tree.nodes.len() as u32;
@@ -150,7 +153,8 @@ impl PointQuadtree {
             }
             work.extend((0..4).rev().map(|q| NodeId(first + q)));
         }
-        tree.packed = tree.order.iter().map(|&p| tree.points[p as usize]).collect();
+        tree.order = items.iter().map(|&(p, _)| p).collect();
+        tree.packed = items.into_iter().map(|(_, at)| at).collect();
         tree
     }
 
