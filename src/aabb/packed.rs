@@ -12,13 +12,11 @@ use crate::geom::{Aabb, DAffine2};
 /// No transform, or no shape.
 pub(super) const NONE: u32 = u32::MAX;
 
-/// A node as the query sees it, with its `xfBB`: 48 bytes. Slots sit in
-/// `child_list` order, so a group's children are side by side: testing them
-/// reads one run of memory, and popping one reads what its test just brought
-/// in.
+/// A node as the query sees it, beside its `xfBB` in [`Packed::boxes`].
+/// Slots sit in `child_list` order, so a group's children are side by side:
+/// testing them reads one run of memory.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Slot {
-    pub xf_bb: Aabb,
     /// A group: its children's slots. A leaf: its polygon in `points`.
     pub first: u32,
     pub len: u32,
@@ -27,6 +25,12 @@ pub(super) struct Slot {
     /// The leaf's shape, or [`NONE`] for a group.
     pub shape: u32,
 }
+
+/// The `xfBB`s of two neighbouring slots, on one 64-byte cache line: a
+/// binary group's children.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(64))]
+pub(super) struct BoxPair(pub [Aabb; 2]);
 
 /// A transformed node's inverse transform and its own-frame box `BB`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,6 +43,8 @@ pub(super) struct Frame {
 pub(super) struct Packed {
     /// One slot per entry of `child_list`, then the root's.
     pub slots: Vec<Slot>,
+    /// Each slot's `xfBB`, two to a cache line.
+    pub boxes: Vec<BoxPair>,
     pub frames: Vec<Frame>,
 }
 
@@ -46,6 +52,12 @@ impl Packed {
     /// The root's slot (the last), if there is a root.
     pub fn root(&self) -> Option<u32> {
         self.slots.len().checked_sub(1).map(|i| i as u32)
+    }
+
+    /// A slot's `xfBB`.
+    #[inline]
+    pub fn xf_bb(&self, slot: u32) -> &Aabb {
+        &self.boxes[slot as usize / 2].0[slot as usize % 2]
     }
 }
 
@@ -80,22 +92,23 @@ impl AabbTree {
                 }
                 None => (n.children_start, n.children_len, NONE),
             };
-            Slot {
-                xf_bb: self.boxes(id).xf_bb,
-                first,
-                len,
-                frame,
-                shape,
-            }
+            (
+                self.boxes(id).xf_bb,
+                Slot {
+                    first,
+                    len,
+                    frame,
+                    shape,
+                },
+            )
         };
-        let slots = self
-            .child_list
-            .iter()
-            .copied()
-            .chain(self.root)
-            .map(&mut slot)
+        let (xf_bbs, slots): (Vec<Aabb>, Vec<Slot>) =
+            self.child_list.iter().copied().chain(self.root).map(&mut slot).unzip();
+        let boxes = xf_bbs
+            .chunks(2)
+            .map(|c| BoxPair([c[0], c.get(1).copied().unwrap_or(Aabb::EMPTY)]))
             .collect();
-        self.packed = Packed { slots, frames };
+        self.packed = Packed { slots, boxes, frames };
     }
 
     /// Whether the packed copy says what the nodes say (for `validate`).

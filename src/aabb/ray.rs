@@ -139,8 +139,7 @@ impl AabbTree {
         let p = &self.packed;
         if let Some(root) = p.root() {
             stats.box_tests += 1;
-            let s = &p.slots[root as usize];
-            let e = Entry::tested(root, 0, ray, &s.xf_bb);
+            let e = Entry::tested(root, 0, ray, p.xf_bb(root));
             if T::ENABLED || e.entry_before(max_t).is_some() {
                 stack.push(e);
                 t.step(AabbStep::Push {
@@ -150,14 +149,15 @@ impl AabbTree {
         }
         while let Some(e) = stack.pop() {
             let h = p.slots[e.slot as usize];
-            let id = self.slot_node(e.slot);
-            t.step(AabbStep::Pop { node: id });
+            // Looked up where it is used: untraced, only for a new closest hit.
+            let id = || self.slot_node(e.slot);
+            t.step(AabbStep::Pop { node: id() });
             let limit = best.map_or(max_t, |b| b.t.min(max_t));
             let entered = e.entry_before(limit);
             if T::ENABLED {
                 let (t0, t1) = entered.map_or((f64::NAN, f64::NAN), |t0| (t0, e.t1.min(limit)));
                 t.step(AabbStep::TestBox {
-                    node: id,
+                    node: id(),
                     frame: BoxFrame::XfBb,
                     hit: entered.is_some(),
                     culled: entered.is_none() && !e.t0.is_nan(),
@@ -171,11 +171,11 @@ impl AabbTree {
             let mut ray_ix = e.ray;
             let mut local = rays[e.ray as usize];
             if h.frame != NONE {
-                t.step(AabbStep::Transform { node: id });
+                t.step(AabbStep::Transform { node: id() });
                 stats.box_tests += 1;
                 let f = &p.frames[h.frame as usize];
                 local = local.transformed(&f.inv_xf);
-                if !test_box(&local, id, BoxFrame::Bb, &f.bb, limit, t) {
+                if !test_box(&local, id(), BoxFrame::Bb, &f.bb, limit, t) {
                     continue;
                 }
                 if h.shape == NONE {
@@ -188,10 +188,14 @@ impl AabbTree {
                 let shape = ShapeId(h.shape);
                 stats.shape_tests += 1;
                 let hit = local.hit_polygon(&self.points[span], limit);
-                t.step(AabbStep::TestShape { node: id, t: hit });
+                t.step(AabbStep::TestShape { node: id(), t: hit });
                 if let Some(th) = hit.filter(|&th| RayHit::beats(th, shape, &best)) {
-                    best = Some(RayHit { node: id, shape, t: th });
-                    t.step(AabbStep::Closest { node: id, t: th });
+                    best = Some(RayHit {
+                        node: id(),
+                        shape,
+                        t: th,
+                    });
+                    t.step(AabbStep::Closest { node: id(), t: th });
                 }
                 continue;
             }
@@ -201,10 +205,13 @@ impl AabbTree {
             for (k, kid) in p.slots[span.clone()].iter().enumerate().rev() {
                 stats.box_tests += 1;
                 let slot = span.start as u32 + k as u32;
-                let ce = Entry::tested(slot, ray_ix, &local, &kid.xf_bb);
+                let ce = Entry::tested(slot, ray_ix, &local, p.xf_bb(slot));
                 if T::ENABLED || ce.entry_before(limit).is_some() {
                     match kid.shape {
-                        NONE => p.slots.get(kid.first as usize).map(prefetch),
+                        NONE => {
+                            p.slots.get(kid.first as usize).map(prefetch);
+                            p.boxes.get(kid.first as usize / 2).map(prefetch)
+                        }
                         _ => self.points.get(kid.first as usize).map(prefetch),
                     };
                     stack.push(ce);
