@@ -119,6 +119,7 @@ impl AabbTree {
             );
             tree.root = Some(root);
             for (i, s) in shapes.iter().enumerate() {
+                tree.place_leaf(leaf_of[i], &s.name, s.xf);
                 tree.attach_shape(leaf_of[i], ShapeId(i as u32), &s.polygon);
             }
         }
@@ -141,8 +142,9 @@ impl AabbTree {
         t: &mut T,
     ) -> NodeId {
         if let [only] = *idx {
-            let s = &shapes[only as usize];
-            let id = self.add_node(&s.name, s.xf, parent, depth);
+            // Named and placed by the pass over the shapes that follows, which
+            // reads them in input order.
+            let id = self.add_node("", DAffine2::IDENTITY, parent, depth);
             leaf_of[only as usize] = id;
             return id;
         }
@@ -182,32 +184,16 @@ impl AabbTree {
             left: mid as u32,
             right: (idx.len() - mid) as u32,
         });
-        let (lo, hi) = idx.split_at_mut(mid);
-        let l = self.split(
-            shapes,
-            centroids,
-            lo,
-            rule,
-            Some(id),
-            depth + 1,
-            groups,
-            leaf_of,
-            keys,
-            t,
-        );
-        let r = self.split(
-            shapes,
-            centroids,
-            hi,
-            rule,
-            Some(id),
-            depth + 1,
-            groups,
-            leaf_of,
-            keys,
-            t,
-        );
+        // A subtree over k shapes has 2k - 1 nodes, in preorder: the children's
+        // ids are known now, and listing them before the subtrees keeps
+        // `child_list` in the order of the nodes.
+        let (l, r) = (NodeId(id.0 + 1), NodeId(id.0 + 2 * mid as u32));
         self.set_children(id, &[l, r]);
+        let (lo, hi) = idx.split_at_mut(mid);
+        let next = depth + 1;
+        let l2 = self.split(shapes, centroids, lo, rule, Some(id), next, groups, leaf_of, keys, t);
+        let r2 = self.split(shapes, centroids, hi, rule, Some(id), next, groups, leaf_of, keys, t);
+        debug_assert_eq!((l, r), (l2, r2));
         id
     }
 
@@ -236,6 +222,16 @@ impl AabbTree {
         id
     }
 
+    /// Names a leaf that `split` made and gives it its transform.
+    fn place_leaf(&mut self, id: NodeId, name: &str, xf: DAffine2) {
+        let start = self.names.len() as u32;
+        self.names.push_str(name);
+        let n = &mut self.nodes[id.0 as usize];
+        n.name = (start, self.names.len() as u32);
+        n.xf = xf;
+        n.identity = is_identity(&xf);
+    }
+
     fn add_leaf(&mut self, name: &str, xf: DAffine2, polygon: &[DVec2], parent: Option<NodeId>, depth: u32) -> NodeId {
         let id = self.add_node(name, xf, parent, depth);
         let sid = ShapeId(self.shapes.len() as u32);
@@ -254,7 +250,12 @@ impl AabbTree {
             world_to_local: DAffine2::IDENTITY,
         });
         self.points.extend_from_slice(polygon);
-        self.nodes[id.0 as usize].shape = Some(sid);
+        let n = &mut self.nodes[id.0 as usize];
+        n.shape = Some(sid);
+        // The polygon's own box, found here while its points are at hand.
+        let bb = Aabb::from_points(polygon.iter().copied());
+        n.refit.bb = bb;
+        n.transformed.bb = bb;
     }
 
     fn set_children(&mut self, id: NodeId, kids: &[NodeId]) {
@@ -271,10 +272,8 @@ impl AabbTree {
         for i in (0..self.nodes.len()).rev() {
             let id = NodeId(i as u32);
             let (refit_bb, slop_bb) = match self.nodes[i].shape {
-                Some(s) => {
-                    let b = Aabb::from_points(self.polygon(s).iter().copied());
-                    (b, b)
-                }
+                // Boxed when the polygon was attached.
+                Some(_) => (self.nodes[i].refit.bb, self.nodes[i].transformed.bb),
                 None => self.children(id).iter().fold((Aabb::EMPTY, Aabb::EMPTY), |(r, s), &c| {
                     let cn = self.node(c);
                     (r.union(&cn.refit.xf_bb), s.union(&cn.transformed.xf_bb))
