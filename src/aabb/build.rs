@@ -106,7 +106,6 @@ impl AabbTree {
         if !shapes.is_empty() {
             let mut leaf_of = vec![NodeId(0); shapes.len()];
             let root = tree.split(
-                shapes,
                 &centroids,
                 &mut order,
                 rule,
@@ -130,7 +129,6 @@ impl AabbTree {
     #[allow(clippy::too_many_arguments)]
     fn split<T: Tracer<AabbStep>>(
         &mut self,
-        shapes: &[ShapeDesc],
         centroids: &[DVec2],
         idx: &mut [u32],
         rule: SplitAxis,
@@ -191,8 +189,8 @@ impl AabbTree {
         self.set_children(id, &[l, r]);
         let (lo, hi) = idx.split_at_mut(mid);
         let next = depth + 1;
-        let l2 = self.split(shapes, centroids, lo, rule, Some(id), next, groups, leaf_of, keys, t);
-        let r2 = self.split(shapes, centroids, hi, rule, Some(id), next, groups, leaf_of, keys, t);
+        let l2 = self.split(centroids, lo, rule, Some(id), next, groups, leaf_of, keys, t);
+        let r2 = self.split(centroids, hi, rule, Some(id), next, groups, leaf_of, keys, t);
         debug_assert_eq!((l, r), (l2, r2));
         id
     }
