@@ -167,6 +167,10 @@ impl PointQuadtree {
                     .max()
             });
         }
+        // The entry just served stays on top of the heap until the first
+        // entry queued after it takes its place: one sift instead of a pop
+        // and a push. The queue is the same either way.
+        let served = std::cell::Cell::new(false);
         let mut push = |heap: &mut BinaryHeap<Entry>, dist2: f64, item: QuadItem, t: &mut T| {
             let e = Entry::new(dist2, item);
             if !T::ENABLED && best.is_some_and(|b| e < b) {
@@ -175,7 +179,13 @@ impl PointQuadtree {
             if matches!(item, QuadItem::Point(_)) && best.is_none_or(|b| e > b) {
                 best = Some(e);
             }
-            heap.push(e);
+            if served.replace(false) {
+                if let Some(mut top) = heap.peek_mut() {
+                    *top = e;
+                }
+            } else {
+                heap.push(e);
+            }
             t.step(QuadStep::Enqueue {
                 item,
                 distance: dist2.sqrt(),
@@ -189,7 +199,8 @@ impl PointQuadtree {
                 t,
             );
         }
-        while let Some(e) = heap.pop() {
+        while let Some(&e) = heap.peek() {
+            served.set(true);
             let item = e.item();
             t.step(QuadStep::Dequeue {
                 item,
@@ -212,6 +223,9 @@ impl PointQuadtree {
                         }
                     }
                 },
+            }
+            if served.get() {
+                heap.pop();
             }
         }
         None
