@@ -223,16 +223,25 @@ impl AabbTree {
                 }
             }
             if order == ChildOrder::NearFirst {
-                // Pushed last to first; the nearest goes on top, and on a tie
-                // the earlier child.
-                let key = |e: &Entry| e.entry_before(limit).unwrap_or(f64::INFINITY);
+                // Pushed last to first; the box the ray enters first goes on
+                // top. Between boxes entered at once (a ray that starts inside
+                // both), the one it leaves first: its boundary is nearer. On a
+                // full tie, the earlier child.
+                let key = |e: &Entry| {
+                    e.entry_before(limit)
+                        .map_or((f64::INFINITY, f64::INFINITY), |t0| (t0, e.t1))
+                };
+                let nearer = |a: &Entry, b: &Entry| {
+                    let (a, b) = (key(a), key(b));
+                    a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1))
+                };
                 let pushed = &mut stack[from..];
                 if pushed.len() == 2 {
-                    if key(&pushed[0]) < key(&pushed[1]) {
+                    if nearer(&pushed[0], &pushed[1]).is_lt() {
                         pushed.swap(0, 1);
                     }
                 } else {
-                    pushed.sort_by(|a, b| key(b).total_cmp(&key(a)));
+                    pushed.sort_by(|a, b| nearer(b, a));
                 }
                 if T::ENABLED {
                     for e in &stack[from..] {
