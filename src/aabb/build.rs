@@ -305,14 +305,22 @@ impl AabbTree {
                 transformed_area: slop_xf.area(),
             });
         }
-        // Each node's map to the world, parents first (ids are in preorder).
-        let mut world = Vec::with_capacity(self.nodes.len());
+        // Each node's map to the world, parents first (ids are in preorder),
+        // as an index into the distinct maps: a node whose transform is the
+        // identity shares its parent's.
+        let mut maps = vec![DAffine2::IDENTITY];
+        let mut world: Vec<u32> = Vec::with_capacity(self.nodes.len());
         for n in &self.nodes {
-            let up = n.parent.map_or(DAffine2::IDENTITY, |p| world[p.0 as usize]);
-            world.push(if n.identity { up } else { up * n.xf });
+            let up = n.parent.map_or(0, |p| world[p.0 as usize]);
+            world.push(if n.identity {
+                up
+            } else {
+                maps.push(maps[up as usize] * n.xf);
+                maps.len() as u32 - 1
+            });
         }
         for s in &mut self.shapes {
-            s.world_to_local = world[s.node.0 as usize].inverse();
+            s.world_to_local = maps[world[s.node.0 as usize] as usize].inverse();
         }
         self.pack();
     }
