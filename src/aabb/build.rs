@@ -197,10 +197,7 @@ impl AabbTree {
 
     fn add_node(&mut self, name: impl std::fmt::Display, xf: DAffine2, parent: Option<NodeId>, depth: u32) -> NodeId {
         let id = NodeId(self.nodes.len() as u32);
-        let start = self.names.len() as u32;
-        // Writing to a String cannot fail.
-        let _ = std::fmt::Write::write_fmt(&mut self.names, format_args!("{name}"));
-        let name = (start, self.names.len() as u32);
+        let name = self.push_name(name);
         let empty = NodeBoxes {
             bb: Aabb::EMPTY,
             xf_bb: Aabb::EMPTY,
@@ -220,12 +217,19 @@ impl AabbTree {
         id
     }
 
+    /// Appends a name to `names`, returning where it lies.
+    fn push_name(&mut self, name: impl std::fmt::Display) -> (u32, u32) {
+        let start = self.names.len() as u32;
+        // Writing to a String cannot fail.
+        let _ = std::fmt::Write::write_fmt(&mut self.names, format_args!("{name}"));
+        (start, self.names.len() as u32)
+    }
+
     /// Names a leaf that `split` made and gives it its transform.
     fn place_leaf(&mut self, id: NodeId, name: &str, xf: DAffine2) {
-        let start = self.names.len() as u32;
-        self.names.push_str(name);
+        let name = self.push_name(name);
         let n = &mut self.nodes[id.0 as usize];
-        n.name = (start, self.names.len() as u32);
+        n.name = name;
         n.xf = xf;
         n.identity = is_identity(&xf);
     }

@@ -73,6 +73,10 @@ impl AabbTree {
 
     /// Packs the query's copy, once the boxes are fitted.
     pub(super) fn pack(&mut self) {
+        self.packed = self.packed_copy();
+    }
+
+    fn packed_copy(&self) -> Packed {
         let mut frames = Vec::new();
         let mut slot = |id: NodeId| {
             let n = self.node(id);
@@ -108,14 +112,12 @@ impl AabbTree {
             .chunks(2)
             .map(|c| BoxPair([c[0], c.get(1).copied().unwrap_or(Aabb::EMPTY)]))
             .collect();
-        self.packed = Packed { slots, boxes, frames };
+        Packed { slots, boxes, frames }
     }
 
     /// Whether the packed copy says what the nodes say (for `validate`).
     pub(super) fn packed_agrees(&self) -> bool {
-        let mut fresh = self.clone();
-        fresh.pack();
-        fresh.packed == self.packed
+        self.packed_copy() == self.packed
     }
 }
 

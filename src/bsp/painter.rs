@@ -45,9 +45,14 @@ pub struct PaintScratch {
 impl BspTree {
     /// Packs the traversal's copy of the nodes, once built.
     pub(super) fn pack_walk(&mut self) {
+        (self.walk, self.height) = self.walk_copy();
+    }
+
+    /// The walk array and the height, from the nodes.
+    pub(super) fn walk_copy(&self) -> (Vec<Walk>, u32) {
         let none = self.nodes.len() as u32;
         let kid = |k: Option<NodeId>| k.map_or(none, |k| k.0);
-        self.walk = self
+        let walk = self
             .nodes
             .iter()
             .map(|n| Walk {
@@ -60,7 +65,7 @@ impl BspTree {
                 ..Walk::default()
             }])
             .collect();
-        self.height = self.nodes.iter().map(|n| n.depth + 1).max().unwrap_or(0);
+        (walk, self.nodes.iter().map(|n| n.depth + 1).max().unwrap_or(0))
     }
 
     /// The fragments in visibility order from `eye`.

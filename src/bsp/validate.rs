@@ -68,9 +68,8 @@ impl BspTree {
                 None => {}
             }
         }
-        let mut fresh = self.clone();
-        fresh.pack_walk();
-        if (&fresh.walk, fresh.height) != (&self.walk, self.height) {
+        let (walk, height) = self.walk_copy();
+        if walk != self.walk || height != self.height {
             return Err("the traversal's packed copy disagrees with the nodes".into());
         }
         Ok(())
