@@ -261,20 +261,19 @@ pub fn trace_json(lesson: &Lesson, outcome: &Outcome) -> Value {
                 .nodes
                 .iter()
                 .enumerate()
-                .map(|(i, n)| {
-                    let kids: Vec<&str> = tree
-                        .children(crate::aabb::NodeId(i as u32))
-                        .iter()
-                        .map(|&c| tree.name(c))
-                        .collect();
+                .map(|(i, _)| {
+                    let id = crate::aabb::NodeId(i as u32);
+                    let refit = tree.boxes_by(id, crate::aabb::BoxMethod::Refit);
+                    let transformed = tree.boxes_by(id, crate::aabb::BoxMethod::TransformBox);
+                    let kids: Vec<&str> = tree.children(id).iter().map(|&c| tree.name(c)).collect();
                     json!({
-                        "node": tree.name(crate::aabb::NodeId(i as u32)),
+                        "node": tree.name(id),
                         "children": kids,
-                        "bb": bx(&n.refit.bb),
-                        "xf_bb": bx(&n.refit.xf_bb),
-                        "method2_bb": bx(&n.transformed.bb),
-                        "method2_xf_bb": bx(&n.transformed.xf_bb),
-                        "slop": tree.slop(crate::aabb::NodeId(i as u32)),
+                        "bb": bx(&refit.bb),
+                        "xf_bb": bx(&refit.xf_bb),
+                        "method2_bb": bx(&transformed.bb),
+                        "method2_xf_bb": bx(&transformed.xf_bb),
+                        "slop": tree.slop(id),
                     })
                 })
                 .collect();

@@ -252,15 +252,15 @@ fn method_two_adds_slop_that_accumulates_under_nested_rotations() {
     };
     let t1 = AabbTree::from_hierarchy(&one, BoxMethod::TransformBox);
     let t2 = AabbTree::from_hierarchy(&two, BoxMethod::TransformBox);
-    let root1 = t1.node(t1.root.unwrap());
-    let root2 = t2.node(t2.root.unwrap());
+    let root1 = |m| t1.boxes_by(t1.root.unwrap(), m);
+    let root2 = |m| t2.boxes_by(t2.root.unwrap(), m);
     // One 45° turn: method 1 is tight (the diamond's box, area 8), method 2
     // boxes the box's corners (also 8 here).
-    assert!((root1.refit.xf_bb.area() - 8.0).abs() < 1e-9);
+    assert!((root1(BoxMethod::Refit).xf_bb.area() - 8.0).abs() < 1e-9);
     // Two 45° turns bring the square back to axis-aligned: method 1 gives area
     // 4 again, but method 2 boxed a box twice and ends at area 16.
-    assert!((root2.refit.xf_bb.area() - 4.0).abs() < 1e-9);
-    assert!((root2.transformed.xf_bb.area() - 16.0).abs() < 1e-9);
+    assert!((root2(BoxMethod::Refit).xf_bb.area() - 4.0).abs() < 1e-9);
+    assert!((root2(BoxMethod::TransformBox).xf_bb.area() - 16.0).abs() < 1e-9);
     assert!(t2.slop(t2.root.unwrap()) > 11.9);
 }
 

@@ -2,7 +2,8 @@
 //! list of shapes by median split ("sort (or quickselect) and split on one
 //! axis, repeat for the other").
 
-use super::{AabbStep, AabbTree, Axis, BoxMethod, Node, NodeBoxes, NodeId, Shape, ShapeId};
+use super::packed::NONE;
+use super::{AabbStep, AabbTree, Axis, BoxMethod, Node, NodeFrame, NodeId, Shape, ShapeId};
 use crate::geom::{is_identity, Aabb, DAffine2, DVec2};
 use crate::trace::{NoTrace, Tracer};
 use serde::{Deserialize, Serialize};
@@ -93,6 +94,7 @@ impl AabbTree {
         };
         let nodes = (2 * shapes.len()).saturating_sub(1);
         tree.nodes.reserve_exact(nodes);
+        tree.bbs.reserve_exact(nodes);
         tree.child_list.reserve_exact(nodes.saturating_sub(1));
         tree.points.reserve_exact(shapes.iter().map(|s| s.polygon.len()).sum());
         tree.shapes.reserve_exact(shapes.len());
@@ -146,7 +148,7 @@ impl AabbTree {
             leaf_of[only as usize] = id;
             return id;
         }
-        let id = self.add_node(format_args!("#{groups}"), DAffine2::IDENTITY, parent, depth);
+        let id = self.add_group(*groups, parent, depth);
         *groups += 1;
         let axis = match rule {
             SplitAxis::Alternate if depth % 2 == 0 => Axis::X,
@@ -195,43 +197,61 @@ impl AabbTree {
         id
     }
 
-    fn add_node(&mut self, name: impl std::fmt::Display, xf: DAffine2, parent: Option<NodeId>, depth: u32) -> NodeId {
-        let id = NodeId(self.nodes.len() as u32);
+    fn add_node(&mut self, name: &str, xf: DAffine2, parent: Option<NodeId>, depth: u32) -> NodeId {
         let name = self.push_name(name);
-        let empty = NodeBoxes {
-            bb: Aabb::EMPTY,
-            xf_bb: Aabb::EMPTY,
-        };
+        self.push_node(name, xf, parent, depth)
+    }
+
+    /// A group a median split made, named `#k`.
+    fn add_group(&mut self, k: u32, parent: Option<NodeId>, depth: u32) -> NodeId {
+        let start = self.names.len() as u32;
+        self.names.push('#');
+        push_decimal(&mut self.names, k);
+        self.push_node((start, self.names.len() as u32), DAffine2::IDENTITY, parent, depth)
+    }
+
+    fn push_node(&mut self, name: (u32, u32), xf: DAffine2, parent: Option<NodeId>, depth: u32) -> NodeId {
+        let id = NodeId(self.nodes.len() as u32);
         self.nodes.push(Node {
             name,
-            xf,
-            identity: is_identity(&xf),
-            refit: empty,
-            transformed: empty,
             parent,
             depth,
-            children_start: 0,
-            children_len: 0,
+            first: 0,
+            len: 0,
             shape: None,
+            frame: NONE,
         });
+        self.bbs.push([Aabb::EMPTY; 2]);
+        self.set_xf(id, xf);
         id
     }
 
+    /// Gives a node its transform; only one that is not the identity is
+    /// stored.
+    fn set_xf(&mut self, id: NodeId, xf: DAffine2) {
+        let n = &mut self.nodes[id.0 as usize];
+        if is_identity(&xf) {
+            n.frame = NONE;
+        } else {
+            n.frame = self.frames.len() as u32;
+            self.frames.push(NodeFrame {
+                xf,
+                xf_bb: [Aabb::EMPTY; 2],
+            });
+        }
+    }
+
     /// Appends a name to `names`, returning where it lies.
-    fn push_name(&mut self, name: impl std::fmt::Display) -> (u32, u32) {
+    fn push_name(&mut self, name: &str) -> (u32, u32) {
         let start = self.names.len() as u32;
-        // Writing to a String cannot fail.
-        let _ = std::fmt::Write::write_fmt(&mut self.names, format_args!("{name}"));
+        self.names.push_str(name);
         (start, self.names.len() as u32)
     }
 
     /// Names a leaf that `split` made and gives it its transform.
     fn place_leaf(&mut self, id: NodeId, name: &str, xf: DAffine2) {
-        let name = self.push_name(name);
-        let n = &mut self.nodes[id.0 as usize];
-        n.name = name;
-        n.xf = xf;
-        n.identity = is_identity(&xf);
+        self.nodes[id.0 as usize].name = self.push_name(name);
+        self.set_xf(id, xf);
     }
 
     fn add_leaf(&mut self, name: &str, xf: DAffine2, polygon: &[DVec2], parent: Option<NodeId>, depth: u32) -> NodeId {
@@ -247,23 +267,20 @@ impl AabbTree {
         debug_assert_eq!(sid.0 as usize, self.shapes.len());
         self.shapes.push(Shape {
             node: id,
-            points_start: self.points.len() as u32,
-            points_len: polygon.len() as u32,
             world_to_local: DAffine2::IDENTITY,
         });
-        self.points.extend_from_slice(polygon);
         let n = &mut self.nodes[id.0 as usize];
+        (n.first, n.len) = (self.points.len() as u32, polygon.len() as u32);
         n.shape = Some(sid);
+        self.points.extend_from_slice(polygon);
         // The polygon's own box, found here while its points are at hand.
-        let bb = Aabb::from_points(polygon.iter().copied());
-        n.refit.bb = bb;
-        n.transformed.bb = bb;
+        self.bbs[id.0 as usize] = [Aabb::from_points(polygon.iter().copied()); 2];
     }
 
     fn set_children(&mut self, id: NodeId, kids: &[NodeId]) {
         let n = &mut self.nodes[id.0 as usize];
-        n.children_start = self.child_list.len() as u32;
-        n.children_len = kids.len() as u32;
+        n.first = self.child_list.len() as u32;
+        n.len = kids.len() as u32;
         self.child_list.extend_from_slice(kids);
     }
 
@@ -273,40 +290,30 @@ impl AabbTree {
         let mut scratch = Vec::new();
         for i in (0..self.nodes.len()).rev() {
             let id = NodeId(i as u32);
-            let (refit_bb, slop_bb) = match self.nodes[i].shape {
+            let bb = match self.nodes[i].shape {
                 // Boxed when the polygon was attached.
-                Some(_) => (self.nodes[i].refit.bb, self.nodes[i].transformed.bb),
-                None => self.children(id).iter().fold((Aabb::EMPTY, Aabb::EMPTY), |(r, s), &c| {
-                    let cn = self.node(c);
-                    (r.union(&cn.refit.xf_bb), s.union(&cn.transformed.xf_bb))
+                Some(_) => self.bbs[i],
+                None => self.children(id).iter().fold([Aabb::EMPTY; 2], |[r, s], &c| {
+                    let xf_bb = self.frame(c).map_or(self.bbs[c.0 as usize], |f| f.xf_bb);
+                    [r.union(&xf_bb[0]), s.union(&xf_bb[1])]
                 }),
             };
-            let n = &self.nodes[i];
-            let refit_xf = if n.identity {
-                refit_bb
-            } else {
-                scratch.clear();
-                self.gather(id, n.xf, &mut scratch);
-                Aabb::from_points(scratch.iter().copied())
-            };
-            let slop_xf = if n.identity {
-                slop_bb
-            } else {
-                slop_bb.transformed(&n.xf)
-            };
-            let n = &mut self.nodes[i];
-            n.refit = NodeBoxes {
-                bb: refit_bb,
-                xf_bb: refit_xf,
-            };
-            n.transformed = NodeBoxes {
-                bb: slop_bb,
-                xf_bb: slop_xf,
+            self.bbs[i] = bb;
+            let xf_bb = match self.frame(id) {
+                None => bb,
+                Some(f) => {
+                    let xf = f.xf;
+                    scratch.clear();
+                    self.gather(id, xf, &mut scratch);
+                    let xf_bb = [Aabb::from_points(scratch.iter().copied()), bb[1].transformed(&xf)];
+                    self.frames[self.nodes[i].frame as usize].xf_bb = xf_bb;
+                    xf_bb
+                }
             };
             t.step(AabbStep::Fit {
                 node: id,
-                refit_area: refit_xf.area(),
-                transformed_area: slop_xf.area(),
+                refit_area: xf_bb[0].area(),
+                transformed_area: xf_bb[1].area(),
             });
         }
         // Each node's map to the world, parents first (ids are in preorder),
@@ -316,11 +323,12 @@ impl AabbTree {
         let mut world: Vec<u32> = Vec::with_capacity(self.nodes.len());
         for n in &self.nodes {
             let up = n.parent.map_or(0, |p| world[p.0 as usize]);
-            world.push(if n.identity {
-                up
-            } else {
-                maps.push(maps[up as usize] * n.xf);
-                maps.len() as u32 - 1
+            world.push(match self.frames.get(n.frame as usize) {
+                None => up,
+                Some(f) => {
+                    maps.push(maps[up as usize] * f.xf);
+                    maps.len() as u32 - 1
+                }
             });
         }
         for s in &mut self.shapes {
@@ -335,12 +343,28 @@ impl AabbTree {
             Some(s) => out.extend(self.polygon(s).iter().map(|&p| m.transform_point2(p))),
             None => {
                 for &c in self.children(id) {
-                    let cm = if self.node(c).identity { m } else { m * self.node(c).xf };
+                    let cm = self.frame(c).map_or(m, |f| m * f.xf);
                     self.gather(c, cm, out);
                 }
             }
         }
     }
+}
+
+/// Appends `k` in decimal.
+fn push_decimal(s: &mut String, k: u32) {
+    let mut digits = [0u8; 10];
+    let mut i = digits.len();
+    let mut k = k;
+    loop {
+        i -= 1;
+        digits[i] = b'0' + (k % 10) as u8;
+        k /= 10;
+        if k == 0 {
+            break;
+        }
+    }
+    s.extend(digits[i..].iter().map(|&d| d as char));
 }
 
 /// `x`'s bits, mapped so that unsigned order is `f64::total_cmp`'s order.

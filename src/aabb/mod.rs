@@ -39,9 +39,9 @@ pub struct NodeId(pub u32);
 pub enum BoxMethod {
     /// Method 1: the min/max of the transformed points.
     #[default]
-    Refit,
+    Refit = 0,
     /// Method 2: the min/max of the transformed box corners.
-    TransformBox,
+    TransformBox = 1,
 }
 
 /// A node's two boxes by one method.
@@ -54,24 +54,35 @@ pub struct NodeBoxes {
 }
 
 /// A group node (children) or a geometry node (a polygon).
+///
+/// The boxes and the transform live beside the nodes, in the tree (see
+/// [`AabbTree::boxes_by`] and [`AabbTree::xf`]), so that a node is a few
+/// links and a node whose transform is the identity stores no transform.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Node {
     /// Where its name lies in [`AabbTree::names`]; see [`AabbTree::name`].
     name: (u32, u32),
-    /// Maps this node's frame into its parent's.
-    pub xf: DAffine2,
-    /// Whether `xf` is exactly the identity (then `BB == xfBB`).
-    pub identity: bool,
-    /// The boxes by method 1.
-    pub refit: NodeBoxes,
-    /// The boxes by method 2.
-    pub transformed: NodeBoxes,
     pub parent: Option<NodeId>,
     pub depth: u32,
-    children_start: u32,
-    children_len: u32,
+    /// A group: its children in `child_list`. A geometry node: its
+    /// polygon's points in `points`.
+    first: u32,
+    len: u32,
     /// The polygon of a geometry node.
     pub shape: Option<ShapeId>,
+    /// Index into [`AabbTree::frames`], or [`packed::NONE`] where `xf` is
+    /// exactly the identity (then `BB == xfBB`).
+    frame: u32,
+}
+
+/// A node's transform and, by each method, its box in its parent's frame:
+/// kept only for nodes whose transform is not the identity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct NodeFrame {
+    /// Maps the node's frame into its parent's.
+    xf: DAffine2,
+    /// `xfBB` by method 1 and by method 2.
+    xf_bb: [Aabb; 2],
 }
 
 /// A polygon, by its index in [`AabbTree::shapes`]: the input order, which
@@ -82,8 +93,6 @@ pub struct ShapeId(pub u32);
 #[derive(Clone, Debug, PartialEq)]
 pub struct Shape {
     pub node: NodeId,
-    points_start: u32,
-    points_len: u32,
     /// Maps world coordinates into the polygon's frame (for brute force).
     pub world_to_local: DAffine2,
 }
@@ -92,6 +101,10 @@ pub struct Shape {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct AabbTree {
     pub nodes: Vec<Node>,
+    /// Each node's own-frame box `BB`, by method 1 and by method 2.
+    bbs: Vec<[Aabb; 2]>,
+    /// The transforms that are not the identity, with their `xfBB`s.
+    frames: Vec<NodeFrame>,
     /// Every node's name, end to end (one allocation, not one per node).
     names: String,
     child_list: Vec<NodeId>,
@@ -122,7 +135,10 @@ impl AabbTree {
 
     pub fn children(&self, id: NodeId) -> &[NodeId] {
         let n = self.node(id);
-        &self.child_list[n.children_start as usize..(n.children_start + n.children_len) as usize]
+        match n.shape {
+            Some(_) => &[],
+            None => &self.child_list[n.first as usize..(n.first + n.len) as usize],
+        }
     }
 
     pub fn shape(&self, id: ShapeId) -> &Shape {
@@ -131,18 +147,38 @@ impl AabbTree {
 
     /// A polygon in its own frame.
     pub fn polygon(&self, id: ShapeId) -> &[DVec2] {
-        let s = self.shape(id);
-        &self.points[s.points_start as usize..(s.points_start + s.points_len) as usize]
+        let n = self.node(self.shape(id).node);
+        &self.points[n.first as usize..(n.first + n.len) as usize]
     }
 
     /// The boxes the query uses at a node.
     #[inline]
-    pub fn boxes(&self, id: NodeId) -> &NodeBoxes {
-        let n = self.node(id);
-        match self.method {
-            BoxMethod::Refit => &n.refit,
-            BoxMethod::TransformBox => &n.transformed,
-        }
+    pub fn boxes(&self, id: NodeId) -> NodeBoxes {
+        self.boxes_by(id, self.method)
+    }
+
+    /// A node's boxes by either method.
+    #[inline]
+    pub fn boxes_by(&self, id: NodeId, method: BoxMethod) -> NodeBoxes {
+        let m = method as usize;
+        let bb = self.bbs[id.0 as usize][m];
+        let xf_bb = self.frame(id).map_or(bb, |f| f.xf_bb[m]);
+        NodeBoxes { bb, xf_bb }
+    }
+
+    fn frame(&self, id: NodeId) -> Option<&NodeFrame> {
+        self.frames.get(self.node(id).frame as usize)
+    }
+
+    /// Maps this node's frame into its parent's.
+    pub fn xf(&self, id: NodeId) -> DAffine2 {
+        self.frame(id).map_or(DAffine2::IDENTITY, |f| f.xf)
+    }
+
+    /// Whether the node's transform is exactly the identity (then
+    /// `BB == xfBB`, and the query makes one box test, not two).
+    pub fn is_identity(&self, id: NodeId) -> bool {
+        self.node(id).frame == packed::NONE
     }
 
     /// The map from a node's frame to the world.
@@ -150,11 +186,10 @@ impl AabbTree {
         let mut m = DAffine2::IDENTITY;
         let mut cur = Some(id);
         while let Some(c) = cur {
-            let n = self.node(c);
-            if !n.identity {
-                m = n.xf * m;
+            if let Some(f) = self.frame(c) {
+                m = f.xf * m;
             }
-            cur = n.parent;
+            cur = self.node(c).parent;
         }
         m
     }
@@ -166,7 +201,6 @@ impl AabbTree {
 
     /// The extra area method 2 gives a node's `xfBB` over method 1.
     pub fn slop(&self, id: NodeId) -> f64 {
-        let n = self.node(id);
-        n.transformed.xf_bb.area() - n.refit.xf_bb.area()
+        self.boxes_by(id, BoxMethod::TransformBox).xf_bb.area() - self.boxes_by(id, BoxMethod::Refit).xf_bb.area()
     }
 }

@@ -80,29 +80,23 @@ impl AabbTree {
         let mut frames = Vec::new();
         let mut slot = |id: NodeId| {
             let n = self.node(id);
-            let frame = if n.identity {
+            let boxes = self.boxes(id);
+            let frame = if self.is_identity(id) {
                 NONE
             } else {
                 frames.push(Frame {
-                    inv_xf: n.xf.inverse(),
-                    bb: self.boxes(id).bb,
+                    inv_xf: self.xf(id).inverse(),
+                    bb: boxes.bb,
                 });
                 frames.len() as u32 - 1
             };
-            let (first, len, shape) = match n.shape {
-                Some(s) => {
-                    let sh = self.shape(s);
-                    (sh.points_start, sh.points_len, s.0)
-                }
-                None => (n.children_start, n.children_len, NONE),
-            };
             (
-                self.boxes(id).xf_bb,
+                boxes.xf_bb,
                 Slot {
-                    first,
-                    len,
+                    first: n.first,
+                    len: n.len,
                     frame,
-                    shape,
+                    shape: n.shape.map_or(NONE, |s| s.0),
                 },
             )
         };

@@ -383,7 +383,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
     // The ray in the current node's own frame.
     if !brute {
         legend(c, &side_r);
-        if let Some(id) = step_node.filter(|&id| !tree.node(id).identity && cx.phase == Phase::Query) {
+        if let Some(id) = step_node.filter(|&id| !tree.is_identity(id) && cx.phase == Phase::Query) {
             draw_local(c, &side_r, tree, ray, id);
         }
     }
