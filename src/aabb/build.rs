@@ -2,7 +2,7 @@
 //! list of shapes by median split ("sort (or quickselect) and split on one
 //! axis, repeat for the other").
 
-use super::packed::NONE;
+use super::packed::{prefetch, NONE};
 use super::{AabbStep, AabbTree, Axis, BoxMethod, Node, NodeFrame, NodeId, Shape, ShapeId};
 use crate::geom::{is_identity, Aabb, DAffine2, DVec2};
 use crate::trace::{NoTrace, Tracer};
@@ -43,6 +43,33 @@ pub enum SplitAxis {
     LongestAxis,
 }
 
+/// A shape as stored before its node exists: where its name and points lie,
+/// its transform's frame and its own box, on one cache line.
+#[repr(align(64))]
+struct Leaf {
+    name: (u32, u32),
+    first: u32,
+    len: u32,
+    frame: u32,
+    bb: Aabb,
+}
+
+/// What the median split reads.
+struct Median<'a> {
+    leaves: &'a [Leaf],
+    rule: SplitAxis,
+    /// Groups named so far.
+    groups: u32,
+}
+
+/// A shape's centroid as the split sorts it: each coordinate's bits mapped
+/// to an integer in the same order, and the shape's input index.
+#[derive(Clone, Copy)]
+struct Centroid {
+    key: [u64; 2],
+    shape: u32,
+}
+
 impl AabbTree {
     /// The tree of a scene hierarchy, node for node.
     pub fn from_hierarchy(root: &SceneNode, method: BoxMethod) -> AabbTree {
@@ -61,9 +88,15 @@ impl AabbTree {
 
     fn add_scene(&mut self, s: &SceneNode, parent: Option<NodeId>, depth: u32) -> NodeId {
         match s {
-            SceneNode::Shape { name, xf, polygon } => self.add_leaf(name, *xf, polygon, parent, depth),
+            SceneNode::Shape { name, xf, polygon } => {
+                let sid = ShapeId(self.shapes.len() as u32);
+                let leaf = self.store_shape(name, polygon, *xf);
+                self.push_leaf(&leaf, sid, parent, depth)
+            }
             SceneNode::Group { name, xf, children } => {
-                let id = self.add_node(name, *xf, parent, depth);
+                let name = self.push_name(name);
+                let frame = self.push_frame(*xf);
+                let id = self.push_node(name, frame, parent, depth);
                 let kids: Vec<NodeId> = children
                     .iter()
                     .map(|c| self.add_scene(c, Some(id), depth + 1))
@@ -98,64 +131,64 @@ impl AabbTree {
         tree.child_list.reserve_exact(nodes.saturating_sub(1));
         tree.points.reserve_exact(shapes.iter().map(|s| s.polygon.len()).sum());
         tree.shapes.reserve_exact(shapes.len());
-        let centroids: Vec<DVec2> = shapes
+        // One pass over the shapes in input order stores each one's name,
+        // points and transform, so that the split, which meets them in tree
+        // order, only reads.
+        let (leaves, mut centroids): (Vec<Leaf>, Vec<Centroid>) = shapes
             .iter()
-            .map(|s| Aabb::from_points(s.polygon.iter().map(|&p| s.xf.transform_point2(p))).center())
-            .collect();
-        // Shapes keep their input order in `shapes`, whatever the tree does.
-        let mut order: Vec<u32> = (0..shapes.len() as u32).collect();
-        let mut groups = 0;
+            .enumerate()
+            .map(|(i, s)| {
+                let leaf = tree.store_shape(&s.name, &s.polygon, s.xf);
+                let c = Aabb::from_points(s.polygon.iter().map(|&p| s.xf.transform_point2(p))).center();
+                let key = [total_order(c.x), total_order(c.y)];
+                (leaf, Centroid { key, shape: i as u32 })
+            })
+            .unzip();
         if !shapes.is_empty() {
-            let mut leaf_of = vec![NodeId(0); shapes.len()];
-            let root = tree.split(
-                &centroids,
-                &mut order,
+            // Shapes keep their input order in `shapes`, whatever the tree does.
+            let mut m = Median {
+                leaves: &leaves,
                 rule,
-                None,
-                0,
-                &mut groups,
-                &mut leaf_of,
-                &mut Vec::with_capacity(shapes.len()),
-                t,
-            );
-            tree.root = Some(root);
-            for (i, s) in shapes.iter().enumerate() {
-                tree.place_leaf(leaf_of[i], &s.name, s.xf);
-                tree.attach_shape(leaf_of[i], ShapeId(i as u32), &s.polygon);
-            }
+                groups: 0,
+            };
+            tree.root = Some(tree.split(&mut m, &mut centroids, None, 0, t));
         }
         tree.fit(t);
         tree
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn split<T: Tracer<AabbStep>>(
         &mut self,
-        centroids: &[DVec2],
-        idx: &mut [u32],
-        rule: SplitAxis,
+        m: &mut Median,
+        idx: &mut [Centroid],
         parent: Option<NodeId>,
         depth: u32,
-        groups: &mut u32,
-        leaf_of: &mut [NodeId],
-        keys: &mut Vec<u128>,
         t: &mut T,
     ) -> NodeId {
         if let [only] = *idx {
-            // Named and placed by the pass over the shapes that follows, which
-            // reads them in input order.
-            let id = self.add_node("", DAffine2::IDENTITY, parent, depth);
-            leaf_of[only as usize] = id;
-            return id;
+            return self.push_leaf(&m.leaves[only.shape as usize], ShapeId(only.shape), parent, depth);
         }
-        let id = self.add_group(*groups, parent, depth);
-        *groups += 1;
-        let axis = match rule {
+        if idx.len() <= 32 {
+            // These shapes' leaves come soon, in an order the input does not
+            // know: start loading them now.
+            for c in idx.iter() {
+                prefetch(&m.leaves[c.shape as usize]);
+            }
+        }
+        let id = self.add_group(m.groups, parent, depth);
+        m.groups += 1;
+        let axis = match m.rule {
             SplitAxis::Alternate if depth % 2 == 0 => Axis::X,
             SplitAxis::Alternate => Axis::Y,
             SplitAxis::LongestAxis => {
-                let b = Aabb::from_points(idx.iter().map(|&i| centroids[i as usize]));
-                if b.size().y > b.size().x {
+                let (lo, hi) = idx.iter().fold(([u64::MAX; 2], [0; 2]), |(lo, hi), c| {
+                    (
+                        [lo[0].min(c.key[0]), lo[1].min(c.key[1])],
+                        [hi[0].max(c.key[0]), hi[1].max(c.key[1])],
+                    )
+                });
+                let size = |a: usize| from_total_order(hi[a]) - from_total_order(lo[a]);
+                if size(1) > size(0) {
                     Axis::Y
                 } else {
                     Axis::X
@@ -165,22 +198,14 @@ impl AabbTree {
         let a = axis as usize;
         let mid = idx.len() / 2;
         // Quickselect: the median by (coordinate, input index), a total order,
-        // so the halves do not depend on how the selection shuffles. Each key
-        // is that pair in one integer, so the selection compares integers
-        // side by side in memory.
-        keys.clear();
-        keys.extend(
-            idx.iter()
-                .map(|&i| (total_order(centroids[i as usize][a]) as u128) << 32 | i as u128),
-        );
-        keys.select_nth_unstable(mid);
-        for (i, &k) in idx.iter_mut().zip(keys.iter()) {
-            *i = k as u32;
-        }
+        // so the halves do not depend on how the selection shuffles. The
+        // centroids move with their keys, so the selection reads them side by
+        // side in memory.
+        idx.select_nth_unstable_by_key(mid, |c| (c.key[a], c.shape));
         t.step(AabbStep::Split {
             node: id,
             axis,
-            at: centroids[idx[mid] as usize][a],
+            at: from_total_order(idx[mid].key[a]),
             left: mid as u32,
             right: (idx.len() - mid) as u32,
         });
@@ -190,16 +215,10 @@ impl AabbTree {
         let (l, r) = (NodeId(id.0 + 1), NodeId(id.0 + 2 * mid as u32));
         self.set_children(id, &[l, r]);
         let (lo, hi) = idx.split_at_mut(mid);
-        let next = depth + 1;
-        let l2 = self.split(centroids, lo, rule, Some(id), next, groups, leaf_of, keys, t);
-        let r2 = self.split(centroids, hi, rule, Some(id), next, groups, leaf_of, keys, t);
+        let l2 = self.split(m, lo, Some(id), depth + 1, t);
+        let r2 = self.split(m, hi, Some(id), depth + 1, t);
         debug_assert_eq!((l, r), (l2, r2));
         id
-    }
-
-    fn add_node(&mut self, name: &str, xf: DAffine2, parent: Option<NodeId>, depth: u32) -> NodeId {
-        let name = self.push_name(name);
-        self.push_node(name, xf, parent, depth)
     }
 
     /// A group a median split made, named `#k`.
@@ -207,10 +226,10 @@ impl AabbTree {
         let start = self.names.len() as u32;
         self.names.push('#');
         push_decimal(&mut self.names, k);
-        self.push_node((start, self.names.len() as u32), DAffine2::IDENTITY, parent, depth)
+        self.push_node((start, self.names.len() as u32), NONE, parent, depth)
     }
 
-    fn push_node(&mut self, name: (u32, u32), xf: DAffine2, parent: Option<NodeId>, depth: u32) -> NodeId {
+    fn push_node(&mut self, name: (u32, u32), frame: u32, parent: Option<NodeId>, depth: u32) -> NodeId {
         let id = NodeId(self.nodes.len() as u32);
         self.nodes.push(Node {
             name,
@@ -219,26 +238,23 @@ impl AabbTree {
             first: 0,
             len: 0,
             shape: None,
-            frame: NONE,
+            frame,
         });
         self.bbs.push([Aabb::EMPTY; 2]);
-        self.set_xf(id, xf);
         id
     }
 
-    /// Gives a node its transform; only one that is not the identity is
-    /// stored.
-    fn set_xf(&mut self, id: NodeId, xf: DAffine2) {
-        let n = &mut self.nodes[id.0 as usize];
+    /// Stores a transform that is not the identity, returning its frame (or
+    /// [`NONE`]).
+    fn push_frame(&mut self, xf: DAffine2) -> u32 {
         if is_identity(&xf) {
-            n.frame = NONE;
-        } else {
-            n.frame = self.frames.len() as u32;
-            self.frames.push(NodeFrame {
-                xf,
-                xf_bb: [Aabb::EMPTY; 2],
-            });
+            return NONE;
         }
+        self.frames.push(NodeFrame {
+            xf,
+            xf_bb: [Aabb::EMPTY; 2],
+        });
+        self.frames.len() as u32 - 1
     }
 
     /// Appends a name to `names`, returning where it lies.
@@ -248,33 +264,33 @@ impl AabbTree {
         (start, self.names.len() as u32)
     }
 
-    /// Names a leaf that `split` made and gives it its transform.
-    fn place_leaf(&mut self, id: NodeId, name: &str, xf: DAffine2) {
-        self.nodes[id.0 as usize].name = self.push_name(name);
-        self.set_xf(id, xf);
-    }
-
-    fn add_leaf(&mut self, name: &str, xf: DAffine2, polygon: &[DVec2], parent: Option<NodeId>, depth: u32) -> NodeId {
-        let id = self.add_node(name, xf, parent, depth);
-        let sid = ShapeId(self.shapes.len() as u32);
-        self.attach_shape(id, sid, polygon);
-        id
-    }
-
-    /// Gives node `id` the polygon of shape `sid` (shapes are attached in
-    /// ShapeId order).
-    fn attach_shape(&mut self, id: NodeId, sid: ShapeId, polygon: &[DVec2]) {
-        debug_assert_eq!(sid.0 as usize, self.shapes.len());
-        self.shapes.push(Shape {
-            node: id,
-            world_to_local: DAffine2::IDENTITY,
-        });
-        let n = &mut self.nodes[id.0 as usize];
-        (n.first, n.len) = (self.points.len() as u32, polygon.len() as u32);
-        n.shape = Some(sid);
+    /// Stores the next shape's name, points and transform; its node comes
+    /// later, from [`Self::push_leaf`].
+    fn store_shape(&mut self, name: &str, polygon: &[DVec2], xf: DAffine2) -> Leaf {
+        let leaf = Leaf {
+            name: self.push_name(name),
+            first: self.points.len() as u32,
+            len: polygon.len() as u32,
+            frame: self.push_frame(xf),
+            // The polygon's own box, found here while its points are at hand.
+            bb: Aabb::from_points(polygon.iter().copied()),
+        };
         self.points.extend_from_slice(polygon);
-        // The polygon's own box, found here while its points are at hand.
-        self.bbs[id.0 as usize] = [Aabb::from_points(polygon.iter().copied()); 2];
+        self.shapes.push(Shape {
+            node: NodeId(u32::MAX),
+            world: 0,
+        });
+        leaf
+    }
+
+    /// The geometry node of a stored shape.
+    fn push_leaf(&mut self, leaf: &Leaf, sid: ShapeId, parent: Option<NodeId>, depth: u32) -> NodeId {
+        let id = self.push_node(leaf.name, leaf.frame, parent, depth);
+        let n = &mut self.nodes[id.0 as usize];
+        (n.first, n.len, n.shape) = (leaf.first, leaf.len, Some(sid));
+        self.bbs[id.0 as usize] = [leaf.bb; 2];
+        self.shapes[sid.0 as usize].node = id;
+        id
     }
 
     fn set_children(&mut self, id: NodeId, kids: &[NodeId]) {
@@ -332,8 +348,9 @@ impl AabbTree {
             });
         }
         for s in &mut self.shapes {
-            s.world_to_local = maps[world[s.node.0 as usize] as usize].inverse();
+            s.world = world[s.node.0 as usize];
         }
+        self.world_maps = maps.iter().map(|m| m.inverse()).collect();
         self.pack();
     }
 
@@ -367,6 +384,13 @@ fn push_decimal(s: &mut String, k: u32) {
     s.extend(digits[i..].iter().map(|&d| d as char));
 }
 
+/// The inverse of [`total_order`].
+#[inline]
+fn from_total_order(k: u64) -> f64 {
+    let b = (k ^ (1 << 63)) as i64;
+    f64::from_bits((b ^ ((((b >> 63) as u64) >> 1) as i64)) as u64)
+}
+
 /// `x`'s bits, mapped so that unsigned order is `f64::total_cmp`'s order.
 #[inline]
 fn total_order(x: f64) -> u64 {
@@ -398,6 +422,7 @@ mod tests {
                     a.total_cmp(&b),
                     "{a} vs {b}"
                 );
+                assert_eq!(super::from_total_order(super::total_order(a)).to_bits(), a.to_bits());
             }
         }
     }

@@ -93,8 +93,8 @@ pub struct ShapeId(pub u32);
 #[derive(Clone, Debug, PartialEq)]
 pub struct Shape {
     pub node: NodeId,
-    /// Maps world coordinates into the polygon's frame (for brute force).
-    pub world_to_local: DAffine2,
+    /// Its map from world coordinates, in [`AabbTree::world_maps`].
+    world: u32,
 }
 
 /// The tree, as flat arenas.
@@ -105,6 +105,8 @@ pub struct AabbTree {
     bbs: Vec<[Aabb; 2]>,
     /// The transforms that are not the identity, with their `xfBB`s.
     frames: Vec<NodeFrame>,
+    /// The distinct maps from world coordinates into a polygon's frame.
+    world_maps: Vec<DAffine2>,
     /// Every node's name, end to end (one allocation, not one per node).
     names: String,
     child_list: Vec<NodeId>,
@@ -143,6 +145,11 @@ impl AabbTree {
 
     pub fn shape(&self, id: ShapeId) -> &Shape {
         &self.shapes[id.0 as usize]
+    }
+
+    /// Maps world coordinates into a polygon's frame (for brute force).
+    pub fn world_to_local(&self, id: ShapeId) -> DAffine2 {
+        self.world_maps[self.shape(id).world as usize]
     }
 
     /// A polygon in its own frame.

@@ -262,7 +262,7 @@ impl AabbTree {
         let mut best: Option<RayHit> = None;
         for (i, s) in self.shapes.iter().enumerate() {
             let shape = ShapeId(i as u32);
-            let local = ray.transformed(&s.world_to_local);
+            let local = ray.transformed(&self.world_to_local(shape));
             stats.shape_tests += 1;
             let hit = local.hit_polygon(self.polygon(shape), ray.max_t);
             t.step(AabbStep::TestShape { node: s.node, t: hit });
