@@ -22,7 +22,7 @@ pub enum Outcome {
         order: Vec<FragId>,
     },
     Aabb {
-        tree: AabbTree,
+        tree: Box<AabbTree>,
         ray: Ray,
         build: Vec<AabbStep>,
         query: Vec<AabbStep>,
@@ -128,7 +128,7 @@ pub fn run(lesson: &Lesson) -> Result<Outcome, RunError> {
                 Search::BruteForce => tree.cast_ray_brute(&ray, &mut query),
             };
             Outcome::Aabb {
-                tree,
+                tree: Box::new(tree),
                 ray,
                 build: build.steps,
                 query: query.steps,

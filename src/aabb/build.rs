@@ -43,20 +43,19 @@ pub enum SplitAxis {
     LongestAxis,
 }
 
-/// A shape as stored before its node exists: where its name and points lie,
-/// its transform's frame and its own box, on one cache line.
+/// A shape as stored before its node exists: where its name lies, its
+/// transform's frame, its own box and its points, on one cache line.
 #[repr(align(64))]
-struct Leaf {
+struct Leaf<'a> {
     name: (u32, u32),
-    first: u32,
-    len: u32,
     frame: u32,
     bb: Aabb,
+    polygon: &'a [DVec2],
 }
 
 /// What the median split reads.
 struct Median<'a> {
-    leaves: &'a [Leaf],
+    leaves: &'a [Leaf<'a>],
     rule: SplitAxis,
     /// Groups named so far.
     groups: u32,
@@ -168,11 +167,16 @@ impl AabbTree {
         if let [only] = *idx {
             return self.push_leaf(&m.leaves[only.shape as usize], ShapeId(only.shape), parent, depth);
         }
+        // These shapes' leaves come soon, in an order the input does not
+        // know: start loading them a few levels ahead, then their points.
         if idx.len() <= 32 {
-            // These shapes' leaves come soon, in an order the input does not
-            // know: start loading them now.
             for c in idx.iter() {
                 prefetch(&m.leaves[c.shape as usize]);
+            }
+        }
+        if idx.len() <= 8 {
+            for c in idx.iter() {
+                m.leaves[c.shape as usize].polygon.first().map(prefetch);
             }
         }
         let id = self.add_group(m.groups, parent, depth);
@@ -264,18 +268,17 @@ impl AabbTree {
         (start, self.names.len() as u32)
     }
 
-    /// Stores the next shape's name, points and transform; its node comes
-    /// later, from [`Self::push_leaf`].
-    fn store_shape(&mut self, name: &str, polygon: &[DVec2], xf: DAffine2) -> Leaf {
+    /// Stores the next shape's name and transform; its node and its points
+    /// come later, from [`Self::push_leaf`], so that points lie in tree order
+    /// (a ray that tests one leaf often tests its sibling).
+    fn store_shape<'a>(&mut self, name: &str, polygon: &'a [DVec2], xf: DAffine2) -> Leaf<'a> {
         let leaf = Leaf {
             name: self.push_name(name),
-            first: self.points.len() as u32,
-            len: polygon.len() as u32,
             frame: self.push_frame(xf),
             // The polygon's own box, found here while its points are at hand.
             bb: Aabb::from_points(polygon.iter().copied()),
+            polygon,
         };
-        self.points.extend_from_slice(polygon);
         self.shapes.push(Shape {
             node: NodeId(u32::MAX),
             world: 0,
@@ -287,7 +290,8 @@ impl AabbTree {
     fn push_leaf(&mut self, leaf: &Leaf, sid: ShapeId, parent: Option<NodeId>, depth: u32) -> NodeId {
         let id = self.push_node(leaf.name, leaf.frame, parent, depth);
         let n = &mut self.nodes[id.0 as usize];
-        (n.first, n.len, n.shape) = (leaf.first, leaf.len, Some(sid));
+        (n.first, n.len, n.shape) = (self.points.len() as u32, leaf.polygon.len() as u32, Some(sid));
+        self.points.extend_from_slice(leaf.polygon);
         self.bbs[id.0 as usize] = [leaf.bb; 2];
         self.shapes[sid.0 as usize].node = id;
         id

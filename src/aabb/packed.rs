@@ -1,10 +1,11 @@
 //! The ray query's copy of the tree: only what RayHitSubTree reads, packed
 //! tight, so that a query over 100,000 boxes stays in the cache.
 //!
-//! A [`super::Node`] carries names, both box methods and both transforms for
-//! display (hundreds of bytes). The query needs a node's children (or its
-//! polygon), its transform if it has one, and each child's `xfBB`, which sits
-//! beside its siblings' so that a group tests all its children from one place.
+//! The tree keeps names, links and both box methods for display. The query
+//! needs a node's children (or its polygon), its transform if it has one, and
+//! each child's `xfBB`, which sits beside its siblings' so that a group tests
+//! all its children from one place. Shapes and transforms, needed only for a
+//! hit or a transformed node, sit apart.
 
 use super::{AabbTree, NodeId};
 use crate::geom::{Aabb, DAffine2};
@@ -12,25 +13,47 @@ use crate::geom::{Aabb, DAffine2};
 /// No transform, or no shape.
 pub(super) const NONE: u32 = u32::MAX;
 
-/// A node as the query sees it, beside its `xfBB` in [`Packed::boxes`].
+/// A node as the query sees it, 8 bytes, beside its sibling's in a [`Pair`].
 /// Slots sit in `child_list` order, so a group's children are side by side:
 /// testing them reads one run of memory.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Slot {
     /// A group: its children's slots. A leaf: its polygon in `points`.
     pub first: u32,
-    pub len: u32,
-    /// Index into `Packed::frames`, or [`NONE`] where `xf` is the identity.
-    pub frame: u32,
-    /// The leaf's shape, or [`NONE`] for a group.
-    pub shape: u32,
+    /// How many, with the [`LEAF`] and [`FRAMED`] flags.
+    meta: u32,
 }
 
-/// The `xfBB`s of two neighbouring slots, on one 64-byte cache line: a
-/// binary group's children.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[repr(C, align(64))]
-pub(super) struct BoxPair(pub [Aabb; 2]);
+/// The slot is a leaf: `first` counts points, not slots.
+const LEAF: u32 = 1 << 31;
+/// The slot's transform is not the identity (see [`Packed::frame`]).
+const FRAMED: u32 = 1 << 30;
+
+impl Slot {
+    #[inline]
+    pub fn len(&self) -> u32 {
+        self.meta & (FRAMED - 1)
+    }
+
+    #[inline]
+    pub fn is_leaf(&self) -> bool {
+        self.meta & LEAF != 0
+    }
+
+    #[inline]
+    pub fn is_framed(&self) -> bool {
+        self.meta & FRAMED != 0
+    }
+}
+
+/// Two neighbouring slots with their `xfBB`s (a binary group's children):
+/// 80 bytes, what one pop of a group reads.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C, align(16))]
+pub(super) struct Pair {
+    pub boxes: [Aabb; 2],
+    pub slots: [Slot; 2],
+}
 
 /// A transformed node's inverse transform and its own-frame box `BB`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -41,23 +64,44 @@ pub(super) struct Frame {
 
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(super) struct Packed {
-    /// One slot per entry of `child_list`, then the root's.
-    pub slots: Vec<Slot>,
-    /// Each slot's `xfBB`, two to a cache line.
-    pub boxes: Vec<BoxPair>,
+    /// One slot per entry of `child_list`, then the root's, two to a pair.
+    pub pairs: Vec<Pair>,
+    /// How many slots there are.
+    len: u32,
+    /// Each slot's shape, or [`NONE`]; read only for a hit.
+    shapes: Vec<u32>,
+    /// Each slot's index into `frames`, or [`NONE`].
+    slot_frames: Vec<u32>,
     pub frames: Vec<Frame>,
 }
 
 impl Packed {
     /// The root's slot (the last), if there is a root.
     pub fn root(&self) -> Option<u32> {
-        self.slots.len().checked_sub(1).map(|i| i as u32)
+        self.len.checked_sub(1)
+    }
+
+    #[inline]
+    pub fn slot(&self, slot: u32) -> Slot {
+        self.pairs[slot as usize / 2].slots[slot as usize % 2]
     }
 
     /// A slot's `xfBB`.
     #[inline]
     pub fn xf_bb(&self, slot: u32) -> &Aabb {
-        &self.boxes[slot as usize / 2].0[slot as usize % 2]
+        &self.pairs[slot as usize / 2].boxes[slot as usize % 2]
+    }
+
+    /// A leaf slot's shape.
+    #[inline]
+    pub fn shape(&self, slot: u32) -> u32 {
+        self.shapes[slot as usize]
+    }
+
+    /// A framed slot's inverse transform and `BB`.
+    #[inline]
+    pub fn frame(&self, slot: u32) -> &Frame {
+        &self.frames[self.slot_frames[slot as usize] as usize]
     }
 }
 
@@ -77,36 +121,45 @@ impl AabbTree {
     }
 
     fn packed_copy(&self) -> Packed {
-        let mut frames = Vec::new();
+        let ids: Vec<NodeId> = self.child_list.iter().copied().chain(self.root).collect();
+        let mut p = Packed {
+            pairs: Vec::with_capacity(ids.len().div_ceil(2)),
+            len: ids.len() as u32,
+            shapes: Vec::with_capacity(ids.len()),
+            slot_frames: Vec::with_capacity(ids.len()),
+            frames: Vec::new(),
+        };
         let mut slot = |id: NodeId| {
             let n = self.node(id);
             let boxes = self.boxes(id);
-            let frame = if self.is_identity(id) {
-                NONE
+            let mut meta = n.len;
+            assert!(meta < FRAMED, "a node with over 2^30 children or points");
+            if self.is_identity(id) {
+                p.slot_frames.push(NONE);
             } else {
-                frames.push(Frame {
+                meta |= FRAMED;
+                p.slot_frames.push(p.frames.len() as u32);
+                p.frames.push(Frame {
                     inv_xf: self.xf(id).inverse(),
                     bb: boxes.bb,
                 });
-                frames.len() as u32 - 1
-            };
-            (
-                boxes.xf_bb,
-                Slot {
-                    first: n.first,
-                    len: n.len,
-                    frame,
-                    shape: n.shape.map_or(NONE, |s| s.0),
-                },
-            )
+            }
+            if n.shape.is_some() {
+                meta |= LEAF;
+            }
+            p.shapes.push(n.shape.map_or(NONE, |s| s.0));
+            (boxes.xf_bb, Slot { first: n.first, meta })
         };
-        let (xf_bbs, slots): (Vec<Aabb>, Vec<Slot>) =
-            self.child_list.iter().copied().chain(self.root).map(&mut slot).unzip();
-        let boxes = xf_bbs
-            .chunks(2)
-            .map(|c| BoxPair([c[0], c.get(1).copied().unwrap_or(Aabb::EMPTY)]))
-            .collect();
-        Packed { slots, boxes, frames }
+        let none = (Aabb::EMPTY, Slot { first: 0, meta: LEAF });
+        for two in ids.chunks(2) {
+            let a = slot(two[0]);
+            let b = two.get(1).map_or(none, |&id| slot(id));
+            p.pairs.push(Pair {
+                boxes: [a.0, b.0],
+                slots: [a.1, b.1],
+            });
+        }
+        p
     }
 
     /// Whether the packed copy says what the nodes say (for `validate`).

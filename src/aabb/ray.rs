@@ -24,7 +24,7 @@
 //! pseudo-code makes it, with the same numbers. Untraced, a child whose box
 //! the ray misses is not pushed at all.
 
-use super::packed::{prefetch, NONE};
+use super::packed::prefetch;
 use super::{AabbStep, AabbTree, BoxFrame, NodeId, ShapeId};
 use crate::geom::Ray;
 use crate::trace::{NoTrace, Tracer};
@@ -148,7 +148,7 @@ impl AabbTree {
             }
         }
         while let Some(e) = stack.pop() {
-            let h = p.slots[e.slot as usize];
+            let h = p.slot(e.slot);
             // Looked up where it is used: untraced, only for a new closest hit.
             let id = || self.slot_node(e.slot);
             t.step(AabbStep::Pop { node: id() });
@@ -170,26 +170,27 @@ impl AabbTree {
             }
             let mut ray_ix = e.ray;
             let mut local = rays[e.ray as usize];
-            if h.frame != NONE {
+            if h.is_framed() {
                 t.step(AabbStep::Transform { node: id() });
                 stats.box_tests += 1;
-                let f = &p.frames[h.frame as usize];
+                let f = p.frame(e.slot);
                 local = local.transformed(&f.inv_xf);
                 if !test_box(&local, id(), BoxFrame::Bb, &f.bb, limit, t) {
                     continue;
                 }
-                if h.shape == NONE {
+                if !h.is_leaf() {
                     rays.push(local);
                     ray_ix = rays.len() as u32 - 1;
                 }
             }
-            let span = h.first as usize..(h.first + h.len) as usize;
-            if h.shape != NONE {
-                let shape = ShapeId(h.shape);
+            let span = h.first as usize..(h.first + h.len()) as usize;
+            if h.is_leaf() {
                 stats.shape_tests += 1;
                 let hit = local.hit_polygon(&self.points[span], limit);
                 t.step(AabbStep::TestShape { node: id(), t: hit });
-                if let Some(th) = hit.filter(|&th| RayHit::beats(th, shape, &best)) {
+                let shape = || ShapeId(p.shape(e.slot));
+                if let Some(th) = hit.filter(|&th| RayHit::beats(th, shape(), &best)) {
+                    let shape = shape();
                     best = Some(RayHit {
                         node: id(),
                         shape,
@@ -202,18 +203,18 @@ impl AabbTree {
             // A group: test each child's xfBB now, push those that can still
             // hold the closest hit (all of them, when tracing).
             let from = stack.len();
-            for (k, kid) in p.slots[span.clone()].iter().enumerate().rev() {
+            for slot in (span.start as u32..span.end as u32).rev() {
                 stats.box_tests += 1;
-                let slot = span.start as u32 + k as u32;
                 let ce = Entry::tested(slot, ray_ix, &local, p.xf_bb(slot));
                 if T::ENABLED || ce.entry_before(limit).is_some() {
-                    match kid.shape {
-                        NONE => {
-                            p.slots.get(kid.first as usize).map(prefetch);
-                            p.boxes.get(kid.first as usize / 2).map(prefetch)
-                        }
-                        _ => self.points.get(kid.first as usize).map(prefetch),
-                    };
+                    let kid = p.slot(slot);
+                    if kid.is_leaf() {
+                        self.points.get(kid.first as usize).map(prefetch);
+                    } else if let Some(pair) = p.pairs.get(kid.first as usize / 2) {
+                        // 80 bytes: two cache lines.
+                        prefetch(&pair.boxes[0]);
+                        prefetch(&pair.slots[0]);
+                    }
                     stack.push(ce);
                     if order == ChildOrder::AsStored {
                         t.step(AabbStep::Push {
