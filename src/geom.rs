@@ -103,11 +103,10 @@ impl Ray {
             }
             t0 = t0.max(ta);
             t1 = t1.min(tb);
-            if t0 > t1 {
-                return None;
-            }
         }
-        Some((t0, t1))
+        // Decided once, after both slabs (an interval that is empty after
+        // the first stays empty): no branch on the box, hard to predict.
+        (t0 <= t1).then_some((t0, t1))
     }
 
     /// Where the ray first crosses segment `s`, for `0 < t <= limit`. A ray
