@@ -307,6 +307,50 @@ fn bsp(c: &mut Criterion) {
                 total
             })
         });
+        // What any depth-first walk costs, with nothing else: each eye's far
+        // and near children worked out beforehand (not timed), then only the
+        // push/pop walk over them, saving nodes when popped.
+        let none = u32::MAX;
+        let kid = |k: Option<treestep::bsp::NodeId>| k.map_or(none, |k| k.0);
+        let links: Vec<Vec<[u32; 2]>> = eyes
+            .iter()
+            .map(|&e| {
+                (0..tree.nodes.len() as u32)
+                    .map(|i| {
+                        let id = treestep::bsp::NodeId(i);
+                        let (l, n) = (tree.line(id), tree.node(id));
+                        let (front, back) = (kid(n.front), kid(n.back));
+                        if treestep::geom::orient(l.a, l.b, e) >= 0.0 {
+                            [back, front]
+                        } else {
+                            [front, back]
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let root = tree.root.map_or(none, |r| r.0);
+        paint.bench_with_input(BenchmarkId::new("walk_only", n), &n, |b, _| {
+            let (mut out, mut stack) = (Vec::<u32>::new(), Vec::<u32>::new());
+            b.iter(|| {
+                let mut total = 0;
+                for next in &links {
+                    out.clear();
+                    let mut cur = root;
+                    loop {
+                        while cur != none {
+                            stack.push(cur);
+                            cur = next[cur as usize][0];
+                        }
+                        let Some(x) = stack.pop() else { break };
+                        out.push(x);
+                        cur = next[x as usize][1];
+                    }
+                    total += out.len();
+                }
+                total
+            })
+        });
         // The lower bound: one side test per fragment, for each eye.
         let lines: Vec<Segment> = tree.final_fragments().map(|f| tree.frag(f).line).collect();
         paint.bench_with_input(BenchmarkId::new("side_tests", n), &n, |b, _| {
