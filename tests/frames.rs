@@ -117,6 +117,14 @@ fn golden_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
 }
 
+const PRINT_GOLDENS: [&str; 5] = [
+    "bsp-painter",
+    "aabb-hierarchy-slop",
+    "quadtree-nearest",
+    "quadtree-image",
+    "grid-ray-walk",
+];
+
 /// Golden PNGs, compared exactly. `TREESTEP_UPDATE_GOLDEN=1` rewrites them;
 /// on a mismatch the actual image and a diff are written beside the golden.
 #[test]
@@ -126,7 +134,12 @@ fn golden_frames() {
     for (name, l, o) in shipped() {
         let mut f = Frames::new(&l, &o);
         let n = f.len();
-        let picks = [(n / 2, ThemeName::Light), (n - 1, ThemeName::Dark)];
+        let mut picks = vec![(n / 2, ThemeName::Light), (n - 1, ThemeName::Dark)];
+        // One lesson per structure also in the print theme (greys, line
+        // styles and markers only).
+        if PRINT_GOLDENS.contains(&name.as_str()) {
+            picks.push((n / 4, ThemeName::Print));
+        }
         for (i, theme) in picks {
             f.seek(i);
             let pm = skia::render(&f.draw(&style(480, 270, theme)));
