@@ -181,3 +181,18 @@ pub(super) fn prefetch<T>(x: &T) {
     #[cfg(not(target_arch = "x86_64"))]
     let _ = x;
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{Pair, Slot};
+    use std::mem::size_of;
+
+    /// The query's memory traffic is these sizes: a change that grows them
+    /// should be a decision, not an accident.
+    #[test]
+    fn the_packed_layout_stays_small() {
+        assert_eq!(size_of::<Slot>(), 8);
+        assert_eq!(size_of::<Pair>(), 80);
+        assert_eq!(size_of::<crate::aabb::Node>(), 40);
+    }
+}
