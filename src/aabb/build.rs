@@ -43,8 +43,8 @@ pub enum SplitAxis {
     LongestAxis,
 }
 
-/// A shape as stored before its node exists: where its name lies, its
-/// transform's frame, its own box and its points, on one cache line.
+/// A shape as stored before its node exists, on one cache line: where its
+/// name lies, its transform's frame, its own box and its input points.
 #[repr(align(64))]
 struct Leaf<'a> {
     name: (u32, u32),
@@ -130,9 +130,9 @@ impl AabbTree {
         tree.child_list.reserve_exact(nodes.saturating_sub(1));
         tree.points.reserve_exact(shapes.iter().map(|s| s.polygon.len()).sum());
         tree.shapes.reserve_exact(shapes.len());
-        // One pass over the shapes in input order stores each one's name,
-        // points and transform, so that the split, which meets them in tree
-        // order, only reads.
+        // One pass over the shapes in input order stores each one's name and
+        // transform and sums it up on one line, so that the split, which
+        // meets the shapes in tree order, reads one line per leaf.
         let (leaves, mut centroids): (Vec<Leaf>, Vec<Centroid>) = shapes
             .iter()
             .enumerate()

@@ -70,7 +70,7 @@ pub struct Node {
     len: u32,
     /// The polygon of a geometry node.
     pub shape: Option<ShapeId>,
-    /// Index into [`AabbTree::frames`], or [`packed::NONE`] where `xf` is
+    /// Index into `AabbTree::frames`, or `u32::MAX` where `xf` is
     /// exactly the identity (then `BB == xfBB`).
     frame: u32,
 }
