@@ -14,6 +14,7 @@ fn frames(c: &mut Criterion) {
         height: 720,
         theme: ThemeName::Light.theme(),
         hot: None,
+        pin: None,
         split: Default::default(),
     };
     let n = Frames::new(&lesson, &outcome).len();
@@ -99,6 +100,7 @@ fn app_edit(c: &mut Criterion) {
             height: 700,
             theme: ThemeName::Dark.theme(),
             hot: None,
+            pin: None,
             split: Default::default(),
         };
         let mut k = 0.0;

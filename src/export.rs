@@ -247,6 +247,7 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
         height: job.size.1,
         theme: job.theme.theme(),
         hot: None,
+        pin: None,
         split: Default::default(),
     };
     let bar = if job.progress {
@@ -354,6 +355,7 @@ pub fn contact_sheet(lesson: &Lesson, outcome: &Outcome, wanted: &[usize], theme
         height: th,
         theme: th_.clone(),
         hot: None,
+        pin: None,
         split: Default::default(),
     };
     let mut sheet = crate::render::DisplayList::new(w, h, th_.background);

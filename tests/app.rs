@@ -124,6 +124,32 @@ fn dragging_the_eye_across_a_splitter_changes_the_order() {
 }
 
 #[test]
+fn a_dragged_handle_stays_under_the_pointer_as_the_scene_grows() {
+    let mut h = harness();
+    let Scene::Bsp(b) = &h.state().session.lesson.scene else {
+        panic!()
+    };
+    let from = screen(h.state(), b.eye.0);
+    // Near the far corner of the scene view: beyond the segments, so the
+    // scene's bounds grow as the eye goes there, and a view fitted to them
+    // would slide under the pointer.
+    let (list, origin) = h.state().last_frame().unwrap();
+    let m = list.scene.unwrap();
+    let corner = treestep::render::display::Pt::new(m.area.max.x - 12.0, m.area.min.y + 12.0);
+    let want = m.to_world(corner);
+    let to = *origin + egui::vec2(corner.x, corner.y);
+    drag(&mut h, from, to);
+    let Scene::Bsp(b) = &h.state().session.lesson.scene else {
+        panic!()
+    };
+    assert!(
+        (b.eye.0 - want).length() < 1e-6 * want.length().max(1.0),
+        "the eye is at {:?}, the pointer at {want:?}",
+        b.eye.0
+    );
+}
+
+#[test]
 fn adding_a_segment_and_undoing_it() {
     let mut h = harness();
     let count = |h: &Harness<TreestepApp>| match &h.state().session.lesson.scene {

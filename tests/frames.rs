@@ -29,6 +29,7 @@ fn style(w: u32, h: u32, theme: ThemeName) -> Style {
         height: h,
         theme: theme.theme(),
         hot: None,
+        pin: None,
         split: Default::default(),
     }
 }

@@ -3,8 +3,10 @@
 //! back with the same validation as a file, so an edit can never make a
 //! lesson the command line would refuse.
 
-use crate::geom::{Aabb, DVec2};
-use crate::lesson::{self, Lesson, Name, PointIn, QuadtreeScene, QueryIn, Scene, SegmentIn, ShapeIn, Tree, P2};
+use crate::geom::{Aabb, DAffine2, DVec2};
+use crate::lesson::{
+    self, Lesson, Name, NodeBody, NodeIn, PointIn, QuadtreeScene, QueryIn, Scene, SegmentIn, ShapeIn, Tree, P2,
+};
 
 /// Something in the scene that can be dragged.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -22,6 +24,8 @@ pub enum Handle {
     QueryPoint,
     /// Shape `i` of a flat AABB scene, by its centre.
     Shape(usize),
+    /// The `i`-th polygon of a scene hierarchy (in preorder), by its centre.
+    Part(usize),
 }
 
 /// What a click on empty space does.
@@ -42,6 +46,50 @@ fn centroid(p: &[DVec2]) -> DVec2 {
 
 fn shape_center(s: &ShapeIn) -> DVec2 {
     s.transform.affine().transform_point2(centroid(&s.polygon.points()))
+}
+
+/// Every polygon of a scene hierarchy in preorder, with the map from its
+/// parent's frame to the world.
+fn parts(root: &NodeIn) -> Vec<(DAffine2, &NodeIn)> {
+    fn walk<'a>(n: &'a NodeIn, up: DAffine2, out: &mut Vec<(DAffine2, &'a NodeIn)>) {
+        match &n.body {
+            NodeBody::Polygon(_) => out.push((up, n)),
+            NodeBody::Children(kids) => {
+                let m = up * n.transform.affine();
+                kids.iter().for_each(|k| walk(k, m, out));
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(root, DAffine2::IDENTITY, &mut out);
+    out
+}
+
+/// The `k`-th polygon of a scene hierarchy, with the map from its parent's
+/// frame to the world.
+fn part_mut<'a>(n: &'a mut NodeIn, up: DAffine2, k: &mut usize) -> Option<(DAffine2, &'a mut NodeIn)> {
+    match n.body {
+        NodeBody::Polygon(_) if *k == 0 => Some((up, n)),
+        NodeBody::Polygon(_) => {
+            *k -= 1;
+            None
+        }
+        NodeBody::Children(_) => {
+            let m = up * n.transform.affine();
+            let NodeBody::Children(kids) = &mut n.body else {
+                unreachable!()
+            };
+            kids.iter_mut().find_map(|c| part_mut(c, m, k))
+        }
+    }
+}
+
+/// Where a hierarchy polygon's centre is in the world.
+fn part_center(up: &DAffine2, n: &NodeIn) -> DVec2 {
+    let NodeBody::Polygon(p) = &n.body else {
+        return up.transform_point2(n.transform.translate.0);
+    };
+    (*up * n.transform.affine()).transform_point2(centroid(&p.points()))
 }
 
 /// The length at which the ray's direction handle is drawn, for a scene of
@@ -67,9 +115,16 @@ pub fn handles(l: &Lesson, world: &Aabb) -> Vec<(Handle, DVec2)> {
             v.push((Handle::Eye, b.eye.0));
         }
         Scene::Aabb(a) => {
-            if let Tree::Shapes { shapes, .. } = &a.tree {
-                for (i, s) in shapes.0.iter().enumerate() {
-                    v.push((Handle::Shape(i), shape_center(s)));
+            match &a.tree {
+                Tree::Shapes { shapes, .. } => {
+                    for (i, s) in shapes.0.iter().enumerate() {
+                        v.push((Handle::Shape(i), shape_center(s)));
+                    }
+                }
+                Tree::Hierarchy(root) => {
+                    for (i, (up, n)) in parts(root).into_iter().enumerate() {
+                        v.push((Handle::Part(i), part_center(&up, n)));
+                    }
                 }
             }
             ray(&mut v, &a.ray);
@@ -119,6 +174,18 @@ pub fn drag(l: &mut Lesson, h: Handle, to: DVec2) {
                     let s = &mut shapes.0[i];
                     let d = to - shape_center(s);
                     s.transform.translate = P2(s.transform.translate.0 + d);
+                }
+            }
+            Handle::Part(i) => {
+                if let Tree::Hierarchy(root) = &mut a.tree {
+                    if let Some((up, n)) = part_mut(root, DAffine2::IDENTITY, &mut { i }) {
+                        // The move, in the parent's frame, where the part's
+                        // translation lives.
+                        let d = up.matrix2.inverse() * (to - part_center(&up, n));
+                        if d.is_finite() {
+                            n.transform.translate = P2(n.transform.translate.0 + d);
+                        }
+                    }
                 }
             }
             _ => set_ray(&mut a.ray),
@@ -271,6 +338,40 @@ mod tests {
                 assert_eq!(p, q);
             }
         }
+    }
+
+    #[test]
+    fn a_part_of_a_hierarchy_follows_the_pointer() {
+        let mut l = shipped("aabb-hierarchy-slop");
+        let w = Aabb::new(DVec2::ZERO, DVec2::splat(10.0));
+        let before = handles(&l, &w);
+        let Scene::Aabb(a) = &l.scene else { unreachable!() };
+        let Tree::Hierarchy(root) = &a.tree else { unreachable!() };
+        let names: Vec<String> = parts(root).iter().map(|(_, n)| n.name.0.clone()).collect();
+        assert_eq!(names, ["Body", "Upper", "Lower", "Hand", "Head"]);
+        // The hand hangs below a scaled robot, a turned arm and a turned
+        // forearm: the move goes through all three, and only the hand moves.
+        let (h, p) = before[before.iter().position(|(h, _)| *h == Handle::Part(3)).unwrap()];
+        let to = p + DVec2::new(0.7, -0.4);
+        drag(&mut l, h, to);
+        let l = checked(&l).unwrap();
+        for ((h0, p0), (h1, p1)) in before.iter().zip(&handles(&l, &w)) {
+            assert_eq!(h0, h1);
+            let want = if *h0 == h { to } else { *p0 };
+            assert!((*p1 - want).length() < 1e-9, "{h0:?}: {p1} instead of {want}");
+        }
+        // And the tree built from the edited lesson agrees.
+        let name = &names[3];
+        let crate::run::Outcome::Aabb { tree, .. } = crate::run::run(&l).unwrap() else {
+            unreachable!()
+        };
+        let id = (0..tree.nodes.len() as u32)
+            .map(crate::aabb::NodeId)
+            .find(|&id| tree.name(id) == name.as_str())
+            .unwrap();
+        let shape = tree.node(id).shape.unwrap();
+        let c = tree.to_world(id).transform_point2(centroid(tree.polygon(shape)));
+        assert!((c - to).length() < 1e-9, "{c} instead of {to}");
     }
 
     #[test]

@@ -29,7 +29,9 @@ struct ExportRun {
 /// What the pointer is doing on the canvas.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Gesture {
-    Dragging(Handle),
+    /// Dragging a handle, with the scene view pinned to this world box until
+    /// the button is let go.
+    Dragging(Handle, crate::geom::Aabb),
     /// Drawing a new segment from this world point.
     Drawing(crate::geom::DVec2),
 }
@@ -272,7 +274,7 @@ impl TreestepApp {
             ui.selectable_value(t, Tool::Delete, "Delete");
         });
         ui.small(match self.session.tool {
-            Tool::Move => "Drag the handles: ends of segments, the eye, the ray, points, shapes.",
+            Tool::Move => "Drag the handles: ends of segments, the eye, the ray, points, shapes, parts.",
             Tool::Add => "Drag to draw a segment, or click to add a point or shape.",
             Tool::Delete => "Click an element to delete it (right-click works in any tool).",
         });
@@ -462,6 +464,7 @@ impl TreestepApp {
             theme: self.theme(ctx).theme(),
             hot: None,
             split: Default::default(),
+            pin: None,
         });
         let bytes = match format {
             Format::Png => skia::encode_png(&skia::render(&list)),
@@ -524,6 +527,10 @@ impl TreestepApp {
             theme: theme.theme(),
             hot: self.hot,
             split: self.split,
+            pin: match self.gesture {
+                Some(Gesture::Dragging(_, w)) => Some(w),
+                _ => None,
+            },
         };
         let list = self.session.frames().draw(&style);
         crate::render::egui::paint(&painter, &list, origin);
@@ -623,7 +630,7 @@ impl TreestepApp {
                 match (self.session.tool, near_handle(local(p))) {
                     (Tool::Move | Tool::Add, Some(h)) if self.session.tool == Tool::Move || h != Handle::Eye => {
                         self.session.begin_drag();
-                        self.gesture = Some(Gesture::Dragging(h));
+                        self.gesture = Some(Gesture::Dragging(h, world_box));
                     }
                     (Tool::Add, _) => self.gesture = Some(Gesture::Drawing(to_world(p))),
                     _ => {}
@@ -631,7 +638,7 @@ impl TreestepApp {
             }
         }
         if resp.dragged() {
-            if let (Some(Gesture::Dragging(h)), Some(p)) = (self.gesture, resp.interact_pointer_pos()) {
+            if let (Some(Gesture::Dragging(h, _)), Some(p)) = (self.gesture, resp.interact_pointer_pos()) {
                 self.session.drag(h, to_world(p));
             }
             if let (Some(Gesture::Drawing(a)), Some(p)) = (self.gesture, resp.interact_pointer_pos()) {
@@ -644,7 +651,7 @@ impl TreestepApp {
         }
         if resp.drag_stopped() {
             match self.gesture.take() {
-                Some(Gesture::Dragging(_)) => self.session.end_drag(),
+                Some(Gesture::Dragging(..)) => self.session.end_drag(),
                 Some(Gesture::Drawing(a)) => {
                     if let Some(p) = resp.interact_pointer_pos() {
                         let b = to_world(p);

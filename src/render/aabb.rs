@@ -254,7 +254,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
         }
     }
     world = world.grown(ray.origin);
-    let view = View::fit(world, view_r, 0.05);
+    let view = c.scene_view(world, view_r, 0.05);
     c.list.scene = Some(view.map());
     let sp = |p: DVec2| view.to_screen(p);
 

@@ -2,7 +2,7 @@
 //! clipped to them, the fragments, the eye, and the eye's screen strip that
 //! the painter's order paints segment after segment.
 
-use super::canvas::{Canvas, Marker, View};
+use super::canvas::{Canvas, Marker};
 use super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
 use super::frame::{Phase, StepCtx};
 use super::layout::{self, fmt_num, Entry, Layout};
@@ -446,7 +446,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, tree: &BspTree, cx: &StepC
     let strip_r = Rect::from_min_max(Pt::new(inner.min.x, inner.max.y - strip_h), inner.max);
     let mut world = Aabb::from_points(tree.frags.iter().flat_map(|f| [f.seg.a, f.seg.b]));
     world = world.grown(eye);
-    let view = View::fit(world, view_r, 0.06);
+    let view = c.scene_view(world, view_r, 0.06);
     c.list.scene = Some(view.map());
     let regions = regions(tree, &view.world);
 

@@ -61,6 +61,8 @@ pub struct Canvas<'t> {
     pub theme: &'t Theme,
     /// The hovered item, highlighted wherever it appears.
     pub hot: Option<u32>,
+    /// The scene view's world box, if pinned (see [`Canvas::scene_view`]).
+    pub pin: Option<Aabb>,
     placed: Placed,
 }
 
@@ -70,7 +72,17 @@ impl<'t> Canvas<'t> {
             list: DisplayList::new(width, height, theme.background),
             theme,
             hot: None,
+            pin: None,
             placed: Placed::default(),
+        }
+    }
+
+    /// The scene's view: `world` fitted into `screen` with a `margin`, or
+    /// the pinned world box exactly.
+    pub fn scene_view(&self, world: Aabb, screen: Rect, margin: f64) -> View {
+        match self.pin {
+            Some(w) => View::fit(w, screen, 0.0),
+            None => View::fit(world, screen, margin),
         }
     }
 

@@ -7,6 +7,7 @@ use super::display::DisplayList;
 use super::layout::{self, Layout};
 use super::theme::Theme;
 use super::{aabb, bsp, grid, quadtree};
+use crate::geom::Aabb;
 use crate::lesson::Lesson;
 use crate::run::Outcome;
 use crate::trace::{Effect, FrameState, Replay, TraceStep};
@@ -154,6 +155,10 @@ pub struct Style {
     pub hot: Option<u32>,
     /// Where the panels divide.
     pub split: Split,
+    /// A world box for the scene view to show instead of fitting the scene:
+    /// the app pins the view while a handle is dragged, so that the scene
+    /// cannot move under the pointer as its bounds change.
+    pub pin: Option<Aabb>,
 }
 
 /// The panel divisions, as fractions: the scene's share of the width, and
@@ -317,6 +322,7 @@ impl<'a> Frames<'a> {
         let (lay, s) = Layout::with_split(style.width, style.height, style.split);
         let mut c = Canvas::new(lay.width.ceil() as u32, lay.height.ceil() as u32, &style.theme);
         c.hot = style.hot;
+        c.pin = style.pin;
         let caption = self.caption();
         let phase = match self.phase() {
             Phase::Intro => "the scene",

@@ -1,7 +1,7 @@
 //! Frames of a grid lesson: the cells the ray visits, numbered in order, with
 //! the ray, the walls ahead of it, and the table of visits.
 
-use super::canvas::{Canvas, Marker, View};
+use super::canvas::{Canvas, Marker};
 use super::display::{Anchor, Font, Pt, Rect, Stroke};
 use super::frame::StepCtx;
 use super::layout::{self, fmt_num, Entry, Layout};
@@ -91,7 +91,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, o: &Outcome, cx: &StepCtx<GridStep>, h
     if ray.max_t.is_finite() {
         world = world.grown(ray.at(ray.max_t));
     }
-    let view = View::fit(world, inner, 0.04);
+    let view = c.scene_view(world, inner, 0.04);
     c.list.scene = Some(view.map());
     let sp = |p: DVec2| view.to_screen(p);
     let visits: Vec<([u32; 2], f64, f64)> = cx

@@ -3,7 +3,7 @@
 //! search the queue with its distances. Images: the pixels and the uniform
 //! leaves.
 
-use super::canvas::{Canvas, Marker, View};
+use super::canvas::{Canvas, Marker};
 use super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
 use super::frame::{Phase, StepCtx};
 use super::layout::{self, fmt_num, Entry, Layout};
@@ -193,7 +193,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
     let p = point_scene(l);
     let inner = layout::panel(c, lay.scene, "Scene");
     let root = tree.node(tree.root()).bounds;
-    let view = View::fit(root, inner, 0.03);
+    let view = c.scene_view(root, inner, 0.03);
     c.list.scene = Some(view.map());
     let sp = |q: DVec2| view.to_screen(q);
 
@@ -550,7 +550,7 @@ pub fn draw_image(c: &mut Canvas, lay: &Layout, tree: &RegionQuadtree, cx: &Step
     let th = c.theme.clone();
     let inner = layout::panel(c, lay.scene, "Image");
     let root = tree.world_box(NodeId(0));
-    let view = View::fit(root, inner, 0.03);
+    let view = c.scene_view(root, inner, 0.03);
     c.list.scene = Some(view.map());
     let side = tree.side;
     // Pixels.
