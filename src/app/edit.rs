@@ -26,6 +26,8 @@ pub enum Handle {
     Shape(usize),
     /// The `i`-th polygon of a scene hierarchy (in preorder), by its centre.
     Part(usize),
+    /// The tip of the `i`-th group's lever (in preorder): turns the group.
+    Turn(usize),
 }
 
 /// What a click on empty space does.
@@ -48,39 +50,49 @@ fn shape_center(s: &ShapeIn) -> DVec2 {
     s.transform.affine().transform_point2(centroid(&s.polygon.points()))
 }
 
-/// Every polygon of a scene hierarchy in preorder, with the map from its
-/// parent's frame to the world.
-fn parts(root: &NodeIn) -> Vec<(DAffine2, &NodeIn)> {
-    fn walk<'a>(n: &'a NodeIn, up: DAffine2, out: &mut Vec<(DAffine2, &'a NodeIn)>) {
-        match &n.body {
-            NodeBody::Polygon(_) => out.push((up, n)),
-            NodeBody::Children(kids) => {
-                let m = up * n.transform.affine();
-                kids.iter().for_each(|k| walk(k, m, out));
-            }
+fn is_part(n: &NodeIn) -> bool {
+    matches!(n.body, NodeBody::Polygon(_))
+}
+
+fn is_group(n: &NodeIn) -> bool {
+    !is_part(n)
+}
+
+/// The nodes of a scene hierarchy of one kind (`is_part` or `is_group`) in
+/// preorder, each with the map from its parent's frame to the world.
+fn nodes_of(root: &NodeIn, kind: fn(&NodeIn) -> bool) -> Vec<(DAffine2, &NodeIn)> {
+    fn walk<'a>(n: &'a NodeIn, up: DAffine2, kind: fn(&NodeIn) -> bool, out: &mut Vec<(DAffine2, &'a NodeIn)>) {
+        if kind(n) {
+            out.push((up, n));
+        }
+        if let NodeBody::Children(kids) = &n.body {
+            let m = up * n.transform.affine();
+            kids.iter().for_each(|k| walk(k, m, kind, out));
         }
     }
     let mut out = Vec::new();
-    walk(root, DAffine2::IDENTITY, &mut out);
+    walk(root, DAffine2::IDENTITY, kind, &mut out);
     out
 }
 
-/// The `k`-th polygon of a scene hierarchy, with the map from its parent's
-/// frame to the world.
-fn part_mut<'a>(n: &'a mut NodeIn, up: DAffine2, k: &mut usize) -> Option<(DAffine2, &'a mut NodeIn)> {
-    match n.body {
-        NodeBody::Polygon(_) if *k == 0 => Some((up, n)),
-        NodeBody::Polygon(_) => {
-            *k -= 1;
-            None
+/// The `k`-th node of one kind of a scene hierarchy, in preorder, with the
+/// map from its parent's frame to the world.
+fn nth_mut<'a>(
+    n: &'a mut NodeIn,
+    up: DAffine2,
+    kind: fn(&NodeIn) -> bool,
+    k: &mut usize,
+) -> Option<(DAffine2, &'a mut NodeIn)> {
+    if kind(n) {
+        if *k == 0 {
+            return Some((up, n));
         }
-        NodeBody::Children(_) => {
-            let m = up * n.transform.affine();
-            let NodeBody::Children(kids) = &mut n.body else {
-                unreachable!()
-            };
-            kids.iter_mut().find_map(|c| part_mut(c, m, k))
-        }
+        *k -= 1;
+    }
+    let m = up * n.transform.affine();
+    match &mut n.body {
+        NodeBody::Children(kids) => kids.iter_mut().find_map(|c| nth_mut(c, m, kind, k)),
+        NodeBody::Polygon(_) => None,
     }
 }
 
@@ -90,6 +102,29 @@ fn part_center(up: &DAffine2, n: &NodeIn) -> DVec2 {
         return up.transform_point2(n.transform.translate.0);
     };
     (*up * n.transform.affine()).transform_point2(centroid(&p.points()))
+}
+
+/// A group's lever: its origin (the joint it turns about) and the tip of its
+/// own y axis, `len` away in the world. Dragging the tip turns the group.
+fn lever(up: &DAffine2, n: &NodeIn, len: f64) -> (DVec2, DVec2) {
+    let m = *up * n.transform.affine();
+    let pivot = m.translation;
+    (pivot, pivot + (m.matrix2 * DVec2::Y).normalize_or_zero() * len)
+}
+
+/// The world length of a group's lever, for a scene of this size.
+fn lever_len(world: &Aabb) -> f64 {
+    ray_handle_len(world) * 0.6
+}
+
+/// Where the joint of a lever handle is, for drawing the lever.
+pub fn pivot(l: &Lesson, h: Handle) -> Option<DVec2> {
+    let (Scene::Aabb(a), Handle::Turn(i)) = (&l.scene, h) else {
+        return None;
+    };
+    let Tree::Hierarchy(root) = &a.tree else { return None };
+    let (up, n) = *nodes_of(root, is_group).get(i)?;
+    Some(lever(&up, n, 0.0).0)
 }
 
 /// The length at which the ray's direction handle is drawn, for a scene of
@@ -122,8 +157,11 @@ pub fn handles(l: &Lesson, world: &Aabb) -> Vec<(Handle, DVec2)> {
                     }
                 }
                 Tree::Hierarchy(root) => {
-                    for (i, (up, n)) in parts(root).into_iter().enumerate() {
+                    for (i, (up, n)) in nodes_of(root, is_part).into_iter().enumerate() {
                         v.push((Handle::Part(i), part_center(&up, n)));
+                    }
+                    for (i, (up, n)) in nodes_of(root, is_group).into_iter().enumerate() {
+                        v.push((Handle::Turn(i), lever(&up, n, lever_len(world)).1));
                     }
                 }
             }
@@ -178,12 +216,27 @@ pub fn drag(l: &mut Lesson, h: Handle, to: DVec2) {
             }
             Handle::Part(i) => {
                 if let Tree::Hierarchy(root) = &mut a.tree {
-                    if let Some((up, n)) = part_mut(root, DAffine2::IDENTITY, &mut { i }) {
+                    if let Some((up, n)) = nth_mut(root, DAffine2::IDENTITY, is_part, &mut { i }) {
                         // The move, in the parent's frame, where the part's
                         // translation lives.
                         let d = up.matrix2.inverse() * (to - part_center(&up, n));
                         if d.is_finite() {
                             n.transform.translate = P2(n.transform.translate.0 + d);
+                        }
+                    }
+                }
+            }
+            Handle::Turn(i) => {
+                if let Tree::Hierarchy(root) = &mut a.tree {
+                    if let Some((up, n)) = nth_mut(root, DAffine2::IDENTITY, is_group, &mut { i }) {
+                        // The angle, in the parent's frame, at which the
+                        // group's own y axis points at the pointer.
+                        let (pivot, _) = lever(&up, n, 0.0);
+                        let v = up.matrix2.inverse() * (to - pivot);
+                        let y_at = if n.transform.scale.0.y < 0.0 { -90.0 } else { 90.0 };
+                        if v.is_finite() && v != DVec2::ZERO {
+                            let deg = v.y.atan2(v.x).to_degrees() - y_at;
+                            n.transform.rotate_deg = (deg + 540.0) % 360.0 - 180.0;
                         }
                     }
                 }
@@ -347,7 +400,7 @@ mod tests {
         let before = handles(&l, &w);
         let Scene::Aabb(a) = &l.scene else { unreachable!() };
         let Tree::Hierarchy(root) = &a.tree else { unreachable!() };
-        let names: Vec<String> = parts(root).iter().map(|(_, n)| n.name.0.clone()).collect();
+        let names: Vec<String> = nodes_of(root, is_part).iter().map(|(_, n)| n.name.0.clone()).collect();
         assert_eq!(names, ["Body", "Upper", "Lower", "Hand", "Head"]);
         // The hand hangs below a scaled robot, a turned arm and a turned
         // forearm: the move goes through all three, and only the hand moves.
@@ -372,6 +425,37 @@ mod tests {
         let shape = tree.node(id).shape.unwrap();
         let c = tree.to_world(id).transform_point2(centroid(tree.polygon(shape)));
         assert!((c - to).length() < 1e-9, "{c} instead of {to}");
+    }
+
+    #[test]
+    fn a_group_turns_to_face_the_pointer_about_its_joint() {
+        let mut l = shipped("aabb-hierarchy-slop");
+        let w = Aabb::new(DVec2::ZERO, DVec2::splat(10.0));
+        let Scene::Aabb(a) = &l.scene else { unreachable!() };
+        let Tree::Hierarchy(root) = &a.tree else { unreachable!() };
+        let groups: Vec<String> = nodes_of(root, is_group).iter().map(|(_, n)| n.name.0.clone()).collect();
+        assert_eq!(groups, ["Robot", "Arm", "Forearm"]);
+        // The forearm: below a scaled robot and a turned arm.
+        let h = Handle::Turn(2);
+        let joint = pivot(&l, h).unwrap();
+        let before = handles(&l, &w);
+        let to = joint + DVec2::new(-1.3, -0.4);
+        drag(&mut l, h, to);
+        let l = checked(&l).unwrap();
+        assert_eq!(pivot(&l, h), Some(joint), "it turns about its joint");
+        let after = handles(&l, &w);
+        let tip = after.iter().find(|(k, _)| *k == h).unwrap().1;
+        let (u, v) = ((tip - joint).normalize(), (to - joint).normalize());
+        assert!(
+            u.perp_dot(v).abs() < 1e-9 && u.dot(v) > 0.0,
+            "the lever points at the pointer"
+        );
+        // The hand and the lower arm turn with it; the rest stays.
+        for ((k, p), (_, q)) in before.iter().zip(&after) {
+            let moved = (*p - *q).length() > 1e-9;
+            let below = matches!(k, Handle::Part(2) | Handle::Part(3) | Handle::Turn(2));
+            assert_eq!(moved, below, "{k:?}");
+        }
     }
 
     #[test]

@@ -274,7 +274,9 @@ impl TreestepApp {
             ui.selectable_value(t, Tool::Delete, "Delete");
         });
         ui.small(match self.session.tool {
-            Tool::Move => "Drag the handles: ends of segments, the eye, the ray, points, shapes, parts.",
+            Tool::Move => {
+                "Drag the handles: ends of segments, the eye, the ray, points, shapes, parts; levers turn groups."
+            }
             Tool::Add => "Drag to draw a segment, or click to add a point or shape.",
             Tool::Delete => "Click an element to delete it (right-click works in any tool).",
         });
@@ -570,6 +572,15 @@ impl TreestepApp {
                 } else {
                     egui::Color32::from_gray(140)
                 };
+                if let Some(joint) = edit::pivot(&self.session.lesson, hd) {
+                    // A group's lever, from its joint to the handle.
+                    let j = m.to_screen(joint);
+                    painter.line_segment(
+                        [origin + egui::vec2(j.x, j.y), origin + egui::vec2(sp.x, sp.y)],
+                        egui::Stroke::new(1.0, c),
+                    );
+                    painter.circle_filled(origin + egui::vec2(j.x, j.y), 2.0, c);
+                }
                 painter.circle_stroke(origin + egui::vec2(sp.x, sp.y), 5.0, egui::Stroke::new(1.5, c));
             }
             if hov.is_some() {
