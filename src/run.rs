@@ -257,12 +257,9 @@ pub fn trace_json(lesson: &Lesson, outcome: &Outcome) -> Value {
             m.insert("box_tests".into(), json!(stats.box_tests));
             m.insert("shape_tests".into(), json!(stats.shape_tests));
             m.insert("brute_force_shape_tests".into(), json!(tree.shapes.len()));
-            let nodes: Vec<Value> = tree
-                .nodes
-                .iter()
-                .enumerate()
-                .map(|(i, _)| {
-                    let id = crate::aabb::NodeId(i as u32);
+            let nodes: Vec<Value> = (0..tree.nodes.len() as u32)
+                .map(|i| {
+                    let id = crate::aabb::NodeId(i);
                     let refit = tree.boxes_by(id, crate::aabb::BoxMethod::Refit);
                     let transformed = tree.boxes_by(id, crate::aabb::BoxMethod::TransformBox);
                     let kids: Vec<&str> = tree.children(id).iter().map(|&c| tree.name(c)).collect();

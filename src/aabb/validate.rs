@@ -10,17 +10,16 @@ impl AabbTree {
     pub fn validate(&self) -> Result<(), String> {
         for (i, n) in self.nodes.iter().enumerate() {
             let id = NodeId(i as u32);
-            let kids = self.children(id);
-            let end = n.first as usize + n.len as usize;
-            if end
-                > if n.shape.is_some() {
-                    self.points.len()
-                } else {
-                    self.child_list.len()
-                }
-            {
+            // Checked before anything slices by it.
+            let room = if n.shape.is_some() {
+                self.points.len()
+            } else {
+                self.child_list.len()
+            };
+            if n.first as usize + n.len as usize > room {
                 return Err(format!("the points or children of {} are out of range", self.name(id)));
             }
+            let kids = self.children(id);
             // Method 1 must hold every point of the geometry below, exactly.
             let mut pts = Vec::new();
             self.gather(id, DAffine2::IDENTITY, &mut pts);
