@@ -73,6 +73,7 @@ fn frames(c: &mut Criterion) {
 /// egui paints it).
 fn app_edit(c: &mut Criterion) {
     use treestep::app::edit::Handle;
+    use treestep::app::state::Command;
     use treestep::geom::DVec2;
     let mut r = treestep::rng::SplitMix64::new(11);
     for n in [1000usize, 3000] {
@@ -94,7 +95,8 @@ fn app_edit(c: &mut Criterion) {
         let lesson = treestep::lesson::parse(&json, "big").unwrap();
         let outcome = treestep::run::run(&lesson).unwrap();
         let mut s = treestep::app::state::Session::from_run("big".into(), lesson, outcome);
-        s.player.last();
+        s.apply(Command::Last);
+        s.apply(Command::BeginDrag(Handle::Eye));
         let style = Style {
             width: 1000,
             height: 700,
@@ -107,7 +109,7 @@ fn app_edit(c: &mut Criterion) {
         c.bench_function(&format!("app_edit/bsp_{n}/drag_eye_and_draw"), |b| {
             b.iter(|| {
                 k += 1.0;
-                s.drag(Handle::Eye, DVec2::new(400.0 + k % 200.0, 500.0));
+                s.apply(Command::DragTo(DVec2::new(400.0 + k % 200.0, 500.0)));
                 s.frames().draw(&style).items.len()
             })
         });

@@ -111,9 +111,9 @@ fn run_lesson(arg: Option<&str>) -> Result<(Lesson, run::Outcome), String> {
 fn trace(arg: Option<&str>) -> ExitCode {
     match run_lesson(arg) {
         Ok((l, outcome)) => {
-            let text = run::trace_text(&l, &outcome);
-            // A closed pipe (`| head`) is not an error worth reporting.
-            let _ = std::io::stdout().lock().write_all(text.as_bytes());
+            // Streamed as it is written. A closed pipe (`| head`) is not an
+            // error worth reporting.
+            let _ = run::write_trace(&l, &outcome, std::io::stdout().lock());
             ExitCode::SUCCESS
         }
         Err(e) => {

@@ -213,7 +213,7 @@ proptest! {
         let r = Ray::with_max_t(o, d, max_t);
         let (hit, stats) = tree.cast_ray_with(&r, &mut RayScratch::default(), &mut rec);
         prop_assert_eq!((hit, stats), tree.cast_ray(&r), "tracing does not change the answer");
-        Replay::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
+        Replay::<_>::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
         let boxes = rec.steps.iter().filter(|s| matches!(s, AabbStep::TestBox { .. })).count();
         let shapes_tested = rec.steps.iter().filter(|s| matches!(s, AabbStep::TestShape { .. })).count();
         prop_assert_eq!(boxes, stats.box_tests as usize);
@@ -221,7 +221,7 @@ proptest! {
         let mut rec = Recorder::new();
         let near = tree.cast_ray_ordered(&r, ChildOrder::NearFirst, &mut RayScratch::default(), &mut rec);
         prop_assert_eq!(near.0, hit);
-        Replay::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
+        Replay::<_>::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
         let boxes = rec.steps.iter().filter(|s| matches!(s, AabbStep::TestBox { .. })).count();
         prop_assert_eq!(boxes, near.1.box_tests as usize);
     }

@@ -5,10 +5,11 @@
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
+use treestep::app::state::Command;
 use treestep::app::TreestepApp;
 use treestep::bsp::FragId;
 use treestep::lesson::Scene;
-use treestep::run::Outcome;
+use treestep::run::BspRun;
 
 fn harness() -> Harness<'static, TreestepApp> {
     let mut h = Harness::builder()
@@ -19,9 +20,8 @@ fn harness() -> Harness<'static, TreestepApp> {
 }
 
 fn order(app: &TreestepApp) -> Vec<String> {
-    let Outcome::Bsp { tree, order, .. } = &app.session.outcome else {
-        panic!("a BSP lesson")
-    };
+    let run = app.session.outcome().get::<BspRun>().expect("a BSP lesson");
+    let (tree, order) = (&run.tree, &run.order);
     order.iter().map(|&f: &FragId| tree.frag(f).name.clone()).collect()
 }
 
@@ -49,10 +49,10 @@ fn drag(h: &mut Harness<'static, TreestepApp>, from: egui::Pos2, to: egui::Pos2)
 #[test]
 fn opens_on_the_default_lesson() {
     let h = harness();
-    assert_eq!(h.state().session.source, treestep::lessons::DEFAULT);
+    assert_eq!(h.state().session.source(), treestep::lessons::DEFAULT);
     h.get_by_label("BSP painter's order from an eye");
     h.get_by_label("Play");
-    assert_eq!(h.state().session.player.frame(), 0);
+    assert_eq!(h.state().session.player().frame(), 0);
 }
 
 #[test]
@@ -62,27 +62,27 @@ fn keys_move_the_step() {
     h.run();
     h.key_press(egui::Key::ArrowRight);
     h.run();
-    assert_eq!(h.state().session.player.frame(), 2);
+    assert_eq!(h.state().session.player().frame(), 2);
     h.key_press(egui::Key::ArrowLeft);
     h.run();
-    assert_eq!(h.state().session.player.frame(), 1);
+    assert_eq!(h.state().session.player().frame(), 1);
     h.key_press(egui::Key::Space);
     h.run_steps(2);
-    assert!(h.state().session.player.is_playing());
+    assert!(h.state().session.player().is_playing());
     h.key_press(egui::Key::Space);
     h.run();
-    assert!(!h.state().session.player.is_playing());
+    assert!(!h.state().session.player().is_playing());
     h.key_press(egui::Key::End);
     h.run();
-    let p = &h.state().session.player;
+    let p = &h.state().session.player();
     assert_eq!(p.frame() + 1, p.frames());
     h.key_press(egui::Key::Home);
     h.run();
-    assert_eq!(h.state().session.player.frame(), 0);
+    assert_eq!(h.state().session.player().frame(), 0);
     // Buttons do the same.
     h.get_by_label("Forward >").click();
     h.run();
-    assert_eq!(h.state().session.player.frame(), 1);
+    assert_eq!(h.state().session.player().frame(), 1);
 }
 
 #[test]
@@ -94,15 +94,15 @@ fn shortcuts_do_not_fire_while_typing() {
     h.run();
     h.key_press(egui::Key::ArrowRight);
     h.run();
-    assert_eq!(h.state().session.player.frame(), 0);
-    assert!(!h.state().session.player.is_playing());
+    assert_eq!(h.state().session.player().frame(), 0);
+    assert!(!h.state().session.player().is_playing());
 }
 
 #[test]
 fn dragging_the_eye_across_a_splitter_changes_the_order() {
     let mut h = harness();
     let before = order(h.state());
-    let Scene::Bsp(b) = &h.state().session.lesson.scene else {
+    let Scene::Bsp(b) = &h.state().session.lesson().scene else {
         panic!()
     };
     let eye = b.eye.0;
@@ -111,7 +111,7 @@ fn dragging_the_eye_across_a_splitter_changes_the_order() {
     let from = screen(h.state(), eye);
     let to = screen(h.state(), glam::DVec2::new(6.0, 9.0));
     drag(&mut h, from, to);
-    let Scene::Bsp(b) = &h.state().session.lesson.scene else {
+    let Scene::Bsp(b) = &h.state().session.lesson().scene else {
         panic!()
     };
     assert!(b.eye.0.y > 5.0, "the eye moved: {:?}", b.eye.0);
@@ -126,7 +126,7 @@ fn dragging_the_eye_across_a_splitter_changes_the_order() {
 #[test]
 fn a_dragged_handle_stays_under_the_pointer_as_the_scene_grows() {
     let mut h = harness();
-    let Scene::Bsp(b) = &h.state().session.lesson.scene else {
+    let Scene::Bsp(b) = &h.state().session.lesson().scene else {
         panic!()
     };
     let from = screen(h.state(), b.eye.0);
@@ -139,7 +139,7 @@ fn a_dragged_handle_stays_under_the_pointer_as_the_scene_grows() {
     let want = m.to_world(corner);
     let to = *origin + egui::vec2(corner.x, corner.y);
     drag(&mut h, from, to);
-    let Scene::Bsp(b) = &h.state().session.lesson.scene else {
+    let Scene::Bsp(b) = &h.state().session.lesson().scene else {
         panic!()
     };
     assert!(
@@ -152,7 +152,7 @@ fn a_dragged_handle_stays_under_the_pointer_as_the_scene_grows() {
 #[test]
 fn adding_a_segment_and_undoing_it() {
     let mut h = harness();
-    let count = |h: &Harness<TreestepApp>| match &h.state().session.lesson.scene {
+    let count = |h: &Harness<TreestepApp>| match &h.state().session.lesson().scene {
         Scene::Bsp(b) => b.segments.0.len(),
         _ => 0,
     };
@@ -162,7 +162,7 @@ fn adding_a_segment_and_undoing_it() {
     let a = screen(h.state(), glam::DVec2::new(6.5, 1.5));
     let b = screen(h.state(), glam::DVec2::new(8.5, 2.0));
     drag(&mut h, a, b);
-    assert_eq!(count(&h), 8, "{:?}", h.state().session.error);
+    assert_eq!(count(&h), 8, "{:?}", h.state().session.error());
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run();
     assert_eq!(count(&h), 7);
@@ -188,10 +188,10 @@ fn a_bad_file_shows_its_error_and_keeps_the_scene() {
     h.run();
     h.get_by_label("Open").click();
     h.run();
-    let err = h.state().session.error.clone().expect("an error is shown");
+    let err = h.state().session.error().map(str::to_string).expect("an error is shown");
     assert!(err.contains("bad.json:"), "{err}");
     h.get_by_label_contains("bad.json:");
-    assert_eq!(h.state().session.source, "bsp-painter", "the lesson is kept");
+    assert_eq!(h.state().session.source(), "bsp-painter", "the lesson is kept");
 }
 
 #[test]
@@ -200,8 +200,8 @@ fn every_shipped_lesson_opens_from_the_list() {
     for (name, _) in treestep::lessons::BUILTIN {
         h.get_by_label(name).click();
         h.run();
-        assert_eq!(h.state().session.source, *name);
-        assert!(h.state().session.error.is_none());
+        assert_eq!(h.state().session.source(), *name);
+        assert!(h.state().session.error().is_none());
         assert!(h.state().last_frame().is_some());
     }
 }
@@ -212,13 +212,13 @@ fn predict_mode_scores_the_next_pop() {
     h.get_by_label("Predict mode").click();
     h.run();
     let (frame, want) = h.state().session.next_event().expect("a pop is ahead");
-    h.state_mut().session.predict_click(want);
-    assert_eq!(h.state().session.score.right, 1);
-    assert_eq!(h.state().session.player.frame(), frame);
+    h.state_mut().session.apply(Command::PredictClick(want));
+    assert_eq!(h.state().session.score().right, 1);
+    assert_eq!(h.state().session.player().frame(), frame);
     let (_, want2) = h.state().session.next_event().unwrap();
-    h.state_mut().session.predict_click(want2 ^ 1);
-    assert_eq!(h.state().session.score.tried, 2);
-    assert_eq!(h.state().session.score.right, 1);
+    h.state_mut().session.apply(Command::PredictClick(want2 ^ 1));
+    assert_eq!(h.state().session.score().tried, 2);
+    assert_eq!(h.state().session.score().right, 1);
 }
 
 #[test]
@@ -227,14 +227,14 @@ fn jumping_to_the_traversal_skips_the_build() {
     h.get_by_label("Traversal").click();
     h.run();
     assert!(h.state().session.in_query());
-    let f = h.state().session.player.frame();
+    let f = h.state().session.player().frame();
     h.key_press(egui::Key::ArrowLeft);
     h.run();
     assert!(
         !h.state().session.in_query(),
         "the frame before is the end of the build"
     );
-    assert_eq!(h.state().session.player.frame(), f - 1);
+    assert_eq!(h.state().session.player().frame(), f - 1);
 }
 
 #[test]
@@ -243,22 +243,23 @@ fn edits_are_autosaved_and_come_back() {
     let _ = std::fs::remove_dir_all(&dir);
     let path = dir.join("autosave.json");
     let mut app = TreestepApp::new(Some(path.clone()));
-    app.session.open_builtin("quadtree-range");
-    assert!(app
-        .session
-        .edit(|l| treestep::app::edit::add_at(l, glam::DVec2::new(1.0, 1.0), 10.0)));
-    app.session.player.seek(5);
+    app.session.apply(Command::OpenBuiltin("quadtree-range".into()));
+    let before = app.session.lesson().clone();
+    app.session
+        .apply(Command::AddAt(glam::DVec2::new(1.0, 1.0), 10.0));
+    assert_ne!(app.session.lesson(), &before, "the point was added");
+    app.session.apply(Command::Seek(5));
     app.session.save_now();
-    let edited = app.session.lesson.clone();
+    let edited = app.session.lesson().clone();
     drop(app);
     let back = TreestepApp::new(Some(path.clone()));
-    assert_eq!(back.session.source, "quadtree-range");
-    assert_eq!(back.session.lesson, edited, "the edit survives a restart");
-    assert_eq!(back.session.player.frame(), 5);
+    assert_eq!(back.session.source(), "quadtree-range");
+    assert_eq!(back.session.lesson(), &edited, "the edit survives a restart");
+    assert_eq!(back.session.player().frame(), 5);
     // A damaged autosave falls back to the default lesson.
     std::fs::write(&path, "{ not json").unwrap();
     let fresh = TreestepApp::new(Some(path));
-    assert_eq!(fresh.session.source, treestep::lessons::DEFAULT);
+    assert_eq!(fresh.session.source(), treestep::lessons::DEFAULT);
 }
 
 #[test]

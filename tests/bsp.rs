@@ -285,7 +285,7 @@ proptest! {
         let order = if ftb { Order::FrontToBack } else { Order::BackToFront };
         let mut out = Vec::new();
         tree.paint_order_into(eye, order, &mut out, &mut Default::default(), &mut rec);
-        let end = Replay::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
+        let end = Replay::<_>::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
         let emits: Vec<FragId> = rec.steps.iter().filter_map(|s| match s {
             BspStep::Emit { frag, .. } => Some(*frag),
             _ => None,

@@ -278,7 +278,7 @@ fn fifty_segments_stay_readable() {
     let json = random_bsp(50, 7);
     let l = lesson::parse(&json, "fifty.json").unwrap();
     let o = run::run(&l).unwrap();
-    let Outcome::Bsp { tree, .. } = &o else { unreachable!() };
+    let tree = &o.get::<treestep::run::BspRun>().expect("a BSP run").tree;
     let mut f = Frames::new(&l, &o);
     let last = f.len() - 1;
     for i in (0..f.len()).step_by(25).chain([last]) {

@@ -6,8 +6,8 @@
 use serde_json::Value;
 use std::collections::HashSet;
 use treestep::lessons::BUILTIN;
+use treestep::render::{svg, Frames, Style, ThemeName};
 use treestep::run::{run, trace_text, Outcome};
-use treestep::trace::{Replay, TraceStep};
 
 fn traced(name: &str, json: &str) -> (Value, String, Outcome) {
     let lesson = treestep::lesson::parse(json, name).unwrap_or_else(|e| panic!("{e}"));
@@ -80,43 +80,43 @@ fn every_push_is_matched_by_a_pop_in_stack_order_and_bsp_emits_are_the_order() {
     }
 }
 
+/// A frame drawn after any path of steps and jumps is the frame drawn by
+/// stepping forward from the start: the replay's picture and each
+/// structure's own facts undo exactly what they did.
 #[test]
 fn any_frame_can_be_rebuilt_by_stepping_and_seeking() {
-    fn check<S: TraceStep>(steps: &[S]) {
-        let n = steps.len();
-        let mut fresh = Vec::new();
-        let mut r = Replay::new(steps);
-        fresh.push(r.state().clone());
-        while r.forward() {
-            fresh.push(r.state().clone());
-        }
-        assert_eq!(fresh.len(), n + 1);
-        let mut rng = treestep::rng::SplitMix64::new(n as u64);
-        for _ in 0..200 {
-            let k = rng.below(n + 1);
-            r.seek(k);
-            assert_eq!(r.state(), &fresh[k], "frame {k} of {n}");
-            if r.back() {
-                assert_eq!(r.state(), &fresh[k - 1]);
-            }
-        }
-    }
+    let style = Style {
+        width: 960,
+        height: 540,
+        theme: ThemeName::Light.theme(),
+        hot: None,
+        split: Default::default(),
+        pin: None,
+    };
     for (name, json) in BUILTIN {
-        match traced(name, json).2 {
-            Outcome::Bsp { build, query, .. } => {
-                check(&build);
-                check(&query);
+        let (_, _, outcome) = traced(name, json);
+        let lesson = treestep::lesson::parse(json, name).unwrap();
+        let mut forward = Frames::new(&lesson, &outcome);
+        let n = forward.len();
+        let mut fresh = Vec::with_capacity(n);
+        for k in 0..n {
+            forward.seek(k);
+            assert_eq!(forward.frame(), k);
+            fresh.push((svg::render(&forward.draw(&style)), forward.caption()));
+        }
+        let mut r = Frames::new(&lesson, &outcome);
+        let mut rng = treestep::rng::SplitMix64::new(n as u64);
+        for _ in 0..60 {
+            let k = rng.below(n);
+            r.seek(k);
+            assert_eq!(r.frame(), k);
+            let got = (svg::render(&r.draw(&style)), r.caption());
+            assert!(got == fresh[k], "{name}: frame {k} of {n} after a jump differs");
+            if k > 0 {
+                r.seek(k - 1);
+                let got = (svg::render(&r.draw(&style)), r.caption());
+                assert!(got == fresh[k - 1], "{name}: frame {} after a step back differs", k - 1);
             }
-            Outcome::Aabb { build, query, .. } => {
-                check(&build);
-                check(&query);
-            }
-            Outcome::Points { build, query, .. } => {
-                check(&build);
-                check(&query);
-            }
-            Outcome::Image { steps, .. } => check(&steps),
-            Outcome::Grid { steps, .. } => check(&steps),
         }
     }
 }

@@ -53,7 +53,7 @@ proptest! {
         let mut rec = Recorder::new();
         let got = t.locate_in_rect_with(&r, &mut Vec::new(), &mut rec);
         prop_assert_eq!(&got, &want);
-        Replay::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
+        Replay::<_>::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
         // Every found point was tested inside; no point outside was reported.
         let inside: Vec<u32> = rec.steps.iter().filter_map(|s| match s {
             QuadStep::TestPoint { point, inside: true } => Some(*point),
@@ -77,7 +77,7 @@ proptest! {
         // Untraced, the search queues less (nothing that ranks after the best
         // point queued) and must still give the same answer.
         prop_assert_eq!(t.nearest(q), want, "untraced nearest");
-        Replay::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
+        Replay::<_>::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
         // The queue is served in order of distance.
         let served: Vec<f64> = rec.steps.iter().filter_map(|s| match s {
             QuadStep::Dequeue { distance, .. } => Some(*distance),

@@ -133,6 +133,75 @@ pub fn ray_handle_len(world: &Aabb) -> f64 {
     (world.size().max_element() * 0.15).max(1e-6)
 }
 
+/// A handle named by its element rather than by its place in a list, so
+/// that a drag in progress still means the same element after an edit,
+/// and means none once that element is gone.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum HandleKey {
+    SegA(String),
+    SegB(String),
+    Point(String),
+    Shape(String),
+    Part(String),
+    Turn(String),
+    /// The eye, the ray and the query: there is one of each.
+    Single(Handle),
+}
+
+/// The names of a lesson's elements that indexed handles count through.
+fn names_for(l: &Lesson, h: Handle) -> Vec<&str> {
+    match (&l.scene, h) {
+        (Scene::Bsp(b), Handle::SegA(_) | Handle::SegB(_)) => b.segments.0.iter().map(|s| s.name.0.as_str()).collect(),
+        (Scene::Quadtree(QuadtreeScene::Points(p)), Handle::Point(_)) => {
+            p.points.0.iter().map(|q| q.name.0.as_str()).collect()
+        }
+        (Scene::Aabb(a), _) => match (&a.tree, h) {
+            (Tree::Shapes { shapes, .. }, Handle::Shape(_)) => shapes.0.iter().map(|s| s.name.0.as_str()).collect(),
+            (Tree::Hierarchy(root), Handle::Part(_)) => {
+                nodes_of(root, is_part).into_iter().map(|(_, n)| n.name.0.as_str()).collect()
+            }
+            (Tree::Hierarchy(root), Handle::Turn(_)) => {
+                nodes_of(root, is_group).into_iter().map(|(_, n)| n.name.0.as_str()).collect()
+            }
+            _ => Vec::new(),
+        },
+        _ => Vec::new(),
+    }
+}
+
+/// The name of the handle `h` of `l`, if `l` has it.
+pub fn key_of(l: &Lesson, h: Handle) -> Option<HandleKey> {
+    let name = |i: usize| names_for(l, h).get(i).map(|s| s.to_string());
+    Some(match h {
+        Handle::SegA(i) => HandleKey::SegA(name(i)?),
+        Handle::SegB(i) => HandleKey::SegB(name(i)?),
+        Handle::Point(i) => HandleKey::Point(name(i)?),
+        Handle::Shape(i) => HandleKey::Shape(name(i)?),
+        Handle::Part(i) => HandleKey::Part(name(i)?),
+        Handle::Turn(i) => HandleKey::Turn(name(i)?),
+        single => HandleKey::Single(single),
+    })
+}
+
+/// The handle of `l` that `key` names, if `l` still has that element.
+pub fn resolve(l: &Lesson, key: &HandleKey) -> Option<Handle> {
+    let find = |proto: Handle, want: &str| names_for(l, proto).iter().position(|n| *n == want);
+    let h = match key {
+        HandleKey::SegA(n) => Handle::SegA(find(Handle::SegA(0), n)?),
+        HandleKey::SegB(n) => Handle::SegB(find(Handle::SegB(0), n)?),
+        HandleKey::Point(n) => Handle::Point(find(Handle::Point(0), n)?),
+        HandleKey::Shape(n) => Handle::Shape(find(Handle::Shape(0), n)?),
+        HandleKey::Part(n) => Handle::Part(find(Handle::Part(0), n)?),
+        HandleKey::Turn(n) => Handle::Turn(find(Handle::Turn(0), n)?),
+        // The eye, ray and query handles exist only in scenes that have them.
+        HandleKey::Single(h) => {
+            let there = handles(l, &Aabb::new(DVec2::ZERO, DVec2::ONE)).iter().any(|(x, _)| x == h);
+            return there.then_some(*h);
+        }
+    };
+    Some(h)
+}
+
 /// Every handle and where it is, in world coordinates.
 pub fn handles(l: &Lesson, world: &Aabb) -> Vec<(Handle, DVec2)> {
     let mut v = Vec::new();
@@ -415,9 +484,8 @@ mod tests {
         }
         // And the tree built from the edited lesson agrees.
         let name = &names[3];
-        let crate::run::Outcome::Aabb { tree, .. } = crate::run::run(&l).unwrap() else {
-            unreachable!()
-        };
+        let o = crate::run::run(&l).unwrap();
+        let tree = &o.get::<crate::run::AabbRun>().expect("an AABB run").tree;
         let id = (0..tree.nodes.len() as u32)
             .map(crate::aabb::NodeId)
             .find(|&id| tree.name(id) == name.as_str())

@@ -11,7 +11,7 @@ use crate::render::display::{DisplayList, Pt};
 use crate::render::{skia, svg, Style, ThemeName};
 use edit::{Handle, Tool};
 use eframe::egui::{self, Key, Modifiers, Pos2, Sense};
-use state::{Session, Verdict};
+use state::{Command, Session, Verdict};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
@@ -29,9 +29,9 @@ struct ExportRun {
 /// What the pointer is doing on the canvas.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Gesture {
-    /// Dragging a handle, with the scene view pinned to this world box until
-    /// the button is let go.
-    Dragging(Handle, crate::geom::Aabb),
+    /// Dragging a handle (the session knows which), with the scene view
+    /// pinned to this world box until the button is let go.
+    Dragging(crate::geom::Aabb),
     /// Drawing a new segment from this world point.
     Drawing(crate::geom::DVec2),
 }
@@ -102,40 +102,43 @@ impl TreestepApp {
         if ctx.egui_wants_keyboard_input() {
             return;
         }
-        let s = &mut self.session;
+        let mut cmds = Vec::new();
         ctx.input_mut(|i| {
             if i.consume_key(Modifiers::NONE, Key::Space) {
-                s.player.toggle();
+                cmds.push(Command::TogglePlay);
             }
             if i.consume_key(Modifiers::NONE, Key::ArrowRight) {
-                s.player.forward();
+                cmds.push(Command::Forward);
             }
             if i.consume_key(Modifiers::NONE, Key::ArrowLeft) {
-                s.player.back();
+                cmds.push(Command::Back);
             }
             if i.consume_key(Modifiers::NONE, Key::Home) {
-                s.player.first();
+                cmds.push(Command::First);
             }
             if i.consume_key(Modifiers::NONE, Key::End) {
-                s.player.last();
+                cmds.push(Command::Last);
             }
             if i.consume_key(Modifiers::NONE, Key::Plus)
                 || i.consume_key(Modifiers::NONE, Key::Equals)
                 || i.consume_key(Modifiers::SHIFT, Key::Equals)
             {
-                s.player.faster();
+                cmds.push(Command::Faster);
             }
             if i.consume_key(Modifiers::NONE, Key::Minus) {
-                s.player.slower();
+                cmds.push(Command::Slower);
             }
             if i.consume_key(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z) || i.consume_key(Modifiers::COMMAND, Key::Y)
             {
-                s.redo();
+                cmds.push(Command::Redo);
             }
             if i.consume_key(Modifiers::COMMAND, Key::Z) {
-                s.undo();
+                cmds.push(Command::Undo);
             }
         });
+        for c in cmds {
+            self.command(c);
+        }
     }
 
     fn dropped_files(&mut self, ctx: &egui::Context) {
@@ -148,37 +151,38 @@ impl TreestepApp {
                 .collect()
         });
         if let Some(p) = dropped.into_iter().next() {
-            self.session.open_file(&p);
             self.path = p.display().to_string();
+            self.command(Command::OpenFile(p));
         }
     }
 
     fn controls(&mut self, ui: &mut egui::Ui) {
-        let s = &mut self.session;
+        let mut cmds = Vec::new();
+        let s = &self.session;
         ui.horizontal(|ui| {
             if ui.button("|< First").clicked() {
-                s.player.first();
+                cmds.push(Command::First);
             }
             if ui.button("< Back").clicked() {
-                s.player.back();
+                cmds.push(Command::Back);
             }
-            let play = if s.player.is_playing() { "Pause" } else { "Play" };
+            let play = if s.player().is_playing() { "Pause" } else { "Play" };
             if ui.button(play).clicked() {
-                s.player.toggle();
+                cmds.push(Command::TogglePlay);
             }
             if ui.button("Forward >").clicked() {
-                s.player.forward();
+                cmds.push(Command::Forward);
             }
             if ui.button("Last >|").clicked() {
-                s.player.last();
+                cmds.push(Command::Last);
             }
             ui.separator();
             if ui.button("-").on_hover_text("Slower (-)").clicked() {
-                s.player.slower();
+                cmds.push(Command::Slower);
             }
-            ui.label(format!("{} steps/s", s.player.speed()));
+            ui.label(format!("{} steps/s", s.player().speed()));
             if ui.button("+").on_hover_text("Faster (+)").clicked() {
-                s.player.faster();
+                cmds.push(Command::Faster);
             }
             ui.separator();
             let (build, query) = s.frames().phase_lengths();
@@ -188,38 +192,50 @@ impl TreestepApp {
                     .on_hover_text("Jump to the first build step")
                     .clicked()
                 {
-                    s.player.seek(1);
+                    cmds.push(Command::Seek(1));
                 }
                 if ui
                     .button("Traversal")
                     .on_hover_text("Jump to the first step of the query")
                     .clicked()
                 {
-                    s.player.seek(build + 1);
+                    cmds.push(Command::Seek(build + 1));
                 }
                 ui.separator();
             }
-            let mut f = s.player.frame() + 1;
-            let n = s.player.frames();
+            let mut f = s.player().frame() + 1;
+            let n = s.player().frames();
             let label = ui.label("Frame");
             let slider = ui
                 .add(egui::Slider::new(&mut f, 1..=n).clamping(egui::SliderClamping::Always))
                 .labelled_by(label.id);
             if slider.changed() {
-                s.player.seek(f - 1);
+                cmds.push(Command::Seek(f - 1));
             }
         });
+        for c in cmds {
+            self.command(c);
+        }
+    }
+
+    /// Sends a command to the session. A command that replaces the scene
+    /// (undo, redo, open) ends the drag, and the gesture with it.
+    pub fn command(&mut self, c: Command) {
+        self.session.apply(c);
+        if matches!(self.gesture, Some(Gesture::Dragging(_))) && !self.session.dragging() {
+            self.gesture = None;
+        }
     }
 
     fn side_panel(&mut self, ui: &mut egui::Ui) {
         ui.heading("treestep");
-        ui.label(egui::RichText::new(&self.session.lesson.title).strong());
+        ui.label(egui::RichText::new(&self.session.lesson().title).strong());
         ui.separator();
         ui.label("Lessons");
         for (name, _) in crate::lessons::BUILTIN {
-            let on = self.session.source == *name;
+            let on = self.session.source() == *name;
             if ui.selectable_label(on, *name).clicked() && !on {
-                self.session.open_builtin(name);
+                self.command(Command::OpenBuiltin(name.to_string()));
             }
         }
         ui.separator();
@@ -235,7 +251,7 @@ impl TreestepApp {
         ui.horizontal(|ui| {
             if ui.button("Open").clicked() {
                 let p = PathBuf::from(self.path.trim());
-                self.session.open_file(&p);
+                self.command(Command::OpenFile(p));
             }
             if ui.button("Save").clicked() {
                 let p = PathBuf::from(self.path.trim());
@@ -247,11 +263,11 @@ impl TreestepApp {
             if ui.button("Browse…").clicked() {
                 if let Some(p) = rfd::FileDialog::new().add_filter("lesson", &["json"]).pick_file() {
                     self.path = p.display().to_string();
-                    self.session.open_file(&p);
+                    self.command(Command::OpenFile(p));
                 }
             }
             if ui.button("Save as…").clicked() {
-                let name = format!("{}.json", slug(&self.session.source));
+                let name = format!("{}.json", slug(self.session.source()));
                 if let Some(p) = rfd::FileDialog::new()
                     .add_filter("lesson", &["json"])
                     .set_file_name(name)
@@ -268,12 +284,15 @@ impl TreestepApp {
         ui.separator();
         ui.label("Edit the scene");
         ui.horizontal(|ui| {
-            let t = &mut self.session.tool;
-            ui.selectable_value(t, Tool::Move, "Move");
-            ui.selectable_value(t, Tool::Add, "Add");
-            ui.selectable_value(t, Tool::Delete, "Delete");
+            let mut t = self.session.tool();
+            ui.selectable_value(&mut t, Tool::Move, "Move");
+            ui.selectable_value(&mut t, Tool::Add, "Add");
+            ui.selectable_value(&mut t, Tool::Delete, "Delete");
+            if t != self.session.tool() {
+                self.command(Command::SetTool(t));
+            }
         });
-        ui.small(match self.session.tool {
+        ui.small(match self.session.tool() {
             Tool::Move => {
                 "Drag the handles: ends of segments, the eye, the ray, points, shapes, parts; levers turn groups."
             }
@@ -285,23 +304,27 @@ impl TreestepApp {
                 .add_enabled(self.session.can_undo(), egui::Button::new("Undo"))
                 .clicked()
             {
-                self.session.undo();
+                self.command(Command::Undo);
             }
             if ui
                 .add_enabled(self.session.can_redo(), egui::Button::new("Redo"))
                 .clicked()
             {
-                self.session.redo();
+                self.command(Command::Redo);
             }
         });
         self.options(ui);
         ui.separator();
-        ui.checkbox(&mut self.session.predict, "Predict mode")
+        let mut predict = self.session.predict();
+        ui.checkbox(&mut predict, "Predict mode")
             .on_hover_text("Click the node you think is popped (or visited) next.");
-        if self.session.predict {
-            let sc = self.session.score;
+        if predict != self.session.predict() {
+            self.command(Command::SetPredict(predict));
+        }
+        if self.session.predict() {
+            let sc = self.session.score();
             ui.label(format!("Score: {} of {}", sc.right, sc.tried));
-            match &self.session.verdict {
+            match self.session.verdict() {
                 Some(Verdict::Right(m)) => {
                     ui.colored_label(egui::Color32::from_rgb(0x00, 0x9E, 0x73), format!("Right: {m}"));
                 }
@@ -331,7 +354,7 @@ impl TreestepApp {
 
     fn options(&mut self, ui: &mut egui::Ui) {
         use crate::lesson::{QuadtreeScene, RuleName, Scene, Tree};
-        let mut l = self.session.lesson.clone();
+        let mut l = self.session.lesson().clone();
         let mut changed = false;
         match &mut l.scene {
             Scene::Bsp(b) => {
@@ -405,10 +428,7 @@ impl TreestepApp {
             _ => {}
         }
         if changed {
-            self.session.edit(|x| {
-                *x = l;
-                true
-            });
+            self.command(Command::SetLesson(Box::new(l)));
         }
     }
 
@@ -442,7 +462,7 @@ impl TreestepApp {
             if let Some(r) = finished {
                 match r {
                     Ok(m) => self.status = Some(m),
-                    Err(e) => self.session.error = Some(e),
+                    Err(e) => self.command(Command::ShowError(e)),
                 }
                 self.export = None;
             }
@@ -474,22 +494,22 @@ impl TreestepApp {
         };
         let name = format!(
             "{}-{}",
-            slug(&self.session.source),
+            slug(self.session.source()),
             export::frame_file(f.frame(), format)
         );
         let path = dir.join(name);
         let r = std::fs::create_dir_all(&dir).and_then(|_| state::write_atomic(&path, &bytes));
         match r {
             Ok(()) => self.status = Some(format!("wrote {}", path.display())),
-            Err(e) => self.session.error = Some(format!("{}: cannot write: {e}", path.display())),
+            Err(e) => self.command(Command::ShowError(format!("{}: cannot write: {e}", path.display()))),
         }
     }
 
     fn export_lesson(&mut self, ctx: &egui::Context) {
-        let out = self.folder().join(slug(&self.session.source));
-        let lesson = self.session.lesson.clone();
-        let outcome = self.session.outcome.clone();
-        let total = crate::render::Frames::new(&lesson, &outcome).len();
+        let out = self.folder().join(slug(self.session.source()));
+        let lesson = self.session.lesson().clone();
+        let outcome = self.session.outcome().clone();
+        let total = self.session.frames().len();
         let done = Arc::new(AtomicUsize::new(0));
         let result = Arc::new(Mutex::new(None));
         let job = export::Job {
@@ -499,7 +519,7 @@ impl TreestepApp {
             theme: self.theme(ctx),
             frames: None,
             progress: false,
-            source: self.session.source.clone(),
+            source: self.session.source().to_string(),
             counter: Some(done.clone()),
         };
         let r2 = result.clone();
@@ -530,7 +550,7 @@ impl TreestepApp {
             hot: self.hot,
             split: self.split,
             pin: match self.gesture {
-                Some(Gesture::Dragging(_, w)) => Some(w),
+                Some(Gesture::Dragging(w)) => Some(w),
                 _ => None,
             },
         };
@@ -549,7 +569,7 @@ impl TreestepApp {
                 )
             })
             .unwrap_or(crate::geom::Aabb::EMPTY);
-        let hs = edit::handles(&self.session.lesson, &world_box);
+        let hs = edit::handles(self.session.lesson(), &world_box);
         let near_handle = |p: Pt| -> Option<Handle> {
             let m = list.scene?;
             hs.iter()
@@ -572,7 +592,7 @@ impl TreestepApp {
                 } else {
                     egui::Color32::from_gray(140)
                 };
-                if let Some(joint) = edit::pivot(&self.session.lesson, hd) {
+                if let Some(joint) = edit::pivot(self.session.lesson(), hd) {
                     // A group's lever, from its joint to the handle.
                     let j = m.to_screen(joint);
                     painter.line_segment(
@@ -638,10 +658,11 @@ impl TreestepApp {
             // Where the button went down, not where the drag was noticed.
             let start = ui.input(|i| i.pointer.press_origin()).or(resp.interact_pointer_pos());
             if let Some(p) = start {
-                match (self.session.tool, near_handle(local(p))) {
-                    (Tool::Move | Tool::Add, Some(h)) if self.session.tool == Tool::Move || h != Handle::Eye => {
-                        self.session.begin_drag();
-                        self.gesture = Some(Gesture::Dragging(h, world_box));
+                let tool = self.session.tool();
+                match (tool, near_handle(local(p))) {
+                    (Tool::Move | Tool::Add, Some(h)) if tool == Tool::Move || h != Handle::Eye => {
+                        self.command(Command::BeginDrag(h));
+                        self.gesture = Some(Gesture::Dragging(world_box));
                     }
                     (Tool::Add, _) => self.gesture = Some(Gesture::Drawing(to_world(p))),
                     _ => {}
@@ -649,8 +670,8 @@ impl TreestepApp {
             }
         }
         if resp.dragged() {
-            if let (Some(Gesture::Dragging(h, _)), Some(p)) = (self.gesture, resp.interact_pointer_pos()) {
-                self.session.drag(h, to_world(p));
+            if let (Some(Gesture::Dragging(_)), Some(p)) = (self.gesture, resp.interact_pointer_pos()) {
+                self.command(Command::DragTo(to_world(p)));
             }
             if let (Some(Gesture::Drawing(a)), Some(p)) = (self.gesture, resp.interact_pointer_pos()) {
                 let (sa, sb) = (m.to_screen(a), local(p));
@@ -662,12 +683,12 @@ impl TreestepApp {
         }
         if resp.drag_stopped() {
             match self.gesture.take() {
-                Some(Gesture::Dragging(..)) => self.session.end_drag(),
+                Some(Gesture::Dragging(..)) => self.command(Command::EndDrag),
                 Some(Gesture::Drawing(a)) => {
                     if let Some(p) = resp.interact_pointer_pos() {
                         let b = to_world(p);
                         if m.to_screen(a).distance(local(p)) > 4.0 {
-                            self.session.edit(|l| edit::add_segment(l, a, b));
+                            self.command(Command::AddSegment(a, b));
                         }
                     }
                 }
@@ -677,25 +698,23 @@ impl TreestepApp {
         if resp.clicked() {
             if let Some(p) = resp.interact_pointer_pos() {
                 let lp = local(p);
-                if self.session.predict {
+                if self.session.predict() {
                     if let Some(code) = list.target_at(lp) {
-                        self.session.predict_click(code);
+                        self.command(Command::PredictClick(code));
                     }
                 } else {
-                    match self.session.tool {
+                    match self.session.tool() {
                         Tool::Delete => {
                             if let Some(h) = near_handle(lp) {
-                                self.session.edit(|l| edit::delete(l, h));
+                                self.command(Command::Delete(h));
                             }
                         }
                         Tool::Add if m.area.contains(lp) => {
                             let size = world_box.size().max_element();
-                            let w = to_world(p);
-                            self.session.edit(|l| edit::add_at(l, w, size));
+                            self.command(Command::AddAt(to_world(p), size));
                         }
                         _ if m.area.contains(lp) => {
-                            let w = to_world(p);
-                            self.session.edit(|l| edit::toggle_pixel(l, w));
+                            self.command(Command::TogglePixel(to_world(p)));
                         }
                         _ => {}
                     }
@@ -704,7 +723,7 @@ impl TreestepApp {
         }
         if resp.secondary_clicked() {
             if let Some(h) = resp.interact_pointer_pos().and_then(|p| near_handle(local(p))) {
-                self.session.edit(|l| edit::delete(l, h));
+                self.command(Command::Delete(h));
             }
         }
         self.last = Some((list, origin));
@@ -732,8 +751,8 @@ impl eframe::App for TreestepApp {
         self.keys(&ctx);
         self.dropped_files(&ctx);
         let dt = ctx.input(|i| i.stable_dt) as f64;
-        self.session.player.tick(dt.min(0.25));
-        if let Some(t) = self.session.player.until_next() {
+        self.command(Command::Tick(dt.min(0.25)));
+        if let Some(t) = self.session.player().until_next() {
             ctx.request_repaint_after(std::time::Duration::from_secs_f64(t.max(0.005)));
         }
         egui::Panel::right("controls")
@@ -743,7 +762,7 @@ impl eframe::App for TreestepApp {
                 egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
             });
         egui::Panel::bottom("playback").show(ui, |ui| {
-            if let Some(e) = &self.session.error {
+            if let Some(e) = self.session.error() {
                 ui.colored_label(egui::Color32::from_rgb(0xD5, 0x5E, 0x00), format!("Error: {e}"));
             }
             self.controls(ui);

@@ -3,7 +3,7 @@
 //! reads and changes it only through these methods, so it is tested without
 //! a window.
 
-use super::edit::{self, Handle, Tool};
+use super::edit::{self, Handle, HandleKey, Tool};
 use super::player::Player;
 use crate::geom::DVec2;
 use crate::lesson::{self, Lesson};
@@ -33,29 +33,77 @@ pub enum Verdict {
     Wrong(String),
 }
 
-pub struct Session {
-    /// Where the lesson came from: a shipped lesson's name or a file path.
-    pub source: String,
-    pub lesson: Lesson,
-    pub outcome: Outcome,
-    pub player: Player,
-    pub tool: Tool,
-    /// The last problem (a bad file, an edit the rules refuse), shown until
-    /// the next success.
-    pub error: Option<String>,
-    pub predict: bool,
-    pub score: Score,
-    pub verdict: Option<Verdict>,
-    undo: Vec<Lesson>,
-    redo: Vec<Lesson>,
-    /// The lesson when a drag began, for one undo step per drag.
-    drag_start: Option<Lesson>,
-    autosave: Option<PathBuf>,
+/// What the UI asks of the session. Every change to the session goes
+/// through one of these, so the session is tested without a window.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    // Playback.
+    TogglePlay,
+    Forward,
+    Back,
+    First,
+    Last,
+    Seek(usize),
+    Faster,
+    Slower,
+    /// Time has passed, in seconds.
+    Tick(f64),
+    // Lessons.
+    OpenBuiltin(String),
+    OpenFile(PathBuf),
+    // Edits, each one undo step.
+    Undo,
+    Redo,
+    /// Replace the lesson by an edited copy (the options panel).
+    SetLesson(Box<Lesson>),
+    AddSegment(DVec2, DVec2),
+    /// Place a point or a shape of about this size.
+    AddAt(DVec2, f64),
+    TogglePixel(DVec2),
+    Delete(Handle),
+    /// Grab a handle; the drag is one undo step, however far it moves.
+    BeginDrag(Handle),
+    DragTo(DVec2),
+    EndDrag,
+    // Modes.
+    SetTool(Tool),
+    SetPredict(bool),
+    /// In predict mode: the student says the item with this replay code is next.
+    PredictClick(u32),
+    /// Show a problem found outside the session (an export that failed).
+    ShowError(String),
 }
 
-/// The build and query lengths of a run, as frames count them.
-fn lengths(l: &Lesson, o: &Outcome) -> (usize, usize) {
-    Frames::new(l, o).phase_lengths()
+/// A drag in progress: the handle by its element's name, and the lesson
+/// when it began, for one undo step per drag.
+#[derive(Clone, Debug)]
+struct Drag {
+    key: HandleKey,
+    start: Lesson,
+}
+
+/// A student's session: the lesson being explored, its traced run with a
+/// frame cursor that lives as long as the run, playback, the undo history,
+/// predict mode and the autosave.
+pub struct Session {
+    /// Where the lesson came from: a shipped lesson's name or a file path.
+    source: String,
+    lesson: Lesson,
+    outcome: Outcome,
+    /// The cursor over the run's frames, kept at the player's frame.
+    frames: Frames,
+    player: Player,
+    tool: Tool,
+    /// The last problem (a bad file, an edit the rules refuse), shown until
+    /// the next success.
+    error: Option<String>,
+    predict: bool,
+    score: Score,
+    verdict: Option<Verdict>,
+    undo: Vec<Lesson>,
+    redo: Vec<Lesson>,
+    drag: Option<Drag>,
+    autosave: Option<PathBuf>,
 }
 
 impl Session {
@@ -71,12 +119,13 @@ impl Session {
     }
 
     fn with(source: String, lesson: Lesson, outcome: Outcome) -> Session {
-        let frames = Frames::new(&lesson, &outcome).len();
+        let frames = Frames::new(&lesson, &outcome);
         Session {
             source,
+            player: Player::new(frames.len()),
+            frames,
             lesson,
             outcome,
-            player: Player::new(frames),
             tool: Tool::Move,
             error: None,
             predict: false,
@@ -84,25 +133,124 @@ impl Session {
             verdict: None,
             undo: Vec::new(),
             redo: Vec::new(),
-            drag_start: None,
+            drag: None,
             autosave: None,
         }
     }
 
-    pub fn frames(&self) -> Frames<'_> {
-        let mut f = Frames::new(&self.lesson, &self.outcome);
-        f.seek(self.player.frame());
-        f
+    pub fn source(&self) -> &str {
+        &self.source
+    }
+
+    pub fn lesson(&self) -> &Lesson {
+        &self.lesson
+    }
+
+    pub fn outcome(&self) -> &Outcome {
+        &self.outcome
+    }
+
+    pub fn player(&self) -> &Player {
+        &self.player
+    }
+
+    pub fn tool(&self) -> Tool {
+        self.tool
+    }
+
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    pub fn predict(&self) -> bool {
+        self.predict
+    }
+
+    pub fn score(&self) -> Score {
+        self.score
+    }
+
+    pub fn verdict(&self) -> Option<&Verdict> {
+        self.verdict.as_ref()
+    }
+
+    /// The frames, at the frame shown now.
+    pub fn frames(&self) -> &Frames {
+        &self.frames
+    }
+
+    /// Whether a handle is being dragged.
+    pub fn dragging(&self) -> bool {
+        self.drag.is_some()
+    }
+
+    /// Carries out one command.
+    pub fn apply(&mut self, c: Command) {
+        match c {
+            Command::TogglePlay => self.player.toggle(),
+            Command::Forward => self.player.forward(),
+            Command::Back => self.player.back(),
+            Command::First => self.player.first(),
+            Command::Last => self.player.last(),
+            Command::Seek(f) => self.player.seek(f),
+            Command::Faster => self.player.faster(),
+            Command::Slower => self.player.slower(),
+            Command::Tick(dt) => {
+                self.player.tick(dt);
+            }
+            Command::OpenBuiltin(name) => self.open_builtin(&name),
+            Command::OpenFile(p) => self.open_file(&p),
+            Command::Undo => self.undo(),
+            Command::Redo => self.redo(),
+            Command::SetLesson(l) => {
+                self.edit(|x| {
+                    *x = *l;
+                    true
+                });
+            }
+            Command::AddSegment(a, b) => {
+                self.edit(|l| edit::add_segment(l, a, b));
+            }
+            Command::AddAt(at, size) => {
+                self.edit(|l| edit::add_at(l, at, size));
+            }
+            Command::TogglePixel(at) => {
+                self.edit(|l| edit::toggle_pixel(l, at));
+            }
+            Command::Delete(h) => {
+                self.edit(|l| edit::delete(l, h));
+            }
+            Command::BeginDrag(h) => self.begin_drag(h),
+            Command::DragTo(to) => self.drag_to(to),
+            Command::EndDrag => self.end_drag(),
+            Command::SetTool(t) => self.tool = t,
+            Command::SetPredict(on) => {
+                self.predict = on;
+                self.verdict = None;
+            }
+            Command::PredictClick(code) => self.predict_click(code),
+            Command::ShowError(e) => self.error = Some(e),
+        }
+        self.frames.seek(self.player.frame());
+    }
+
+    /// A new run in place of the old: a fresh cursor at the player's frame.
+    fn set_run(&mut self, l: Lesson, o: Outcome) -> Lesson {
+        let prev = std::mem::replace(&mut self.lesson, l);
+        self.frames = Frames::new(&self.lesson, &o);
+        self.outcome = o;
+        prev
     }
 
     /// Switches to another lesson (kept in the undo history).
     fn switch(&mut self, source: String, l: Lesson) -> Result<(), String> {
         let o = run::run(&l).map_err(|e| format!("{source}: field `{}`: {}", e.field, e.message))?;
-        self.undo.push(std::mem::replace(&mut self.lesson, l));
+        self.end_drag();
+        let prev = self.set_run(l, o);
+        self.undo.push(prev);
         self.redo.clear();
         self.source = source;
-        self.outcome = o;
-        self.player = Player::new(Frames::new(&self.lesson, &self.outcome).len());
+        self.player = Player::new(self.frames.len());
         self.score = Score::default();
         self.verdict = None;
         self.error = None;
@@ -110,8 +258,7 @@ impl Session {
         Ok(())
     }
 
-    /// Opens a shipped lesson.
-    pub fn open_builtin(&mut self, name: &str) {
+    fn open_builtin(&mut self, name: &str) {
         let r = crate::lessons::builtin(name)
             .ok_or_else(|| format!("no shipped lesson is called {name}"))
             .and_then(|json| lesson::parse(json, &format!("builtin:{name}")).map_err(|e| e.to_string()))
@@ -121,9 +268,9 @@ impl Session {
         }
     }
 
-    /// Opens a lesson file. A bad file leaves everything as it was and sets
-    /// the same error the command line prints.
-    pub fn open_file(&mut self, path: &Path) {
+    /// A bad file leaves everything as it was and sets the same error the
+    /// command line prints.
+    fn open_file(&mut self, path: &Path) {
         let r = lesson::load(path)
             .map_err(|e| e.to_string())
             .and_then(|l| self.switch(path.display().to_string(), l));
@@ -167,18 +314,18 @@ impl Session {
                 return false;
             }
         };
-        let old = lengths(&self.lesson, &self.outcome);
-        self.lesson = l;
-        self.outcome = o;
-        let new = lengths(&self.lesson, &self.outcome);
+        let old = self.frames.phase_lengths();
+        self.set_run(l, o);
+        let new = self.frames.phase_lengths();
         self.player.retarget(old, new);
         self.error = None;
         self.verdict = None;
         true
     }
 
-    /// One undoable edit.
-    pub fn edit(&mut self, f: impl FnOnce(&mut Lesson) -> bool) -> bool {
+    /// One undoable edit. A drag in progress ends first, as its own step.
+    fn edit(&mut self, f: impl FnOnce(&mut Lesson) -> bool) -> bool {
+        self.end_drag();
         let before = self.lesson.clone();
         let kept = self.try_edit(f);
         if kept {
@@ -189,23 +336,36 @@ impl Session {
         kept
     }
 
-    pub fn begin_drag(&mut self) {
-        self.drag_start = Some(self.lesson.clone());
+    fn begin_drag(&mut self, h: Handle) {
+        self.end_drag();
+        if let Some(key) = edit::key_of(&self.lesson, h) {
+            self.drag = Some(Drag {
+                key,
+                start: self.lesson.clone(),
+            });
+        }
     }
 
-    /// Moves a handle during a drag: the scene re-runs at once.
-    pub fn drag(&mut self, h: Handle, to: DVec2) {
-        self.try_edit(|l| {
-            edit::drag(l, h, to);
-            true
-        });
+    /// Moves the dragged handle: the scene re-runs at once. If its element
+    /// is gone, the drag is over.
+    fn drag_to(&mut self, to: DVec2) {
+        let Some(d) = &self.drag else { return };
+        match edit::resolve(&self.lesson, &d.key) {
+            Some(h) => {
+                self.try_edit(|l| {
+                    edit::drag(l, h, to);
+                    true
+                });
+            }
+            None => self.end_drag(),
+        }
     }
 
     /// Ends a drag: one undo step, if anything moved.
-    pub fn end_drag(&mut self) {
-        if let Some(start) = self.drag_start.take() {
-            if start != self.lesson {
-                self.undo.push(start);
+    fn end_drag(&mut self) {
+        if let Some(d) = self.drag.take() {
+            if d.start != self.lesson {
+                self.undo.push(d.start);
                 self.redo.clear();
                 self.save();
             }
@@ -213,7 +373,7 @@ impl Session {
     }
 
     pub fn can_undo(&self) -> bool {
-        !self.undo.is_empty()
+        !self.undo.is_empty() || self.drag.as_ref().is_some_and(|d| d.start != self.lesson)
     }
 
     pub fn can_redo(&self) -> bool {
@@ -223,22 +383,23 @@ impl Session {
     /// Puts `l` in place and returns the lesson it replaces.
     fn restore(&mut self, l: Lesson) -> Result<Lesson, String> {
         let o = run::run(&l).map_err(|e| e.message)?;
-        let old = lengths(&self.lesson, &self.outcome);
-        let prev = std::mem::replace(&mut self.lesson, l);
-        self.outcome = o;
-        let new = lengths(&self.lesson, &self.outcome);
-        let same_lesson = std::mem::discriminant(&prev.scene) == std::mem::discriminant(&self.lesson.scene)
-            && prev.title == self.lesson.title;
+        let old = self.frames.phase_lengths();
+        let same_lesson =
+            std::mem::discriminant(&l.scene) == std::mem::discriminant(&self.lesson.scene) && l.title == self.lesson.title;
+        let prev = self.set_run(l, o);
         if same_lesson {
-            self.player.retarget(old, new);
+            self.player.retarget(old, self.frames.phase_lengths());
         } else {
-            self.player = Player::new(Frames::new(&self.lesson, &self.outcome).len());
+            self.player = Player::new(self.frames.len());
         }
         self.verdict = None;
         Ok(prev)
     }
 
-    pub fn undo(&mut self) {
+    /// Undo replaces the scene, so a drag in progress ends first and is
+    /// itself the step undone.
+    fn undo(&mut self) {
+        self.end_drag();
         if let Some(l) = self.undo.pop() {
             if let Ok(prev) = self.restore(l) {
                 self.redo.push(prev);
@@ -247,7 +408,8 @@ impl Session {
         }
     }
 
-    pub fn redo(&mut self) {
+    fn redo(&mut self) {
+        self.end_drag();
         if let Some(l) = self.redo.pop() {
             if let Ok(prev) = self.restore(l) {
                 self.undo.push(prev);
@@ -259,11 +421,10 @@ impl Session {
     /// The step a student predicts in predict mode: the next pop (or
     /// dequeue, or visit) from here, as (frame, item).
     pub fn next_event(&self) -> Option<(usize, u32)> {
-        self.frames().next_event()
+        self.frames.next_event()
     }
 
-    /// A click in predict mode on the item with replay code `code`.
-    pub fn predict_click(&mut self, code: u32) {
+    fn predict_click(&mut self, code: u32) {
         let Some((frame, want)) = self.next_event() else {
             self.verdict = Some(Verdict::Wrong(
                 "Nothing is left to predict: the traversal is done.".into(),
@@ -272,7 +433,8 @@ impl Session {
         };
         self.score.tried += 1;
         self.player.seek(frame);
-        let caption = self.frames().caption();
+        self.frames.seek(frame);
+        let caption = self.frames.caption();
         if code == want {
             self.score.right += 1;
             self.verdict = Some(Verdict::Right(caption));
@@ -283,7 +445,7 @@ impl Session {
 
     /// Whether the shown frame is in the query (after the build).
     pub fn in_query(&self) -> bool {
-        self.frames().phase() == Phase::Query
+        self.frames.phase() == Phase::Query
     }
 
     /// Keeps the session in this file after every change.
@@ -319,7 +481,7 @@ impl Session {
         let l = lesson::parse(&s.lesson, &s.source).ok()?;
         let o = run::run(&l).ok()?;
         let mut sess = Session::with(s.source, l, o);
-        sess.player.seek(s.frame);
+        sess.apply(Command::Seek(s.frame));
         sess.autosave = Some(path.to_path_buf());
         Some(sess)
     }

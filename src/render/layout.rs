@@ -154,32 +154,42 @@ pub struct Entry {
     pub code: Option<u32>,
 }
 
-/// Entries for a stack kept bottom first: top first, each named by `name`.
-pub fn stack_entries(stack: &[u32], name: impl Fn(u32) -> String) -> Vec<Entry> {
-    stack
-        .iter()
-        .rev()
-        .map(|&code| Entry {
-            name: name(code),
-            key: None,
-            code: Some(code),
-        })
-        .collect()
+/// A stack kept bottom first, drawn top first with each item named by
+/// `name`; only the entries that fit are named.
+pub fn stack_of(c: &mut Canvas, r: Rect, title: &str, top_word: &str, stack: &[u32], name: impl Fn(u32) -> String) {
+    let entries = stack.iter().rev().map(|&code| Entry {
+        name: name(code),
+        key: None,
+        code: Some(code),
+    });
+    stack_lazy(c, r, title, top_word, stack.len(), entries)
 }
 
 /// The depth-first stack (top first, the top marked) or the priority queue
 /// (nearest first, the next marked).
 pub fn stack(c: &mut Canvas, r: Rect, title: &str, top_word: &str, entries_top_first: &[Entry]) {
+    stack_lazy(c, r, title, top_word, entries_top_first.len(), entries_top_first.iter().cloned())
+}
+
+/// As [`stack`], for `n` entries made as they are shown: only those that fit
+/// are ever made, however deep the stack.
+pub fn stack_lazy(
+    c: &mut Canvas,
+    r: Rect,
+    title: &str,
+    top_word: &str,
+    n: usize,
+    entries_top_first: impl IntoIterator<Item = Entry>,
+) {
     let th = c.theme.clone();
     let inner = panel(c, r, title);
     let row = 24.0;
     let fits = ((inner.height() / row).floor() as usize).max(1);
-    let n = entries_top_first.len();
     let shown = if n > fits { fits - 1 } else { n };
     if n == 0 {
         c.text(inner.min, "(empty)", 13.0, Anchor::TopLeft, Font::Sans, th.muted);
     }
-    for (i, e) in entries_top_first.iter().take(shown).enumerate() {
+    for (i, e) in entries_top_first.into_iter().take(shown).enumerate() {
         let b = Rect::new(inner.min.x, inner.min.y + i as f32 * row, inner.width(), row - 4.0);
         let top = i == 0;
         let stroke = if top {
@@ -252,17 +262,41 @@ pub fn output(c: &mut Canvas, r: Rect, title: &str, items: &[String], newest: bo
 /// As [`output`], with each item's replay code (aligned with `items`), so
 /// that a hovered item is highlighted and can be pointed at.
 pub fn output_coded(c: &mut Canvas, r: Rect, title: &str, items: &[String], codes: &[u32], newest: bool) {
+    output_lazy(
+        c,
+        r,
+        title,
+        items.len(),
+        &|k| items[k].clone(),
+        &|k| codes.get(k).copied(),
+        newest,
+    )
+}
+
+/// As [`output_coded`], for `n` items named (and coded) as they are shown:
+/// only the last few that fit are ever made, however long the output.
+#[allow(clippy::too_many_arguments)]
+pub fn output_lazy(
+    c: &mut Canvas,
+    r: Rect,
+    title: &str,
+    n: usize,
+    item: &dyn Fn(usize) -> String,
+    code: &dyn Fn(usize) -> Option<u32>,
+    newest: bool,
+) {
     let th = c.theme.clone();
     let inner = panel(c, r, title);
     let row = 19.0;
     let rows = ((inner.height() / row).floor() as usize).max(1);
-    let n = items.len();
     if n == 0 {
         c.text(inner.min, "(nothing yet)", 13.0, Anchor::TopLeft, Font::Sans, th.muted);
         return;
     }
-    // Two columns only if the names fit in half the width.
-    let widest = items
+    // Two columns only if the names that could be shown fit in half the width.
+    let tail = n.saturating_sub(2 * rows)..n;
+    let names: Vec<String> = tail.clone().map(item).collect();
+    let widest = names
         .iter()
         .map(|s| text::width(Font::Sans, 14.0, s))
         .fold(0.0, f32::max);
@@ -280,7 +314,8 @@ pub fn output_coded(c: &mut Canvas, r: Rect, title: &str, items: &[String], code
         c.text(inner.min, &s, 12.0, Anchor::TopLeft, Font::Sans, th.muted);
         slot = 1;
     }
-    for (k, s) in items.iter().enumerate().skip(skip).take(slots) {
+    for k in skip..skip + slots {
+        let s = &names[k - tail.start];
         let (col, rr) = (slot / rows, slot % rows);
         let p = Pt::new(inner.min.x + col as f32 * col_w, inner.min.y + rr as f32 * row);
         let num = format!("{}", k + 1);
@@ -301,7 +336,7 @@ pub fn output_coded(c: &mut Canvas, r: Rect, title: &str, items: &[String], code
             Font::Sans,
             th.text,
         );
-        if let Some(&code) = codes.get(k) {
+        if let Some(code) = code(k) {
             let row_r = Rect::from_min_max(Pt::new(nr.min.x, tr.min.y), Pt::new(tr.max.x, tr.max.y));
             c.list.targets.push((row_r, code));
             if c.hot == Some(code) {

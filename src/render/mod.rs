@@ -1,7 +1,11 @@
 //! Pictures of steps. A structure's step becomes a [`DisplayList`] of plain
-//! shapes and text ([`frame::Frames`] draws any frame of a lesson); backends
-//! turn the list into pixels ([`skia`]), vector files ([`svg`]) or, in the
-//! app, egui shapes. None of the backends knows anything about trees.
+//! shapes and text ([`Frames`] draws any frame of a lesson); backends turn
+//! the list into pixels ([`skia`]), vector files ([`svg`]) or, in the app,
+//! egui shapes. None of the backends knows anything about trees.
+//!
+//! Each structure's frames live in its own folder (`bsp/`, `aabb/`,
+//! `quadtree/`, `grid/`): its replay facts, drawers, captions, pseudo-code
+//! and legend, behind the [`source::Drawn`] trait.
 
 mod aabb;
 mod bsp;
@@ -13,6 +17,7 @@ mod grid;
 pub mod layout;
 mod quadtree;
 pub mod skia;
+pub mod source;
 pub mod svg;
 pub mod text;
 pub mod theme;
@@ -20,5 +25,6 @@ pub mod tree;
 
 pub use bsp::{strip_angles, strip_columns, strip_owners, StripColumns};
 pub use display::DisplayList;
-pub use frame::{Frames, Phase, Split, Style};
+pub use frame::{Frames, Split, Style};
+pub use source::{FrameSource, Phase};
 pub use theme::{Theme, ThemeName};

@@ -5,6 +5,13 @@
 //! output so far, and the marks on what has been tested. A [`Replay`] applies
 //! steps forward and undoes them backward, each in O(1), keeping one small undo
 //! record per applied step; a jump to frame k walks there from where it is.
+//!
+//! The replay owns only the picture, never the steps: its caller hands it the
+//! steps at each move, so a long-lived cursor (the app's, an export's) can sit
+//! beside the run it replays. What a structure's drawers need beyond the
+//! shared picture (the eye's side at each node, the counts of tests, the
+//! closest hit so far) it keeps in its own [`Facts`], updated and undone step
+//! by step like the picture, so that no drawer rescans the history.
 
 use serde::Serialize;
 use std::collections::HashMap;
@@ -50,6 +57,25 @@ pub trait TraceStep {
     fn item(&self) -> Option<u32>;
     /// What the step does to the frame.
     fn effect(&self) -> Effect;
+}
+
+/// A structure's own running summary of the steps applied so far, kept
+/// beside the shared [`FrameState`] by a [`Replay`]. `apply` returns what
+/// `undo` needs to restore the summary as it was before the step.
+pub trait Facts<S>: Default {
+    type Undo;
+    /// Apply step number `index` (counted from 0 in its phase).
+    fn apply(&mut self, index: usize, step: &S) -> Self::Undo;
+    fn undo(&mut self, undo: Self::Undo);
+}
+
+/// No facts beyond the shared picture.
+impl<S> Facts<S> for () {
+    type Undo = ();
+    #[inline]
+    fn apply(&mut self, _: usize, _: &S) {}
+    #[inline]
+    fn undo(&mut self, _: ()) {}
 }
 
 /// The picture after some number of steps.
@@ -128,39 +154,50 @@ pub struct ReplayError {
 }
 
 /// A cursor over a recorded trace. Frame `k` is the picture after the first
-/// `k` steps; there are `steps.len() + 1` frames.
-pub struct Replay<'a, S> {
-    steps: &'a [S],
+/// `k` steps; there are `steps.len() + 1` frames. Every call that moves
+/// forward takes the same steps the cursor was moved over before.
+pub struct Replay<S, F: Facts<S> = ()> {
     state: FrameState,
-    undo: Vec<Undo>,
+    facts: F,
+    undo: Vec<(Undo, F::Undo)>,
+    _steps: std::marker::PhantomData<fn(&S)>,
 }
 
-impl<'a, S: TraceStep> Replay<'a, S> {
-    pub fn new(steps: &'a [S]) -> Self {
+impl<S: TraceStep, F: Facts<S>> Default for Replay<S, F> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<S: TraceStep, F: Facts<S>> Replay<S, F> {
+    pub fn new() -> Self {
         Replay {
-            steps,
             state: FrameState::default(),
+            facts: F::default(),
             undo: Vec::new(),
+            _steps: std::marker::PhantomData,
         }
     }
 
-    /// The frame shown now.
+    /// The frame shown now: the number of steps applied.
     pub fn frame(&self) -> usize {
         self.undo.len()
-    }
-
-    pub fn frame_count(&self) -> usize {
-        self.steps.len() + 1
     }
 
     pub fn state(&self) -> &FrameState {
         &self.state
     }
 
-    /// Apply the next step. False at the end, or if the trace breaks the stack
-    /// discipline there (see [`Replay::check`]).
-    pub fn forward(&mut self) -> bool {
-        let Some(step) = self.steps.get(self.frame()) else {
+    /// The structure's own summary of the steps applied.
+    pub fn facts(&self) -> &F {
+        &self.facts
+    }
+
+    /// Apply the next step of `steps`. False at the end, or if the trace
+    /// breaks the stack discipline there (see [`Replay::check`]).
+    pub fn forward(&mut self, steps: &[S]) -> bool {
+        let index = self.frame();
+        let Some(step) = steps.get(index) else {
             return false;
         };
         let st = &mut self.state;
@@ -205,15 +242,17 @@ impl<'a, S: TraceStep> Replay<'a, S> {
         if let Some(item) = step.item() {
             st.current = Some(item);
         }
-        self.undo.push(Undo { prev_current, kind });
+        let facts = self.facts.apply(index, step);
+        self.undo.push((Undo { prev_current, kind }, facts));
         true
     }
 
     /// Undo the last applied step. False at frame 0.
     pub fn back(&mut self) -> bool {
-        let Some(u) = self.undo.pop() else {
+        let Some((u, facts)) = self.undo.pop() else {
             return false;
         };
+        self.facts.undo(facts);
         let st = &mut self.state;
         match u.kind {
             UndoKind::Nothing => {}
@@ -236,22 +275,23 @@ impl<'a, S: TraceStep> Replay<'a, S> {
         true
     }
 
-    /// Go to frame `k` (clamped to the last frame), one step at a time.
-    pub fn seek(&mut self, k: usize) {
-        let k = k.min(self.steps.len());
+    /// Go to frame `k` of `steps` (clamped to the last frame), one step at a
+    /// time from where the cursor is.
+    pub fn seek(&mut self, steps: &[S], k: usize) {
+        let k = k.min(steps.len());
         while self.frame() > k {
             self.back();
         }
-        while self.frame() < k && self.forward() {}
+        while self.frame() < k && self.forward(steps) {}
     }
 
     /// Replays the whole trace and checks its discipline: every pop takes the
     /// item on top of the stack, every dequeue an item in the queue, and the
     /// stack is empty at the end.
-    pub fn check(steps: &'a [S]) -> Result<FrameState, ReplayError> {
-        let mut r = Replay::new(steps);
+    pub fn check(steps: &[S]) -> Result<FrameState, ReplayError> {
+        let mut r = Replay::<S, F>::new();
         while r.frame() < steps.len() {
-            if !r.forward() {
+            if !r.forward(steps) {
                 let step = r.frame();
                 let message = match steps[step].effect() {
                     Effect::Pop(i) => format!("pop of {i} but the stack top is {:?}", r.state.stack.last()),
@@ -302,9 +342,9 @@ mod tests {
 
     /// The state at frame k, computed from scratch.
     fn fresh(steps: &[S], k: usize) -> FrameState {
-        let mut r = Replay::new(steps);
+        let mut r = Replay::<S>::new();
         for _ in 0..k {
-            assert!(r.forward());
+            assert!(r.forward(steps));
         }
         r.state().clone()
     }
@@ -312,13 +352,13 @@ mod tests {
     #[test]
     fn back_and_seek_agree_with_replay_from_scratch() {
         let steps = trace();
-        let mut r = Replay::new(&steps);
+        let mut r = Replay::<S>::new();
         for &k in &[10, 3, 7, 0, 9, 9, 1, 10, 5] {
-            r.seek(k);
+            r.seek(&steps, k);
             assert_eq!(r.frame(), k);
             assert_eq!(r.state(), &fresh(&steps, k), "frame {k}");
         }
-        r.seek(10);
+        r.seek(&steps, 10);
         assert_eq!(r.state().output, vec![1]);
         assert_eq!(r.state().queue, vec![(7, 2.0)]);
     }
@@ -330,10 +370,10 @@ mod tests {
             S(None, Effect::Push(1)),
             S(None, Effect::Pop(0)),
         ];
-        let err = Replay::check(&steps).unwrap_err();
+        let err = Replay::<S>::check(&steps).unwrap_err();
         assert_eq!(err.step, 2);
         let unbalanced = vec![S(None, Effect::Push(0))];
-        assert!(Replay::check(&unbalanced).is_err());
-        assert!(Replay::check(&trace()).is_ok());
+        assert!(Replay::<S>::check(&unbalanced).is_err());
+        assert!(Replay::<S>::check(&trace()).is_ok());
     }
 }

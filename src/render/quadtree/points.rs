@@ -1,20 +1,19 @@
-//! Frames of quadtree lessons. Points: the cells, the points, the query
-//! rectangle or point, the visited cells shaded, and for nearest-neighbour
-//! search the queue with its distances. Images: the pixels and the uniform
-//! leaves.
+//! Frames of a point quadtree lesson: the cells, the points, the query, and
+//! the stack or the priority queue.
 
-use super::canvas::{Canvas, Marker};
-use super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
-use super::frame::{Phase, StepCtx};
-use super::layout::{self, fmt_num, Entry, Layout};
-use super::tree::{self, EdgeKind, Look, TreeNode};
+use super::super::canvas::{Canvas, Marker};
+use super::super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
+use super::super::layout::{self, fmt_num, Entry, Layout};
+use super::super::source::{Phase, StepCtx};
+use super::super::tree::{self, Look};
+use super::*;
 use crate::geom::DVec2;
-use crate::lesson::{Lesson, QuadtreeScene, QueryIn, Scene};
-use crate::quadtree::{NodeId, PointQuadtree, QuadStep, RegionQuadtree, RegionStep, POINT_ITEM, QUADRANTS};
-use crate::run::Outcome;
+use crate::lesson::QueryIn;
+use crate::quadtree::{NodeId, PointQuadtree, QuadStep, POINT_ITEM};
+use crate::run::PointsRun;
 use crate::trace::Mark;
 
-const BUILD: &[&str] = &[
+pub(super) const BUILD: &[&str] = &[
     "Build(cell)   // all points start in the root",
     "  if cell holds <= capacity points",
     "     or cell is at the maximum depth: a leaf",
@@ -23,7 +22,7 @@ const BUILD: &[&str] = &[
     "    move each point into its quadrant",
     "    Build each quadrant",
 ];
-const RANGE: &[&str] = &[
+pub(super) const RANGE: &[&str] = &[
     "RangeQuery(rect)",
     "  push root",
     "  while the stack is not empty",
@@ -33,7 +32,7 @@ const RANGE: &[&str] = &[
     "      for each point: inside rect? output it",
     "    else push its non-empty children",
 ];
-const NEAREST: &[&str] = &[
+pub(super) const NEAREST: &[&str] = &[
     "Nearest(q)   // best first",
     "  enqueue root at its distance from q",
     "  while the queue is not empty",
@@ -42,61 +41,13 @@ const NEAREST: &[&str] = &[
     "    if item is a leaf: enqueue its points",
     "    else enqueue its children (box distance)",
 ];
-const LOCATE: &[&str] = &[
+pub(super) const LOCATE: &[&str] = &[
     "Locate(q)",
     "  cell = root",
     "  while cell is split",
     "    cell = the quadrant that holds q",
     "  report cell and its points",
 ];
-const IMAGE: &[&str] = &[
-    "Build(square)",
-    "  count its set pixels (summed-area table)",
-    "  if all are set or none: a leaf of one colour",
-    "  else split into NW, NE, SW, SE",
-    "    Build each quadrant",
-];
-
-fn point_scene(l: &Lesson) -> &crate::lesson::PointScene {
-    match &l.scene {
-        Scene::Quadtree(QuadtreeScene::Points(p)) => p,
-        _ => unreachable!("a point quadtree outcome"),
-    }
-}
-
-fn parts(o: &Outcome) -> (&PointQuadtree, &[String]) {
-    match o {
-        Outcome::Points { tree, names, .. } => (tree, names),
-        _ => unreachable!("a point quadtree outcome"),
-    }
-}
-
-/// The last quadrant of a node's path: the tree shows the rest.
-fn short(depth: u8, path: u32) -> String {
-    if depth == 0 {
-        "root".into()
-    } else {
-        QUADRANTS[((path >> (2 * (depth as u32 - 1))) & 3) as usize].to_string()
-    }
-}
-
-/// The diagram's nodes for a quadtree: the last quadrant of each path as the
-/// label, and the four children.
-fn quad_nodes(count: usize, node: impl Fn(NodeId) -> (u8, u32, Option<[NodeId; 4]>)) -> Vec<TreeNode> {
-    (0..count)
-        .map(|i| {
-            let (depth, path, kids) = node(NodeId(i as u32));
-            TreeNode {
-                label: short(depth, path),
-                children: kids
-                    .map(|k| k.iter().map(|c| c.0 as usize).collect())
-                    .unwrap_or_default(),
-                edge: EdgeKind::Plain,
-                code: i as u32,
-            }
-        })
-        .collect()
-}
 
 fn item_name(tree: &PointQuadtree, names: &[String], code: u32) -> String {
     if code & POINT_ITEM != 0 {
@@ -106,12 +57,12 @@ fn item_name(tree: &PointQuadtree, names: &[String], code: u32) -> String {
     }
 }
 
-pub fn caption(l: &Lesson, o: &Outcome, cx: &StepCtx<QuadStep>) -> String {
-    let (tree, names) = parts(o);
-    let p = point_scene(l);
+pub fn caption(run: &PointsRun, cx: &StepCtx<PointsRun>) -> String {
+    let (tree, names) = (&run.tree, &run.names);
+    let p = &run.scene;
     let n = |id: NodeId| tree.node(id).name();
     let Some(step) = cx.step else {
-        return l.intro.clone();
+        return String::new();
     };
     let mut s = match *step {
         QuadStep::Split { node, count } => format!(
@@ -187,10 +138,10 @@ fn code(i: crate::quadtree::QuadItem) -> u32 {
     }
 }
 
-pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<QuadStep>, hot: Option<u32>) {
+pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRun>, hot: Option<u32>) {
     let th = c.theme.clone();
-    let (tree, names) = parts(o);
-    let p = point_scene(l);
+    let (tree, names) = (&run.tree, &run.names);
+    let p = &run.scene;
     let inner = layout::panel(c, lay.scene, "Scene");
     let root = tree.node(tree.root()).bounds;
     let view = c.scene_view(root, inner, 0.03);
@@ -199,32 +150,19 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
 
     // Which cells exist in this frame: the root and the children of every
     // split so far.
-    let mut exists = vec![cx.built(); tree.nodes.len()];
+    let mut exists = vec![cx.built; tree.nodes.len()];
     exists[0] = true;
-    if !cx.built() {
-        for s in cx.build_steps {
-            if let QuadStep::Split { node, .. } = *s {
-                if let Some(k) = tree.node(node).children() {
-                    for c in k {
-                        exists[c.0 as usize] = true;
-                    }
+    if !cx.built {
+        for &node in cx.build_facts.split() {
+            if let Some(k) = tree.node(node).children() {
+                for c in k {
+                    exists[c.0 as usize] = true;
                 }
             }
         }
     }
     let step_item = cx.step.and_then(crate::trace::TraceStep::item);
-    let opened: Vec<u32> = cx
-        .query_steps
-        .iter()
-        .filter_map(|s| match *s {
-            QuadStep::Dequeue {
-                item: crate::quadtree::QuadItem::Node(n),
-                ..
-            } => Some(n.0),
-            _ => None,
-        })
-        .collect();
-    let opened_set: std::collections::HashSet<u32> = opened.iter().copied().collect();
+    let opened = cx.query_facts;
     let pending = cx.query.pending();
     let leaves_made = cx.build.output_places();
     // Cells: shaded by the query's marks.
@@ -238,7 +176,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
         let fill = match q.mark(code) {
             Mark::Hit | Mark::Visited => Some(th.tint(th.front, 0.28)),
             Mark::Miss => Some(th.tint(th.miss, 0.12)),
-            _ if opened_set.contains(&code) => Some(th.tint(th.front, 0.28)),
+            _ if opened.is_opened(code) => Some(th.tint(th.front, 0.28)),
             _ => None,
         };
         // Shade leaves (and skipped cells); a split cell is seen through its leaves.
@@ -285,7 +223,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
                 (Pt::new(rr.min.x, rr.min.y - 6.0), Anchor::TopLeft),
                 (Pt::new(rr.min.x, rr.max.y + 6.0), Anchor::TopLeft),
             ];
-            let h = super::text::line_height(Font::Sans, 12.0);
+            let h = super::super::text::line_height(Font::Sans, 12.0);
             let spots = [(spots[0].0 - Pt::new(0.0, h), spots[0].1), spots[1]];
             c.label(&spots, "query", 12.0, th.ray, &inner);
             None
@@ -294,10 +232,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
     };
     if let (Some(q), QueryIn::Nearest(_)) = (query_pt, p.query) {
         // The search radius: the distance of the last item dequeued.
-        let rad = cx.query_steps.iter().rev().find_map(|s| match *s {
-            QuadStep::Dequeue { distance, .. } => Some(distance),
-            _ => None,
-        });
+        let rad = cx.query_facts.radius();
         if let Some(d) = rad.filter(|&d| d > 0.0) {
             c.circle(
                 sp(q),
@@ -308,21 +243,8 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
         }
     }
     // Points.
-    let found: Vec<u32> = cx
-        .query
-        .output
-        .iter()
-        .filter(|&&c| c & POINT_ITEM != 0)
-        .map(|&c| c & !POINT_ITEM)
-        .collect();
-    let nearest = cx.query_steps.iter().rev().find_map(|s| match *s {
-        QuadStep::Dequeue {
-            item: crate::quadtree::QuadItem::Point(pt),
-            ..
-        } => Some(pt),
-        _ => None,
-    });
-    let found_set: std::collections::HashSet<u32> = found.iter().copied().collect();
+    let found = cx.query_facts.found();
+    let nearest = cx.query_facts.nearest();
     let mut order: Vec<usize> = (0..tree.points.len()).collect();
     order.sort_by_key(|&i| (step_item != Some(i as u32 | POINT_ITEM), i));
     for &i in &order {
@@ -332,7 +254,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
         if is_cur {
             c.circle(q, 8.0, None, Some(Stroke::new(th.current, 2.5)));
         }
-        if found_set.contains(&(i as u32)) || nearest == Some(i as u32) {
+        if cx.query_facts.is_found(i as u32) || nearest == Some(i as u32) {
             c.marker(Marker::Dot, q, 5.0, th.done);
         } else if cx.query.mark(code) == Mark::Miss {
             c.marker(Marker::Cross, q, 4.5, th.miss);
@@ -416,43 +338,40 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
             .collect();
         layout::stack(c, lay.stack, "Queue (nearest first)", "next", &entries);
     } else {
-        let entries = layout::stack_entries(&cx.query.stack, |code| tree.node(NodeId(code)).name());
         let title = if matches!(p.query, QueryIn::Locate(_)) {
             "Stack (not used)"
         } else {
             "Stack (top first)"
         };
-        layout::stack(c, lay.stack, title, "top", &entries);
+        layout::stack_of(c, lay.stack, title, "top", &cx.query.stack, |code| {
+            tree.node(NodeId(code)).name()
+        });
     }
     if query_side {
-        let (title, out): (&str, Vec<String>) = match p.query {
-            QueryIn::Range(_) => (
-                "Points found",
-                found.iter().map(|&i| names[i as usize].clone()).collect(),
-            ),
+        let facts = cx.query_facts;
+        let (title, n, item): (&str, usize, &dyn Fn(usize) -> String) = match p.query {
+            QueryIn::Range(_) => ("Points found", found.len(), &|k| names[found[k] as usize].clone()),
             QueryIn::Nearest(_) => (
                 "Nearest point",
-                nearest.map(|i| names[i as usize].clone()).into_iter().collect(),
+                usize::from(nearest.is_some()),
+                &|_| nearest.map(|i| names[i as usize].clone()).unwrap_or_default(),
             ),
             QueryIn::Locate(_) => (
                 "Cells on the way down",
-                cx.query_steps
-                    .iter()
-                    .filter_map(|s| match *s {
-                        QuadStep::Descend { node } => Some(tree.node(node).name()),
-                        _ => None,
-                    })
-                    .collect(),
+                facts.descended().len(),
+                &|k| tree.node(facts.descended()[k]).name(),
             ),
         };
-        layout::output(c, lay.output, title, &out, true);
+        layout::output_lazy(c, lay.output, title, n, item, &|_| None, true);
     } else {
-        let out: Vec<String> = cx.build.output.iter().map(|&c| tree.node(NodeId(c)).name()).collect();
-        layout::output(
+        let out = &cx.build.output;
+        layout::output_lazy(
             c,
             lay.output,
             "Leaves made",
-            &out,
+            out.len(),
+            &|k| tree.node(NodeId(out[k])).name(),
+            &|_| None,
             matches!(cx.step, Some(QuadStep::Leaf { .. })),
         );
     }
@@ -511,146 +430,3 @@ pub fn draw(c: &mut Canvas, lay: &Layout, l: &Lesson, o: &Outcome, cx: &StepCtx<
     layout::code(c, lay.code, title, code_lines, line);
 }
 
-pub fn image_caption(l: &Lesson, tree: &RegionQuadtree, cx: &StepCtx<RegionStep>) -> String {
-    let n = |id: NodeId| tree.node(id).name();
-    let Some(step) = cx.step else {
-        return l.intro.clone();
-    };
-    let mut s = match *step {
-        RegionStep::Push { node } => format!("Push square {}.", n(node)),
-        RegionStep::Pop { node } => format!("Pop square {}.", n(node)),
-        RegionStep::Count { node, filled, total } => {
-            format!("Square {} has {filled} of its {total} pixels set.", n(node))
-        }
-        RegionStep::Split { node } => format!(
-            "Square {} is mixed, neither all set nor all clear: split it into four quadrants.",
-            n(node)
-        ),
-        RegionStep::Leaf { node, value } => format!(
-            "Square {} is uniform ({}): one leaf stands for {}.",
-            n(node),
-            if value { "all set" } else { "all clear" },
-            match tree.node(node).size {
-                1 => "its one pixel".to_string(),
-                s => format!("all its {} pixels", s * s),
-            }
-        ),
-    };
-    if cx.is_last() {
-        s.push_str(&format!(
-            " Done: {} leaves instead of {} pixels.",
-            cx.build.output.len(),
-            tree.side * tree.side
-        ));
-    }
-    s
-}
-
-pub fn draw_image(c: &mut Canvas, lay: &Layout, tree: &RegionQuadtree, cx: &StepCtx<RegionStep>, hot: Option<u32>) {
-    let th = c.theme.clone();
-    let inner = layout::panel(c, lay.scene, "Image");
-    let root = tree.world_box(NodeId(0));
-    let view = c.scene_view(root, inner, 0.03);
-    c.list.scene = Some(view.map());
-    let side = tree.side;
-    // Pixels.
-    for row in 0..side {
-        for col in 0..side {
-            if tree.pixel(col, row) {
-                let b = crate::geom::Aabb::new(
-                    DVec2::new(col as f64, (side - row - 1) as f64),
-                    DVec2::new(col as f64 + 1.0, (side - row) as f64),
-                );
-                c.rect(view.rect(&b), Some(th.tint(th.ink, 0.75)), None);
-            }
-        }
-    }
-    // Leaves made so far, outlined; the squares on the stack, dashed.
-    let step_item = cx.step.and_then(crate::trace::TraceStep::item);
-    for &code in &cx.build.output {
-        let r = view.rect(&tree.world_box(NodeId(code)));
-        c.rect(r, None, Some(Stroke::new(th.hit, 2.0)));
-    }
-    for &code in &cx.build.stack {
-        let r = view.rect(&tree.world_box(NodeId(code)));
-        c.rect(r, None, Some(Stroke::new(th.active, 1.4).dashed(Dash::Dashed)));
-    }
-    for (i, _) in tree.nodes.iter().enumerate() {
-        c.list
-            .targets
-            .push((view.rect(&tree.world_box(NodeId(i as u32))), i as u32));
-    }
-    if let Some(code) = step_item.or(hot) {
-        let r = view.rect(&tree.world_box(NodeId(code)));
-        c.rect(r, None, Some(Stroke::new(th.current, 3.0)));
-    }
-    let outline = view.rect(&root);
-    c.rect(outline, None, Some(Stroke::new(th.muted, 1.0)));
-
-    // Tree: only squares visited so far.
-    let area = layout::panel(c, lay.tree, "Region quadtree   (children NW, NE, SW, SE)");
-    let nodes = quad_nodes(tree.nodes.len(), |id| {
-        let n = tree.node(id);
-        (n.depth, n.path, n.children())
-    });
-    let looks: Vec<Look> = (0..tree.nodes.len())
-        .map(|i| {
-            let code = i as u32;
-            let b = cx.build;
-            let n = tree.node(NodeId(code));
-            let (fill, ring, marker) = if b.output.contains(&code) {
-                let f = if n.value() {
-                    th.tint(th.ink, 0.75)
-                } else {
-                    th.background
-                };
-                (f, Stroke::new(th.hit, 2.0), None)
-            } else if b.stack.contains(&code) {
-                (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None)
-            } else if b.mark(code) == Mark::Miss {
-                (
-                    th.panel,
-                    Stroke::new(th.ink, 1.4).dashed(Dash::Dashed),
-                    Some((Marker::Ring, th.ink)),
-                )
-            } else {
-                (th.background, Stroke::new(th.ink, 1.4), None)
-            };
-            Look {
-                visible: b.mark(code) != Mark::Untested || b.stack.contains(&code) || b.output.contains(&code),
-                fill,
-                ring,
-                marker,
-                current: step_item == Some(code),
-                hot: hot == Some(code),
-            }
-        })
-        .collect();
-    tree::draw(c, area, &nodes, Some(0), false, &looks);
-    let entries = layout::stack_entries(&cx.build.stack, |code| tree.node(NodeId(code)).name());
-    layout::stack(c, lay.stack, "Stack (top first)", "top", &entries);
-    let out: Vec<String> = cx
-        .build
-        .output
-        .iter()
-        .map(|&code| {
-            let n = tree.node(NodeId(code));
-            format!("{} {}", n.name(), if n.value() { "#" } else { "." })
-        })
-        .collect();
-    layout::output(
-        c,
-        lay.output,
-        "Leaves (# set, . clear)",
-        &out,
-        matches!(cx.step, Some(RegionStep::Leaf { .. })),
-    );
-    let line = cx.step.map(|s| match s {
-        RegionStep::Count { .. } => 1,
-        RegionStep::Leaf { .. } => 2,
-        RegionStep::Split { .. } => 3,
-        RegionStep::Push { .. } => 4,
-        RegionStep::Pop { .. } => 0,
-    });
-    layout::code(c, lay.code, "Pseudo-code: a region quadtree of pixels", IMAGE, line);
-}

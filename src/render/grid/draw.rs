@@ -1,17 +1,16 @@
-//! Frames of a grid lesson: the cells the ray visits, numbered in order, with
-//! the ray, the walls ahead of it, and the table of visits.
+//! The drawing of a grid frame: the cells the ray visits, numbered in order,
+//! with the ray, the walls ahead of it, and the table of visits.
 
-use super::canvas::{Canvas, Marker};
-use super::display::{Anchor, Font, Pt, Rect, Stroke};
-use super::frame::StepCtx;
-use super::layout::{self, fmt_num, Entry, Layout};
-use super::text;
+use super::super::canvas::{Canvas, Marker};
+use super::super::display::{Anchor, Font, Pt, Rect, Stroke};
+use super::super::layout::{self, fmt_num, Entry, Layout};
+use super::super::source::StepCtx;
+use super::super::text;
 use crate::geom::{DVec2, Ray};
 use crate::grid::{Exit, GridStep, Stepped, UniformGrid};
-use crate::lesson::Lesson;
-use crate::run::Outcome;
+use crate::run::GridRun;
 
-const WALK: &[&str] = &[
+pub(super) const WALK: &[&str] = &[
     "Walk(ray)   // Amanatides & Woo",
     "  find the first cell the ray enters",
     "  tMaxX, tMaxY = t at the next x wall, y wall",
@@ -22,16 +21,9 @@ const WALK: &[&str] = &[
     "    if they are equal: step through the corner",
 ];
 
-fn parts(o: &Outcome) -> (&UniformGrid, &Ray) {
-    match o {
-        Outcome::Grid { grid, ray, .. } => (grid, ray),
-        _ => unreachable!("a grid outcome"),
-    }
-}
-
-pub fn caption(l: &Lesson, _o: &Outcome, cx: &StepCtx<GridStep>) -> String {
+pub fn caption(cx: &StepCtx<GridRun>) -> String {
     let Some(step) = cx.step else {
-        return l.intro.clone();
+        return String::new();
     };
     let k = cx.query.output.len();
     match *step {
@@ -83,9 +75,9 @@ fn next_walls(g: &UniformGrid, ray: &Ray, i: u32, j: u32) -> (Option<f64>, Optio
     )
 }
 
-pub fn draw(c: &mut Canvas, lay: &Layout, o: &Outcome, cx: &StepCtx<GridStep>, hot: Option<u32>) {
+pub fn draw(c: &mut Canvas, lay: &Layout, run: &GridRun, cx: &StepCtx<GridRun>, hot: Option<u32>) {
     let th = c.theme.clone();
-    let (g, ray) = parts(o);
+    let (g, ray) = (&run.grid, &run.ray);
     let inner = layout::panel(c, lay.scene, "Scene");
     let mut world = g.bounds.grown(ray.origin);
     if ray.max_t.is_finite() {
@@ -94,20 +86,13 @@ pub fn draw(c: &mut Canvas, lay: &Layout, o: &Outcome, cx: &StepCtx<GridStep>, h
     let view = c.scene_view(world, inner, 0.04);
     c.list.scene = Some(view.map());
     let sp = |p: DVec2| view.to_screen(p);
-    let visits: Vec<([u32; 2], f64, f64)> = cx
-        .query_steps
-        .iter()
-        .filter_map(|s| match *s {
-            GridStep::Visit { cell, t0, t1, .. } => Some((cell, t0, t1)),
-            _ => None,
-        })
-        .collect();
+    let visits = cx.query_facts.visits();
     let cur = match cx.step {
         Some(GridStep::Visit { cell, .. }) => Some(*cell),
         _ => None,
     };
     // Visited cells, shaded.
-    for &(cell, _, _) in &visits {
+    for &(cell, ..) in visits {
         let r = view.rect(&g.cell_box(cell[0], cell[1]));
         c.rect(r, Some(th.tint(th.front, 0.35)), None);
     }
@@ -144,14 +129,14 @@ pub fn draw(c: &mut Canvas, lay: &Layout, o: &Outcome, cx: &StepCtx<GridStep>, h
     let b = sp(ray.at(far));
     c.arrow(a, b, Stroke::new(th.ray, 2.0), 9.0);
     c.circle(a, 4.0, Some(th.ray), None);
-    if let Some(&(_, t0, t1)) = visits.last() {
+    if let Some(&(_, t0, t1, _)) = visits.last() {
         c.line(sp(ray.at(t0)), sp(ray.at(t1)), Stroke::new(th.ray, 5.0));
         c.marker(Marker::Dot, sp(ray.at(t1)), 3.5, th.done);
     }
     c.reserve(Rect::from_min_max(a - Pt::splat(5.0), a + Pt::splat(5.0)));
     c.label(&Canvas::spots_around(a, 9.0), "ray", 13.0, th.ray, &inner);
     // Visit numbers, in the cells.
-    for (k, &(cell, _, _)) in visits.iter().enumerate() {
+    for (k, &(cell, ..)) in visits.iter().enumerate() {
         let r = view.rect(&g.cell_box(cell[0], cell[1]));
         let s = format!("{}", k + 1);
         let size = (r.height() * 0.45).min(14.0);
@@ -181,22 +166,14 @@ pub fn draw(c: &mut Canvas, lay: &Layout, o: &Outcome, cx: &StepCtx<GridStep>, h
             th.muted,
         );
     }
-    let mut vias = cx.query_steps.iter().filter_map(|s| match *s {
-        GridStep::Visit { how, .. } => Some(how),
-        _ => None,
-    });
     let skip = visits.len().saturating_sub(rows);
-    for _ in 0..skip {
-        vias.next();
-    }
-    for (r, (k, &(cell, t0, t1))) in visits.iter().enumerate().skip(skip).enumerate() {
+    for (r, (k, &(cell, t0, t1, how))) in visits.iter().enumerate().skip(skip).enumerate() {
         let y = area.min.y + row * (r as f32 + 1.0);
-        let how = match vias.next() {
-            Some(Stepped::Start) => "start",
-            Some(Stepped::X) => "x",
-            Some(Stepped::Y) => "y",
-            Some(Stepped::Corner) => "corner",
-            None => "",
+        let how = match how {
+            Stepped::Start => "start",
+            Stepped::X => "x",
+            Stepped::Y => "y",
+            Stepped::Corner => "corner",
         };
         let cells = [
             format!("{}", k + 1),
@@ -239,8 +216,15 @@ pub fn draw(c: &mut Canvas, lay: &Layout, o: &Outcome, cx: &StepCtx<GridStep>, h
             .collect();
     }
     layout::stack(c, lay.stack, "Next walls", "next", &entries);
-    let out: Vec<String> = visits.iter().map(|(c, _, _)| format!("({}, {})", c[0], c[1])).collect();
-    layout::output(c, lay.output, "Cells visited", &out, cur.is_some());
+    layout::output_lazy(
+        c,
+        lay.output,
+        "Cells visited",
+        visits.len(),
+        &|k| format!("({}, {})", visits[k].0[0], visits[k].0[1]),
+        &|_| None,
+        cur.is_some(),
+    );
     let line = match cx.step {
         None => None,
         Some(GridStep::Visit { how, .. }) => Some(match how {

@@ -1,0 +1,150 @@
+//! The caption of each AABB step, in the lecture's words.
+
+use super::super::layout::fmt_num;
+use super::super::source::{Phase, StepCtx};
+use super::*;
+use crate::aabb::{AabbStep, Axis, BoxFrame, NodeId};
+use crate::lesson::Search;
+use crate::run::AabbRun;
+
+pub fn caption(run: &AabbRun, cx: &StepCtx<AabbRun>) -> String {
+    let tree = &run.tree;
+    let n = |id: NodeId| tree.name(id).to_string();
+    let brute = run.scene.search == Search::BruteForce;
+    let Some(step) = cx.step else {
+        return String::new();
+    };
+    let mut s = match *step {
+        AabbStep::Split {
+            node,
+            axis,
+            at,
+            left,
+            right,
+        } => format!(
+            "Split {}: QuickSelect the median on {} and split at {} = {}: {} shapes below, {} from it.",
+            n(node),
+            axis_name(axis),
+            axis_name(axis),
+            fmt_num(at),
+            left,
+            right
+        ),
+        AabbStep::Fit {
+            node,
+            refit_area,
+            transformed_area,
+        } => {
+            let slop = transformed_area - refit_area;
+            format!(
+                "Fit {}'s xfBB: re-fitting the points gives area {}, transforming the box gives {} ({} of slop). This tree uses {}.",
+                n(node),
+                fmt_num(refit_area),
+                fmt_num(transformed_area),
+                fmt_num(slop.max(0.0)),
+                method_words(tree.method())
+            )
+        }
+        AabbStep::Push { node } => match tree.node(node).parent {
+            Some(p) => format!(
+                "Push {}, a child of {}: RayHitSubTree(ixfRay, {}) comes later.",
+                n(node),
+                n(p),
+                n(node)
+            ),
+            None => format!("Push the root {}: RayHitSubTree(ray, {}).", n(node), n(node)),
+        },
+        AabbStep::Pop { node } => match tree.node(node).parent {
+            Some(p) => format!(
+                "Pop {}: RayHitSubTree(ixfRay, {}), with the ray in {}'s frame.",
+                n(node),
+                n(node),
+                n(p)
+            ),
+            None => format!("Pop {}: RayHitSubTree(ray, {}).", n(node), n(node)),
+        },
+        AabbStep::TestBox {
+            node,
+            frame,
+            hit,
+            culled,
+            t0,
+            t1,
+        } => {
+            let (what, ray) = match frame {
+                BoxFrame::XfBb => ("xfBB", "ray"),
+                BoxFrame::Bb => ("BB", "ixfRay"),
+            };
+            if hit {
+                format!(
+                    "RayHitsBB({ray}, {}.{what}): hit. The ray is inside for t from {} to {}.",
+                    n(node),
+                    fmt_num(t0),
+                    fmt_num(t1)
+                )
+            } else if culled {
+                format!(
+                    "RayHitsBB({ray}, {}.{what}): the box lies beyond the closest hit so far, so {} is skipped.",
+                    n(node),
+                    n(node)
+                )
+            } else {
+                format!(
+                    "RayHitsBB({ray}, {}.{what}): miss, so nothing inside {} can be hit. Skip it.",
+                    n(node),
+                    n(node)
+                )
+            }
+        }
+        AabbStep::Transform { node } => format!(
+            "ixfRay = Inverse({}.xf) * ray: the ray enters {}'s own frame.",
+            n(node),
+            n(node)
+        ),
+        AabbStep::TestShape { node, t } => {
+            let call = if brute {
+                format!("{}.intersect(ray)", n(node))
+            } else {
+                format!("RayHitGeometry(ixfRay, {}.geom)", n(node))
+            };
+            match t {
+                Some(t) => format!("{call}: hit at t = {}.", fmt_num(t)),
+                None => format!("{call}: miss."),
+            }
+        }
+        AabbStep::Closest { node, t } => {
+            if brute {
+                format!("t_hit = min(t_hit, {}): {} is the closest so far.", fmt_num(t), n(node))
+            } else {
+                format!(
+                    "ray.collisionInfo.update: {} is the closest hit so far, at t = {}.",
+                    n(node),
+                    fmt_num(t)
+                )
+            }
+        }
+    };
+    if cx.is_last() && cx.phase == Phase::Query {
+        let (boxes, shapes) = cx.query_facts.counts();
+        let closest = cx.query.output.last().map(|&c| n(NodeId(c)));
+        s.push_str(&match closest {
+            Some(c) => format!(" Done: {c} is hit first; {boxes} box tests and {shapes} shape tests."),
+            None => format!(" Done: the ray hits nothing; {boxes} box tests and {shapes} shape tests."),
+        });
+        if !brute {
+            s.push_str(&format!(
+                " The loop over every object would make {}.",
+                tree.shapes.len()
+            ));
+        }
+    }
+    s
+}
+
+fn axis_name(a: Axis) -> &'static str {
+    match a {
+        Axis::X => "x",
+        Axis::Y => "y",
+    }
+}
+

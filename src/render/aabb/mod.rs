@@ -1,0 +1,142 @@
+//! Frames of an AABB lesson: the shapes, every node's box by depth (xfBB
+//! against BB, and the slop of method 2), the ray and the ray in the current
+//! node's own frame, the tested boxes marked hit or miss, the closest hit so
+//! far, and this tree's tests counted against brute force.
+
+mod caption;
+mod panels;
+mod scene;
+
+use super::canvas::Canvas;
+use super::layout::Layout;
+use super::source::{Drawn, FrameSource, Phased, StepCtx};
+use crate::aabb::{AabbStep, BoxMethod, NodeId};
+use crate::run::{AabbRun, Ran, TraceWriter};
+use crate::trace::Facts;
+use std::sync::Arc;
+
+/// What AABB frames need beyond the stack and the output: the tests counted
+/// so far, every closest hit so far, and every box fitted so far with its
+/// slop.
+#[derive(Default)]
+pub struct AabbFacts {
+    box_tests: usize,
+    shape_tests: usize,
+    closest: Vec<(NodeId, f64)>,
+    fits: Vec<(NodeId, f64)>,
+}
+
+pub enum AabbUndo {
+    Nothing,
+    BoxTest,
+    ShapeTest,
+    Closest,
+    Fit,
+}
+
+impl AabbFacts {
+    /// Box tests and shape tests so far.
+    pub fn counts(&self) -> (usize, usize) {
+        (self.box_tests, self.shape_tests)
+    }
+
+    /// Each closest hit so far, with its t, oldest first.
+    pub fn closest(&self) -> &[(NodeId, f64)] {
+        &self.closest
+    }
+
+    /// Each node fitted so far, with method (2)'s slop over method (1).
+    pub fn fits(&self) -> &[(NodeId, f64)] {
+        &self.fits
+    }
+}
+
+impl Facts<AabbStep> for AabbFacts {
+    type Undo = AabbUndo;
+
+    fn apply(&mut self, _: usize, step: &AabbStep) -> AabbUndo {
+        match *step {
+            AabbStep::TestBox { .. } => {
+                self.box_tests += 1;
+                AabbUndo::BoxTest
+            }
+            AabbStep::TestShape { .. } => {
+                self.shape_tests += 1;
+                AabbUndo::ShapeTest
+            }
+            AabbStep::Closest { node, t } => {
+                self.closest.push((node, t));
+                AabbUndo::Closest
+            }
+            AabbStep::Fit {
+                node,
+                refit_area,
+                transformed_area,
+            } => {
+                self.fits.push((node, (transformed_area - refit_area).max(0.0)));
+                AabbUndo::Fit
+            }
+            _ => AabbUndo::Nothing,
+        }
+    }
+
+    fn undo(&mut self, u: AabbUndo) {
+        match u {
+            AabbUndo::Nothing => {}
+            AabbUndo::BoxTest => self.box_tests -= 1,
+            AabbUndo::ShapeTest => self.shape_tests -= 1,
+            AabbUndo::Closest => {
+                self.closest.pop();
+            }
+            AabbUndo::Fit => {
+                self.fits.pop();
+            }
+        }
+    }
+}
+
+fn method_words(m: BoxMethod) -> &'static str {
+    match m {
+        BoxMethod::Refit => "method (1), re-fit the transformed points",
+        BoxMethod::TransformBox => "method (2), transform the box",
+    }
+}
+
+impl Drawn for AabbRun {
+    type Step = AabbStep;
+    type Facts = AabbFacts;
+
+    fn build(&self) -> &[AabbStep] {
+        self.shown_build()
+    }
+
+    fn query(&self) -> &[AabbStep] {
+        &self.query
+    }
+
+    fn caption(&self, cx: &StepCtx<'_, Self>) -> String {
+        caption::caption(self, cx)
+    }
+
+    fn draw(&self, c: &mut Canvas, lay: &Layout, cx: &StepCtx<'_, Self>, hot: Option<u32>) {
+        scene::draw(c, lay, self, cx, hot)
+    }
+}
+
+impl Ran for AabbRun {
+    fn write_trace(&self, w: &mut TraceWriter<'_>) -> std::io::Result<()> {
+        self.write_fields(w)
+    }
+
+    fn frames(self: Arc<Self>) -> Box<dyn FrameSource> {
+        Box::new(Phased::new(self))
+    }
+
+    fn step_count(&self) -> usize {
+        self.build.len() + self.query.len()
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}

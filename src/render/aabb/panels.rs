@@ -1,0 +1,197 @@
+//! The tree, the stack, the lists and the pseudo-code of an AABB frame.
+
+use super::super::canvas::{Canvas, Marker};
+use super::super::display::{Dash, Stroke};
+use super::super::layout::{self, fmt_num, Entry, Layout};
+use super::super::source::{Phase, StepCtx};
+use super::super::tree::{self, EdgeKind, Look, TreeNode};
+use crate::aabb::{AabbStep, AabbTree, BoxFrame, BoxMethod, NodeId};
+use crate::lesson::Search;
+use crate::run::AabbRun;
+use crate::trace::Mark;
+
+pub(super) const RAY_HIT_SUBTREE: &[&str] = &[
+    "RayHitSubTree(&ray, node)",
+    "  If RayHitsBB(ray, node.xfBB)",
+    "    ixfRay = Inverse(node.xf) * ray",
+    "    If RayHitsBB(ixfRay, node.BB)",
+    "      If node is group",
+    "        Foreach child in node.children",
+    "          RayHitSubTree(ixfRay, child)",
+    "      else // node not group",
+    "        RayHitGeometry(ixfRay, node.geom)",
+    "        ray.collisionInfo.update(ixfRay)",
+];
+
+pub(super) const RAY_TRACER_LOOP: &[&str] = &[
+    "Trace(ray)",
+    "  t_hit = infinity",
+    "  For object in scene",
+    "    t_hit = min(object.intersect(ray), t_hit)",
+    "  shade at t_hit",
+];
+
+pub(super) const BUILD: &[&str] = &[
+    "Build(shapes, axis)",
+    "  if one shape: a leaf; fit its box",
+    "  Sort (or QuickSelect) on axis",
+    "    and split at the median",
+    "  left  = Build(lower half, the other axis)",
+    "  right = Build(upper half, the other axis)",
+    "  fit the box around the children",
+    "    (1) min/max of the transformed points",
+    "    (2) transform the box: adds slop",
+];
+
+pub(super) fn draw_tree(
+    c: &mut Canvas,
+    lay: &Layout,
+    tree: &AabbTree,
+    cx: &StepCtx<AabbRun>,
+    fitted: &dyn Fn(NodeId) -> bool,
+    step_node: Option<NodeId>,
+    hot: Option<u32>,
+    brute: bool,
+) {
+    let th = c.theme.clone();
+    let title = if brute {
+        "AABB tree (not used by the ray tracer loop)"
+    } else {
+        "AABB tree   (a transform at every node)"
+    };
+    let area = layout::panel(c, lay.tree, title);
+    let nodes: Vec<TreeNode> = (0..tree.nodes.len())
+        .map(|i| TreeNode {
+            label: tree.name(NodeId(i as u32)).to_string(),
+            children: tree.children(NodeId(i as u32)).iter().map(|k| k.0 as usize).collect(),
+            edge: EdgeKind::Plain,
+            code: i as u32,
+        })
+        .collect();
+    let closest = cx.query.output.last().copied();
+    let looks: Vec<Look> = (0..tree.nodes.len())
+        .map(|i| {
+            let code = i as u32;
+            let q = cx.query;
+            let (fill, ring, marker) = if closest == Some(code) {
+                (
+                    th.tint(th.hit, 0.6),
+                    Stroke::new(th.done, 2.0),
+                    Some((Marker::Diamond, th.done)),
+                )
+            } else {
+                match q.mark(code) {
+                    Mark::Hit => (
+                        th.tint(th.hit, 0.3),
+                        Stroke::new(th.hit, 2.2),
+                        Some((Marker::Dot, th.hit)),
+                    ),
+                    Mark::Miss => (
+                        th.background,
+                        Stroke::new(th.miss, 2.0).dashed(Dash::Dashed),
+                        Some((Marker::Cross, th.miss)),
+                    ),
+                    _ if q.stack.contains(&code) => (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None),
+                    _ => (th.background, Stroke::new(th.ink, 1.4), None),
+                }
+            };
+            Look {
+                visible: fitted(NodeId(code)) || cx.phase == Phase::Intro,
+                fill,
+                ring,
+                marker,
+                current: step_node == Some(NodeId(code)),
+                hot: hot == Some(code),
+            }
+        })
+        .collect();
+    tree::draw(c, area, &nodes, tree.root.map(|r| r.0 as usize), false, &looks);
+}
+
+pub(super) fn draw_lists(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, brute: bool) {
+    let tree = &run.tree;
+    let n = |id: u32| tree.name(NodeId(id)).to_string();
+    let query_side = cx.query_side();
+    if query_side {
+        let title = if brute { "Stack (not used)" } else { "Stack (top first)" };
+        layout::stack_of(c, lay.stack, title, "top", &cx.query.stack, n);
+        let closest = cx.query_facts.closest();
+        layout::output_lazy(
+            c,
+            lay.output,
+            "Closest hit so far",
+            closest.len(),
+            &|k| format!("{}  t={}", n(closest[k].0 .0), fmt_num(closest[k].1)),
+            &|_| None,
+            matches!(cx.step, Some(AabbStep::Closest { .. })),
+        );
+    } else {
+        let fits = cx.build_facts.fits();
+        let entries = fits.iter().rev().map(|&(node, slop)| Entry {
+            name: n(node.0),
+            key: Some(slop),
+            code: Some(node.0),
+        });
+        layout::stack_lazy(c, lay.stack, "Slop of method (2)", "new", fits.len(), entries);
+        let out = &cx.build.output;
+        layout::output_lazy(
+            c,
+            lay.output,
+            "Nodes fitted",
+            out.len(),
+            &|k| n(out[k]),
+            &|_| None,
+            matches!(cx.step, Some(AabbStep::Fit { .. })),
+        );
+    }
+    let (code, title, line) = if !query_side {
+        let line = cx.step.map(|s| match s {
+            AabbStep::Split { .. } => 2,
+            AabbStep::Fit { node, .. } if tree.node(*node).shape.is_some() => 1,
+            _ => {
+                if tree.method() == BoxMethod::Refit {
+                    7
+                } else {
+                    8
+                }
+            }
+        });
+        (BUILD, "Pseudo-code: building the tree", line)
+    } else if brute {
+        let line = cx.step.map(|s| match s {
+            AabbStep::TestShape { .. } | AabbStep::Closest { .. } => 3,
+            _ => 2,
+        });
+        let line = if cx.is_last() { Some(4) } else { line.or(Some(1)) };
+        (RAY_TRACER_LOOP, "Pseudo-code: your ray tracer", line)
+    } else {
+        let line = cx.step.map(|s| match s {
+            AabbStep::Push { .. } => 6,
+            AabbStep::Pop { .. } => 0,
+            AabbStep::TestBox {
+                frame: BoxFrame::XfBb, ..
+            } => 1,
+            AabbStep::Transform { .. } => 2,
+            AabbStep::TestBox {
+                frame: BoxFrame::Bb, ..
+            } => 3,
+            AabbStep::TestShape { .. } => 8,
+            AabbStep::Closest { .. } => 9,
+            _ => 0,
+        });
+        (RAY_HIT_SUBTREE, "Pseudo-code: ray test against the bound tree", line)
+    };
+    let near_first = code == RAY_HIT_SUBTREE && run.scene.search == Search::TreeNearFirst;
+    let lines: Vec<&str> = code
+        .iter()
+        .map(|&s| {
+            if near_first && s.contains("Foreach child") {
+                "        Foreach child, the box the ray enters first first"
+            } else {
+                s
+            }
+        })
+        .collect();
+    layout::code(c, lay.code, title, &lines, line);
+}
+

@@ -1,0 +1,325 @@
+//! The scene panel of an AABB frame: the shapes, every node's box by depth,
+//! the ray, and the current node's own frame.
+
+use super::super::canvas::{Canvas, Marker, View};
+use super::super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
+use super::super::layout::{self, fmt_num, Layout};
+use super::super::source::{Phase, StepCtx};
+use crate::aabb::{AabbStep, AabbTree, BoxMethod, NodeId};
+use crate::geom::{Aabb, DAffine2, DVec2, Ray};
+use crate::lesson::Search;
+use crate::run::AabbRun;
+use crate::trace::Mark;
+use super::panels::{draw_lists, draw_tree};
+
+pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, hot: Option<u32>) {
+    let th = c.theme.clone();
+    let (tree, ray) = (&run.tree, &run.ray);
+    let brute = run.scene.search == Search::BruteForce;
+    let inner = layout::panel(c, lay.scene, "Scene (world frame)");
+    let counter_r = Rect::from_min_max(inner.min, Pt::new(inner.max.x, inner.min.y + 18.0));
+    // A side column: the legend, and the current node's own frame.
+    let side_w = if brute { 0.0 } else { 176.0 };
+    let view_r = Rect::from_min_max(
+        Pt::new(inner.min.x, inner.min.y + 22.0),
+        Pt::new(inner.max.x - side_w - if brute { 0.0 } else { 10.0 }, inner.max.y),
+    );
+    let side_r = Rect::from_min_max(Pt::new(view_r.max.x + 10.0, view_r.min.y), inner.max);
+
+    // World geometry.
+    let shapes_world: Vec<(NodeId, Vec<DVec2>)> = tree
+        .shapes
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let m = tree.to_world(s.node);
+            let poly = tree.polygon(crate::aabb::ShapeId(i as u32));
+            (s.node, poly.iter().map(|&p| m.transform_point2(p)).collect())
+        })
+        .collect();
+    let mut world = Aabb::from_points(shapes_world.iter().flat_map(|(_, p)| p.iter().copied()));
+    for (i, _) in tree.nodes.iter().enumerate() {
+        let id = NodeId(i as u32);
+        let b = tree.boxes(id).xf_bb;
+        if !b.is_empty() {
+            world = world.union(&Aabb::from_points(quad(&tree.parent_to_world(id), &b)));
+        }
+    }
+    world = world.grown(ray.origin);
+    let view = c.scene_view(world, view_r, 0.05);
+    c.list.scene = Some(view.map());
+    let sp = |p: DVec2| view.to_screen(p);
+
+    let fitted_at = cx.build.output_places();
+    let fitted = |id: NodeId| cx.built || fitted_at.contains_key(&id.0);
+    // Every AABB step's replay item is its node.
+    let step_node = cx.step.and_then(crate::trace::TraceStep::item).map(NodeId);
+
+    // The current node's xfBB, shaded: between it and BB lies the slop.
+    if let Some(id) = step_node.filter(|&id| fitted(id) && !brute) {
+        let b = tree.boxes(id);
+        if !b.xf_bb.is_empty() {
+            let q: Vec<Pt> = quad(&tree.parent_to_world(id), &b.xf_bb)
+                .iter()
+                .map(|&p| sp(p))
+                .collect();
+            c.polygon(q, th.tint(th.current, 0.16), None);
+            let inner_q: Vec<Pt> = quad(&tree.to_world(id), &b.bb).iter().map(|&p| sp(p)).collect();
+            c.polyline(inner_q, true, Stroke::new(th.current, 1.6).dashed(Dash::Dashed));
+        }
+    }
+    // Shapes.
+    let closest = cx.query.output.last().map(|&n| NodeId(n));
+    for (node, poly) in &shapes_world {
+        let pts: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
+        let is_cur = step_node == Some(*node) || hot == Some(node.0);
+        let fill = if closest == Some(*node) {
+            th.tint(th.hit, 0.6)
+        } else {
+            th.tint(th.ink, 0.18)
+        };
+        let st = if is_cur {
+            Stroke::new(th.current, 2.6)
+        } else {
+            Stroke::new(th.ink, 1.4)
+        };
+        let bb = pts.iter().fold((pts[0], pts[0]), |(a, b), &p| (a.min(p), b.max(p)));
+        c.list.targets.push((Rect::from_min_max(bb.0, bb.1), node.0));
+        c.polygon(pts, fill, Some(st));
+    }
+    // Boxes by depth: thinner and lighter deeper down; tested ones by outcome.
+    if !brute {
+        for (i, n) in tree.nodes.iter().enumerate() {
+            let id = NodeId(i as u32);
+            if !fitted(id) {
+                continue;
+            }
+            let b = tree.boxes(id).xf_bb;
+            if b.is_empty() {
+                continue;
+            }
+            let q: Vec<Pt> = quad(&tree.parent_to_world(id), &b).iter().map(|&p| sp(p)).collect();
+            let depth_col = th.cycle[n.depth as usize % th.cycle.len()];
+            let w = (2.2 - 0.35 * n.depth as f32).max(0.9);
+            let st = match cx.query.mark(id.0) {
+                Mark::Hit => Stroke::new(th.hit, w + 0.8),
+                Mark::Miss => Stroke::new(th.miss, w + 0.8).dashed(Dash::Dashed),
+                _ => Stroke::new(depth_col, w).dashed(Dash::Dotted),
+            };
+            c.polyline(q, true, st);
+        }
+    }
+    // The ray: where it is inside the tested box, and the closest hit.
+    let far_t = if ray.max_t.is_finite() {
+        ray.max_t
+    } else {
+        let d = view.world.size().length() * 2.0 / ray.dir.length().max(1e-12);
+        d + (view.world.center() - ray.origin).length() / ray.dir.length().max(1e-12)
+    };
+    let r0 = sp(ray.origin);
+    let r1 = sp(ray.at(far_t));
+    c.arrow(r0, clamp_to(r0, r1, &view_r), Stroke::new(th.ray, 2.0), 9.0);
+    c.circle(r0, 4.0, Some(th.ray), None);
+    c.reserve(Rect::from_min_max(r0 - Pt::splat(5.0), r0 + Pt::splat(5.0)));
+    if let Some(AabbStep::TestBox { hit: true, t0, t1, .. }) = cx.step.copied() {
+        let a = sp(ray.at(t0.max(0.0)));
+        let b = sp(ray.at(t1.min(far_t)));
+        c.line(a, clamp_to(a, b, &view_r), Stroke::new(th.hit, 5.0));
+    }
+    let closest_t = cx.query_facts.closest().last().map(|c| c.1);
+    if let Some(t) = closest_t {
+        let p = sp(ray.at(t));
+        c.marker(Marker::Diamond, p, 5.5, th.done);
+        c.reserve(Rect::from_min_max(p - Pt::splat(7.0), p + Pt::splat(7.0)));
+        c.label(
+            &Canvas::spots_around(p, 10.0),
+            &format!("closest, t = {}", fmt_num(t)),
+            12.0,
+            th.text,
+            &view_r,
+        );
+    }
+    c.label(&Canvas::spots_around(r0, 8.0), "ray", 13.0, th.ray, &view_r);
+    // Shape labels.
+    let mut order: Vec<&(NodeId, Vec<DVec2>)> = shapes_world.iter().collect();
+    order.sort_by_key(|(n, _)| (step_node != Some(*n), n.0));
+    for (node, poly) in order {
+        let cen = poly.iter().fold(DVec2::ZERO, |a, &p| a + p) / poly.len() as f64;
+        let p = sp(cen);
+        let mut spots = vec![(p, Anchor::Center)];
+        spots.extend(Canvas::spots_around(p, 10.0));
+        let col = if step_node == Some(*node) { th.current } else { th.text };
+        c.label(&spots, tree.name(*node), 13.0, col, &view_r);
+    }
+
+    // Counters against brute force.
+    let (boxes, shapes) = cx.query_facts.counts();
+    let counter = if brute {
+        format!("the ray tracer loop: {shapes} of {} objects tested", tree.shapes.len())
+    } else {
+        format!(
+            "box tests {boxes} · shape tests {shapes} · brute force: {} shape tests · {}",
+            tree.shapes.len(),
+            match tree.method() {
+                BoxMethod::Refit => "method (1)",
+                BoxMethod::TransformBox => "method (2)",
+            }
+        )
+    };
+    let counter = super::super::text::ellipsize(Font::Sans, 13.0, &counter, counter_r.width());
+    c.text(counter_r.min, &counter, 13.0, Anchor::TopLeft, Font::Sans, th.text);
+
+    // The ray in the current node's own frame.
+    if !brute {
+        legend(c, &side_r);
+        if let Some(id) = step_node.filter(|&id| !tree.is_identity(id) && cx.phase == Phase::Query) {
+            draw_local(c, &side_r, tree, ray, id);
+        }
+    }
+
+    draw_tree(c, lay, tree, cx, &fitted, step_node, hot, brute);
+    draw_lists(c, lay, run, cx, brute);
+}
+
+/// Cuts a screen segment at the rectangle's edge (from a point inside it).
+fn clamp_to(a: Pt, b: Pt, r: &Rect) -> Pt {
+    let mut t: f32 = 1.0;
+    let d = b - a;
+    for (dv, lo, hi, av) in [(d.x, r.min.x, r.max.x, a.x), (d.y, r.min.y, r.max.y, a.y)] {
+        if dv > 0.0 {
+            t = t.min((hi - av) / dv);
+        } else if dv < 0.0 {
+            t = t.min((lo - av) / dv);
+        }
+    }
+    a + d * t.clamp(0.0, 1.0)
+}
+
+/// What the box styles mean.
+fn legend(c: &mut Canvas, r: &Rect) {
+    let th = c.theme.clone();
+    let rows: [(Stroke, Option<Marker>, &str); 5] = [
+        (Stroke::new(th.hit, 2.4), Some(Marker::Dot), "the ray hits the box"),
+        (
+            Stroke::new(th.miss, 2.4).dashed(Dash::Dashed),
+            Some(Marker::Cross),
+            "misses: skip inside",
+        ),
+        (Stroke::new(th.ink, 1.4).dashed(Dash::Dotted), None, "not tested yet"),
+        (
+            Stroke::new(th.current, 1.6).dashed(Dash::Dashed),
+            None,
+            "BB, in its own frame",
+        ),
+        (Stroke::new(th.done, 1.0), Some(Marker::Diamond), "closest hit so far"),
+    ];
+    for (i, (st, m, s)) in rows.iter().enumerate() {
+        let y = r.min.y + 8.0 + i as f32 * 22.0;
+        let a = Pt::new(r.min.x, y);
+        c.line(a, a + Pt::new(26.0, 0.0), *st);
+        if let Some(m) = m {
+            c.marker(*m, a + Pt::new(13.0, 0.0), 3.5, st.color);
+        }
+        c.text(a + Pt::new(34.0, 0.0), s, 12.0, Anchor::CenterLeft, Font::Sans, th.text);
+    }
+    let y = r.min.y + 8.0 + 5.0 * 22.0;
+    let sw = Rect::new(r.min.x, y - 7.0, 26.0, 14.0);
+    c.rect(sw, Some(th.tint(th.current, 0.16)), None);
+    c.text(
+        Pt::new(r.min.x + 34.0, y),
+        "xfBB of the step's node",
+        12.0,
+        Anchor::CenterLeft,
+        Font::Sans,
+        th.text,
+    );
+}
+
+/// An inset: the node's frame, its BB, what it holds, and ixfRay.
+fn draw_local(c: &mut Canvas, side: &Rect, tree: &AabbTree, ray: &Ray, id: NodeId) {
+    let th = c.theme.clone();
+    let w = side.width();
+    let h = (w * 0.9).min(side.height() - 150.0).max(60.0);
+    let r = Rect::new(side.min.x, side.max.y - h, w, h);
+    c.rect(r, Some(th.panel), Some(Stroke::new(th.current, 1.4)));
+    let title = format!("ixfRay in {}'s frame", tree.name(id));
+    let title = super::super::text::ellipsize(Font::Sans, 11.0, &title, w - 8.0);
+    c.text(
+        r.min + Pt::new(5.0, 3.0),
+        &title,
+        11.0,
+        Anchor::TopLeft,
+        Font::Sans,
+        th.current,
+    );
+    let area = Rect::from_min_max(r.min + Pt::new(4.0, 18.0), r.max - Pt::splat(4.0));
+    let bb = tree.boxes(id).bb;
+    if bb.is_empty() {
+        return;
+    }
+    let v = View::fit(bb, area, 0.15);
+    c.rect(
+        v.rect(&bb),
+        None,
+        Some(Stroke::new(th.current, 1.6).dashed(Dash::Dashed)),
+    );
+    let node = tree.node(id);
+    match node.shape {
+        Some(s) => {
+            let pts: Vec<Pt> = tree.polygon(s).iter().map(|&p| v.to_screen(p)).collect();
+            c.polygon(pts, th.tint(th.ink, 0.18), Some(Stroke::new(th.ink, 1.2)));
+        }
+        None => {
+            for &k in tree.children(id) {
+                let b = tree.boxes(k).xf_bb;
+                if !b.is_empty() {
+                    c.rect(v.rect(&b), None, Some(Stroke::new(th.ink, 1.0).dashed(Dash::Dotted)));
+                }
+            }
+        }
+    }
+    let local = ray.transformed(&tree.to_world(id).inverse());
+    let far = (v.world.size().length() + (v.world.center() - local.origin).length()) / local.dir.length().max(1e-12);
+    let a = v.to_screen(local.origin);
+    let b = v.to_screen(local.at(far.min(local.max_t)));
+    let (a2, b2) = clip_seg(a, b, &area);
+    if let Some((a2, b2)) = a2.zip(b2) {
+        c.arrow(a2, b2, Stroke::new(th.ray, 1.8), 7.0);
+    }
+}
+
+/// Liang–Barsky clipping of a screen segment to a rectangle.
+fn clip_seg(a: Pt, b: Pt, r: &Rect) -> (Option<Pt>, Option<Pt>) {
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0f32, 1.0f32);
+    for (p, q) in [
+        (-d.x, a.x - r.min.x),
+        (d.x, r.max.x - a.x),
+        (-d.y, a.y - r.min.y),
+        (d.y, r.max.y - a.y),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return (None, None);
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    if t0 > t1 {
+        (None, None)
+    } else {
+        (Some(a + d * t0), Some(a + d * t1))
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn quad(m: &DAffine2, b: &Aabb) -> [DVec2; 4] {
+    b.corners().map(|p| m.transform_point2(p))
+}
+

@@ -1,0 +1,214 @@
+//! The geometry BSP frames draw: the convex region each node owns, its
+//! splitting line clipped to it, and the eye's screen strip.
+
+use super::super::display::{Anchor, Pt};
+use crate::bsp::{BspTree, FragId};
+use crate::geom::{orient, Aabb, DVec2, Segment};
+
+/// Clips a convex, counter-clockwise polygon to one side of the line a→b
+/// (`sign` = 1: the front, left side; -1: the back).
+pub fn clip(poly: &[DVec2], a: DVec2, b: DVec2, sign: f64) -> Vec<DVec2> {
+    let mut out = Vec::with_capacity(poly.len() + 1);
+    for i in 0..poly.len() {
+        let p = poly[i];
+        let q = poly[(i + 1) % poly.len()];
+        let fp = sign * orient(a, b, p);
+        let fq = sign * orient(a, b, q);
+        if fp >= 0.0 {
+            out.push(p);
+        }
+        if (fp >= 0.0) != (fq >= 0.0) {
+            let t = fp / (fp - fq);
+            out.push(p + (q - p) * t);
+        }
+    }
+    out
+}
+
+/// The part of the infinite line through `s` inside a convex CCW polygon.
+pub fn line_in(poly: &[DVec2], s: &Segment) -> Option<(DVec2, DVec2)> {
+    let (mut t0, mut t1) = (f64::NEG_INFINITY, f64::INFINITY);
+    for i in 0..poly.len() {
+        let p = poly[i];
+        let q = poly[(i + 1) % poly.len()];
+        let fa = orient(p, q, s.a);
+        let fb = orient(p, q, s.b);
+        let d = fb - fa;
+        if d.abs() < 1e-300 {
+            if fa < 0.0 {
+                return None;
+            }
+        } else if d > 0.0 {
+            t0 = t0.max(-fa / d);
+        } else {
+            t1 = t1.min(-fa / d);
+        }
+    }
+    (poly.len() >= 3 && t0 < t1).then(|| (s.a + (s.b - s.a) * t0, s.a + (s.b - s.a) * t1))
+}
+
+/// The region each node owns: the world box cut by its ancestors' lines.
+pub fn regions(tree: &BspTree, world: &Aabb) -> Vec<Vec<DVec2>> {
+    let mut out = vec![Vec::new(); tree.nodes.len()];
+    let Some(root) = tree.root else { return out };
+    let c = world.corners();
+    let mut stack = vec![(root, vec![c[0], c[1], c[2], c[3]])];
+    while let Some((id, poly)) = stack.pop() {
+        let line = tree.line(id);
+        let n = tree.node(id);
+        if let Some(f) = n.front {
+            stack.push((f, clip(&poly, line.a, line.b, 1.0)));
+        }
+        if let Some(b) = n.back {
+            stack.push((b, clip(&poly, line.a, line.b, -1.0)));
+        }
+        out[id.0 as usize] = poly;
+    }
+    out
+}
+
+/// Whether the direction `u` from `eye` passes through segment `s`.
+pub(super) fn covers(s: &Segment, eye: DVec2, u: DVec2) -> bool {
+    let (a, b) = (s.a - eye, s.b - eye);
+    let w = a.perp_dot(b);
+    if w == 0.0 {
+        return false;
+    }
+    a.perp_dot(u) * w >= 0.0 && u.perp_dot(b) * w >= 0.0
+}
+
+/// The directions, one per column of the screen strip, from left to right.
+/// The strip sweeps clockwise around the eye and leaves out the widest
+/// direction in which nothing is seen.
+pub fn strip_angles(segments: &[Segment], eye: DVec2, columns: usize) -> Vec<f64> {
+    const SAMPLES: usize = 720;
+    let step = std::f64::consts::TAU / SAMPLES as f64;
+    let seen: Vec<bool> = (0..SAMPLES)
+        .map(|k| {
+            let th = k as f64 * step;
+            let u = DVec2::new(th.cos(), th.sin());
+            segments.iter().any(|s| covers(s, eye, u))
+        })
+        .collect();
+    // The longest circular run of unseen samples.
+    let (mut best_len, mut best_end) = (0usize, 0usize);
+    let mut run = 0;
+    for k in 0..2 * SAMPLES {
+        if seen[k % SAMPLES] {
+            run = 0;
+        } else {
+            run += 1;
+            if run > best_len && run <= SAMPLES {
+                best_len = run;
+                best_end = k % SAMPLES;
+            }
+        }
+    }
+    let (start, span) = if best_len == 0 || best_len >= SAMPLES {
+        (0.0, std::f64::consts::TAU)
+    } else {
+        // Keep a little of the empty run on each side as a margin.
+        let margin = (best_len / 8).min(6);
+        let gap = best_len - 2 * margin;
+        // What is seen starts (counter-clockwise) just after the gap.
+        let seen_start = (best_end + 1) as f64 * step - margin as f64 * step;
+        (seen_start, std::f64::consts::TAU - gap as f64 * step)
+    };
+    // Left to right is clockwise: start at the far counter-clockwise end.
+    (0..columns)
+        .map(|i| start + span - (i as f64 + 0.5) / columns as f64 * span)
+        .collect()
+}
+
+/// What the strip's columns hold once `painted` is painted: the last
+/// fragment painted in each, the first, and how many were.
+pub struct StripColumns {
+    pub last: Vec<Option<FragId>>,
+    pub first: Vec<Option<FragId>>,
+    pub count: Vec<u32>,
+}
+
+/// Paints `painted`, in order, onto the columns at `angles` (as made by
+/// [`strip_angles`]). Each fragment tests only the columns near its angular
+/// extent; the test itself is exact.
+pub fn strip_columns(tree: &BspTree, eye: DVec2, painted: &[FragId], angles: &[f64]) -> StripColumns {
+    let n = angles.len();
+    let mut out = StripColumns {
+        last: vec![None; n],
+        first: vec![None; n],
+        count: vec![0; n],
+    };
+    if n == 0 {
+        return out;
+    }
+    use std::f64::consts::TAU;
+    // angles[i] = start + span - (i + 0.5) / n * span
+    let span = if n > 1 {
+        (angles[0] - angles[n - 1]) * n as f64 / (n as f64 - 1.0)
+    } else {
+        TAU
+    };
+    let start = angles[n - 1] - 0.5 / n as f64 * span;
+    let column = |p: DVec2| {
+        let d = p - eye;
+        let phi = (d.y.atan2(d.x) - start).rem_euclid(TAU);
+        ((span - phi) / span * n as f64 - 0.5, phi)
+    };
+    for &f in painted {
+        let seg = tree.frag(f).seg;
+        let ((ca, pa), (cb, pb)) = (column(seg.a), column(seg.b));
+        let (lo, hi) = (ca.min(cb).floor() as i64 - 1, ca.max(cb).ceil() as i64 + 1);
+        let mut visit = |c: usize| {
+            let th = angles[c];
+            if covers(&seg, eye, DVec2::new(th.cos(), th.sin())) {
+                out.last[c] = Some(f);
+                out.first[c].get_or_insert(f);
+                out.count[c] += 1;
+            }
+        };
+        if (pa - pb).abs() <= std::f64::consts::PI {
+            for c in lo.max(0)..=hi.min(n as i64 - 1) {
+                visit(c as usize);
+            }
+        } else {
+            // The short arc crosses the strip's start: the columns outside.
+            for c in (0..=lo.min(n as i64 - 1) + 2).chain((hi - 2).max(0)..n as i64) {
+                if c >= 0 && (c as usize) < n {
+                    visit(c as usize);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Which painted fragment each column of the strip shows. Back to front,
+/// later fragments paint over earlier ones; front to back, a column once
+/// covered keeps its first fragment.
+pub fn strip_owners(
+    tree: &BspTree,
+    eye: DVec2,
+    painted: &[FragId],
+    later_wins: bool,
+    angles: &[f64],
+) -> Vec<Option<FragId>> {
+    let c = strip_columns(tree, eye, painted, angles);
+    if later_wins {
+        c.last
+    } else {
+        c.first
+    }
+}
+
+pub(super) fn seg_spots(a: Pt, b: Pt, m: Pt) -> Vec<(Pt, Anchor)> {
+    let d = (b - a).normalize_or_zero();
+    let nrm = Pt::new(-d.y, d.x);
+    let off = 5.0 + 0.5 * (nrm.x.abs() * m.x + nrm.y.abs() * m.y);
+    let mut v = Vec::new();
+    for t in [0.5f32, 0.3, 0.7, 0.15, 0.85] {
+        let p = a + (b - a) * t;
+        v.push((p + nrm * off, Anchor::Center));
+        v.push((p - nrm * off, Anchor::Center));
+    }
+    v
+}

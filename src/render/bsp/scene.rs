@@ -1,0 +1,279 @@
+//! The scene panel of a BSP frame: regions, splitting lines, fragments, the
+//! eye, and the eye's screen strip.
+
+use super::super::canvas::{Canvas, Marker};
+use super::super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
+use super::super::layout::{self, Layout};
+use super::super::source::{Phase, StepCtx};
+use super::super::text;
+use super::*;
+use crate::bsp::{BspStep, BspTree, FragId, NodeId, Order};
+use crate::geom::{Aabb, DVec2, Segment};
+use crate::run::BspRun;
+use super::geometry::*;
+use super::panels::{draw_lists, draw_tree};
+
+pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, hot: Option<u32>) {
+    let th = c.theme.clone();
+    let (b, tree) = (&run.scene, &run.tree);
+    let eye = b.eye.0;
+
+    // Scene panel: the view on top, the eye's screen strip below.
+    let inner = layout::panel(c, lay.scene, "Scene");
+    let strip_h = 58.0;
+    let view_r = Rect::from_min_max(inner.min, Pt::new(inner.max.x, inner.max.y - strip_h - 8.0));
+    let strip_r = Rect::from_min_max(Pt::new(inner.min.x, inner.max.y - strip_h), inner.max);
+    let mut world = Aabb::from_points(tree.frags.iter().flat_map(|f| [f.seg.a, f.seg.b]));
+    world = world.grown(eye);
+    let view = c.scene_view(world, view_r, 0.06);
+    c.list.scene = Some(view.map());
+    let regions = regions(tree, &view.world);
+
+    // Which nodes exist, and which fragments, in this frame.
+    let built = cx.built;
+    let made = cx.build.output_places();
+    let node_made = |id: NodeId| built || made.contains_key(&tree.splitter(id).0);
+    // The fragments of this frame: the segments as given, with each one cut
+    // so far replaced by its two pieces where it stood.
+    let live: Vec<FragId> = if built {
+        tree.final_fragments().collect()
+    } else {
+        let facts = cx.build_facts;
+        let mut live = Vec::new();
+        let mut todo = Vec::new();
+        for root in (0..tree.frags.len() as u32).map(FragId).filter(|&f| tree.frag(f).parent.is_none()) {
+            todo.push(root);
+            while let Some(f) = todo.pop() {
+                match tree.frag(f).pieces {
+                    Some([front, back]) if facts.is_cut(f) => todo.extend([back, front]),
+                    _ => live.push(f),
+                }
+            }
+        }
+        live
+    };
+    let cut_at = match cx.step {
+        Some(&BspStep::Cut { at, .. }) if !built => Some(at),
+        _ => None,
+    };
+
+    // The node the step is about: tint its region's two sides.
+    let step_node = cx.step.and_then(|s| match *s {
+        BspStep::Split { node, .. }
+        | BspStep::Classify { node, .. }
+        | BspStep::Cut { node, .. }
+        | BspStep::Empty { node, .. }
+        | BspStep::Side { node, .. }
+        | BspStep::Push { node }
+        | BspStep::Pop { node }
+        | BspStep::Emit { node, .. } => node_of(tree, node),
+        BspStep::Candidate { .. } => None,
+    });
+    let sp = |p: DVec2| view.to_screen(p);
+    if let Some(id) = step_node {
+        let poly = &regions[id.0 as usize];
+        let line = tree.line(id);
+        let front = clip(poly, line.a, line.b, 1.0);
+        let back = clip(poly, line.a, line.b, -1.0);
+        c.polygon(front.iter().map(|&p| sp(p)).collect(), th.tint(th.front, 0.22), None);
+        c.polygon(back.iter().map(|&p| sp(p)).collect(), th.tint(th.back, 0.22), None);
+    }
+    // Splitting lines, clipped to the region each node owns.
+    for (i, poly) in regions.iter().enumerate() {
+        let id = NodeId(i as u32);
+        if !node_made(id) {
+            continue;
+        }
+        if let Some((p, q)) = line_in(poly, &tree.line(id)) {
+            let current = step_node == Some(id);
+            let st = if current {
+                Stroke::new(th.current, 1.6).dashed(Dash::Dashed)
+            } else {
+                Stroke::new(th.muted, 1.0).dashed(Dash::Dotted)
+            };
+            c.line(sp(p), sp(q), st);
+        }
+    }
+
+    // Fragments.
+    let painted: Vec<FragId> = if cx.phase == Phase::Query {
+        cx.query.output.iter().map(|&f| FragId(f)).collect()
+    } else {
+        Vec::new()
+    };
+    let painted_at = if cx.phase == Phase::Query {
+        cx.query.output_places()
+    } else {
+        Default::default()
+    };
+    let cur_frag = cx.step.and_then(|s| match *s {
+        BspStep::Classify { frag, .. } | BspStep::Cut { frag, .. } | BspStep::Candidate { frag, .. } => Some(frag),
+        BspStep::Emit { frag, .. } => Some(frag),
+        _ => None,
+    });
+    let placed = |f: FragId| tree.frag(f).node.is_some_and(node_made) && tree.frag(f).pieces.is_none();
+    let mut labels: Vec<(FragId, String)> = Vec::new();
+    for &f in &live {
+        let fr = tree.frag(f);
+        let (a, bb) = (sp(fr.seg.a), sp(fr.seg.b));
+        let num = painted_at.get(&f.0).copied();
+        let is_cur = cur_frag == Some(f) || hot == Some(f.0);
+        if is_cur {
+            c.line(a, bb, Stroke::new(th.current.alpha(110), 9.0));
+        }
+        let st = if num.is_some() {
+            Stroke::new(th.done, 3.6)
+        } else if placed(f) && cx.phase != Phase::Query {
+            Stroke::new(th.ink, 3.0)
+        } else {
+            Stroke::new(th.ink, 2.0)
+        };
+        c.line(a, bb, st);
+        c.list.targets.push((
+            Rect::from_min_max(a.min(bb) - Pt::splat(4.0), a.max(bb) + Pt::splat(4.0)),
+            f.0,
+        ));
+        let label = match num {
+            Some(k) => format!("{} ({})", fr.name, k + 1),
+            None => fr.name.clone(),
+        };
+        labels.push((f, label));
+    }
+    if let Some(at) = cut_at {
+        c.marker(Marker::Dot, sp(at), 4.0, th.current);
+    }
+    // The front arrow of the step's node.
+    if let Some(id) = step_node {
+        let line = tree.frag(tree.splitter(id)).seg;
+        let mid = sp((line.a + line.b) * 0.5);
+        let d = (sp(line.b) - sp(line.a)).normalize_or_zero();
+        let nrm = Pt::new(d.y, -d.x); // screen y is down: the left normal
+        c.arrow(mid, mid + nrm * 26.0, Stroke::new(th.current, 2.0), 7.0);
+        let tip = mid + nrm * 26.0;
+        c.reserve(Rect::from_min_max(
+            mid.min(tip) - Pt::splat(3.0),
+            mid.max(tip) + Pt::splat(3.0),
+        ));
+    }
+    // The eye.
+    let e = sp(eye);
+    c.circle(e, 8.0, Some(th.background), Some(Stroke::new(th.ray, 2.0)));
+    c.circle(e, 3.2, Some(th.ray), None);
+    c.reserve(Rect::from_min_max(e - Pt::splat(9.0), e + Pt::splat(9.0)));
+    // Labels: the current fragment first, then the painted, then the rest.
+    c.label(&Canvas::spots_around(e, 12.0), "eye", 13.0, th.ray, &view_r);
+    labels.sort_by_key(|(f, _)| (cur_frag != Some(*f), !painted_at.contains_key(&f.0), f.0));
+    // A view holds a few hundred labels at most: trying thousands more only
+    // costs time, so the current, the painted and the first others go first.
+    for (f, s) in labels.iter().take(400) {
+        let fr = tree.frag(*f);
+        let m = text::measure(Font::Sans, 13.0, s);
+        let spots = seg_spots(sp(fr.seg.a), sp(fr.seg.b), m);
+        let col = if cur_frag == Some(*f) { th.current } else { th.text };
+        c.label(&spots, s, 13.0, col, &view_r);
+    }
+    if let Some(id) = step_node {
+        let line = tree.frag(tree.splitter(id)).seg;
+        let mid = sp((line.a + line.b) * 0.5);
+        let d = (sp(line.b) - sp(line.a)).normalize_or_zero();
+        let nrm = Pt::new(d.y, -d.x);
+        c.label(
+            &Canvas::spots_around(mid + nrm * 34.0, 4.0),
+            "front",
+            12.0,
+            th.muted,
+            &view_r,
+        );
+        c.label(
+            &Canvas::spots_around(mid - nrm * 30.0, 4.0),
+            "back",
+            12.0,
+            th.muted,
+            &view_r,
+        );
+    }
+
+    draw_strip(c, strip_r, tree, b.order, eye, &live, &painted, cur_frag);
+    draw_tree(c, lay, tree, cx, &node_made, step_node, hot);
+    draw_lists(c, lay, run, cx);
+}
+
+#[allow(clippy::too_many_arguments)]
+fn draw_strip(
+    c: &mut Canvas,
+    r: Rect,
+    tree: &BspTree,
+    order: Order,
+    eye: DVec2,
+    live: &[FragId],
+    painted: &[FragId],
+    cur: Option<FragId>,
+) {
+    let th = c.theme.clone();
+    let title = match order {
+        Order::BackToFront => "What the eye sees: the screen, painted back to front (clockwise, left to right)",
+        Order::FrontToBack => "What the eye sees: the screen, filled front to back (clockwise, left to right)",
+    };
+    let t = text::ellipsize(Font::Sans, 12.0, title, r.width());
+    c.text(r.min, &t, 12.0, Anchor::TopLeft, Font::Sans, th.muted);
+    let bar = Rect::from_min_max(Pt::new(r.min.x, r.min.y + 18.0), Pt::new(r.max.x, r.max.y - 12.0));
+    c.rect(bar, Some(th.background), Some(Stroke::new(th.panel_edge, 1.0)));
+    let cols = bar.width().max(1.0) as usize;
+    let segs: Vec<Segment> = live.iter().map(|&f| tree.frag(f).seg).collect();
+    let angles = strip_angles(&segs, eye, cols);
+    let later_wins = order == Order::BackToFront;
+    let columns = strip_columns(tree, eye, painted, &angles);
+    let owners = if later_wins { &columns.last } else { &columns.first };
+    // Overdraw: columns that more than one painted fragment covers.
+    let mut i = 0;
+    while i < cols {
+        let o = owners[i];
+        let mut j = i + 1;
+        while j < cols && owners[j] == o {
+            j += 1;
+        }
+        if let Some(f) = o {
+            let x0 = bar.min.x + i as f32;
+            let x1 = bar.min.x + j as f32;
+            let span = Rect::from_min_max(Pt::new(x0, bar.min.y), Pt::new(x1, bar.max.y));
+            let fr = tree.frag(f);
+            let fill = th.cycle[fr.source as usize % th.cycle.len()];
+            let stroke = if cur == Some(f) {
+                Some(Stroke::new(th.current, 2.5))
+            } else {
+                Some(Stroke::new(th.background, 1.0))
+            };
+            c.rect(span, Some(th.tint(fill, 0.8)), stroke);
+            let m = text::measure(Font::Sans, 12.0, &fr.name);
+            if m.x + 4.0 <= span.width() {
+                c.text(span.center(), &fr.name, 12.0, Anchor::Center, Font::Sans, th.text);
+            }
+        }
+        i = j;
+    }
+    // Under the bar: where paint went over paint.
+    let mut over = 0;
+    for (k, &n) in columns.count.iter().enumerate() {
+        if n > 1 {
+            over += 1;
+            let x = bar.min.x + k as f32 + 0.5;
+            c.line(
+                Pt::new(x, bar.max.y + 3.0),
+                Pt::new(x, bar.max.y + 8.0),
+                Stroke::new(th.muted, 1.0),
+            );
+        }
+    }
+    if !painted.is_empty() {
+        let word = if later_wins { "painted over" } else { "already covered" };
+        let s = format!("{word}: {}%", (over * 100 + cols / 2) / cols.max(1));
+        c.text(
+            Pt::new(r.max.x, r.min.y),
+            &s,
+            12.0,
+            Anchor::TopRight,
+            Font::Sans,
+            th.muted,
+        );
+    }
+}

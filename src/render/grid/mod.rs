@@ -1,0 +1,86 @@
+//! Frames of a grid lesson: the cells the ray visits, numbered in order, with
+//! the ray, the walls ahead of it, and the table of visits.
+
+mod draw;
+
+use super::canvas::Canvas;
+use super::layout::Layout;
+use super::source::{Drawn, FrameSource, Phased, StepCtx};
+use crate::grid::{GridStep, Stepped};
+use crate::run::{GridRun, Ran, TraceWriter};
+use crate::trace::Facts;
+use std::sync::Arc;
+
+/// The cells visited so far: each cell, the ray's t on entering and on
+/// leaving it, and the wall it came through.
+#[derive(Default)]
+pub struct GridFacts {
+    visits: Vec<([u32; 2], f64, f64, Stepped)>,
+}
+
+impl GridFacts {
+    pub fn visits(&self) -> &[([u32; 2], f64, f64, Stepped)] {
+        &self.visits
+    }
+}
+
+impl Facts<GridStep> for GridFacts {
+    /// Whether the step was a visit.
+    type Undo = bool;
+
+    fn apply(&mut self, _: usize, step: &GridStep) -> bool {
+        match *step {
+            GridStep::Visit { cell, t0, t1, how } => {
+                self.visits.push((cell, t0, t1, how));
+                true
+            }
+            _ => false,
+        }
+    }
+
+    fn undo(&mut self, visit: bool) {
+        if visit {
+            self.visits.pop();
+        }
+    }
+}
+
+/// A grid lesson has no build: every frame after the scene is the walk.
+impl Drawn for GridRun {
+    type Step = GridStep;
+    type Facts = GridFacts;
+
+    fn build(&self) -> &[GridStep] {
+        &[]
+    }
+
+    fn query(&self) -> &[GridStep] {
+        &self.steps
+    }
+
+    fn caption(&self, cx: &StepCtx<'_, Self>) -> String {
+        draw::caption(cx)
+    }
+
+    fn draw(&self, c: &mut Canvas, lay: &Layout, cx: &StepCtx<'_, Self>, hot: Option<u32>) {
+        draw::draw(c, lay, self, cx, hot)
+    }
+}
+
+impl Ran for GridRun {
+    fn write_trace(&self, w: &mut TraceWriter<'_>) -> std::io::Result<()> {
+        self.write_fields(w)
+    }
+
+    fn frames(self: Arc<Self>) -> Box<dyn FrameSource> {
+        Box::new(Phased::new(self))
+    }
+
+    fn step_count(&self) -> usize {
+        self.steps.len()
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}

@@ -1,0 +1,167 @@
+//! Frames of a region quadtree lesson: the pixels, the cells split so far,
+//! and the leaves of one colour.
+
+use super::super::canvas::{Canvas, Marker};
+use super::super::display::{Dash, Stroke};
+use super::super::layout::{self, Layout};
+use super::super::source::StepCtx;
+use super::super::tree::{self, Look};
+use super::*;
+use crate::geom::DVec2;
+use crate::quadtree::{NodeId, RegionStep};
+use crate::run::ImageRun;
+use crate::trace::Mark;
+
+pub(super) const IMAGE: &[&str] = &[
+    "Build(square)",
+    "  count its set pixels (summed-area table)",
+    "  if all are set or none: a leaf of one colour",
+    "  else split into NW, NE, SW, SE",
+    "    Build each quadrant",
+];
+
+
+pub fn caption(run: &ImageRun, cx: &StepCtx<ImageRun>) -> String {
+    let tree = &run.tree;
+    let n = |id: NodeId| tree.node(id).name();
+    let Some(step) = cx.step else {
+        return String::new();
+    };
+    let mut s = match *step {
+        RegionStep::Push { node } => format!("Push square {}.", n(node)),
+        RegionStep::Pop { node } => format!("Pop square {}.", n(node)),
+        RegionStep::Count { node, filled, total } => {
+            format!("Square {} has {filled} of its {total} pixels set.", n(node))
+        }
+        RegionStep::Split { node } => format!(
+            "Square {} is mixed, neither all set nor all clear: split it into four quadrants.",
+            n(node)
+        ),
+        RegionStep::Leaf { node, value } => format!(
+            "Square {} is uniform ({}): one leaf stands for {}.",
+            n(node),
+            if value { "all set" } else { "all clear" },
+            match tree.node(node).size {
+                1 => "its one pixel".to_string(),
+                s => format!("all its {} pixels", s * s),
+            }
+        ),
+    };
+    if cx.is_last() {
+        s.push_str(&format!(
+            " Done: {} leaves instead of {} pixels.",
+            cx.build.output.len(),
+            tree.side * tree.side
+        ));
+    }
+    s
+}
+
+pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>, hot: Option<u32>) {
+    let tree = &run.tree;
+    let th = c.theme.clone();
+    let inner = layout::panel(c, lay.scene, "Image");
+    let root = tree.world_box(NodeId(0));
+    let view = c.scene_view(root, inner, 0.03);
+    c.list.scene = Some(view.map());
+    let side = tree.side;
+    // Pixels.
+    for row in 0..side {
+        for col in 0..side {
+            if tree.pixel(col, row) {
+                let b = crate::geom::Aabb::new(
+                    DVec2::new(col as f64, (side - row - 1) as f64),
+                    DVec2::new(col as f64 + 1.0, (side - row) as f64),
+                );
+                c.rect(view.rect(&b), Some(th.tint(th.ink, 0.75)), None);
+            }
+        }
+    }
+    // Leaves made so far, outlined; the squares on the stack, dashed.
+    let step_item = cx.step.and_then(crate::trace::TraceStep::item);
+    for &code in &cx.build.output {
+        let r = view.rect(&tree.world_box(NodeId(code)));
+        c.rect(r, None, Some(Stroke::new(th.hit, 2.0)));
+    }
+    for &code in &cx.build.stack {
+        let r = view.rect(&tree.world_box(NodeId(code)));
+        c.rect(r, None, Some(Stroke::new(th.active, 1.4).dashed(Dash::Dashed)));
+    }
+    for (i, _) in tree.nodes.iter().enumerate() {
+        c.list
+            .targets
+            .push((view.rect(&tree.world_box(NodeId(i as u32))), i as u32));
+    }
+    if let Some(code) = step_item.or(hot) {
+        let r = view.rect(&tree.world_box(NodeId(code)));
+        c.rect(r, None, Some(Stroke::new(th.current, 3.0)));
+    }
+    let outline = view.rect(&root);
+    c.rect(outline, None, Some(Stroke::new(th.muted, 1.0)));
+
+    // Tree: only squares visited so far.
+    let area = layout::panel(c, lay.tree, "Region quadtree   (children NW, NE, SW, SE)");
+    let nodes = quad_nodes(tree.nodes.len(), |id| {
+        let n = tree.node(id);
+        (n.depth, n.path, n.children())
+    });
+    let looks: Vec<Look> = (0..tree.nodes.len())
+        .map(|i| {
+            let code = i as u32;
+            let b = cx.build;
+            let n = tree.node(NodeId(code));
+            let (fill, ring, marker) = if b.output.contains(&code) {
+                let f = if n.value() {
+                    th.tint(th.ink, 0.75)
+                } else {
+                    th.background
+                };
+                (f, Stroke::new(th.hit, 2.0), None)
+            } else if b.stack.contains(&code) {
+                (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None)
+            } else if b.mark(code) == Mark::Miss {
+                (
+                    th.panel,
+                    Stroke::new(th.ink, 1.4).dashed(Dash::Dashed),
+                    Some((Marker::Ring, th.ink)),
+                )
+            } else {
+                (th.background, Stroke::new(th.ink, 1.4), None)
+            };
+            Look {
+                visible: b.mark(code) != Mark::Untested || b.stack.contains(&code) || b.output.contains(&code),
+                fill,
+                ring,
+                marker,
+                current: step_item == Some(code),
+                hot: hot == Some(code),
+            }
+        })
+        .collect();
+    tree::draw(c, area, &nodes, Some(0), false, &looks);
+    layout::stack_of(c, lay.stack, "Stack (top first)", "top", &cx.build.stack, |code| {
+        tree.node(NodeId(code)).name()
+    });
+    let out = &cx.build.output;
+    layout::output_lazy(
+        c,
+        lay.output,
+        "Leaves (# set, . clear)",
+        out.len(),
+        &|k| {
+            let n = tree.node(NodeId(out[k]));
+            format!("{} {}", n.name(), if n.value() { "#" } else { "." })
+        },
+        &|_| None,
+        matches!(cx.step, Some(RegionStep::Leaf { .. })),
+    );
+    let line = cx.step.map(|s| match s {
+        RegionStep::Count { .. } => 1,
+        RegionStep::Leaf { .. } => 2,
+        RegionStep::Split { .. } => 3,
+        RegionStep::Push { .. } => 4,
+        RegionStep::Pop { .. } => 0,
+    });
+    layout::code(c, lay.code, "Pseudo-code: a region quadtree of pixels", IMAGE, line);
+}
+

@@ -1,0 +1,215 @@
+//! The frames of one run, as the layout, the exporter and the app see them.
+//!
+//! Frame 0 shows the scene as given, then there is one frame for every build
+//! step and one for every query step. Each structure implements [`Drawn`] on
+//! its run: which steps it shows, the [`Facts`] its drawers need, and how a
+//! frame is captioned and drawn. [`Phased`] is the cursor that replays a
+//! [`Drawn`] run to any frame; it is the structure's [`FrameSource`].
+
+use super::canvas::Canvas;
+use super::layout::Layout;
+use crate::trace::{Effect, Facts, FrameState, Replay, TraceStep};
+use std::sync::Arc;
+
+/// Which part of the lesson a frame belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// Frame 0: the scene, before anything runs.
+    Intro,
+    Build,
+    Query,
+}
+
+impl Phase {
+    /// As `index.json` names it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::Intro => "scene",
+            Phase::Build => "build",
+            Phase::Query => "query",
+        }
+    }
+}
+
+/// A cursor over the frames of one run: what the layout, the exporter and
+/// the app call, whatever the structure.
+pub trait FrameSource {
+    /// The number of frames: one for the scene, then one per step.
+    fn len(&self) -> usize;
+    /// The frame shown now.
+    fn frame(&self) -> usize;
+    /// Moves to frame `f` (clamped to the last): O(1) for a step either way,
+    /// O(distance) for a jump.
+    fn seek(&mut self, f: usize);
+    fn phase(&self) -> Phase;
+    /// The number of build steps and of query steps that the frames show.
+    fn phase_lengths(&self) -> (usize, usize);
+    /// The replay item the current step concerns, if any (a node, a
+    /// fragment, a point or a cell).
+    fn current_item(&self) -> Option<u32>;
+    /// The step predict mode asks about: the next pop or dequeue (or, in a
+    /// trace with neither, the next emit) after this frame, as (its frame,
+    /// its item).
+    fn next_event(&self) -> Option<(usize, u32)>;
+    /// The caption of a frame after the first (frame 0 shows the intro).
+    fn caption(&self) -> String;
+    /// Draws the structure's panels of the frame shown now.
+    fn draw(&self, c: &mut Canvas, lay: &Layout, hot: Option<u32>);
+}
+
+/// A structure's run, as its frames show it.
+pub trait Drawn: Send + Sync + Sized + 'static {
+    type Step: TraceStep;
+    /// What the drawers need beyond the shared picture, kept step by step.
+    type Facts: Facts<Self::Step>;
+    /// The build steps the frames show.
+    fn build(&self) -> &[Self::Step];
+    /// The query steps the frames show.
+    fn query(&self) -> &[Self::Step];
+    fn caption(&self, cx: &StepCtx<'_, Self>) -> String;
+    fn draw(&self, c: &mut Canvas, lay: &Layout, cx: &StepCtx<'_, Self>, hot: Option<u32>);
+}
+
+/// What a structure's drawer knows about the frame it draws: the state, never
+/// the history.
+pub struct StepCtx<'r, R: Drawn> {
+    pub frame: usize,
+    pub frames: usize,
+    pub phase: Phase,
+    /// The step this frame shows (none for frame 0).
+    pub step: Option<&'r R::Step>,
+    pub build: &'r FrameState,
+    pub query: &'r FrameState,
+    pub build_facts: &'r R::Facts,
+    pub query_facts: &'r R::Facts,
+    /// Whether the build is complete in this frame.
+    pub built: bool,
+    /// Whether the frames show a build at all.
+    pub has_build: bool,
+}
+
+impl<R: Drawn> StepCtx<'_, R> {
+    pub fn is_last(&self) -> bool {
+        self.frame + 1 == self.frames
+    }
+
+    /// Whether the frame belongs to the query's side: the query, or the
+    /// scene of a lesson that shows no build.
+    pub fn query_side(&self) -> bool {
+        self.phase == Phase::Query || (self.phase == Phase::Intro && !self.has_build)
+    }
+}
+
+fn is_pop(e: Effect) -> bool {
+    matches!(e, Effect::Pop(_) | Effect::Dequeue(_))
+}
+
+/// A build and a query trace of a run, replayed in sequence.
+pub struct Phased<R: Drawn> {
+    run: Arc<R>,
+    build: Replay<R::Step, R::Facts>,
+    query: Replay<R::Step, R::Facts>,
+    /// Predict mode's events, (frame, item), in frame order.
+    events: Vec<(usize, u32)>,
+}
+
+impl<R: Drawn> Phased<R> {
+    pub fn new(run: Arc<R>) -> Self {
+        let b = run.build().len();
+        let mut events = Vec::new();
+        for (offset, steps) in [(0, run.build()), (b, run.query())] {
+            let pops = steps.iter().any(|s| is_pop(s.effect()));
+            for (i, s) in steps.iter().enumerate() {
+                let e = s.effect();
+                if if pops { is_pop(e) } else { matches!(e, Effect::Emit(_)) } {
+                    if let Some(it) = s.item() {
+                        events.push((offset + i + 1, it));
+                    }
+                }
+            }
+        }
+        Phased {
+            run,
+            build: Replay::new(),
+            query: Replay::new(),
+            events,
+        }
+    }
+
+    pub fn run(&self) -> &R {
+        &self.run
+    }
+
+    fn ctx(&self) -> StepCtx<'_, R> {
+        let f = self.frame();
+        let b = self.run.build().len();
+        let (phase, step) = if f == 0 {
+            (Phase::Intro, None)
+        } else if f <= b {
+            (Phase::Build, Some(&self.run.build()[f - 1]))
+        } else {
+            (Phase::Query, Some(&self.run.query()[f - b - 1]))
+        };
+        StepCtx {
+            frame: f,
+            frames: self.len(),
+            phase,
+            step,
+            build: self.build.state(),
+            query: self.query.state(),
+            build_facts: self.build.facts(),
+            query_facts: self.query.facts(),
+            built: self.build.frame() == b,
+            has_build: b > 0,
+        }
+    }
+}
+
+impl<R: Drawn> FrameSource for Phased<R> {
+    fn len(&self) -> usize {
+        1 + self.run.build().len() + self.run.query().len()
+    }
+
+    fn frame(&self) -> usize {
+        self.build.frame() + self.query.frame()
+    }
+
+    fn seek(&mut self, f: usize) {
+        let f = f.min(self.len() - 1);
+        let b = self.run.build().len();
+        // Leave the query before moving the build, and the other way round.
+        if f < self.frame() {
+            self.query.seek(self.run.query(), f.saturating_sub(b));
+            self.build.seek(self.run.build(), f.min(b));
+        } else {
+            self.build.seek(self.run.build(), f.min(b));
+            self.query.seek(self.run.query(), f.saturating_sub(b));
+        }
+    }
+
+    fn phase(&self) -> Phase {
+        self.ctx().phase
+    }
+
+    fn phase_lengths(&self) -> (usize, usize) {
+        (self.run.build().len(), self.run.query().len())
+    }
+
+    fn current_item(&self) -> Option<u32> {
+        self.ctx().step.and_then(|s| s.item())
+    }
+
+    fn next_event(&self) -> Option<(usize, u32)> {
+        let f = self.frame();
+        let i = self.events.partition_point(|&(at, _)| at <= f);
+        self.events.get(i).copied()
+    }
+
+    fn caption(&self) -> String {
+        self.run.caption(&self.ctx())
+    }
+
+    fn draw(&self, c: &mut Canvas, lay: &Layout, hot: Option<u32>) {
+        self.run.draw(c, lay, &self.ctx(), hot)
+    }
+}

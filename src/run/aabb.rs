@@ -1,0 +1,115 @@
+//! An AABB lesson's run: the tree (by median split or from a transform
+//! hierarchy), and a ray cast through it or against every object.
+
+use super::{bx, pt, TraceWriter};
+use crate::aabb::{AabbStep, AabbTree, BoxMethod, ChildOrder, NodeId, RayHit, RayStats, SceneNode, ShapeDesc};
+use crate::geom::Ray;
+use crate::lesson::{AabbScene, NodeBody, NodeIn, Search, Tree};
+use crate::trace::Recorder;
+use serde_json::json;
+use std::io;
+
+/// The traced build and ray cast of an AABB lesson.
+#[derive(Clone, Debug)]
+pub struct AabbRun {
+    pub scene: AabbScene,
+    pub tree: AabbTree,
+    pub ray: Ray,
+    pub build: Vec<AabbStep>,
+    pub query: Vec<AabbStep>,
+    pub hit: Option<RayHit>,
+    pub stats: RayStats,
+}
+
+pub(super) fn run(a: &AabbScene) -> AabbRun {
+    let mut build = Recorder::new();
+    let tree = match &a.tree {
+        Tree::Shapes { shapes, build: how } => {
+            let descs: Vec<ShapeDesc> = shapes
+                .0
+                .iter()
+                .map(|s| ShapeDesc {
+                    name: s.name.0.clone(),
+                    polygon: s.polygon.points(),
+                    xf: s.transform.affine(),
+                })
+                .collect();
+            AabbTree::build_median_traced(&descs, how.split, a.boxes, &mut build)
+        }
+        Tree::Hierarchy(root) => AabbTree::from_hierarchy_traced(&scene_node(root), a.boxes, &mut build),
+    };
+    let ray = a.ray.ray();
+    let mut query = Recorder::new();
+    let (hit, stats) = match a.search {
+        Search::Tree => tree.cast_ray_with(&ray, &mut Default::default(), &mut query),
+        Search::TreeNearFirst => {
+            tree.cast_ray_ordered(&ray, ChildOrder::NearFirst, &mut Default::default(), &mut query)
+        }
+        Search::BruteForce => tree.cast_ray_brute(&ray, &mut query),
+    };
+    AabbRun {
+        scene: a.clone(),
+        tree,
+        ray,
+        build: build.steps,
+        query: query.steps,
+        hit,
+        stats,
+    }
+}
+
+fn scene_node(n: &NodeIn) -> SceneNode {
+    match &n.body {
+        NodeBody::Children(kids) => SceneNode::Group {
+            name: n.name.0.clone(),
+            xf: n.transform.affine(),
+            children: kids.iter().map(scene_node).collect(),
+        },
+        NodeBody::Polygon(p) => SceneNode::Shape {
+            name: n.name.0.clone(),
+            xf: n.transform.affine(),
+            polygon: p.points(),
+        },
+    }
+}
+
+impl AabbRun {
+    /// The ray tracer loop does not use the tree: it shows no build.
+    pub fn shown_build(&self) -> &[AabbStep] {
+        if self.scene.search == Search::BruteForce {
+            &[]
+        } else {
+            &self.build
+        }
+    }
+
+    pub(crate) fn write_fields(&self, w: &mut TraceWriter<'_>) -> io::Result<()> {
+        let (tree, ray) = (&self.tree, &self.ray);
+        let hit = self
+            .hit
+            .map(|h| json!({"name": tree.name(h.node), "t": h.t, "point": pt(ray.at(h.t))}));
+        w.field("hit", &hit)?;
+        w.field("box_tests", &self.stats.box_tests)?;
+        w.field("shape_tests", &self.stats.shape_tests)?;
+        w.field("brute_force_shape_tests", &tree.shapes.len())?;
+        w.lines(
+            "nodes",
+            (0..tree.nodes.len() as u32).map(|i| {
+                let id = NodeId(i);
+                let refit = tree.boxes_by(id, BoxMethod::Refit);
+                let transformed = tree.boxes_by(id, BoxMethod::TransformBox);
+                let kids: Vec<&str> = tree.children(id).iter().map(|&c| tree.name(c)).collect();
+                json!({
+                    "node": tree.name(id),
+                    "children": kids,
+                    "bb": bx(&refit.bb),
+                    "xf_bb": bx(&refit.xf_bb),
+                    "method2_bb": bx(&transformed.bb),
+                    "method2_xf_bb": bx(&transformed.xf_bb),
+                    "slop": tree.slop(id),
+                })
+            }),
+        )?;
+        w.lines("steps", self.build.iter().chain(&self.query).map(|s| s.to_json(tree)))
+    }
+}

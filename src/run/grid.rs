@@ -1,0 +1,38 @@
+//! A uniform grid lesson's run: a ray walking the grid cell by cell.
+
+use super::TraceWriter;
+use crate::geom::Ray;
+use crate::grid::{GridStep, UniformGrid};
+use crate::lesson::GridScene;
+use crate::trace::Recorder;
+use std::io;
+
+/// The traced walk of a ray through a uniform grid.
+#[derive(Clone, Debug)]
+pub struct GridRun {
+    pub grid: UniformGrid,
+    pub ray: Ray,
+    pub steps: Vec<GridStep>,
+    pub cells: Vec<[u32; 2]>,
+}
+
+pub(super) fn run(g: &GridScene) -> GridRun {
+    let grid = UniformGrid::new(g.bounds.0, g.cells.0, g.cells.1);
+    let ray = g.ray.ray();
+    let mut rec = Recorder::new();
+    let mut cells = Vec::new();
+    grid.cast_ray_into(&ray, &mut cells, &mut rec);
+    GridRun {
+        grid,
+        ray,
+        steps: rec.steps,
+        cells,
+    }
+}
+
+impl GridRun {
+    pub(crate) fn write_fields(&self, w: &mut TraceWriter<'_>) -> io::Result<()> {
+        w.lines("cells", &self.cells)?;
+        w.lines("steps", self.steps.iter().map(|s| s.to_json()))
+    }
+}

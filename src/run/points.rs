@@ -1,0 +1,80 @@
+//! A point quadtree lesson's run: the tree, and a range, nearest or locate
+//! query.
+
+use super::{bx, TraceWriter};
+use crate::lesson::{PointScene, QueryIn};
+use crate::quadtree::{Located, PointQuadtree, QuadStep};
+use crate::trace::Recorder;
+use serde_json::json;
+use std::io;
+
+/// The answer to a point quadtree query.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PointAnswer {
+    Range(Vec<u32>),
+    Nearest(Option<(u32, f64)>),
+    Locate(Option<Located>),
+}
+
+/// The traced build and query of a point quadtree lesson.
+#[derive(Clone, Debug)]
+pub struct PointsRun {
+    pub scene: PointScene,
+    pub tree: PointQuadtree,
+    pub names: Vec<String>,
+    pub build: Vec<QuadStep>,
+    pub query: Vec<QuadStep>,
+    pub answer: PointAnswer,
+}
+
+pub(super) fn run(p: &PointScene) -> PointsRun {
+    let pts = p.points.0.iter().map(|q| q.at.0).collect();
+    let names = p.points.0.iter().map(|q| q.name.0.clone()).collect();
+    let mut build = Recorder::new();
+    let tree = PointQuadtree::build_traced(p.bounds.0, pts, p.capacity as usize, p.max_depth, &mut build);
+    let mut query = Recorder::new();
+    let answer = match p.query {
+        QueryIn::Range(r) => PointAnswer::Range(tree.locate_in_rect_with(&r.0, &mut Vec::new(), &mut query)),
+        QueryIn::Nearest(q) => PointAnswer::Nearest(tree.nearest_with(q.0, &mut Default::default(), &mut query)),
+        QueryIn::Locate(q) => PointAnswer::Locate(tree.locate_with(q.0, &mut query)),
+    };
+    PointsRun {
+        scene: p.clone(),
+        tree,
+        names,
+        build: build.steps,
+        query: query.steps,
+        answer,
+    }
+}
+
+impl PointsRun {
+    pub(crate) fn write_fields(&self, w: &mut TraceWriter<'_>) -> io::Result<()> {
+        let (tree, names) = (&self.tree, &self.names);
+        match &self.answer {
+            PointAnswer::Range(found) => {
+                let f: Vec<&str> = found.iter().map(|&p| names[p as usize].as_str()).collect();
+                w.field("found", &f)?;
+            }
+            PointAnswer::Nearest(n) => {
+                let v = n.map(|(p, d)| json!({"name": names[p as usize], "distance": d}));
+                w.field("nearest", &v)?;
+            }
+            PointAnswer::Locate(l) => {
+                let v = l.as_ref().map(|l| {
+                    let node = tree.node(l.node);
+                    let pts: Vec<&str> = l.points.iter().map(|&p| names[p as usize].as_str()).collect();
+                    json!({"node": node.name(), "bounds": bx(&node.bounds), "points": pts})
+                });
+                w.field("located", &v)?;
+            }
+        }
+        let leaves = tree.nodes.iter().filter(|n| n.is_leaf()).count();
+        w.field("node_count", &tree.nodes.len())?;
+        w.field("leaf_count", &leaves)?;
+        w.lines(
+            "steps",
+            self.build.iter().chain(&self.query).map(|s| s.to_json(tree, names)),
+        )
+    }
+}
