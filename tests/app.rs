@@ -171,6 +171,93 @@ fn adding_a_segment_and_undoing_it() {
     assert_eq!(count(&h), 8);
 }
 
+/// The crash of the architecture issue: Ctrl+Z while holding the end of a
+/// segment just drawn removed that segment, and the next move indexed past
+/// the end of the list. Undo now ends the drag, which holds its handle by
+/// the segment's name, not by its index.
+#[test]
+fn undo_while_dragging_a_new_segments_end_ends_the_drag() {
+    let mut h = harness();
+    let count = |h: &Harness<TreestepApp>| match &h.state().session.lesson().scene {
+        Scene::Bsp(b) => b.segments.0.len(),
+        _ => 0,
+    };
+    h.get_by_label("Add").click();
+    h.run();
+    let a = screen(h.state(), glam::DVec2::new(6.5, 1.5));
+    let b = screen(h.state(), glam::DVec2::new(8.5, 2.0));
+    drag(&mut h, a, b);
+    assert_eq!(count(&h), 8);
+    // Grab the new segment's end and hold it.
+    h.hover_at(b);
+    h.run();
+    h.drag_at(b);
+    h.run();
+    h.hover_at(b + egui::vec2(0.0, 1.0));
+    h.run();
+    assert!(h.state().session.dragging(), "the end is held");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert!(!h.state().session.dragging(), "undo ends the drag");
+    for k in 1..=6 {
+        h.hover_at(b + egui::vec2(10.0 * k as f32, 8.0 * k as f32));
+        h.run();
+    }
+    h.drop_at(b + egui::vec2(70.0, 50.0));
+    h.run();
+    // The undo took back the tiny move of the held end; the segment stays,
+    // where it was drawn, and the moves after the undo changed nothing.
+    assert_eq!(count(&h), 8);
+    let Scene::Bsp(s) = &h.state().session.lesson().scene else { unreachable!() };
+    let end = s.segments.0[7].b.0;
+    assert!((end - glam::DVec2::new(8.5, 2.0)).length() < 0.05, "{end}");
+    // A second undo removes the segment itself.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert_eq!(count(&h), 7);
+}
+
+/// The same in the Move tool with the end pressed but not yet moved: the
+/// undo removes the segment under the pointer, and moving on must not touch
+/// anything.
+#[test]
+fn undo_before_a_held_end_moves_removes_the_segment_and_the_drag() {
+    let mut h = harness();
+    let count = |h: &Harness<TreestepApp>| match &h.state().session.lesson().scene {
+        Scene::Bsp(b) => b.segments.0.len(),
+        _ => 0,
+    };
+    h.get_by_label("Add").click();
+    h.run();
+    let a = screen(h.state(), glam::DVec2::new(6.5, 1.5));
+    let b = screen(h.state(), glam::DVec2::new(8.5, 2.0));
+    drag(&mut h, a, b);
+    let before_draw = {
+        let mut l = h.state().session.lesson().clone();
+        if let Scene::Bsp(s) = &mut l.scene {
+            s.segments.0.pop();
+        }
+        l
+    };
+    h.get_by_label("Move").click();
+    h.run();
+    h.hover_at(b);
+    h.run();
+    h.drag_at(b);
+    h.run();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert_eq!(count(&h), 7);
+    for k in 1..=6 {
+        h.hover_at(b + egui::vec2(10.0 * k as f32, 8.0 * k as f32));
+        h.run();
+    }
+    h.drop_at(b + egui::vec2(70.0, 50.0));
+    h.run();
+    assert_eq!(count(&h), 7);
+    assert_eq!(h.state().session.lesson(), &before_draw, "nothing else moved");
+}
+
 #[test]
 fn a_bad_file_shows_its_error_and_keeps_the_scene() {
     let dir = std::env::temp_dir().join(format!("treestep-app-{}", std::process::id()));
