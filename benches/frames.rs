@@ -1,22 +1,34 @@
 //! Frame rendering: building the display list, drawing it with tiny-skia,
-//! and encoding the PNG, for a 228-step lesson at 1280x720. One iteration
-//! renders every frame of the lesson, so frames per second = steps / time.
+//! and encoding the PNG, for a 228-step lesson at 1280x720 (one iteration
+//! renders every frame, so frames per second = steps / time); what one frame
+//! costs early and late in a lesson of over 100,000 steps; and what one drag
+//! costs in the app on a large scene, through egui's tessellation.
+
+mod scenes;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use eframe::egui;
+use treestep::app::edit::Handle;
+use treestep::app::state::{Command, Session};
+use treestep::geom::DVec2;
 use treestep::render::{skia, svg, Frames, Style, ThemeName};
+
+fn style(width: u32, height: u32) -> Style {
+    Style {
+        width,
+        height,
+        theme: ThemeName::Light.theme(),
+        hot: None,
+        pin: None,
+        split: Default::default(),
+    }
+}
 
 fn frames(c: &mut Criterion) {
     let json = treestep::lessons::builtin("bsp-least-splits").unwrap();
     let lesson = treestep::lesson::parse(json, "bsp-least-splits").unwrap();
     let outcome = treestep::run::run(&lesson).unwrap();
-    let style = Style {
-        width: 1280,
-        height: 720,
-        theme: ThemeName::Light.theme(),
-        hot: None,
-        pin: None,
-        split: Default::default(),
-    };
+    let style = style(1280, 720);
     let n = Frames::new(&lesson, &outcome).len();
     let mut g = c.benchmark_group("frames_1280x720");
     g.throughput(Throughput::Elements(n as u64));
@@ -68,53 +80,92 @@ fn frames(c: &mut Criterion) {
     g.finish();
 }
 
-/// What one drag costs in the app on a large scene: the edit is validated,
-/// the scene rebuilt and re-traced, and the frame drawn (display list only;
-/// egui paints it).
-fn app_edit(c: &mut Criterion) {
-    use treestep::app::edit::Handle;
-    use treestep::app::state::Command;
-    use treestep::geom::DVec2;
-    let mut r = treestep::rng::SplitMix64::new(11);
-    for n in [1000usize, 3000] {
-        let segs: Vec<String> = (0..n)
-            .map(|i| {
-                let (x, y) = (r.unit() * 1000.0, r.unit() * 1000.0);
-                let a = r.unit() * std::f64::consts::TAU;
-                format!(
-                    r#"{{"name": "S{i}", "a": [{x}, {y}], "b": [{}, {}]}}"#,
-                    x + 20.0 * a.cos(),
-                    y + 20.0 * a.sin()
-                )
-            })
-            .collect();
-        let json = format!(
-            r#"{{"title": "big", "kind": "bsp", "segments": [{}], "eye": [500, 500], "splitter": {{"rule": "random", "seed": 1}}}}"#,
-            segs.join(",")
-        );
-        let lesson = treestep::lesson::parse(&json, "big").unwrap();
+/// One frame's display list at frame 100 and at the last frame of a lesson
+/// of over 100,000 steps: a drawer reads the state at its frame, so the two
+/// should cost about the same.
+fn frames_cost(c: &mut Criterion) {
+    let style = style(1280, 720);
+    let mut g = c.benchmark_group("frames_cost");
+    g.sample_size(10);
+    for (name, lesson) in [
+        ("bsp", scenes::bsp(4000, 7)),
+        ("aabb", scenes::aabb(60_000, 7)),
+        ("quadtree", scenes::points(70_000, 7)),
+    ] {
         let outcome = treestep::run::run(&lesson).unwrap();
-        let mut s = treestep::app::state::Session::from_run("big".into(), lesson, outcome);
-        s.apply(Command::Last);
-        s.apply(Command::BeginDrag(Handle::Eye));
-        let style = Style {
-            width: 1000,
-            height: 700,
-            theme: ThemeName::Dark.theme(),
-            hot: None,
-            pin: None,
-            split: Default::default(),
-        };
-        let mut k = 0.0;
-        c.bench_function(&format!("app_edit/bsp_{n}/drag_eye_and_draw"), |b| {
-            b.iter(|| {
-                k += 1.0;
-                s.apply(Command::DragTo(DVec2::new(400.0 + k % 200.0, 500.0)));
-                s.frames().draw(&style).items.len()
-            })
-        });
+        let mut f = Frames::new(&lesson, &outcome);
+        let steps = f.len() - 1;
+        assert!(steps >= 100_000, "{name}: {steps} steps");
+        for (at, frame) in [("first", 100), ("last", f.len() - 1)] {
+            f.seek(frame);
+            g.bench_function(format!("{name}/{at}"), |b| b.iter(|| f.draw(&style).items.len()));
+        }
     }
+    g.finish();
 }
 
-criterion_group!(benches, frames, app_edit);
+/// The egui side of a repaint: the display list painted into a 1600×900
+/// window and tessellated into meshes, as the app does every frame.
+fn paint_and_tessellate(ctx: &egui::Context, list: &treestep::render::DisplayList) -> usize {
+    let input = egui::RawInput {
+        screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1600.0, 900.0))),
+        ..Default::default()
+    };
+    let out = ctx.run_ui(input, |ui| {
+        treestep::render::egui::paint(ui.painter(), list, egui::Pos2::ZERO);
+    });
+    ctx.tessellate(out.shapes, out.pixels_per_point).len()
+}
+
+/// What one drag move costs in the app on a large scene: the edit is
+/// validated, the scene rebuilt and re-traced, the frame drawn, and the
+/// canvas painted and tessellated by egui at 1600×900.
+fn app_edit(c: &mut Criterion) {
+    let mut g = c.benchmark_group("app_edit");
+    g.sample_size(10);
+    let cases: [(&str, treestep::lesson::Lesson, Handle, fn(f64) -> DVec2); 4] = [
+        ("bsp_5000/drag_eye_and_draw", scenes::bsp(5000, 11), Handle::Eye, |k| {
+            DVec2::new(400.0 + k % 200.0, 500.0)
+        }),
+        (
+            "bsp_5000/drag_segment_end_and_draw",
+            scenes::bsp(5000, 11),
+            Handle::SegB(2500),
+            |k| DVec2::new(300.0 + k % 200.0, 640.0),
+        ),
+        (
+            "aabb_3000/drag_shape_and_draw",
+            scenes::aabb(3000, 11),
+            Handle::Shape(1500),
+            |k| DVec2::new(50.0 + k % 100.0, 120.0),
+        ),
+        (
+            "quadtree_100000/drag_query_and_draw",
+            scenes::points(100_000, 11),
+            Handle::QueryMax,
+            |k| DVec2::new(700.0 + k % 100.0, 760.0),
+        ),
+    ];
+    for (name, lesson, handle, to) in cases {
+        let outcome = treestep::run::run(&lesson).unwrap();
+        let mut s = Session::from_run("big".into(), lesson, outcome);
+        s.apply(Command::Last);
+        s.apply(Command::BeginDrag(handle));
+        let style = style(1600, 900);
+        let ctx = egui::Context::default();
+        let mut k = 0.0;
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                k += 1.0;
+                s.apply(Command::DragTo(to(k)));
+                let list = s.frames().draw(&style);
+                paint_and_tessellate(&ctx, &list)
+            })
+        });
+        assert!(s.dragging(), "{name}: the drag held");
+    }
+    g.finish();
+}
+
+criterion_group!(benches, frames, frames_cost, app_edit);
 criterion_main!(benches);

@@ -208,7 +208,9 @@ fn undo_while_dragging_a_new_segments_end_ends_the_drag() {
     // The undo took back the tiny move of the held end; the segment stays,
     // where it was drawn, and the moves after the undo changed nothing.
     assert_eq!(count(&h), 8);
-    let Scene::Bsp(s) = &h.state().session.lesson().scene else { unreachable!() };
+    let Scene::Bsp(s) = &h.state().session.lesson().scene else {
+        unreachable!()
+    };
     let end = s.segments.0[7].b.0;
     assert!((end - glam::DVec2::new(8.5, 2.0)).length() < 0.05, "{end}");
     // A second undo removes the segment itself.
@@ -275,7 +277,12 @@ fn a_bad_file_shows_its_error_and_keeps_the_scene() {
     h.run();
     h.get_by_label("Open").click();
     h.run();
-    let err = h.state().session.error().map(str::to_string).expect("an error is shown");
+    let err = h
+        .state()
+        .session
+        .error()
+        .map(str::to_string)
+        .expect("an error is shown");
     assert!(err.contains("bad.json:"), "{err}");
     h.get_by_label_contains("bad.json:");
     assert_eq!(h.state().session.source(), "bsp-painter", "the lesson is kept");
@@ -332,8 +339,7 @@ fn edits_are_autosaved_and_come_back() {
     let mut app = TreestepApp::new(Some(path.clone()));
     app.session.apply(Command::OpenBuiltin("quadtree-range".into()));
     let before = app.session.lesson().clone();
-    app.session
-        .apply(Command::AddAt(glam::DVec2::new(1.0, 1.0), 10.0));
+    app.session.apply(Command::AddAt(glam::DVec2::new(1.0, 1.0), 10.0));
     assert_ne!(app.session.lesson(), &before, "the point was added");
     app.session.apply(Command::Seek(5));
     app.session.save_now();

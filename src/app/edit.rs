@@ -157,12 +157,14 @@ fn names_for(l: &Lesson, h: Handle) -> Vec<&str> {
         }
         (Scene::Aabb(a), _) => match (&a.tree, h) {
             (Tree::Shapes { shapes, .. }, Handle::Shape(_)) => shapes.0.iter().map(|s| s.name.0.as_str()).collect(),
-            (Tree::Hierarchy(root), Handle::Part(_)) => {
-                nodes_of(root, is_part).into_iter().map(|(_, n)| n.name.0.as_str()).collect()
-            }
-            (Tree::Hierarchy(root), Handle::Turn(_)) => {
-                nodes_of(root, is_group).into_iter().map(|(_, n)| n.name.0.as_str()).collect()
-            }
+            (Tree::Hierarchy(root), Handle::Part(_)) => nodes_of(root, is_part)
+                .into_iter()
+                .map(|(_, n)| n.name.0.as_str())
+                .collect(),
+            (Tree::Hierarchy(root), Handle::Turn(_)) => nodes_of(root, is_group)
+                .into_iter()
+                .map(|(_, n)| n.name.0.as_str())
+                .collect(),
             _ => Vec::new(),
         },
         _ => Vec::new(),
@@ -195,7 +197,9 @@ pub fn resolve(l: &Lesson, key: &HandleKey) -> Option<Handle> {
         HandleKey::Turn(n) => Handle::Turn(find(Handle::Turn(0), n)?),
         // The eye, ray and query handles exist only in scenes that have them.
         HandleKey::Single(h) => {
-            let there = handles(l, &Aabb::new(DVec2::ZERO, DVec2::ONE)).iter().any(|(x, _)| x == h);
+            let there = handles(l, &Aabb::new(DVec2::ZERO, DVec2::ONE))
+                .iter()
+                .any(|(x, _)| x == h);
             return there.then_some(*h);
         }
     };

@@ -384,8 +384,8 @@ impl Session {
     fn restore(&mut self, l: Lesson) -> Result<Lesson, String> {
         let o = run::run(&l).map_err(|e| e.message)?;
         let old = self.frames.phase_lengths();
-        let same_lesson =
-            std::mem::discriminant(&l.scene) == std::mem::discriminant(&self.lesson.scene) && l.title == self.lesson.title;
+        let same_lesson = std::mem::discriminant(&l.scene) == std::mem::discriminant(&self.lesson.scene)
+            && l.title == self.lesson.title;
         let prev = self.set_run(l, o);
         if same_lesson {
             self.player.retarget(old, self.frames.phase_lengths());

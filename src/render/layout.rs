@@ -168,7 +168,14 @@ pub fn stack_of(c: &mut Canvas, r: Rect, title: &str, top_word: &str, stack: &[u
 /// The depth-first stack (top first, the top marked) or the priority queue
 /// (nearest first, the next marked).
 pub fn stack(c: &mut Canvas, r: Rect, title: &str, top_word: &str, entries_top_first: &[Entry]) {
-    stack_lazy(c, r, title, top_word, entries_top_first.len(), entries_top_first.iter().cloned())
+    stack_lazy(
+        c,
+        r,
+        title,
+        top_word,
+        entries_top_first.len(),
+        entries_top_first.iter().cloned(),
+    )
 }
 
 /// As [`stack`], for `n` entries made as they are shown: only those that fit

@@ -92,26 +92,52 @@ pub struct FrameState {
     /// The last mark of every item that has one. (Items may be sparse codes,
     /// so this is a map, not a vector.)
     pub marks: HashMap<u32, Mark>,
+    /// Each output item's place in the output (the first, if repeated).
+    places: HashMap<u32, usize>,
+    /// How many times each item is on the stack or in the queue.
+    pending: HashMap<u32, u32>,
 }
 
 impl FrameState {
-    /// Each output item's place in the output (the first, if repeated), for
-    /// drawing a frame without a search per item.
-    pub fn output_places(&self) -> HashMap<u32, usize> {
-        let mut m = HashMap::with_capacity(self.output.len());
-        for (i, &it) in self.output.iter().enumerate() {
-            m.entry(it).or_insert(i);
-        }
-        m
+    /// Each output item's place in the output (the first, if repeated),
+    /// kept step by step, for drawing a frame without a search per item.
+    pub fn output_places(&self) -> &HashMap<u32, usize> {
+        &self.places
     }
 
-    /// The items on the stack or in the queue.
-    pub fn pending(&self) -> std::collections::HashSet<u32> {
-        self.stack
-            .iter()
-            .copied()
-            .chain(self.queue.iter().map(|q| q.0))
-            .collect()
+    /// Whether the item is on the stack or in the queue.
+    pub fn is_pending(&self, item: u32) -> bool {
+        self.pending.contains_key(&item)
+    }
+
+    fn add_pending(&mut self, item: u32) {
+        *self.pending.entry(item).or_insert(0) += 1;
+    }
+
+    fn remove_pending(&mut self, item: u32) {
+        if let std::collections::hash_map::Entry::Occupied(mut e) = self.pending.entry(item) {
+            *e.get_mut() -= 1;
+            if *e.get() == 0 {
+                e.remove();
+            }
+        }
+    }
+
+    fn emit(&mut self, item: u32) -> bool {
+        self.output.push(item);
+        let first = !self.places.contains_key(&item);
+        if first {
+            self.places.insert(item, self.output.len() - 1);
+        }
+        first
+    }
+
+    fn unemit(&mut self, first: bool) {
+        if let Some(item) = self.output.pop() {
+            if first {
+                self.places.remove(&item);
+            }
+        }
     }
 
     pub fn mark(&self, item: u32) -> Mark {
@@ -142,7 +168,7 @@ enum UndoKind {
     Popped(u32),
     Enqueued,
     Dequeued { pos: u32, item: u32, key: f64 },
-    Emitted,
+    Emitted { first: bool },
     Marked { item: u32, prev: Mark },
 }
 
@@ -206,6 +232,7 @@ impl<S: TraceStep, F: Facts<S>> Replay<S, F> {
             Effect::None => UndoKind::Nothing,
             Effect::Push(i) => {
                 st.stack.push(i);
+                st.add_pending(i);
                 UndoKind::Pushed
             }
             Effect::Pop(i) => {
@@ -213,10 +240,12 @@ impl<S: TraceStep, F: Facts<S>> Replay<S, F> {
                     return false;
                 }
                 st.stack.pop();
+                st.remove_pending(i);
                 UndoKind::Popped(i)
             }
             Effect::Enqueue(i, key) => {
                 st.queue.push((i, key));
+                st.add_pending(i);
                 UndoKind::Enqueued
             }
             Effect::Dequeue(i) => {
@@ -224,16 +253,14 @@ impl<S: TraceStep, F: Facts<S>> Replay<S, F> {
                     return false;
                 };
                 let (item, key) = st.queue.remove(pos);
+                st.remove_pending(item);
                 UndoKind::Dequeued {
                     pos: pos as u32,
                     item,
                     key,
                 }
             }
-            Effect::Emit(i) => {
-                st.output.push(i);
-                UndoKind::Emitted
-            }
+            Effect::Emit(i) => UndoKind::Emitted { first: st.emit(i) },
             Effect::Mark(i, m) => UndoKind::Marked {
                 item: i,
                 prev: st.set_mark(i, m),
@@ -257,16 +284,24 @@ impl<S: TraceStep, F: Facts<S>> Replay<S, F> {
         match u.kind {
             UndoKind::Nothing => {}
             UndoKind::Pushed => {
-                st.stack.pop();
+                if let Some(i) = st.stack.pop() {
+                    st.remove_pending(i);
+                }
             }
-            UndoKind::Popped(i) => st.stack.push(i),
+            UndoKind::Popped(i) => {
+                st.stack.push(i);
+                st.add_pending(i);
+            }
             UndoKind::Enqueued => {
-                st.queue.pop();
+                if let Some((i, _)) = st.queue.pop() {
+                    st.remove_pending(i);
+                }
             }
-            UndoKind::Dequeued { pos, item, key } => st.queue.insert(pos as usize, (item, key)),
-            UndoKind::Emitted => {
-                st.output.pop();
+            UndoKind::Dequeued { pos, item, key } => {
+                st.queue.insert(pos as usize, (item, key));
+                st.add_pending(item);
             }
+            UndoKind::Emitted { first } => st.unemit(first),
             UndoKind::Marked { item, prev } => {
                 st.set_mark(item, prev);
             }

@@ -147,4 +147,3 @@ fn axis_name(a: Axis) -> &'static str {
         Axis::Y => "y",
     }
 }
-

@@ -194,4 +194,3 @@ pub(super) fn draw_lists(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepC
         .collect();
     layout::code(c, lay.code, title, &lines, line);
 }
-

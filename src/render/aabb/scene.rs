@@ -5,12 +5,12 @@ use super::super::canvas::{Canvas, Marker, View};
 use super::super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
 use super::super::layout::{self, fmt_num, Layout};
 use super::super::source::{Phase, StepCtx};
+use super::panels::{draw_lists, draw_tree};
 use crate::aabb::{AabbStep, AabbTree, BoxMethod, NodeId};
 use crate::geom::{Aabb, DAffine2, DVec2, Ray};
 use crate::lesson::Search;
 use crate::run::AabbRun;
 use crate::trace::Mark;
-use super::panels::{draw_lists, draw_tree};
 
 pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, hot: Option<u32>) {
     let th = c.theme.clone();
@@ -322,4 +322,3 @@ fn clip_seg(a: Pt, b: Pt, r: &Rect) -> (Option<Pt>, Option<Pt>) {
 fn quad(m: &DAffine2, b: &Aabb) -> [DVec2; 4] {
     b.corners().map(|p| m.transform_point2(p))
 }
-

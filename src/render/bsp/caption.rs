@@ -161,4 +161,3 @@ pub fn caption(run: &BspRun, cx: &StepCtx<BspRun>) -> String {
     }
     s
 }
-

@@ -83,13 +83,7 @@ pub(super) fn covers(s: &Segment, eye: DVec2, u: DVec2) -> bool {
 pub fn strip_angles(segments: &[Segment], eye: DVec2, columns: usize) -> Vec<f64> {
     const SAMPLES: usize = 720;
     let step = std::f64::consts::TAU / SAMPLES as f64;
-    let seen: Vec<bool> = (0..SAMPLES)
-        .map(|k| {
-            let th = k as f64 * step;
-            let u = DVec2::new(th.cos(), th.sin());
-            segments.iter().any(|s| covers(s, eye, u))
-        })
-        .collect();
+    let seen = &seen_samples(segments, eye, SAMPLES);
     // The longest circular run of unseen samples.
     let (mut best_len, mut best_end) = (0usize, 0usize);
     let mut run = 0;
@@ -211,4 +205,110 @@ pub(super) fn seg_spots(a: Pt, b: Pt, m: Pt) -> Vec<(Pt, Anchor)> {
         v.push((p - nrm * off, Anchor::Center));
     }
     v
+}
+
+/// Which of `samples` directions around the eye, evenly spaced from angle
+/// 0, pass through some segment.
+fn seen_samples(segments: &[Segment], eye: DVec2, samples: usize) -> Vec<bool> {
+    let step = std::f64::consts::TAU / samples as f64;
+    let dirs: Vec<DVec2> = (0..samples)
+        .map(|k| {
+            let th = k as f64 * step;
+            DVec2::new(th.cos(), th.sin())
+        })
+        .collect();
+    // Each segment covers a run of samples, less than half the circle: the
+    // run's inside is marked at once (a difference array), and the samples
+    // near its ends are tested exactly, so the result is that of testing
+    // every sample against every segment.
+    let mut depth = vec![0i32; samples + 1];
+    let mut seen = vec![false; samples];
+    for s in segments {
+        let (a, b) = (s.a - eye, s.b - eye);
+        let w = a.perp_dot(b);
+        if w == 0.0 || !w.is_finite() {
+            continue;
+        }
+        // Counter-clockwise from `from` to `to`.
+        let (from, to) = if w > 0.0 { (a, b) } else { (b, a) };
+        let lo = from.y.atan2(from.x).rem_euclid(std::f64::consts::TAU) / step;
+        let len = (to.y.atan2(to.x) - from.y.atan2(from.x)).rem_euclid(std::f64::consts::TAU) / step;
+        let (k0, k1) = (lo.floor() as i64 - 1, (lo + len).ceil() as i64 + 1);
+        let at = |k: i64| k.rem_euclid(samples as i64) as usize;
+        if k1 - k0 <= 6 {
+            for k in k0..=k1 {
+                let i = at(k);
+                seen[i] = seen[i] || covers(s, eye, dirs[i]);
+            }
+            continue;
+        }
+        for k in (k0..k0 + 3).chain(k1 - 2..=k1) {
+            let i = at(k);
+            seen[i] = seen[i] || covers(s, eye, dirs[i]);
+        }
+        // The inside, k0 + 3 ..= k1 - 3, possibly wrapping.
+        let (first, last) = (k0 + 3, k1 - 3);
+        let (i, j) = (at(first), at(last));
+        if i <= j {
+            depth[i] += 1;
+            depth[j + 1] -= 1;
+        } else {
+            depth[i] += 1;
+            depth[samples] -= 1;
+            depth[0] += 1;
+            depth[j + 1] -= 1;
+        }
+    }
+    let mut d = 0;
+    for (k, seen) in seen.iter_mut().enumerate() {
+        d += depth[k];
+        *seen = *seen || d > 0;
+    }
+    seen
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The directions seen, testing every direction against every segment.
+    fn seen_brute(segments: &[Segment], eye: DVec2, samples: usize) -> Vec<bool> {
+        let step = std::f64::consts::TAU / samples as f64;
+        (0..samples)
+            .map(|k| {
+                let th = k as f64 * step;
+                let u = DVec2::new(th.cos(), th.sin());
+                segments.iter().any(|s| covers(s, eye, u))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn seen_directions_agree_with_testing_every_direction() {
+        let mut r = crate::rng::SplitMix64::new(5);
+        for case in 0..300 {
+            let n = 1 + r.below(40);
+            let scale = [0.01, 1.0, 30.0, 1e6][case % 4];
+            let eye = DVec2::new(r.unit(), r.unit()) * scale;
+            let segs: Vec<Segment> = (0..n)
+                .map(|_| {
+                    let a = DVec2::new(r.unit() * 2.0 - 1.0, r.unit() * 2.0 - 1.0) * scale * 3.0;
+                    // Some segments end exactly on a sample direction.
+                    let b = if r.below(4) == 0 {
+                        eye + DVec2::new(1.0, 0.0) * scale
+                    } else {
+                        DVec2::new(r.unit() * 2.0 - 1.0, r.unit() * 2.0 - 1.0) * scale * 3.0
+                    };
+                    Segment::new(a, b)
+                })
+                .collect();
+            for samples in [720, 37] {
+                assert_eq!(
+                    seen_samples(&segs, eye, samples),
+                    seen_brute(&segs, eye, samples),
+                    "case {case}, {samples} samples"
+                );
+            }
+        }
+    }
 }

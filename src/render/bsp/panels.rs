@@ -73,14 +73,14 @@ pub(super) fn draw_tree(
             }
         })
         .collect();
-    let pending = cx.query.pending();
+    let pending = cx.query;
     let saved_at = cx.query.output_places();
     let looks: Vec<Look> = (0..tree.nodes.len())
         .map(|i| {
             let id = NodeId(i as u32);
             let code = tree.splitter(id).0;
             let q = cx.query;
-            let on_stack = pending.contains(&code);
+            let on_stack = pending.is_pending(code);
             let saved = saved_at.contains_key(&code);
             let (fill, ring, marker) = if saved {
                 (

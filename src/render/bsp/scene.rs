@@ -6,12 +6,12 @@ use super::super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
 use super::super::layout::{self, Layout};
 use super::super::source::{Phase, StepCtx};
 use super::super::text;
+use super::geometry::*;
+use super::panels::{draw_lists, draw_tree};
 use super::*;
 use crate::bsp::{BspStep, BspTree, FragId, NodeId, Order};
 use crate::geom::{Aabb, DVec2, Segment};
 use crate::run::BspRun;
-use super::geometry::*;
-use super::panels::{draw_lists, draw_tree};
 
 pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, hot: Option<u32>) {
     let th = c.theme.clone();
@@ -41,7 +41,10 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
         let facts = cx.build_facts;
         let mut live = Vec::new();
         let mut todo = Vec::new();
-        for root in (0..tree.frags.len() as u32).map(FragId).filter(|&f| tree.frag(f).parent.is_none()) {
+        for root in (0..tree.frags.len() as u32)
+            .map(FragId)
+            .filter(|&f| tree.frag(f).parent.is_none())
+        {
             todo.push(root);
             while let Some(f) = todo.pop() {
                 match tree.frag(f).pieces {
@@ -96,15 +99,18 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
     }
 
     // Fragments.
-    let painted: Vec<FragId> = if cx.phase == Phase::Query {
+    let query = cx.phase == Phase::Query;
+    let painted: Vec<FragId> = if query {
         cx.query.output.iter().map(|&f| FragId(f)).collect()
     } else {
         Vec::new()
     };
-    let painted_at = if cx.phase == Phase::Query {
-        cx.query.output_places()
-    } else {
-        Default::default()
+    let painted_at = |f: FragId| {
+        if query {
+            cx.query.output_places().get(&f.0).copied()
+        } else {
+            None
+        }
     };
     let cur_frag = cx.step.and_then(|s| match *s {
         BspStep::Classify { frag, .. } | BspStep::Cut { frag, .. } | BspStep::Candidate { frag, .. } => Some(frag),
@@ -112,11 +118,11 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
         _ => None,
     });
     let placed = |f: FragId| tree.frag(f).node.is_some_and(node_made) && tree.frag(f).pieces.is_none();
-    let mut labels: Vec<(FragId, String)> = Vec::new();
+    let mut labels: Vec<FragId> = Vec::with_capacity(live.len());
     for &f in &live {
         let fr = tree.frag(f);
         let (a, bb) = (sp(fr.seg.a), sp(fr.seg.b));
-        let num = painted_at.get(&f.0).copied();
+        let num = painted_at(f);
         let is_cur = cur_frag == Some(f) || hot == Some(f.0);
         if is_cur {
             c.line(a, bb, Stroke::new(th.current.alpha(110), 9.0));
@@ -133,11 +139,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
             Rect::from_min_max(a.min(bb) - Pt::splat(4.0), a.max(bb) + Pt::splat(4.0)),
             f.0,
         ));
-        let label = match num {
-            Some(k) => format!("{} ({})", fr.name, k + 1),
-            None => fr.name.clone(),
-        };
-        labels.push((f, label));
+        labels.push(f);
     }
     if let Some(at) = cut_at {
         c.marker(Marker::Dot, sp(at), 4.0, th.current);
@@ -162,11 +164,23 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
     c.reserve(Rect::from_min_max(e - Pt::splat(9.0), e + Pt::splat(9.0)));
     // Labels: the current fragment first, then the painted, then the rest.
     c.label(&Canvas::spots_around(e, 12.0), "eye", 13.0, th.ray, &view_r);
-    labels.sort_by_key(|(f, _)| (cur_frag != Some(*f), !painted_at.contains_key(&f.0), f.0));
     // A view holds a few hundred labels at most: trying thousands more only
     // costs time, so the current, the painted and the first others go first.
-    for (f, s) in labels.iter().take(400) {
+    // (Keys are distinct, so picking the first 400 and sorting them is the
+    // same as sorting all.)
+    let key = |f: &FragId| (cur_frag != Some(*f), painted_at(*f).is_none(), f.0);
+    const LABELS: usize = 400;
+    if labels.len() > LABELS {
+        labels.select_nth_unstable_by_key(LABELS, key);
+        labels.truncate(LABELS);
+    }
+    labels.sort_unstable_by_key(key);
+    for f in &labels {
         let fr = tree.frag(*f);
+        let s = &match painted_at(*f) {
+            Some(k) => format!("{} ({})", fr.name, k + 1),
+            None => fr.name.clone(),
+        };
         let m = text::measure(Font::Sans, 13.0, s);
         let spots = seg_spots(sp(fr.seg.a), sp(fr.seg.b), m);
         let col = if cur_frag == Some(*f) { th.current } else { th.text };

@@ -20,7 +20,6 @@ pub(super) const IMAGE: &[&str] = &[
     "    Build each quadrant",
 ];
 
-
 pub fn caption(run: &ImageRun, cx: &StepCtx<ImageRun>) -> String {
     let tree = &run.tree;
     let n = |id: NodeId| tree.node(id).name();
@@ -164,4 +163,3 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
     });
     layout::code(c, lay.code, "Pseudo-code: a region quadtree of pixels", IMAGE, line);
 }
-

@@ -163,7 +163,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
     }
     let step_item = cx.step.and_then(crate::trace::TraceStep::item);
     let opened = cx.query_facts;
-    let pending = cx.query.pending();
+    let pending = cx.query;
     let leaves_made = cx.build.output_places();
     // Cells: shaded by the query's marks.
     for (i, n) in tree.nodes.iter().enumerate() {
@@ -190,7 +190,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
             let r = view.rect(&n.bounds);
             let st = if cx.query.mark(i as u32) == Mark::Miss {
                 Stroke::new(th.miss, 1.2).dashed(Dash::Dashed)
-            } else if pending.contains(&(i as u32)) {
+            } else if pending.is_pending(i as u32) {
                 Stroke::new(th.active, 2.0).dashed(Dash::Dashed)
             } else {
                 Stroke::new(th.muted, 1.0)
@@ -305,7 +305,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
                     Stroke::new(th.miss, 2.0).dashed(Dash::Dashed),
                     Some((Marker::Cross, th.miss)),
                 ),
-                _ if pending.contains(&code) => (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None),
+                _ if pending.is_pending(code) => (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None),
                 _ if cx.phase != Phase::Query && leaves_made.contains_key(&code) => {
                     (th.tint(th.ink, 0.2), Stroke::new(th.ink, 1.4), None)
                 }
@@ -351,16 +351,12 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
         let facts = cx.query_facts;
         let (title, n, item): (&str, usize, &dyn Fn(usize) -> String) = match p.query {
             QueryIn::Range(_) => ("Points found", found.len(), &|k| names[found[k] as usize].clone()),
-            QueryIn::Nearest(_) => (
-                "Nearest point",
-                usize::from(nearest.is_some()),
-                &|_| nearest.map(|i| names[i as usize].clone()).unwrap_or_default(),
-            ),
-            QueryIn::Locate(_) => (
-                "Cells on the way down",
-                facts.descended().len(),
-                &|k| tree.node(facts.descended()[k]).name(),
-            ),
+            QueryIn::Nearest(_) => ("Nearest point", usize::from(nearest.is_some()), &|_| {
+                nearest.map(|i| names[i as usize].clone()).unwrap_or_default()
+            }),
+            QueryIn::Locate(_) => ("Cells on the way down", facts.descended().len(), &|k| {
+                tree.node(facts.descended()[k]).name()
+            }),
         };
         layout::output_lazy(c, lay.output, title, n, item, &|_| None, true);
     } else {
@@ -429,4 +425,3 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
     };
     layout::code(c, lay.code, title, code_lines, line);
 }
-
