@@ -123,7 +123,8 @@ fn paint_and_tessellate(ctx: &egui::Context, list: &treestep::render::DisplayLis
 fn app_edit(c: &mut Criterion) {
     let mut g = c.benchmark_group("app_edit");
     g.sample_size(10);
-    let cases: [(&str, treestep::lesson::Lesson, Handle, fn(f64) -> DVec2); 4] = [
+    type Case = (&'static str, treestep::lesson::Lesson, Handle, fn(f64) -> DVec2);
+    let cases: [Case; 4] = [
         ("bsp_5000/drag_eye_and_draw", scenes::bsp(5000, 11), Handle::Eye, |k| {
             DVec2::new(400.0 + k % 200.0, 500.0)
         }),

@@ -36,6 +36,10 @@ impl Phase {
 pub trait FrameSource {
     /// The number of frames: one for the scene, then one per step.
     fn len(&self) -> usize;
+    /// Never: frame 0 shows the scene.
+    fn is_empty(&self) -> bool {
+        false
+    }
     /// The frame shown now.
     fn frame(&self) -> usize;
     /// Moves to frame `f` (clamped to the last): O(1) for a step either way,

@@ -1,7 +1,9 @@
 //! The tree diagram: a tidy layout with no crossing edges. A binary tree
 //! (BSP) is laid out in order, front subtree left of its node and back
 //! subtree right; other trees put their leaves side by side and each parent
-//! above the middle of its children.
+//! above the middle of its children. A tree too big for its panel is drawn
+//! to the depth that fits: deeper subtrees fold into their root, marked
+//! with a wedge and the count of nodes folded into it.
 
 use super::canvas::{Canvas, Marker};
 use super::display::{Anchor, Dash, Pt, Rect, Rgba, Stroke};
@@ -16,7 +18,6 @@ pub enum EdgeKind {
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct TreeNode {
-    pub label: String,
     pub children: Vec<usize>,
     /// The edge from the parent.
     pub edge: EdgeKind,
@@ -36,8 +37,75 @@ pub struct Look {
     pub hot: bool,
 }
 
+/// The narrowest slot and the shortest level a node is drawn in: a tree that
+/// needs less is folded to a depth that fits.
+const MIN_SLOT: f32 = 6.0;
+const MIN_LEVEL: f32 = 14.0;
+
+/// Each node's depth (nodes not under the root keep 0).
+fn depths(nodes: &[TreeNode], root: usize) -> Vec<u32> {
+    let mut d = vec![0u32; nodes.len()];
+    let mut stack = vec![root];
+    while let Some(n) = stack.pop() {
+        for &k in &nodes[n].children {
+            d[k] = d[n] + 1;
+            stack.push(k);
+        }
+    }
+    d
+}
+
+/// The deepest level to draw in a panel `width` × `height`: all of the tree
+/// if it fits, else the deepest cut whose slots and levels fit.
+fn fold_depth(nodes: &[TreeNode], root: usize, depth: &[u32], binary: bool, width: f32, height: f32) -> u32 {
+    let mut under_root = vec![false; nodes.len()];
+    let mut stack = vec![root];
+    while let Some(n) = stack.pop() {
+        under_root[n] = true;
+        stack.extend(nodes[n].children.iter().copied());
+    }
+    let max = (0..nodes.len())
+        .filter(|&i| under_root[i])
+        .map(|i| depth[i])
+        .max()
+        .unwrap_or(0);
+    let mut count = vec![0usize; max as usize + 1];
+    let mut leaves = vec![0usize; max as usize + 1];
+    for i in (0..nodes.len()).filter(|&i| under_root[i]) {
+        count[depth[i] as usize] += 1;
+        if nodes[i].children.is_empty() {
+            leaves[depth[i] as usize] += 1;
+        }
+    }
+    let slots = |cut: usize| -> usize {
+        if binary {
+            count[..=cut].iter().sum()
+        } else {
+            count[cut] + leaves[..cut].iter().sum::<usize>()
+        }
+    };
+    let fits = |cut: usize| width / slots(cut).max(1) as f32 >= MIN_SLOT && height / (cut + 1) as f32 >= MIN_LEVEL;
+    if fits(max as usize) {
+        return max;
+    }
+    (0..max as usize).rev().find(|&c| fits(c)).unwrap_or(0) as u32
+}
+
 /// Positions in slots (x) and levels (y).
 pub fn layout(nodes: &[TreeNode], root: Option<usize>, binary: bool) -> Vec<(f32, u32)> {
+    layout_to(nodes, root, binary, u32::MAX)
+}
+
+/// As [`layout`], with the nodes at depth `cut` laid out as leaves: what
+/// lies below them is folded. Nodes below the cut keep position (0, 0).
+fn layout_to(nodes: &[TreeNode], root: Option<usize>, binary: bool, cut: u32) -> Vec<(f32, u32)> {
+    let kids_of = |n: usize, d: u32| -> &[usize] {
+        if d >= cut {
+            &[]
+        } else {
+            &nodes[n].children
+        }
+    };
     let mut pos = vec![(0.0f32, 0u32); nodes.len()];
     let Some(root) = root else { return pos };
     // Iterative, so deep trees cannot overflow the stack.
@@ -50,7 +118,7 @@ pub fn layout(nodes: &[TreeNode], root: Option<usize>, binary: bool) -> Vec<(f32
                 next += 1.0;
                 continue;
             }
-            let kids = &nodes[n].children;
+            let kids = kids_of(n, d);
             for &k in kids.iter().filter(|&&k| nodes[k].edge != EdgeKind::Front).rev() {
                 stack.push((k, d + 1, false));
             }
@@ -63,7 +131,7 @@ pub fn layout(nodes: &[TreeNode], root: Option<usize>, binary: bool) -> Vec<(f32
         let mut next = 0.0;
         let mut stack = vec![(root, 0u32, false)];
         while let Some((n, d, done)) = stack.pop() {
-            let kids = &nodes[n].children;
+            let kids = kids_of(n, d);
             if kids.is_empty() {
                 pos[n] = (next, d);
                 next += 1.0;
@@ -82,9 +150,19 @@ pub fn layout(nodes: &[TreeNode], root: Option<usize>, binary: bool) -> Vec<(f32
     pos
 }
 
-/// Draws the tree into `area`. Labels that do not fit beside their node are
-/// left out, the current node's first.
-pub fn draw(c: &mut Canvas, area: Rect, nodes: &[TreeNode], root: Option<usize>, binary: bool, looks: &[Look]) {
+/// Draws the tree into `area`, each node as `look` says and labelled by
+/// `label`. Labels that do not fit beside their node are left out, the
+/// current node's first. A tree too big for the area is folded.
+#[allow(clippy::too_many_arguments)]
+pub fn draw(
+    c: &mut Canvas,
+    area: Rect,
+    nodes: &[TreeNode],
+    root: Option<usize>,
+    binary: bool,
+    look: &dyn Fn(usize) -> Look,
+    label: &dyn Fn(usize) -> String,
+) {
     let th = c.theme.clone();
     let Some(r) = root else {
         c.text(
@@ -97,9 +175,23 @@ pub fn draw(c: &mut Canvas, area: Rect, nodes: &[TreeNode], root: Option<usize>,
         );
         return;
     };
-    let pos = layout(nodes, Some(r), binary);
-    let slots = pos.iter().map(|p| p.0).fold(0.0, f32::max) + 1.0;
-    let levels = pos.iter().map(|p| p.1).max().unwrap_or(0) + 1;
+    let depth = depths(nodes, r);
+    let cut = fold_depth(nodes, r, &depth, binary, area.width(), area.height());
+    let pos = layout_to(nodes, Some(r), binary, cut);
+    // The nodes drawn: the root and every node down to the cut, in preorder.
+    let mut shown = Vec::new();
+    let mut stack = vec![r];
+    while let Some(n) = stack.pop() {
+        shown.push(n);
+        if depth[n] < cut {
+            stack.extend(nodes[n].children.iter().rev().copied());
+        }
+    }
+    // In node order, as they are drawn.
+    shown.sort_unstable();
+    let looks: Vec<(usize, Look)> = shown.iter().map(|&i| (i, look(i))).collect();
+    let slots = shown.iter().map(|&i| pos[i].0).fold(0.0, f32::max) + 1.0;
+    let levels = shown.iter().map(|&i| pos[i].1).max().unwrap_or(0) + 1;
     let dx = (area.width() / slots).min(56.0);
     let dy = (area.height() / levels as f32).min(58.0);
     let rad = (dx.min(dy) * 0.32).clamp(2.5, 10.0);
@@ -107,12 +199,40 @@ pub fn draw(c: &mut Canvas, area: Rect, nodes: &[TreeNode], root: Option<usize>,
     let y0 = area.min.y + dy / 2.0;
     let at = |i: usize| Pt::new(x0 + pos[i].0 * dx, y0 + pos[i].1 as f32 * dy);
 
-    for (i, n) in nodes.iter().enumerate() {
-        if !looks[i].visible {
+    // Folded nodes: how many visible nodes lie below each. A folded node
+    // stands for the current or hovered node inside it.
+    let mut folded: Vec<(usize, usize)> = Vec::new();
+    let mut looks = looks;
+    for (i, l) in looks.iter_mut() {
+        if depth[*i] == cut && l.visible && !nodes[*i].children.is_empty() {
+            let mut n = 0;
+            let mut st: Vec<usize> = nodes[*i].children.clone();
+            while let Some(k) = st.pop() {
+                let lk = look(k);
+                if lk.visible {
+                    n += 1;
+                    l.current |= lk.current;
+                    l.hot |= lk.hot;
+                    st.extend(nodes[k].children.iter().copied());
+                }
+            }
+            if n > 0 {
+                folded.push((*i, n));
+            }
+        }
+    }
+    let visible = |i: usize| {
+        looks
+            .binary_search_by_key(&i, |e| e.0)
+            .is_ok_and(|k| looks[k].1.visible)
+    };
+
+    for &(i, l) in &looks {
+        if !l.visible || depth[i] >= cut {
             continue;
         }
-        for &k in &n.children {
-            if !looks[k].visible {
+        for &k in &nodes[i].children {
+            if !visible(k) {
                 continue;
             }
             let (a, b) = (at(i), at(k));
@@ -124,8 +244,17 @@ pub fn draw(c: &mut Canvas, area: Rect, nodes: &[TreeNode], root: Option<usize>,
             c.line(a + dir * rad, b - dir * rad, st);
         }
     }
-    for (i, _) in nodes.iter().enumerate() {
-        let lk = looks[i];
+    for &(i, _) in &folded {
+        let p = at(i);
+        let h = (dy * 0.45).min(16.0);
+        let w = (dx * 0.45).clamp(rad, 12.0);
+        c.polygon(
+            vec![p, p + Pt::new(-w, h + rad), p + Pt::new(w, h + rad)],
+            th.tint(th.muted, 0.45),
+            Some(Stroke::new(th.muted, 1.0)),
+        );
+    }
+    for &(i, lk) in &looks {
         if !lk.visible {
             continue;
         }
@@ -144,19 +273,19 @@ pub fn draw(c: &mut Canvas, area: Rect, nodes: &[TreeNode], root: Option<usize>,
     }
     // Reserve the node discs so labels keep off them, then label: the current
     // node first, then in order of depth.
-    for (i, _) in nodes.iter().enumerate() {
-        if looks[i].visible {
+    for &(i, l) in &looks {
+        if l.visible {
             let p = at(i);
             c.reserve(Rect::from_min_max(p - Pt::splat(rad), p + Pt::splat(rad)));
         }
     }
-    let mut order: Vec<usize> = (0..nodes.len()).filter(|&i| looks[i].visible).collect();
-    order.sort_by_key(|&i| (!looks[i].current, pos[i].1, (pos[i].0 * 2.0) as i64));
+    let mut order: Vec<(usize, Look)> = looks.iter().copied().filter(|e| e.1.visible).collect();
+    order.sort_by_key(|&(i, l)| (!l.current, pos[i].1, (pos[i].0 * 2.0) as i64));
     let size = if rad >= 7.0 { 12.0 } else { 10.5 };
     // Nodes packed closer than a short label can only be labelled here and
     // there: try the current node and a few hundred others.
     let budget = if dx < 8.0 { 1 } else { 300 };
-    for i in order.into_iter().take(budget) {
+    for (i, l) in order.into_iter().take(budget) {
         let p = at(i);
         let d = rad + 2.5;
         let spots = [
@@ -166,7 +295,12 @@ pub fn draw(c: &mut Canvas, area: Rect, nodes: &[TreeNode], root: Option<usize>,
             (p + Pt::new(-d, d * 0.6), Anchor::CenterRight),
             (p + Pt::new(0.0, d), Anchor::TopCenter),
         ];
-        let col = if looks[i].current { th.current } else { th.text };
-        c.label(&spots, &nodes[i].label, size, col, &area);
+        let col = if l.current { th.current } else { th.text };
+        c.label(&spots, &label(i), size, col, &area);
+    }
+    // The folded counts, below their wedges, where they fit.
+    for &(i, n) in folded.iter().take(300) {
+        let p = at(i) + Pt::new(0.0, (dy * 0.45).min(16.0) + rad + 2.0);
+        c.label(&[(p, Anchor::TopCenter)], &format!("+{n}"), 10.5, th.muted, &area);
     }
 }

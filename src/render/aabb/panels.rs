@@ -43,6 +43,7 @@ pub(super) const BUILD: &[&str] = &[
     "    (2) transform the box: adds slop",
 ];
 
+#[allow(clippy::too_many_arguments)]
 pub(super) fn draw_tree(
     c: &mut Canvas,
     lay: &Layout,
@@ -62,50 +63,48 @@ pub(super) fn draw_tree(
     let area = layout::panel(c, lay.tree, title);
     let nodes: Vec<TreeNode> = (0..tree.nodes.len())
         .map(|i| TreeNode {
-            label: tree.name(NodeId(i as u32)).to_string(),
             children: tree.children(NodeId(i as u32)).iter().map(|k| k.0 as usize).collect(),
             edge: EdgeKind::Plain,
             code: i as u32,
         })
         .collect();
     let closest = cx.query.output.last().copied();
-    let looks: Vec<Look> = (0..tree.nodes.len())
-        .map(|i| {
-            let code = i as u32;
-            let q = cx.query;
-            let (fill, ring, marker) = if closest == Some(code) {
-                (
-                    th.tint(th.hit, 0.6),
-                    Stroke::new(th.done, 2.0),
-                    Some((Marker::Diamond, th.done)),
-                )
-            } else {
-                match q.mark(code) {
-                    Mark::Hit => (
-                        th.tint(th.hit, 0.3),
-                        Stroke::new(th.hit, 2.2),
-                        Some((Marker::Dot, th.hit)),
-                    ),
-                    Mark::Miss => (
-                        th.background,
-                        Stroke::new(th.miss, 2.0).dashed(Dash::Dashed),
-                        Some((Marker::Cross, th.miss)),
-                    ),
-                    _ if q.stack.contains(&code) => (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None),
-                    _ => (th.background, Stroke::new(th.ink, 1.4), None),
-                }
-            };
-            Look {
-                visible: fitted(NodeId(code)) || cx.phase == Phase::Intro,
-                fill,
-                ring,
-                marker,
-                current: step_node == Some(NodeId(code)),
-                hot: hot == Some(code),
+    let look = |i: usize| {
+        let code = i as u32;
+        let q = cx.query;
+        let (fill, ring, marker) = if closest == Some(code) {
+            (
+                th.tint(th.hit, 0.6),
+                Stroke::new(th.done, 2.0),
+                Some((Marker::Diamond, th.done)),
+            )
+        } else {
+            match q.mark(code) {
+                Mark::Hit => (
+                    th.tint(th.hit, 0.3),
+                    Stroke::new(th.hit, 2.2),
+                    Some((Marker::Dot, th.hit)),
+                ),
+                Mark::Miss => (
+                    th.background,
+                    Stroke::new(th.miss, 2.0).dashed(Dash::Dashed),
+                    Some((Marker::Cross, th.miss)),
+                ),
+                _ if q.is_pending(code) => (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None),
+                _ => (th.background, Stroke::new(th.ink, 1.4), None),
             }
-        })
-        .collect();
-    tree::draw(c, area, &nodes, tree.root.map(|r| r.0 as usize), false, &looks);
+        };
+        Look {
+            visible: fitted(NodeId(code)) || cx.phase == Phase::Intro,
+            fill,
+            ring,
+            marker,
+            current: step_node == Some(NodeId(code)),
+            hot: hot == Some(code),
+        }
+    };
+    let label = |i: usize| tree.name(NodeId(i as u32)).to_string();
+    tree::draw(c, area, &nodes, tree.root.map(|r| r.0 as usize), false, &look, &label);
 }
 
 pub(super) fn draw_lists(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, brute: bool) {

@@ -60,13 +60,7 @@ pub(super) fn draw_tree(
                 Some(_) => EdgeKind::Back,
                 None => EdgeKind::Plain,
             };
-            let names: Vec<&str> = tree
-                .node_frags(id)
-                .iter()
-                .map(|&f| tree.frag(f).name.as_str())
-                .collect();
             TreeNode {
-                label: names.join(","),
                 children,
                 edge,
                 code: tree.splitter(id).0,
@@ -75,37 +69,43 @@ pub(super) fn draw_tree(
         .collect();
     let pending = cx.query;
     let saved_at = cx.query.output_places();
-    let looks: Vec<Look> = (0..tree.nodes.len())
-        .map(|i| {
-            let id = NodeId(i as u32);
-            let code = tree.splitter(id).0;
-            let q = cx.query;
-            let on_stack = pending.is_pending(code);
-            let saved = saved_at.contains_key(&code);
-            let (fill, ring, marker) = if saved {
-                (
-                    th.tint(th.hit, 0.55),
-                    Stroke::new(th.done, 1.8),
-                    Some((Marker::Dot, th.done)),
-                )
-            } else if on_stack {
-                (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None)
-            } else if q.mark(code) != crate::trace::Mark::Untested {
-                (th.panel, Stroke::new(th.ink, 1.4).dashed(Dash::Dotted), None)
-            } else {
-                (th.background, Stroke::new(th.ink, 1.4), None)
-            };
-            Look {
-                visible: node_made(id),
-                fill,
-                ring,
-                marker,
-                current: step_node == Some(id),
-                hot: hot == Some(code),
-            }
-        })
-        .collect();
-    tree::draw(c, area, &nodes, tree.root.map(|r| r.0 as usize), true, &looks);
+    let look = |i: usize| {
+        let id = NodeId(i as u32);
+        let code = tree.splitter(id).0;
+        let q = cx.query;
+        let on_stack = pending.is_pending(code);
+        let saved = saved_at.contains_key(&code);
+        let (fill, ring, marker) = if saved {
+            (
+                th.tint(th.hit, 0.55),
+                Stroke::new(th.done, 1.8),
+                Some((Marker::Dot, th.done)),
+            )
+        } else if on_stack {
+            (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None)
+        } else if q.mark(code) != crate::trace::Mark::Untested {
+            (th.panel, Stroke::new(th.ink, 1.4).dashed(Dash::Dotted), None)
+        } else {
+            (th.background, Stroke::new(th.ink, 1.4), None)
+        };
+        Look {
+            visible: node_made(id),
+            fill,
+            ring,
+            marker,
+            current: step_node == Some(id),
+            hot: hot == Some(code),
+        }
+    };
+    let label = |i: usize| {
+        let names: Vec<&str> = tree
+            .node_frags(NodeId(i as u32))
+            .iter()
+            .map(|&f| tree.frag(f).name.as_str())
+            .collect();
+        names.join(",")
+    };
+    tree::draw(c, area, &nodes, tree.root.map(|r| r.0 as usize), true, &look, &label);
 }
 
 pub(super) fn draw_lists(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>) {

@@ -100,44 +100,43 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
 
     // Tree: only squares visited so far.
     let area = layout::panel(c, lay.tree, "Region quadtree   (children NW, NE, SW, SE)");
-    let nodes = quad_nodes(tree.nodes.len(), |id| {
-        let n = tree.node(id);
-        (n.depth, n.path, n.children())
-    });
-    let looks: Vec<Look> = (0..tree.nodes.len())
-        .map(|i| {
-            let code = i as u32;
-            let b = cx.build;
-            let n = tree.node(NodeId(code));
-            let (fill, ring, marker) = if b.output.contains(&code) {
-                let f = if n.value() {
-                    th.tint(th.ink, 0.75)
-                } else {
-                    th.background
-                };
-                (f, Stroke::new(th.hit, 2.0), None)
-            } else if b.stack.contains(&code) {
-                (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None)
-            } else if b.mark(code) == Mark::Miss {
-                (
-                    th.panel,
-                    Stroke::new(th.ink, 1.4).dashed(Dash::Dashed),
-                    Some((Marker::Ring, th.ink)),
-                )
+    let nodes = quad_nodes(tree.nodes.len(), |id| tree.node(id).children());
+    let label = |i: usize| {
+        let n = tree.node(NodeId(i as u32));
+        short(n.depth, n.path)
+    };
+    let look = |i: usize| {
+        let code = i as u32;
+        let b = cx.build;
+        let n = tree.node(NodeId(code));
+        let (fill, ring, marker) = if b.output.contains(&code) {
+            let f = if n.value() {
+                th.tint(th.ink, 0.75)
             } else {
-                (th.background, Stroke::new(th.ink, 1.4), None)
+                th.background
             };
-            Look {
-                visible: b.mark(code) != Mark::Untested || b.stack.contains(&code) || b.output.contains(&code),
-                fill,
-                ring,
-                marker,
-                current: step_item == Some(code),
-                hot: hot == Some(code),
-            }
-        })
-        .collect();
-    tree::draw(c, area, &nodes, Some(0), false, &looks);
+            (f, Stroke::new(th.hit, 2.0), None)
+        } else if b.stack.contains(&code) {
+            (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None)
+        } else if b.mark(code) == Mark::Miss {
+            (
+                th.panel,
+                Stroke::new(th.ink, 1.4).dashed(Dash::Dashed),
+                Some((Marker::Ring, th.ink)),
+            )
+        } else {
+            (th.background, Stroke::new(th.ink, 1.4), None)
+        };
+        Look {
+            visible: b.mark(code) != Mark::Untested || b.stack.contains(&code) || b.output.contains(&code),
+            fill,
+            ring,
+            marker,
+            current: step_item == Some(code),
+            hot: hot == Some(code),
+        }
+    };
+    tree::draw(c, area, &nodes, Some(0), false, &look, &label);
     layout::stack_of(c, lay.stack, "Stack (top first)", "top", &cx.build.stack, |code| {
         tree.node(NodeId(code)).name()
     });

@@ -147,14 +147,12 @@ fn short(depth: u8, path: u32) -> String {
     }
 }
 
-/// The diagram's nodes for a quadtree: the last quadrant of each path as the
-/// label, and the four children.
-fn quad_nodes(count: usize, node: impl Fn(NodeId) -> (u8, u32, Option<[NodeId; 4]>)) -> Vec<TreeNode> {
+/// The diagram's nodes for a quadtree: each node's four children.
+fn quad_nodes(count: usize, node: impl Fn(NodeId) -> Option<[NodeId; 4]>) -> Vec<TreeNode> {
     (0..count)
         .map(|i| {
-            let (depth, path, kids) = node(NodeId(i as u32));
+            let kids = node(NodeId(i as u32));
             TreeNode {
-                label: short(depth, path),
                 children: kids
                     .map(|k| k.iter().map(|c| c.0 as usize).collect())
                     .unwrap_or_default(),

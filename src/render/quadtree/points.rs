@@ -286,42 +286,41 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
 
     // Tree.
     let area = layout::panel(c, lay.tree, "Quadtree   (children NW, NE, SW, SE)");
-    let nodes = quad_nodes(tree.nodes.len(), |id| {
-        let n = tree.node(id);
-        (n.depth, n.path, n.children())
-    });
-    let looks: Vec<Look> = (0..tree.nodes.len())
-        .map(|i| {
-            let code = i as u32;
-            let q = cx.query;
-            let (fill, ring, marker) = match q.mark(code) {
-                Mark::Hit | Mark::Visited => (
-                    th.tint(th.front, 0.45),
-                    Stroke::new(th.hit, 2.0),
-                    Some((Marker::Dot, th.hit)),
-                ),
-                Mark::Miss => (
-                    th.background,
-                    Stroke::new(th.miss, 2.0).dashed(Dash::Dashed),
-                    Some((Marker::Cross, th.miss)),
-                ),
-                _ if pending.is_pending(code) => (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None),
-                _ if cx.phase != Phase::Query && leaves_made.contains_key(&code) => {
-                    (th.tint(th.ink, 0.2), Stroke::new(th.ink, 1.4), None)
-                }
-                _ => (th.background, Stroke::new(th.ink, 1.4), None),
-            };
-            Look {
-                visible: exists[i],
-                fill,
-                ring,
-                marker,
-                current: step_item == Some(code),
-                hot: hot == Some(code),
+    let nodes = quad_nodes(tree.nodes.len(), |id| tree.node(id).children());
+    let label = |i: usize| {
+        let n = tree.node(NodeId(i as u32));
+        short(n.depth, n.path)
+    };
+    let look = |i: usize| {
+        let code = i as u32;
+        let q = cx.query;
+        let (fill, ring, marker) = match q.mark(code) {
+            Mark::Hit | Mark::Visited => (
+                th.tint(th.front, 0.45),
+                Stroke::new(th.hit, 2.0),
+                Some((Marker::Dot, th.hit)),
+            ),
+            Mark::Miss => (
+                th.background,
+                Stroke::new(th.miss, 2.0).dashed(Dash::Dashed),
+                Some((Marker::Cross, th.miss)),
+            ),
+            _ if pending.is_pending(code) => (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None),
+            _ if cx.phase != Phase::Query && leaves_made.contains_key(&code) => {
+                (th.tint(th.ink, 0.2), Stroke::new(th.ink, 1.4), None)
             }
-        })
-        .collect();
-    tree::draw(c, area, &nodes, Some(0), false, &looks);
+            _ => (th.background, Stroke::new(th.ink, 1.4), None),
+        };
+        Look {
+            visible: exists[i],
+            fill,
+            ring,
+            marker,
+            current: step_item == Some(code),
+            hot: hot == Some(code),
+        }
+    };
+    tree::draw(c, area, &nodes, Some(0), false, &look, &label);
 
     // Stack or queue, output, code.
     let query_side = cx.phase == Phase::Query;
