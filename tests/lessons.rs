@@ -171,3 +171,37 @@ fn a_million_steps_fit_well_under_100_mb() {
     let bytes = rec.steps.capacity() * size_of::<treestep::bsp::BspStep>();
     assert!(bytes < 64 << 20, "{} steps take {bytes} bytes", rec.steps.len());
 }
+
+/// Re-running an edited lesson reuses the built tree when only the eye, the
+/// ray or the query moved; its trace is the trace of running it afresh, for
+/// every handle of every shipped lesson moved to seeded random places.
+#[test]
+fn a_rerun_after_a_drag_traces_as_a_fresh_run() {
+    use treestep::app::edit;
+    use treestep::geom::{Aabb, DVec2};
+    let mut rng = treestep::rng::SplitMix64::new(42);
+    let mut reused = 0;
+    for (name, json) in BUILTIN {
+        let lesson = treestep::lesson::parse(json, name).unwrap();
+        let first = run(&lesson).unwrap();
+        let world = Aabb::new(DVec2::splat(-2.0), DVec2::splat(20.0));
+        for (h, at) in edit::handles(&lesson, &world) {
+            for _ in 0..3 {
+                let mut l = lesson.clone();
+                let to = at + DVec2::new(rng.unit() - 0.5, rng.unit() - 0.5) * 4.0;
+                edit::drag(&mut l, h, to);
+                let Ok(l) = edit::checked(&l) else { continue };
+                let (Ok(fresh), Ok(again)) = (run(&l), treestep::run::rerun(&l, &first)) else {
+                    continue;
+                };
+                assert_eq!(
+                    trace_text(&l, &again),
+                    trace_text(&l, &fresh),
+                    "{name}: {h:?} moved to {to}"
+                );
+                reused += 1;
+            }
+        }
+    }
+    assert!(reused > 100, "{reused} edits compared");
+}

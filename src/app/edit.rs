@@ -433,6 +433,49 @@ pub fn checked(l: &Lesson) -> Result<Lesson, String> {
     lesson::parse(&to_json(l), "the edited scene").map_err(|e| e.to_string())
 }
 
+/// `v` written out and read back with the same validation as a file.
+fn reread<T: serde::Serialize + serde::de::DeserializeOwned>(field: &str, v: &T) -> Result<(), String> {
+    let json = serde_json::to_value(v).map_err(|e| e.to_string())?;
+    serde_json::from_value::<T>(json)
+        .map(|_| ())
+        .map_err(|e| format!("the edited scene: field `{field}`: {e}"))
+}
+
+/// The lesson after handle `h` was dragged, validated as [`checked`] would,
+/// but reading back only what the drag moved: the one element, and the
+/// rules that tie it to the rest. A drag at 5,000 segments repaints live.
+pub fn checked_move(l: Lesson, h: Handle) -> Result<Lesson, String> {
+    let ok = match (&l.scene, h) {
+        (Scene::Bsp(b), Handle::SegA(i) | Handle::SegB(i)) => {
+            reread(&format!("segments[{i}]"), b.segments.0.get(i).ok_or("no such segment")?)
+        }
+        (Scene::Bsp(b), Handle::Eye) => reread("eye", &b.eye),
+        (Scene::Aabb(a), Handle::RayOrigin | Handle::RayDir) => reread("ray", &a.ray),
+        (Scene::Grid(g), Handle::RayOrigin | Handle::RayDir) => reread("ray", &g.ray),
+        (Scene::Aabb(a), Handle::Shape(i)) => match &a.tree {
+            Tree::Shapes { shapes, .. } => reread(&format!("shapes[{i}]"), shapes.0.get(i).ok_or("no such shape")?),
+            Tree::Hierarchy(_) => return checked(&l),
+        },
+        (Scene::Quadtree(QuadtreeScene::Points(p)), Handle::Point(i)) => {
+            let pt = p.points.0.get(i).ok_or("no such point")?;
+            reread(&format!("points[{i}]"), pt)?;
+            if p.bounds.0.contains(pt.at.0) {
+                Ok(())
+            } else {
+                Err(format!(
+                    "the edited scene: field `points[{i}].at`: point \"{}\" lies outside the bounds",
+                    pt.name.0
+                ))
+            }
+        }
+        (Scene::Quadtree(QuadtreeScene::Points(p)), Handle::QueryMin | Handle::QueryMax | Handle::QueryPoint) => {
+            reread("query", &p.query)
+        }
+        _ => return checked(&l),
+    };
+    ok.map(|()| l)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -447,6 +490,45 @@ mod tests {
             let l = lesson::parse(json, name).unwrap();
             assert_eq!(checked(&l).unwrap(), l, "{name}");
         }
+    }
+
+    /// Reading back only the moved element accepts and refuses exactly what
+    /// reading back the whole lesson does: every handle of every shipped
+    /// lesson, dragged to seeded random places, onto other handles (a
+    /// segment of zero length, a query of zero width) and out of range.
+    #[test]
+    fn checking_a_move_agrees_with_checking_the_whole_lesson() {
+        let mut r = crate::rng::SplitMix64::new(9);
+        let mut refused = 0;
+        for (name, _) in crate::lessons::BUILTIN {
+            let l = shipped(name);
+            let w = Aabb::new(DVec2::splat(-5.0), DVec2::splat(20.0));
+            let hs = handles(&l, &w);
+            for &(h, at) in &hs {
+                let mut targets = vec![
+                    at + DVec2::new(r.unit() - 0.5, r.unit() - 0.5) * 30.0,
+                    DVec2::splat(2e9),
+                ];
+                targets.extend(hs.iter().map(|&(_, p)| p).take(6));
+                for to in targets {
+                    let mut moved = l.clone();
+                    drag(&mut moved, h, to);
+                    let whole = checked(&moved);
+                    let part = checked_move(moved.clone(), h);
+                    assert_eq!(
+                        part.is_ok(),
+                        whole.is_ok(),
+                        "{name}: {h:?} to {to}: {part:?} / {whole:?}"
+                    );
+                    if let (Ok(a), Ok(b)) = (part, whole) {
+                        assert_eq!(a, b, "{name}: {h:?} to {to}");
+                    } else {
+                        refused += 1;
+                    }
+                }
+            }
+        }
+        assert!(refused > 10, "only {refused} drags were refused");
     }
 
     #[test]

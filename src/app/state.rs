@@ -296,18 +296,27 @@ impl Session {
     /// Applies an edit to a copy of the lesson; keeps it only if the lesson
     /// rules accept it and it runs. Returns whether it was kept.
     fn try_edit(&mut self, f: impl FnOnce(&mut Lesson) -> bool) -> bool {
+        self.try_edit_checked(f, |l| edit::checked(&l))
+    }
+
+    /// As [`Session::try_edit`], validated by `check`.
+    fn try_edit_checked(
+        &mut self,
+        f: impl FnOnce(&mut Lesson) -> bool,
+        check: impl FnOnce(Lesson) -> Result<Lesson, String>,
+    ) -> bool {
         let mut l = self.lesson.clone();
         if !f(&mut l) {
             return false;
         }
-        let l = match edit::checked(&l) {
+        let l = match check(l) {
             Ok(l) => l,
             Err(e) => {
                 self.error = Some(e);
                 return false;
             }
         };
-        let o = match run::run(&l) {
+        let o = match run::rerun(&l, &self.outcome) {
             Ok(o) => o,
             Err(e) => {
                 self.error = Some(format!("field `{}`: {}", e.field, e.message));
@@ -352,10 +361,13 @@ impl Session {
         let Some(d) = &self.drag else { return };
         match edit::resolve(&self.lesson, &d.key) {
             Some(h) => {
-                self.try_edit(|l| {
-                    edit::drag(l, h, to);
-                    true
-                });
+                self.try_edit_checked(
+                    |l| {
+                        edit::drag(l, h, to);
+                        true
+                    },
+                    |l| edit::checked_move(l, h),
+                );
             }
             None => self.end_drag(),
         }

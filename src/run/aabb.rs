@@ -8,14 +8,17 @@ use crate::lesson::{AabbScene, NodeBody, NodeIn, Search, Tree};
 use crate::trace::Recorder;
 use serde_json::json;
 use std::io;
+use std::sync::Arc;
 
 /// The traced build and ray cast of an AABB lesson.
 #[derive(Clone, Debug)]
 pub struct AabbRun {
     pub scene: AabbScene,
-    pub tree: AabbTree,
+    /// The tree and its build, shared by the runs that differ only in the
+    /// ray or the search.
+    pub tree: Arc<AabbTree>,
     pub ray: Ray,
-    pub build: Vec<AabbStep>,
+    pub build: Arc<Vec<AabbStep>>,
     pub query: Vec<AabbStep>,
     pub hit: Option<RayHit>,
     pub stats: RayStats,
@@ -38,6 +41,20 @@ pub(super) fn run(a: &AabbScene) -> AabbRun {
         }
         Tree::Hierarchy(root) => AabbTree::from_hierarchy_traced(&scene_node(root), a.boxes, &mut build),
     };
+    cast(a, Arc::new(tree), Arc::new(build.steps))
+}
+
+/// The run of `a` after `prev`: if only the ray or the search changed, the
+/// tree is kept and only the ray is cast again.
+pub(super) fn rerun(prev: &AabbRun, a: &AabbScene) -> AabbRun {
+    if prev.scene.tree == a.tree && prev.scene.boxes == a.boxes {
+        cast(a, prev.tree.clone(), prev.build.clone())
+    } else {
+        run(a)
+    }
+}
+
+fn cast(a: &AabbScene, tree: Arc<AabbTree>, build: Arc<Vec<AabbStep>>) -> AabbRun {
     let ray = a.ray.ray();
     let mut query = Recorder::new();
     let (hit, stats) = match a.search {
@@ -51,7 +68,7 @@ pub(super) fn run(a: &AabbScene) -> AabbRun {
         scene: a.clone(),
         tree,
         ray,
-        build: build.steps,
+        build,
         query: query.steps,
         hit,
         stats,

@@ -8,13 +8,16 @@ use crate::lesson::BspScene;
 use crate::trace::Recorder;
 use serde_json::json;
 use std::io;
+use std::sync::Arc;
 
 /// The traced build and painter's traversal of a BSP lesson.
 #[derive(Clone, Debug)]
 pub struct BspRun {
     pub scene: BspScene,
-    pub tree: BspTree,
-    pub build: Vec<BspStep>,
+    /// The tree and its build, shared by the runs that differ only in the
+    /// eye or the order.
+    pub tree: Arc<BspTree>,
+    pub build: Arc<Vec<BspStep>>,
     pub query: Vec<BspStep>,
     pub order: Vec<FragId>,
 }
@@ -40,16 +43,31 @@ pub(super) fn run(b: &BspScene) -> Result<BspRun, RunError> {
             });
         }
     }
+    Ok(paint(b, Arc::new(tree), Arc::new(build.steps)))
+}
+
+/// The painter's traversal of a built tree.
+fn paint(b: &BspScene, tree: Arc<BspTree>, build: Arc<Vec<BspStep>>) -> BspRun {
     let mut query = Recorder::new();
     let mut order = Vec::new();
     tree.paint_order_into(b.eye.0, b.order, &mut order, &mut Default::default(), &mut query);
-    Ok(BspRun {
+    BspRun {
         scene: b.clone(),
         tree,
-        build: build.steps,
+        build,
         query: query.steps,
         order,
-    })
+    }
+}
+
+/// The run of `b` after `prev`: if only the eye or the order changed, the
+/// tree is kept and only the traversal runs again.
+pub(super) fn rerun(prev: &BspRun, b: &BspScene) -> Result<BspRun, RunError> {
+    if prev.scene.segments == b.segments && prev.scene.splitter == b.splitter {
+        Ok(paint(b, prev.tree.clone(), prev.build.clone()))
+    } else {
+        run(b)
+    }
 }
 
 impl BspRun {

@@ -88,6 +88,27 @@ pub fn run(lesson: &Lesson) -> Result<Outcome, RunError> {
     })
 }
 
+/// Runs `lesson`, an edit of the lesson that gave `prev`, re-running only
+/// what the edit changed: a moved eye, ray or query keeps the built tree.
+/// The result is the same as [`run`]'s.
+pub fn rerun(lesson: &Lesson, prev: &Outcome) -> Result<Outcome, RunError> {
+    Ok(match &lesson.scene {
+        Scene::Bsp(s) => Outcome::new(match prev.get::<BspRun>() {
+            Some(p) => bsp::rerun(p, s)?,
+            None => bsp::run(s)?,
+        }),
+        Scene::Aabb(s) => Outcome::new(match prev.get::<AabbRun>() {
+            Some(p) => aabb::rerun(p, s),
+            None => aabb::run(s),
+        }),
+        Scene::Quadtree(QuadtreeScene::Points(s)) => Outcome::new(match prev.get::<PointsRun>() {
+            Some(p) => points::rerun(p, s),
+            None => points::run(s),
+        }),
+        _ => return run(lesson),
+    })
+}
+
 /// Streams the `treestep trace` output: the title and kind, the answer, then
 /// every step (build steps first), with names for ids. One top-level field
 /// per line, and arrays of objects one element per line, so that traces

@@ -7,6 +7,7 @@ use crate::quadtree::{Located, PointQuadtree, QuadStep};
 use crate::trace::Recorder;
 use serde_json::json;
 use std::io;
+use std::sync::Arc;
 
 /// The answer to a point quadtree query.
 #[derive(Clone, Debug, PartialEq)]
@@ -20,9 +21,11 @@ pub enum PointAnswer {
 #[derive(Clone, Debug)]
 pub struct PointsRun {
     pub scene: PointScene,
-    pub tree: PointQuadtree,
-    pub names: Vec<String>,
-    pub build: Vec<QuadStep>,
+    /// The tree, the names and the build, shared by the runs that differ
+    /// only in the query.
+    pub tree: Arc<PointQuadtree>,
+    pub names: Arc<Vec<String>>,
+    pub build: Arc<Vec<QuadStep>>,
     pub query: Vec<QuadStep>,
     pub answer: PointAnswer,
 }
@@ -32,6 +35,24 @@ pub(super) fn run(p: &PointScene) -> PointsRun {
     let names = p.points.0.iter().map(|q| q.name.0.clone()).collect();
     let mut build = Recorder::new();
     let tree = PointQuadtree::build_traced(p.bounds.0, pts, p.capacity as usize, p.max_depth, &mut build);
+    ask(p, Arc::new(tree), Arc::new(names), Arc::new(build.steps))
+}
+
+/// The run of `p` after `prev`: if only the query changed, the tree is kept
+/// and only the query runs again.
+pub(super) fn rerun(prev: &PointsRun, p: &PointScene) -> PointsRun {
+    let same = prev.scene.bounds == p.bounds
+        && prev.scene.capacity == p.capacity
+        && prev.scene.max_depth == p.max_depth
+        && prev.scene.points == p.points;
+    if same {
+        ask(p, prev.tree.clone(), prev.names.clone(), prev.build.clone())
+    } else {
+        run(p)
+    }
+}
+
+fn ask(p: &PointScene, tree: Arc<PointQuadtree>, names: Arc<Vec<String>>, build: Arc<Vec<QuadStep>>) -> PointsRun {
     let mut query = Recorder::new();
     let answer = match p.query {
         QueryIn::Range(r) => PointAnswer::Range(tree.locate_in_rect_with(&r.0, &mut Vec::new(), &mut query)),
@@ -42,7 +63,7 @@ pub(super) fn run(p: &PointScene) -> PointsRun {
         scene: p.clone(),
         tree,
         names,
-        build: build.steps,
+        build,
         query: query.steps,
         answer,
     }

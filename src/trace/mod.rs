@@ -7,7 +7,7 @@
 
 mod replay;
 
-pub use replay::{Effect, Facts, FrameState, Mark, Replay, ReplayError, TraceStep};
+pub use replay::{Effect, Facts, FrameState, ItemHasher, ItemMap, ItemSet, Mark, Replay, ReplayError, TraceStep};
 
 /// An observer of an algorithm's steps `S`, in the manner of ripgrep's `Sink`.
 pub trait Tracer<S> {

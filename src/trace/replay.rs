@@ -14,7 +14,35 @@
 //! by step like the picture, so that no drawer rescans the history.
 
 use serde::Serialize;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// The hasher of the replay's maps, keyed by item codes: one multiply. The
+/// codes come from the structures, not from an adversary, and replaying a
+/// long trace does a few lookups a step.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ItemHasher(u64);
+
+impl Hasher for ItemHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0.rotate_left(8) ^ b as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        }
+    }
+
+    fn write_u32(&mut self, n: u32) {
+        self.0 = (self.0 ^ n as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
+
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
+
+/// A map from item codes.
+pub type ItemMap<V> = HashMap<u32, V, BuildHasherDefault<ItemHasher>>;
+/// A set of item codes.
+pub type ItemSet = HashSet<u32, BuildHasherDefault<ItemHasher>>;
 
 /// What a step does to the frame. Items are the structure's own indices
 /// (nodes, fragments, points or cells); the structure knows what they mean.
@@ -91,17 +119,17 @@ pub struct FrameState {
     pub current: Option<u32>,
     /// The last mark of every item that has one. (Items may be sparse codes,
     /// so this is a map, not a vector.)
-    pub marks: HashMap<u32, Mark>,
+    pub marks: ItemMap<Mark>,
     /// Each output item's place in the output (the first, if repeated).
-    places: HashMap<u32, usize>,
+    places: ItemMap<usize>,
     /// How many times each item is on the stack or in the queue.
-    pending: HashMap<u32, u32>,
+    pending: ItemMap<u32>,
 }
 
 impl FrameState {
     /// Each output item's place in the output (the first, if repeated),
     /// kept step by step, for drawing a frame without a search per item.
-    pub fn output_places(&self) -> &HashMap<u32, usize> {
+    pub fn output_places(&self) -> &ItemMap<usize> {
         &self.places
     }
 

@@ -14,8 +14,7 @@ use super::layout::Layout;
 use super::source::{Drawn, FrameSource, Phased, StepCtx};
 use crate::bsp::{BspStep, BspTree, Class, EyeSide, FragId, NodeId, Order};
 use crate::run::{BspRun, Ran, TraceWriter};
-use crate::trace::Facts;
-use std::collections::{HashMap, HashSet};
+use crate::trace::{Facts, ItemMap, ItemSet};
 use std::sync::Arc;
 
 /// How one segment fell at the node being split, as the build panel lists it.
@@ -31,8 +30,8 @@ pub enum Sorted {
 /// fell at the node being split.
 #[derive(Default)]
 pub struct BspFacts {
-    sides: HashMap<u32, EyeSide>,
-    cut: HashSet<u32>,
+    sides: ItemMap<EyeSide>,
+    cut: ItemSet,
     sorted: Vec<Sorted>,
     /// Each split so far: its node, and where its sorted entries begin.
     splits: Vec<(FragId, usize)>,

@@ -10,8 +10,7 @@ use super::source::{Drawn, FrameSource, Phased, StepCtx};
 use super::tree::{EdgeKind, TreeNode};
 use crate::quadtree::{NodeId, QuadItem, QuadStep, RegionStep, QUADRANTS};
 use crate::run::{ImageRun, PointsRun, Ran, TraceWriter};
-use crate::trace::Facts;
-use std::collections::HashSet;
+use crate::trace::{Facts, ItemSet};
 use std::sync::Arc;
 
 /// What point quadtree frames need beyond the stack, queue and output: the
@@ -20,11 +19,11 @@ use std::sync::Arc;
 #[derive(Default)]
 pub struct PointsFacts {
     split: Vec<NodeId>,
-    opened: HashSet<u32>,
+    opened: ItemSet,
     distances: Vec<f64>,
     dequeued_points: Vec<u32>,
     found: Vec<u32>,
-    found_set: HashSet<u32>,
+    found_set: ItemSet,
     descended: Vec<NodeId>,
 }
 
