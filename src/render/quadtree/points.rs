@@ -1,7 +1,7 @@
 //! Frames of a point quadtree lesson: the cells, the points, the query, and
 //! the stack or the priority queue.
 
-use super::super::canvas::{Canvas, Marker};
+use super::super::canvas::{Canvas, Marker, View};
 use super::super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
 use super::super::layout::{self, fmt_num, Entry, Layout};
 use super::super::source::{Phase, StepCtx};
@@ -165,12 +165,18 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
     let opened = cx.query_facts;
     let pending = cx.query;
     let leaves_made = cx.build.output_places();
-    // Cells: shaded by the query's marks.
+    // Cells: shaded by the query's marks. Cells too small to see on the
+    // screen are left to their parents: outlines under 5 px, fills under 2.
+    const MIN_OUTLINE: f32 = 5.0;
+    const MIN_FILL: f32 = 2.0;
     for (i, n) in tree.nodes.iter().enumerate() {
         if !exists[i] {
             continue;
         }
         let r = view.rect(&n.bounds);
+        if r.width().min(r.height()) < MIN_FILL {
+            continue;
+        }
         let q = cx.query;
         let code = i as u32;
         let fill = match q.mark(code) {
@@ -183,11 +189,13 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
         if let Some(f) = fill.filter(|_| n.is_leaf() || q.mark(code) == Mark::Miss) {
             c.rect(r, Some(f), None);
         }
-        c.list.targets.push((r, code));
+        if r.width().min(r.height()) >= MIN_OUTLINE {
+            c.list.targets.push((r, code));
+        }
     }
     for (i, n) in tree.nodes.iter().enumerate() {
-        if exists[i] {
-            let r = view.rect(&n.bounds);
+        let r = view.rect(&n.bounds);
+        if exists[i] && (i == 0 || r.width().min(r.height()) >= MIN_OUTLINE) {
             let st = if cx.query.mark(i as u32) == Mark::Miss {
                 Stroke::new(th.miss, 1.2).dashed(Dash::Dashed)
             } else if pending.is_pending(i as u32) {
@@ -247,24 +255,28 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
     let nearest = cx.query_facts.nearest();
     let mut order: Vec<usize> = (0..tree.points.len()).collect();
     order.sort_by_key(|&i| (step_item != Some(i as u32 | POINT_ITEM), i));
-    for &i in &order {
-        let q = sp(tree.points[i]);
-        let code = i as u32 | POINT_ITEM;
-        let is_cur = step_item == Some(code) || hot == Some(code);
-        if is_cur {
-            c.circle(q, 8.0, None, Some(Stroke::new(th.current, 2.5)));
+    if tree.points.len() > DENSE {
+        draw_dense(c, tree, &view, cx, step_item.or(hot));
+    } else {
+        for &i in &order {
+            let q = sp(tree.points[i]);
+            let code = i as u32 | POINT_ITEM;
+            let is_cur = step_item == Some(code) || hot == Some(code);
+            if is_cur {
+                c.circle(q, 8.0, None, Some(Stroke::new(th.current, 2.5)));
+            }
+            if cx.query_facts.is_found(i as u32) || nearest == Some(i as u32) {
+                c.marker(Marker::Dot, q, 5.0, th.done);
+            } else if cx.query.mark(code) == Mark::Miss {
+                c.marker(Marker::Cross, q, 4.5, th.miss);
+            } else {
+                c.circle(q, 3.6, Some(th.background), Some(Stroke::new(th.ink, 1.6)));
+            }
+            c.reserve(Rect::from_min_max(q - Pt::splat(4.0), q + Pt::splat(4.0)));
+            c.list
+                .targets
+                .push((Rect::from_min_max(q - Pt::splat(6.0), q + Pt::splat(6.0)), code));
         }
-        if cx.query_facts.is_found(i as u32) || nearest == Some(i as u32) {
-            c.marker(Marker::Dot, q, 5.0, th.done);
-        } else if cx.query.mark(code) == Mark::Miss {
-            c.marker(Marker::Cross, q, 4.5, th.miss);
-        } else {
-            c.circle(q, 3.6, Some(th.background), Some(Stroke::new(th.ink, 1.6)));
-        }
-        c.reserve(Rect::from_min_max(q - Pt::splat(4.0), q + Pt::splat(4.0)));
-        c.list
-            .targets
-            .push((Rect::from_min_max(q - Pt::splat(6.0), q + Pt::splat(6.0)), code));
     }
     if let Some(q) = query_pt {
         let s = sp(q);
@@ -423,4 +435,67 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
         }
     };
     layout::code(c, lay.code, title, code_lines, line);
+}
+
+/// Above this many points, a scene draws one small square per occupied
+/// patch of the screen, coloured by the most telling point in it (found,
+/// then tested and missed, then untested): thousands of overlapping discs
+/// are a blob, and cost a repaint its frame.
+const DENSE: usize = 1500;
+
+fn draw_dense(c: &mut Canvas, tree: &PointQuadtree, view: &View, cx: &StepCtx<PointsRun>, current: Option<u32>) {
+    const PATCH: f32 = 3.0;
+    let th = c.theme.clone();
+    let area = view.screen;
+    let cols = (area.width() / PATCH).ceil().max(1.0) as usize;
+    let rows = (area.height() / PATCH).ceil().max(1.0) as usize;
+    // 0 empty, 1 untested, 2 missed, 3 found.
+    let mut patch = vec![0u8; cols * rows];
+    let nearest = cx.query_facts.nearest();
+    for (i, &p) in tree.points.iter().enumerate() {
+        let q = view.to_screen(p) - area.min;
+        if q.x < 0.0 || q.y < 0.0 {
+            continue;
+        }
+        let (x, y) = ((q.x / PATCH) as usize, (q.y / PATCH) as usize);
+        if x >= cols || y >= rows {
+            continue;
+        }
+        let code = i as u32 | POINT_ITEM;
+        let rank = if cx.query_facts.is_found(i as u32) || nearest == Some(i as u32) {
+            3
+        } else if cx.query.mark(code) == Mark::Miss {
+            2
+        } else {
+            1
+        };
+        let cell = &mut patch[y * cols + x];
+        *cell = (*cell).max(rank);
+    }
+    for (k, &rank) in patch.iter().enumerate() {
+        if rank == 0 {
+            continue;
+        }
+        let (x, y) = ((k % cols) as f32, (k / cols) as f32);
+        let min = area.min + Pt::new(x * PATCH, y * PATCH);
+        let col = match rank {
+            3 => th.done,
+            2 => th.miss,
+            _ => th.muted,
+        };
+        c.rect(Rect::from_min_max(min, min + Pt::splat(PATCH)), Some(col), None);
+    }
+    if let Some(i) = current
+        .filter(|&c| c & POINT_ITEM != 0)
+        .map(|c| (c & !POINT_ITEM) as usize)
+    {
+        if let Some(&p) = tree.points.get(i) {
+            let q = view.to_screen(p);
+            c.circle(q, 8.0, None, Some(Stroke::new(th.current, 2.5)));
+            c.list.targets.push((
+                Rect::from_min_max(q - Pt::splat(6.0), q + Pt::splat(6.0)),
+                i as u32 | POINT_ITEM,
+            ));
+        }
+    }
 }
