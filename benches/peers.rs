@@ -4,10 +4,11 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
-use treestep::aabb::{AabbTree, BoxMethod, ChildOrder, RayScratch, ShapeDesc, SplitAxis};
+use treestep::aabb::{AabbTree, BoxMethod, ChildOrder, Cull, RayOptions, RayScratch, ShapeDesc, SplitAxis};
 use treestep::bsp::{BspTree, Order, SplitRule};
 use treestep::geom::{Aabb, DAffine2, DVec2, Ray, Segment};
 use treestep::grid::UniformGrid;
+use treestep::quadtree::NearestQueue;
 use treestep::quadtree::PointQuadtree;
 use treestep::rng::SplitMix64;
 use treestep::trace::{NoTrace, Recorder};
@@ -89,18 +90,26 @@ fn aabb(c: &mut Criterion) {
                 parry2d_f64::query::Ray::new(Vector::new(r.origin.x, r.origin.y), Vector::new(r.dir.x, r.dir.y))
             })
             .collect();
-        // `treestep` visits the nearer child first, as parry does;
-        // `treestep_as_stored` keeps the slides' child order (the lessons').
-        for (id, order) in [
-            ("treestep", ChildOrder::NearFirst),
-            ("treestep_as_stored", ChildOrder::AsStored),
+        // The ids name the walk: `near_first_cull_at_push` visits the nearer
+        // child first, as parry does, and never pushes a box beyond the
+        // closest hit; `as_stored_cull_at_pop` is the slides' walk, as the
+        // lessons trace it.
+        for (id, opts) in [
+            ("treestep_near_first_cull_at_push", RayOptions::FAST),
+            (
+                "treestep_as_stored_cull_at_pop",
+                RayOptions {
+                    order: ChildOrder::AsStored,
+                    cull: Cull::AtPop,
+                },
+            ),
         ] {
             q.bench_with_input(BenchmarkId::new(id, n), &n, |b, _| {
                 let mut scratch = RayScratch::default();
                 b.iter(|| {
                     let mut hits = 0usize;
                     for r in &rs {
-                        hits += tree.cast_ray_ordered(r, order, &mut scratch, &mut NoTrace).0.is_some() as usize;
+                        hits += tree.cast_ray_ordered(r, opts, &mut scratch, &mut NoTrace).0.is_some() as usize;
                     }
                     hits
                 })
@@ -117,9 +126,7 @@ fn aabb(c: &mut Criterion) {
         };
         let mut scratch = RayScratch::default();
         for (r, pr) in rs.iter().zip(&prays) {
-            let ours = tree
-                .cast_ray_ordered(r, ChildOrder::NearFirst, &mut scratch, &mut NoTrace)
-                .0;
+            let ours = tree.cast_ray_ordered(r, RayOptions::FAST, &mut scratch, &mut NoTrace).0;
             let (a, b) = (ours.map(|h| h.t), parry_hit(pr));
             assert!(
                 a.zip(b)
@@ -228,12 +235,16 @@ fn quadtree(c: &mut Criterion) {
         kiddo::immutable::float::kdtree::ImmutableKdTree::new_from_slice(&arr);
     let mut near = c.benchmark_group("quadtree_nearest");
     near.sample_size(10);
-    near.bench_function(BenchmarkId::new("treestep", n), |b| {
+    // The id names the queue: only the contenders are queued.
+    near.bench_function(BenchmarkId::new("treestep_contenders", n), |b| {
         let mut heap = Default::default();
         b.iter(|| {
             queries
                 .iter()
-                .map(|&q| qt.nearest_with(q, &mut heap, &mut NoTrace).map_or(0, |h| h.0 as usize))
+                .map(|&q| {
+                    qt.nearest_with(q, NearestQueue::Contenders, &mut heap, &mut NoTrace)
+                        .map_or(0, |h| h.0 as usize)
+                })
                 .sum::<usize>()
         })
     });

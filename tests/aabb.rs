@@ -4,7 +4,9 @@
 mod common;
 
 use proptest::prelude::*;
-use treestep::aabb::{AabbStep, AabbTree, BoxMethod, ChildOrder, RayScratch, SceneNode, ShapeDesc, SplitAxis};
+use treestep::aabb::{
+    AabbStep, AabbTree, BoxMethod, ChildOrder, Cull, RayOptions, RayScratch, SceneNode, ShapeDesc, SplitAxis,
+};
 use treestep::geom::{trs, DAffine2, DVec2, Ray};
 use treestep::trace::{Recorder, Replay};
 
@@ -166,10 +168,13 @@ proptest! {
             let (hit, stats) = tree.cast_ray(&r);
             agree(&tree, hit, brute(o, d, &world, max_t))?;
             prop_assert!(stats.shape_tests as usize <= shapes.len());
-            // Nearest child first finds the same hit, with no more shape tests than there are shapes.
-            let (nhit, nstats) = tree.cast_ray_ordered(&r, ChildOrder::NearFirst, &mut RayScratch::default(), &mut treestep::trace::NoTrace);
-            prop_assert_eq!(nhit, hit);
-            prop_assert!(nstats.shape_tests as usize <= shapes.len());
+            // Every walk (nearest child first, culled at the push) finds the
+            // same hit, with no more shape tests than there are shapes.
+            for opts in all_options() {
+                let (nhit, nstats) = tree.cast_ray_ordered(&r, opts, &mut RayScratch::default(), &mut treestep::trace::NoTrace);
+                prop_assert_eq!(nhit, hit, "{:?}", opts);
+                prop_assert!(nstats.shape_tests as usize <= shapes.len());
+            }
             let (bhit, bstats) = tree.cast_ray_brute(&r, &mut treestep::trace::NoTrace);
             agree(&tree, bhit, brute(o, d, &world, max_t))?;
             prop_assert_eq!(bstats.shape_tests as usize, shapes.len());
@@ -191,8 +196,10 @@ proptest! {
             let (hit, _) = tree.cast_ray(&r);
             let want = brute(o, d, &world, max_t);
             agree(&tree, hit, want)?;
-            let (nhit, _) = tree.cast_ray_ordered(&r, ChildOrder::NearFirst, &mut RayScratch::default(), &mut treestep::trace::NoTrace);
-            agree(&tree, nhit, want)?;
+            for opts in all_options() {
+                let (nhit, _) = tree.cast_ray_ordered(&r, opts, &mut RayScratch::default(), &mut treestep::trace::NoTrace);
+                agree(&tree, nhit, want)?;
+            }
             if let (Some(h), Some((i, _))) = (hit, want) {
                 // The same polygon, unless another lies at the same t.
                 let ti = first_crossing(o, d, &world[h.shape.0 as usize], max_t).unwrap();
@@ -218,12 +225,76 @@ proptest! {
         let shapes_tested = rec.steps.iter().filter(|s| matches!(s, AabbStep::TestShape { .. })).count();
         prop_assert_eq!(boxes, stats.box_tests as usize);
         prop_assert_eq!(shapes_tested, stats.shape_tests as usize);
-        let mut rec = Recorder::new();
-        let near = tree.cast_ray_ordered(&r, ChildOrder::NearFirst, &mut RayScratch::default(), &mut rec);
-        prop_assert_eq!(near.0, hit);
-        Replay::<_>::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
-        let boxes = rec.steps.iter().filter(|s| matches!(s, AabbStep::TestBox { .. })).count();
-        prop_assert_eq!(boxes, near.1.box_tests as usize);
+        for opts in all_options() {
+            let mut rec = Recorder::new();
+            let near = tree.cast_ray_ordered(&r, opts, &mut RayScratch::default(), &mut rec);
+            prop_assert_eq!(near.0, hit);
+            Replay::<_>::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
+            // Each box test is shown at its pop, or as the cull of a box never pushed.
+            let boxes = rec.steps.iter().filter(|s| matches!(s, AabbStep::TestBox { .. } | AabbStep::Cull { .. })).count();
+            prop_assert_eq!(boxes, near.1.box_tests as usize);
+            if opts.cull == Cull::AtPop {
+                let culls = rec.steps.iter().filter(|s| matches!(s, AabbStep::Cull { .. })).count();
+                prop_assert_eq!(culls, 0, "the slides' walk pushes every child");
+            }
+        }
+    }
+
+    /// The option, not the tracer, decides the walk: a recorded run and a
+    /// run whose tracer drops the optional steps pop the same nodes, cull
+    /// the same boxes and test the same shapes, in the same order.
+    #[test]
+    fn a_traced_and_an_untraced_ray_make_the_same_moves(
+        shapes in prop::collection::vec((polygon(), transform()), 0..60),
+        rays in prop::collection::vec(ray(), 1..6),
+    ) {
+        let descs: Vec<ShapeDesc> = shapes.iter().enumerate()
+            .map(|(i, (p, xf))| ShapeDesc { name: format!("S{i}"), polygon: p.clone(), xf: *xf }).collect();
+        let tree = AabbTree::build_median(&descs, SplitAxis::Alternate, BoxMethod::Refit);
+        for (o, d, max_t) in rays {
+            let r = Ray::with_max_t(o, d, max_t);
+            for opts in all_options() {
+                let mut rec = Recorder::new();
+                let traced = tree.cast_ray_ordered(&r, opts, &mut RayScratch::default(), &mut rec);
+                let mut moves = Moves::default();
+                let untraced = tree.cast_ray_ordered(&r, opts, &mut RayScratch::default(), &mut moves);
+                prop_assert_eq!(traced, untraced, "{:?}", opts);
+                let recorded: Vec<AabbStep> = rec.steps.into_iter().filter(is_move).collect();
+                // (Compared as text: a missed box's t0 is NaN.)
+                prop_assert_eq!(format!("{recorded:?}"), format!("{:?}", moves.0), "{:?}", opts);
+            }
+        }
+    }
+}
+
+fn all_options() -> Vec<RayOptions> {
+    let mut v = Vec::new();
+    for order in [ChildOrder::AsStored, ChildOrder::NearFirst] {
+        for cull in [Cull::AtPop, Cull::AtPush] {
+            v.push(RayOptions { order, cull });
+        }
+    }
+    v
+}
+
+/// The steps that make up the walk itself.
+fn is_move(s: &AabbStep) -> bool {
+    matches!(
+        s,
+        AabbStep::Pop { .. } | AabbStep::Cull { .. } | AabbStep::TestShape { .. } | AabbStep::Closest { .. }
+    )
+}
+
+/// A tracer that is not `ENABLED` (so the query skips the work done only to
+/// describe a step) and keeps the moves it is still told of.
+#[derive(Default)]
+struct Moves(Vec<AabbStep>);
+
+impl treestep::trace::Tracer<AabbStep> for Moves {
+    fn step(&mut self, s: AabbStep) {
+        if is_move(&s) {
+            self.0.push(s);
+        }
     }
 }
 
@@ -324,7 +395,7 @@ fn near_first_finds_the_closest_hit_with_fewer_shape_tests() {
     let (stored, s) = tree.cast_ray(&r);
     let (near, n) = tree.cast_ray_ordered(
         &r,
-        ChildOrder::NearFirst,
+        RayOptions::FAST,
         &mut RayScratch::default(),
         &mut treestep::trace::NoTrace,
     );

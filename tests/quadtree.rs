@@ -6,7 +6,7 @@ mod common;
 
 use proptest::prelude::*;
 use treestep::geom::{Aabb, DVec2};
-use treestep::quadtree::{PointQuadtree, QuadStep, RegionQuadtree};
+use treestep::quadtree::{NearestQueue, PointQuadtree, QuadStep, RegionQuadtree};
 use treestep::trace::{Recorder, Replay};
 
 fn bounds() -> Aabb {
@@ -71,19 +71,28 @@ proptest! {
             let d = p.distance(q);
             if best.is_none_or(|(_, bd)| d < bd) { Some((i as u32, d)) } else { best }
         });
-        let mut rec = Recorder::new();
-        let got = t.nearest_with(q, &mut Default::default(), &mut rec);
-        prop_assert_eq!(got, want, "nearest, ties to the earliest point");
-        // Untraced, the search queues less (nothing that ranks after the best
-        // point queued) and must still give the same answer.
+        for queue in [NearestQueue::Everything, NearestQueue::Contenders] {
+            let mut rec = Recorder::new();
+            let got = t.nearest_with(q, queue, &mut Default::default(), &mut rec);
+            prop_assert_eq!(got, want, "nearest, ties to the earliest point ({:?})", queue);
+            Replay::<_>::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
+            // The queue is served in order of distance.
+            let served: Vec<f64> = rec.steps.iter().filter_map(|s| match s {
+                QuadStep::Dequeue { distance, .. } => Some(*distance),
+                _ => None,
+            }).collect();
+            prop_assert!(served.windows(2).all(|w| w[0] <= w[1]));
+            // The option, not the tracer, decides the search: a run whose
+            // tracer is not ENABLED is told of the same steps.
+            let mut quiet = Quiet::default();
+            prop_assert_eq!(t.nearest_with(q, queue, &mut Default::default(), &mut quiet), want);
+            prop_assert_eq!(format!("{:?}", quiet.0), format!("{:?}", rec.steps), "{:?}", queue);
+            let skips = rec.steps.iter().filter(|s| matches!(s, QuadStep::Skip { .. } | QuadStep::Seed { .. })).count();
+            if queue == NearestQueue::Everything {
+                prop_assert_eq!(skips, 0, "the whole queue is shown");
+            }
+        }
         prop_assert_eq!(t.nearest(q), want, "untraced nearest");
-        Replay::<_>::check(&rec.steps).map_err(|e| TestCaseError::fail(e.message))?;
-        // The queue is served in order of distance.
-        let served: Vec<f64> = rec.steps.iter().filter_map(|s| match s {
-            QuadStep::Dequeue { distance, .. } => Some(*distance),
-            _ => None,
-        }).collect();
-        prop_assert!(served.windows(2).all(|w| w[0] <= w[1]));
     }
 
     #[test]
@@ -174,4 +183,14 @@ fn a_region_quadtree_of_a_plain_image_is_one_leaf() {
         t.world_box(t.leaves()[0]),
         Aabb::new(DVec2::new(0., 1.), DVec2::new(1., 2.))
     );
+}
+
+/// A tracer that keeps every step but is not `ENABLED`.
+#[derive(Default)]
+struct Quiet(Vec<QuadStep>);
+
+impl treestep::trace::Tracer<QuadStep> for Quiet {
+    fn step(&mut self, s: QuadStep) {
+        self.0.push(s);
+    }
 }

@@ -23,7 +23,7 @@ mod step;
 mod validate;
 
 pub use build::{SceneNode, ShapeDesc, SplitAxis};
-pub use ray::{ChildOrder, RayHit, RayScratch, RayStats};
+pub use ray::{ChildOrder, Cull, RayHit, RayOptions, RayScratch, RayStats};
 pub use step::{AabbStep, Axis, BoxFrame};
 
 use crate::geom::{Aabb, DAffine2, DVec2};

@@ -20,9 +20,11 @@
 //!
 //! Each child's `xfBB` is tested once, when its parent pushes it, and the
 //! slab interval rides on the stack; the pop compares it with the closest hit
-//! found since. The trace still shows that test at the pop, where the
-//! pseudo-code makes it, with the same numbers. Untraced, a child whose box
-//! the ray misses is not pushed at all.
+//! found since. The trace shows that test at the pop, where the pseudo-code
+//! makes it, with the same numbers. With [`Cull::AtPush`] a child whose box
+//! the ray cannot reach before the closest hit so far is never pushed: the
+//! trace records that as a `cull` step, and a traced run and an untraced
+//! run make the same moves.
 
 use super::packed::prefetch;
 use super::{AabbStep, AabbTree, BoxFrame, NodeId, ShapeId};
@@ -62,6 +64,33 @@ pub enum ChildOrder {
     /// The child whose box the ray enters first, first: its hit is found
     /// early, and then prunes every box beyond it.
     NearFirst,
+}
+
+/// What RayHitSubTree does with a child box that the ray misses, or enters
+/// only beyond the closest hit so far.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Cull {
+    /// Push it, and skip it when it is popped: the slides' recursion, with
+    /// every call made.
+    #[default]
+    AtPop,
+    /// Skip it when its parent is opened, and never push it: fewer moves.
+    AtPush,
+}
+
+/// How a ray query walks the tree.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RayOptions {
+    pub order: ChildOrder,
+    pub cull: Cull,
+}
+
+impl RayOptions {
+    /// The fastest walk: near child first, culled at the push.
+    pub const FAST: RayOptions = RayOptions {
+        order: ChildOrder::NearFirst,
+        cull: Cull::AtPush,
+    };
 }
 
 /// Working space for [`AabbTree::cast_ray_with`], reusable across calls so
@@ -118,17 +147,20 @@ impl AabbTree {
         scratch: &mut RayScratch,
         t: &mut T,
     ) -> (Option<RayHit>, RayStats) {
-        self.cast_ray_ordered(ray, ChildOrder::AsStored, scratch, t)
+        self.cast_ray_ordered(ray, RayOptions::default(), scratch, t)
     }
 
-    /// RayHitSubTree with the children of each group visited in `order`.
+    /// RayHitSubTree with the children of each group visited in `opts.order`
+    /// and boxes out of reach culled as `opts.cull` says.
     pub fn cast_ray_ordered<T: Tracer<AabbStep>>(
         &self,
         ray: &Ray,
-        order: ChildOrder,
+        opts: RayOptions,
         scratch: &mut RayScratch,
         t: &mut T,
     ) -> (Option<RayHit>, RayStats) {
+        let RayOptions { order, cull } = opts;
+        let at_pop = cull == Cull::AtPop;
         let mut stats = RayStats::default();
         let mut best: Option<RayHit> = None;
         let RayScratch { stack, rays } = scratch;
@@ -140,10 +172,16 @@ impl AabbTree {
         if let Some(root) = p.root() {
             stats.box_tests += 1;
             let e = Entry::tested(root, 0, ray, p.xf_bb(root));
-            if T::ENABLED || e.entry_before(max_t).is_some() {
+            if at_pop || e.entry_before(max_t).is_some() {
                 stack.push(e);
                 t.step(AabbStep::Push {
                     node: self.slot_node(root),
+                });
+            } else {
+                t.step(AabbStep::Cull {
+                    node: self.slot_node(root),
+                    t0: e.t0,
+                    limit: max_t,
                 });
             }
         }
@@ -200,13 +238,19 @@ impl AabbTree {
                 }
                 continue;
             }
-            // A group: test each child's xfBB now, push those that can still
-            // hold the closest hit (all of them, when tracing).
+            // A group: test each child's xfBB now, and push them (at the push,
+            // only those that can still hold the closest hit).
             let from = stack.len();
             for slot in (span.start as u32..span.end as u32).rev() {
                 stats.box_tests += 1;
                 let ce = Entry::tested(slot, ray_ix, &local, p.xf_bb(slot));
-                if T::ENABLED || ce.entry_before(limit).is_some() {
+                if !at_pop && ce.entry_before(limit).is_none() {
+                    t.step(AabbStep::Cull {
+                        node: self.slot_node(slot),
+                        t0: ce.t0,
+                        limit,
+                    });
+                } else {
                     let kid = p.slot(slot);
                     if kid.is_leaf() {
                         self.points.get(kid.first as usize).map(prefetch);

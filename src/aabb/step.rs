@@ -75,6 +75,14 @@ pub enum AabbStep {
         node: NodeId,
         t: f64,
     },
+    /// Culled at the push (`Cull::AtPush`): the ray misses `node`'s xfBB
+    /// (`t0` is NaN), or enters it at `t0`, beyond `limit`, the closest hit
+    /// so far or the ray's end. It is never pushed.
+    Cull {
+        node: NodeId,
+        t0: f64,
+        limit: f64,
+    },
 }
 
 impl AabbStep {
@@ -120,6 +128,16 @@ impl AabbStep {
             AabbStep::Transform { node } => json!({"op": "transform", "node": n(node)}),
             AabbStep::TestShape { node, t } => json!({"op": "test_shape", "node": n(node), "hit": t.is_some(), "t": t}),
             AabbStep::Closest { node, t } => json!({"op": "closest", "node": n(node), "t": t}),
+            AabbStep::Cull { node, t0, limit } => {
+                let mut v = json!({"op": "cull", "node": n(node)});
+                if t0.is_finite() {
+                    v["t0"] = json!(t0);
+                }
+                if limit.is_finite() {
+                    v["limit"] = json!(limit);
+                }
+                v
+            }
         }
     }
 }
@@ -134,7 +152,8 @@ impl TraceStep for AabbStep {
             | AabbStep::TestBox { node, .. }
             | AabbStep::Transform { node }
             | AabbStep::TestShape { node, .. }
-            | AabbStep::Closest { node, .. } => node.0,
+            | AabbStep::Closest { node, .. }
+            | AabbStep::Cull { node, .. } => node.0,
         })
     }
 
@@ -147,6 +166,7 @@ impl TraceStep for AabbStep {
             AabbStep::TestBox { node, hit, .. } => Effect::Mark(node.0, if hit { Mark::Hit } else { Mark::Miss }),
             AabbStep::TestShape { node, t } => Effect::Mark(node.0, if t.is_some() { Mark::Hit } else { Mark::Miss }),
             AabbStep::Closest { node, .. } => Effect::Emit(node.0),
+            AabbStep::Cull { node, .. } => Effect::Mark(node.0, Mark::Miss),
         }
     }
 }

@@ -7,6 +7,20 @@ use crate::trace::{NoTrace, Tracer};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
+/// What nearest-neighbour search puts in its priority queue.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum NearestQueue {
+    /// Every cell and point met: the search as the slides give it, with the
+    /// whole queue to see.
+    #[default]
+    Everything,
+    /// Only what can still be served: the best point of the query point's
+    /// own leaf is known first (that leaf is at distance 0, so it is always
+    /// opened), and nothing ranking after the best point queued so far is
+    /// queued, since that point comes off first. The trace shows each skip.
+    Contenders,
+}
+
 /// The leaf cell that holds a point, and the points stored there.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Located {
@@ -138,34 +152,43 @@ impl PointQuadtree {
 
     /// The nearest point to `q` and its distance; on a tie, the earliest point.
     pub fn nearest(&self, q: DVec2) -> Option<(u32, f64)> {
-        self.nearest_with(q, &mut BinaryHeap::new(), &mut NoTrace)
+        self.nearest_with(q, NearestQueue::Contenders, &mut BinaryHeap::new(), &mut NoTrace)
     }
 
     /// Best-first search: a priority queue of cells and points keyed by their
     /// distance from `q`. The first point to come off the queue is the
-    /// nearest, since everything left is at least as far.
-    ///
-    /// Untraced, nothing is enqueued that ranks after the best point already
-    /// queued: that point comes off first, so it could never be served. The
-    /// trace shows the whole queue.
+    /// nearest, since everything left is at least as far. `queue` says what
+    /// is queued: everything met, or only what can still be served.
     pub fn nearest_with<T: Tracer<QuadStep>>(
         &self,
         q: DVec2,
+        queue: NearestQueue,
         heap: &mut BinaryHeap<Entry>,
         t: &mut T,
     ) -> Option<(u32, f64)> {
         heap.clear();
+        let contenders = queue == NearestQueue::Contenders;
         // The best point queued so far, as a heap entry (the heap's `Ord` is
         // reversed: a greater entry is served earlier).
         let mut best: Option<Entry> = None;
-        if !T::ENABLED {
+        if contenders {
             // The leaf that holds `q` is at distance 0, so it is always opened
             // and its points queued: start from the best of them.
-            best = self.descend(q, &mut NoTrace).and_then(|leaf| {
-                self.points_at(leaf)
+            if let Some(leaf) = self.descend(q, &mut NoTrace) {
+                best = self
+                    .points_at(leaf)
                     .map(|(p, at)| Entry::new(at.distance_squared(q), QuadItem::Point(p)))
-                    .max()
-            });
+                    .max();
+                if let Some(b) = best {
+                    if let QuadItem::Point(point) = b.item() {
+                        t.step(QuadStep::Seed {
+                            leaf,
+                            point,
+                            distance: b.dist2().sqrt(),
+                        });
+                    }
+                }
+            }
         }
         // The entry just served stays on top of the heap until the first
         // entry queued after it takes its place: one sift instead of a pop
@@ -173,7 +196,11 @@ impl PointQuadtree {
         let served = std::cell::Cell::new(false);
         let mut push = |heap: &mut BinaryHeap<Entry>, dist2: f64, item: QuadItem, t: &mut T| {
             let e = Entry::new(dist2, item);
-            if !T::ENABLED && best.is_some_and(|b| e < b) {
+            if contenders && best.is_some_and(|b| e < b) {
+                t.step(QuadStep::Skip {
+                    item,
+                    distance: dist2.sqrt(),
+                });
                 return;
             }
             if matches!(item, QuadItem::Point(_)) && best.is_none_or(|b| e > b) {

@@ -71,6 +71,19 @@ pub enum QuadStep {
         item: QuadItem,
         distance: f64,
     },
+    /// With `NearestQueue::Contenders`: the query point lies in `leaf`, whose
+    /// nearest point `point`, at `distance`, bounds the search from the start.
+    Seed {
+        leaf: NodeId,
+        point: u32,
+        distance: f64,
+    },
+    /// With `NearestQueue::Contenders`: `item`, at `distance`, ranks after
+    /// the best point queued, so it is never queued.
+    Skip {
+        item: QuadItem,
+        distance: f64,
+    },
 }
 
 impl QuadStep {
@@ -107,6 +120,15 @@ impl QuadStep {
                 v["distance"] = json!(distance);
                 v
             }
+            QuadStep::Seed { leaf, point, distance } => {
+                json!({"op": "seed", "node": n(leaf), "point": names[*point as usize], "distance": distance})
+            }
+            QuadStep::Skip { item: i, distance } => {
+                let mut v = json!({"op": "skip"});
+                item(&mut v, i);
+                v["distance"] = json!(distance);
+                v
+            }
         }
     }
 }
@@ -120,8 +142,10 @@ impl TraceStep for QuadStep {
             | QuadStep::Pop { node }
             | QuadStep::TestCell { node, .. }
             | QuadStep::Descend { node } => node.0,
-            QuadStep::TestPoint { point, .. } => point | POINT_ITEM,
-            QuadStep::Enqueue { item, .. } | QuadStep::Dequeue { item, .. } => item.code(),
+            QuadStep::TestPoint { point, .. } | QuadStep::Seed { point, .. } => point | POINT_ITEM,
+            QuadStep::Enqueue { item, .. } | QuadStep::Dequeue { item, .. } | QuadStep::Skip { item, .. } => {
+                item.code()
+            }
         })
     }
 
@@ -137,6 +161,8 @@ impl TraceStep for QuadStep {
             QuadStep::Descend { node } => Effect::Mark(node.0, Mark::Visited),
             QuadStep::Enqueue { item, distance } => Effect::Enqueue(item.code(), distance),
             QuadStep::Dequeue { item, .. } => Effect::Dequeue(item.code()),
+            QuadStep::Seed { .. } => Effect::None,
+            QuadStep::Skip { item, .. } => Effect::Mark(item.code(), Mark::Miss),
         }
     }
 }

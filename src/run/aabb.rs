@@ -2,7 +2,9 @@
 //! hierarchy), and a ray cast through it or against every object.
 
 use super::{bx, pt, TraceWriter};
-use crate::aabb::{AabbStep, AabbTree, BoxMethod, ChildOrder, NodeId, RayHit, RayStats, SceneNode, ShapeDesc};
+use crate::aabb::{
+    AabbStep, AabbTree, BoxMethod, ChildOrder, Cull, NodeId, RayHit, RayOptions, RayStats, SceneNode, ShapeDesc,
+};
 use crate::geom::Ray;
 use crate::lesson::{AabbScene, NodeBody, NodeIn, Search, Tree};
 use crate::trace::Recorder;
@@ -60,7 +62,11 @@ fn cast(a: &AabbScene, tree: Arc<AabbTree>, build: Arc<Vec<AabbStep>>) -> AabbRu
     let (hit, stats) = match a.search {
         Search::Tree => tree.cast_ray_with(&ray, &mut Default::default(), &mut query),
         Search::TreeNearFirst => {
-            tree.cast_ray_ordered(&ray, ChildOrder::NearFirst, &mut Default::default(), &mut query)
+            let opts = RayOptions {
+                order: ChildOrder::NearFirst,
+                cull: Cull::AtPop,
+            };
+            tree.cast_ray_ordered(&ray, opts, &mut Default::default(), &mut query)
         }
         Search::BruteForce => tree.cast_ray_brute(&ray, &mut query),
     };

@@ -3,7 +3,7 @@
 
 use super::{bx, TraceWriter};
 use crate::lesson::{PointScene, QueryIn};
-use crate::quadtree::{Located, PointQuadtree, QuadStep};
+use crate::quadtree::{Located, NearestQueue, PointQuadtree, QuadStep};
 use crate::trace::Recorder;
 use serde_json::json;
 use std::io;
@@ -56,7 +56,9 @@ fn ask(p: &PointScene, tree: Arc<PointQuadtree>, names: Arc<Vec<String>>, build:
     let mut query = Recorder::new();
     let answer = match p.query {
         QueryIn::Range(r) => PointAnswer::Range(tree.locate_in_rect_with(&r.0, &mut Vec::new(), &mut query)),
-        QueryIn::Nearest(q) => PointAnswer::Nearest(tree.nearest_with(q.0, &mut Default::default(), &mut query)),
+        QueryIn::Nearest(q) => {
+            PointAnswer::Nearest(tree.nearest_with(q.0, NearestQueue::Everything, &mut Default::default(), &mut query))
+        }
         QueryIn::Locate(q) => PointAnswer::Locate(tree.locate_with(q.0, &mut query)),
     };
     PointsRun {

@@ -123,6 +123,23 @@ pub fn caption(run: &AabbRun, cx: &StepCtx<AabbRun>) -> String {
                 )
             }
         }
+        AabbStep::Cull { node, t0, limit } => {
+            let why = if t0.is_nan() {
+                "the ray misses its xfBB".to_string()
+            } else if limit.is_finite() {
+                format!(
+                    "the ray enters its xfBB at t = {}, beyond the closest hit so far (t = {})",
+                    fmt_num(t0),
+                    fmt_num(limit)
+                )
+            } else {
+                format!("the ray enters its xfBB only at t = {}", fmt_num(t0))
+            };
+            format!(
+                "Skip {} without pushing it: {why}, so nothing inside can be hit first.",
+                n(node)
+            )
+        }
     };
     if cx.is_last() && cx.phase == Phase::Query {
         let (boxes, shapes) = cx.query_facts.counts();

@@ -176,6 +176,7 @@ pub(super) fn draw_lists(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepC
             } => 3,
             AabbStep::TestShape { .. } => 8,
             AabbStep::Closest { .. } => 9,
+            AabbStep::Cull { .. } => 1,
             _ => 0,
         });
         (RAY_HIT_SUBTREE, "Pseudo-code: ray test against the bound tree", line)

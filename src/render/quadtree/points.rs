@@ -120,6 +120,17 @@ pub fn caption(run: &PointsRun, cx: &StepCtx<PointsRun>) -> String {
                 fmt_num(distance)
             ),
         },
+        QuadStep::Seed { leaf, point, distance } => format!(
+            "The query point lies in cell {}, whose nearest point {} is at distance {}: the answer is no farther.",
+            n(leaf),
+            names[point as usize],
+            fmt_num(distance)
+        ),
+        QuadStep::Skip { item, distance } => format!(
+            "Skip {} at distance {}: a nearer point is already queued and comes off first, so it is never queued.",
+            item_name(tree, names, code(item)),
+            fmt_num(distance)
+        ),
     };
     if cx.is_last() && cx.phase == Phase::Query {
         s.push_str(&match p.query {
