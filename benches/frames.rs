@@ -27,7 +27,7 @@ fn style(width: u32, height: u32) -> Style {
 fn frames(c: &mut Criterion) {
     let json = treestep::lessons::builtin("bsp-least-splits").unwrap();
     let lesson = treestep::lesson::parse(json, "bsp-least-splits").unwrap();
-    let outcome = treestep::run::run(&lesson).unwrap();
+    let outcome = treestep::run::run(&lesson);
     let style = style(1280, 720);
     let n = Frames::new(&lesson, &outcome).len();
     let mut g = c.benchmark_group("frames_1280x720");
@@ -92,7 +92,7 @@ fn frames_cost(c: &mut Criterion) {
         ("aabb", scenes::aabb(60_000, 7)),
         ("quadtree", scenes::points(70_000, 7)),
     ] {
-        let outcome = treestep::run::run(&lesson).unwrap();
+        let outcome = treestep::run::run(&lesson);
         let mut f = Frames::new(&lesson, &outcome);
         let steps = f.len() - 1;
         assert!(steps >= 100_000, "{name}: {steps} steps");
@@ -148,7 +148,7 @@ fn app_edit(c: &mut Criterion) {
         ),
     ];
     for (name, lesson, handle, to) in cases {
-        let outcome = treestep::run::run(&lesson).unwrap();
+        let outcome = treestep::run::run(&lesson);
         let mut s = Session::from_run("big".into(), lesson, outcome);
         s.apply(Command::Last);
         s.apply(Command::BeginDrag(handle));

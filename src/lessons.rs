@@ -41,6 +41,6 @@ pub fn open(arg: Option<&str>) -> Result<(crate::lesson::Lesson, crate::run::Out
         _ => crate::lesson::load(Path::new(name)),
     }
     .map_err(|e| e.to_string())?;
-    let outcome = crate::run::run(&l).map_err(|e| format!("{name}: field `{}`: {}", e.field, e.message))?;
+    let outcome = crate::run::run(&l);
     Ok((l, outcome))
 }

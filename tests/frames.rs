@@ -17,7 +17,7 @@ fn shipped() -> Vec<(String, Lesson, Outcome)> {
         .iter()
         .map(|(name, json)| {
             let l = lesson::parse(json, name).unwrap();
-            let o = run::run(&l).unwrap();
+            let o = run::run(&l);
             (name.to_string(), l, o)
         })
         .collect()
@@ -227,7 +227,7 @@ fn svg_frames_parse_and_keep_their_text() {
 fn png_and_svg_are_byte_identical_across_runs() {
     for (_, l, _) in shipped().into_iter().step_by(3) {
         let render = || {
-            let o2 = run::run(&l).unwrap();
+            let o2 = run::run(&l);
             let mut f = Frames::new(&l, &o2);
             f.seek(f.len() / 2);
             let list = f.draw(&style(800, 450, ThemeName::Light));
@@ -277,7 +277,7 @@ fn random_bsp(n: usize, seed: u64) -> String {
 fn fifty_segments_stay_readable() {
     let json = random_bsp(50, 7);
     let l = lesson::parse(&json, "fifty.json").unwrap();
-    let o = run::run(&l).unwrap();
+    let o = run::run(&l);
     let tree = &o.get::<treestep::run::BspRun>().expect("a BSP run").tree;
     let mut f = Frames::new(&l, &o);
     let last = f.len() - 1;

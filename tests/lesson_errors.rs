@@ -224,18 +224,28 @@ fn legal_edge_cases_load() {
         format!(r#"{{{GRID}, "ray": {{"origin": [9, 9], "dir": [1, 0]}}}}"#),
     ] {
         let l = parse(&json, "ok.json").unwrap_or_else(|e| panic!("{e}"));
-        treestep::run::run(&l).unwrap();
+        treestep::run::run(&l);
     }
 }
 
+/// Cutting C makes the pieces C+ and C-: a segment already named C+ is
+/// refused when the lesson is read, at its own name, and a lesson whose C is
+/// never cut keeps both names.
 #[test]
-fn a_cut_that_would_reuse_a_name_is_reported() {
+fn a_cut_that_would_reuse_a_name_is_reported_at_that_name() {
     let json = format!(
-        r#"{{{BSP}, "segments": [{{"name": "A", "a": [0, 0], "b": [2, 0]}}, {{"name": "C", "a": [1, -1], "b": [1, 1]}}, {{"name": "C+", "a": [5, 5], "b": [6, 6]}}]}}"#
+        "{{{BSP},\n \"segments\": [\n  {{\"name\": \"A\", \"a\": [0, 0], \"b\": [2, 0]}},\n  {{\"name\": \"C\", \"a\": [1, -1], \"b\": [1, 1]}},\n  {{\"name\": \"C+\", \"a\": [5, 5], \"b\": [6, 6]}}]}}"
     );
-    let l = parse(&json, "x.json").unwrap();
-    let e = treestep::run::run(&l).unwrap_err();
-    assert!(e.message.contains("\"C+\""), "{e:?}");
+    let e = err(&json);
+    assert_eq!(e.field.as_deref(), Some("segments[2].name"), "{e}");
+    assert_eq!(e.position, Some((5, 4)), "{e}");
+    assert!(e.message.contains("\"C+\""), "{e}");
+    assert!(e.to_string().starts_with("bad.json:5:4"), "{e}");
+    // C is not cut when nothing crosses its line: both names stay.
+    let fine = format!(
+        r#"{{{BSP}, "segments": [{{"name": "C", "a": [1, -1], "b": [1, 1]}}, {{"name": "C+", "a": [5, 5], "b": [6, 6]}}]}}"#
+    );
+    assert!(parse(&fine, "ok.json").is_ok());
 }
 
 // ----- Through the binary ----------------------------------------------------

@@ -12,7 +12,7 @@ use treestep::run::{run, trace_text, Outcome};
 fn traced(name: &str, json: &str) -> (Value, String, Outcome) {
     let lesson = treestep::lesson::parse(json, name).unwrap_or_else(|e| panic!("{e}"));
     assert!(!lesson.intro.is_empty(), "{name} has an intro");
-    let outcome = run(&lesson).unwrap();
+    let outcome = run(&lesson);
     let text = trace_text(&lesson, &outcome);
     (serde_json::from_str(&text).unwrap(), text, outcome)
 }
@@ -183,7 +183,7 @@ fn a_rerun_after_a_drag_traces_as_a_fresh_run() {
     let mut reused = 0;
     for (name, json) in BUILTIN {
         let lesson = treestep::lesson::parse(json, name).unwrap();
-        let first = run(&lesson).unwrap();
+        let first = run(&lesson);
         let world = Aabb::new(DVec2::splat(-2.0), DVec2::splat(20.0));
         for (h, at) in edit::handles(&lesson, &world) {
             for _ in 0..3 {
@@ -191,9 +191,7 @@ fn a_rerun_after_a_drag_traces_as_a_fresh_run() {
                 let to = at + DVec2::new(rng.unit() - 0.5, rng.unit() - 0.5) * 4.0;
                 edit::drag(&mut l, h, to);
                 let Ok(l) = edit::checked(&l) else { continue };
-                let (Ok(fresh), Ok(again)) = (run(&l), treestep::run::rerun(&l, &first)) else {
-                    continue;
-                };
+                let (fresh, again) = (run(&l), treestep::run::rerun(&l, &first));
                 assert_eq!(
                     trace_text(&l, &again),
                     trace_text(&l, &fresh),

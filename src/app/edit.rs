@@ -447,7 +447,11 @@ fn reread<T: serde::Serialize + serde::de::DeserializeOwned>(field: &str, v: &T)
 pub fn checked_move(l: Lesson, h: Handle) -> Result<Lesson, String> {
     let ok = match (&l.scene, h) {
         (Scene::Bsp(b), Handle::SegA(i) | Handle::SegB(i)) => {
-            reread(&format!("segments[{i}]"), b.segments.0.get(i).ok_or("no such segment")?)
+            reread(&format!("segments[{i}]"), b.segments.0.get(i).ok_or("no such segment")?)?;
+            match lesson::cut_name_clash(b) {
+                Some((k, message)) => Err(format!("the edited scene: field `segments[{k}].name`: {message}")),
+                None => Ok(()),
+            }
         }
         (Scene::Bsp(b), Handle::Eye) => reread("eye", &b.eye),
         (Scene::Aabb(a), Handle::RayOrigin | Handle::RayDir) => reread("ray", &a.ray),
@@ -570,7 +574,7 @@ mod tests {
         }
         // And the tree built from the edited lesson agrees.
         let name = &names[3];
-        let o = crate::run::run(&l).unwrap();
+        let o = crate::run::run(&l);
         let tree = &o.get::<crate::run::AabbRun>().expect("an AABB run").tree;
         let id = (0..tree.nodes.len() as u32)
             .map(crate::aabb::NodeId)

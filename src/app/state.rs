@@ -244,7 +244,7 @@ impl Session {
 
     /// Switches to another lesson (kept in the undo history).
     fn switch(&mut self, source: String, l: Lesson) -> Result<(), String> {
-        let o = run::run(&l).map_err(|e| format!("{source}: field `{}`: {}", e.field, e.message))?;
+        let o = run::run(&l);
         self.end_drag();
         let prev = self.set_run(l, o);
         self.undo.push(prev);
@@ -316,13 +316,7 @@ impl Session {
                 return false;
             }
         };
-        let o = match run::rerun(&l, &self.outcome) {
-            Ok(o) => o,
-            Err(e) => {
-                self.error = Some(format!("field `{}`: {}", e.field, e.message));
-                return false;
-            }
-        };
+        let o = run::rerun(&l, &self.outcome);
         let old = self.frames.phase_lengths();
         self.set_run(l, o);
         let new = self.frames.phase_lengths();
@@ -393,8 +387,8 @@ impl Session {
     }
 
     /// Puts `l` in place and returns the lesson it replaces.
-    fn restore(&mut self, l: Lesson) -> Result<Lesson, String> {
-        let o = run::run(&l).map_err(|e| e.message)?;
+    fn restore(&mut self, l: Lesson) -> Lesson {
+        let o = run::run(&l);
         let old = self.frames.phase_lengths();
         let same_lesson = std::mem::discriminant(&l.scene) == std::mem::discriminant(&self.lesson.scene)
             && l.title == self.lesson.title;
@@ -405,7 +399,7 @@ impl Session {
             self.player = Player::new(self.frames.len());
         }
         self.verdict = None;
-        Ok(prev)
+        prev
     }
 
     /// Undo replaces the scene, so a drag in progress ends first and is
@@ -413,20 +407,18 @@ impl Session {
     fn undo(&mut self) {
         self.end_drag();
         if let Some(l) = self.undo.pop() {
-            if let Ok(prev) = self.restore(l) {
-                self.redo.push(prev);
-                self.save();
-            }
+            let prev = self.restore(l);
+            self.redo.push(prev);
+            self.save();
         }
     }
 
     fn redo(&mut self) {
         self.end_drag();
         if let Some(l) = self.redo.pop() {
-            if let Ok(prev) = self.restore(l) {
-                self.undo.push(prev);
-                self.save();
-            }
+            let prev = self.restore(l);
+            self.undo.push(prev);
+            self.save();
         }
     }
 
@@ -491,7 +483,7 @@ impl Session {
         let text = std::fs::read_to_string(path).ok()?;
         let s: Saved = serde_json::from_str(&text).ok()?;
         let l = lesson::parse(&s.lesson, &s.source).ok()?;
-        let o = run::run(&l).ok()?;
+        let o = run::run(&l);
         let mut sess = Session::with(s.source, l, o);
         sess.apply(Command::Seek(s.frame));
         sess.autosave = Some(path.to_path_buf());

@@ -1,7 +1,7 @@
 //! A BSP lesson's run: the tree built from the segments, and the painter's
 //! order from the eye.
 
-use super::{pt, RunError, TraceWriter};
+use super::{pt, TraceWriter};
 use crate::bsp::{BspStep, BspTree, FragId, NodeId};
 use crate::geom::Segment;
 use crate::lesson::BspScene;
@@ -22,7 +22,9 @@ pub struct BspRun {
     pub order: Vec<FragId>,
 }
 
-pub(super) fn run(b: &BspScene) -> Result<BspRun, RunError> {
+/// Runs a lesson's BSP scene. Its segments' names never clash with the
+/// names of cut pieces: the lesson's own check refuses such a scene.
+pub(super) fn run(b: &BspScene) -> BspRun {
     let segs = b
         .segments
         .0
@@ -30,20 +32,7 @@ pub(super) fn run(b: &BspScene) -> Result<BspRun, RunError> {
         .map(|s| (s.name.0.clone(), Segment::new(s.a.0, s.b.0)));
     let mut build = Recorder::new();
     let tree = BspTree::build_traced(segs, b.splitter.rule(), &mut build);
-    let mut seen = std::collections::HashMap::new();
-    for f in &tree.frags {
-        if let Some(other) = seen.insert(f.name.as_str(), f) {
-            let cut = if f.parent.is_some() { f } else { other };
-            return Err(RunError {
-                field: "segments".into(),
-                message: format!(
-                    "cutting a segment makes a piece named \"{}\", which is already the name of a segment; rename it",
-                    cut.name
-                ),
-            });
-        }
-    }
-    Ok(paint(b, Arc::new(tree), Arc::new(build.steps)))
+    paint(b, Arc::new(tree), Arc::new(build.steps))
 }
 
 /// The painter's traversal of a built tree.
@@ -62,9 +51,9 @@ fn paint(b: &BspScene, tree: Arc<BspTree>, build: Arc<Vec<BspStep>>) -> BspRun {
 
 /// The run of `b` after `prev`: if only the eye or the order changed, the
 /// tree is kept and only the traversal runs again.
-pub(super) fn rerun(prev: &BspRun, b: &BspScene) -> Result<BspRun, RunError> {
+pub(super) fn rerun(prev: &BspRun, b: &BspScene) -> BspRun {
     if prev.scene.segments == b.segments && prev.scene.splitter == b.splitter {
-        Ok(paint(b, prev.tree.clone(), prev.build.clone()))
+        paint(b, prev.tree.clone(), prev.build.clone())
     } else {
         run(b)
     }

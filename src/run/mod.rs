@@ -69,33 +69,27 @@ impl Outcome {
     }
 }
 
-/// A scene that is valid JSON but cannot be run.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct RunError {
-    pub field: String,
-    pub message: String,
-}
-
-/// Builds, queries and records a lesson. This is the registry: the one
-/// place that matches on the lesson's kind.
-pub fn run(lesson: &Lesson) -> Result<Outcome, RunError> {
-    Ok(match &lesson.scene {
-        Scene::Bsp(s) => Outcome::new(bsp::run(s)?),
+/// Builds, queries and records a lesson (one that [`crate::lesson::parse`]
+/// accepted). This is the registry: the one place that matches on the
+/// lesson's kind.
+pub fn run(lesson: &Lesson) -> Outcome {
+    match &lesson.scene {
+        Scene::Bsp(s) => Outcome::new(bsp::run(s)),
         Scene::Aabb(s) => Outcome::new(aabb::run(s)),
         Scene::Quadtree(QuadtreeScene::Points(s)) => Outcome::new(points::run(s)),
         Scene::Quadtree(QuadtreeScene::Image(s)) => Outcome::new(image::run(s)),
         Scene::Grid(s) => Outcome::new(grid::run(s)),
-    })
+    }
 }
 
 /// Runs `lesson`, an edit of the lesson that gave `prev`, re-running only
 /// what the edit changed: a moved eye, ray or query keeps the built tree.
 /// The result is the same as [`run`]'s.
-pub fn rerun(lesson: &Lesson, prev: &Outcome) -> Result<Outcome, RunError> {
-    Ok(match &lesson.scene {
+pub fn rerun(lesson: &Lesson, prev: &Outcome) -> Outcome {
+    match &lesson.scene {
         Scene::Bsp(s) => Outcome::new(match prev.get::<BspRun>() {
-            Some(p) => bsp::rerun(p, s)?,
-            None => bsp::run(s)?,
+            Some(p) => bsp::rerun(p, s),
+            None => bsp::run(s),
         }),
         Scene::Aabb(s) => Outcome::new(match prev.get::<AabbRun>() {
             Some(p) => aabb::rerun(p, s),
@@ -105,8 +99,8 @@ pub fn rerun(lesson: &Lesson, prev: &Outcome) -> Result<Outcome, RunError> {
             Some(p) => points::rerun(p, s),
             None => points::run(s),
         }),
-        _ => return run(lesson),
-    })
+        _ => run(lesson),
+    }
 }
 
 /// Streams the `treestep trace` output: the title and kind, the answer, then

@@ -1,0 +1,170 @@
+//! An AABB lesson's fields: shapes or a transform hierarchy, the box method, the ray and the search.
+
+use super::*;
+use crate::aabb::{BoxMethod, SplitAxis};
+use serde::de::{self};
+use serde::{Deserialize, Serialize};
+
+/// An AABB lesson: a tree (built from shapes, or given), and a ray.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AabbScene {
+    #[serde(flatten)]
+    pub tree: Tree,
+    pub ray: RayIn,
+    pub boxes: BoxMethod,
+    pub search: Search,
+}
+
+/// Where an AABB lesson's tree comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Tree {
+    /// Built automatically by median split.
+    Shapes { shapes: NamedList<ShapeIn>, build: BuildIn },
+    /// Given as a scene hierarchy.
+    Hierarchy(NodeIn),
+}
+
+/// As a lesson file has it: `shapes` and `build`, or `root`.
+impl Serialize for Tree {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(None)?;
+        match self {
+            Tree::Shapes { shapes, build } => {
+                m.serialize_entry("shapes", shapes)?;
+                m.serialize_entry("build", build)?;
+            }
+            Tree::Hierarchy(root) => m.serialize_entry("root", root)?,
+        }
+        m.end()
+    }
+}
+
+/// How the ray is tested.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Search {
+    /// RayHitSubTree over the AABB tree.
+    #[default]
+    Tree,
+    /// The ray tracer loop: every object in the scene.
+    BruteForce,
+    /// RayHitSubTree, visiting the child whose box the ray enters first first.
+    TreeNearFirst,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BuildIn {
+    #[serde(default)]
+    pub split: SplitAxis,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename = "aabb lesson")]
+pub(super) struct AabbLesson {
+    pub(super) title: Title,
+    #[allow(dead_code)]
+    pub(super) kind: de::IgnoredAny,
+    #[serde(default)]
+    pub(super) intro: String,
+    pub(super) shapes: Option<NamedList<ShapeIn>>,
+    pub(super) root: Option<NodeIn>,
+    pub(super) build: Option<BuildIn>,
+    pub(super) ray: RayIn,
+    #[serde(default)]
+    pub(super) boxes: BoxMethod,
+    #[serde(default)]
+    pub(super) search: Search,
+}
+
+/// A polygon with its transform, for the automatic build. Names starting with
+/// `#` are kept for the groups the build makes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "RawShape")]
+pub struct ShapeIn {
+    pub name: Name,
+    pub polygon: Polygon,
+    pub transform: Transform,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename = "shape")]
+pub(super) struct RawShape {
+    pub(super) name: Name,
+    pub(super) polygon: Polygon,
+    #[serde(default)]
+    pub(super) transform: Transform,
+}
+
+impl TryFrom<RawShape> for ShapeIn {
+    type Error = String;
+    fn try_from(r: RawShape) -> Result<Self, String> {
+        if r.name.0.starts_with('#') {
+            return Err(format!(
+                "shape name \"{}\" starts with `#`, which is kept for the groups of the built tree",
+                r.name.0
+            ));
+        }
+        Ok(ShapeIn {
+            name: r.name,
+            polygon: r.polygon,
+            transform: r.transform,
+        })
+    }
+}
+
+impl Named for ShapeIn {
+    fn name(&self) -> &Name {
+        &self.name
+    }
+}
+
+/// A node of a given hierarchy: children or a polygon, and the transform that
+/// maps it into its parent's frame.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "RawNode")]
+pub struct NodeIn {
+    pub name: Name,
+    pub transform: Transform,
+    #[serde(flatten)]
+    pub body: NodeBody,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NodeBody {
+    Children(Vec<NodeIn>),
+    Polygon(Polygon),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename = "node")]
+pub(super) struct RawNode {
+    pub(super) name: Name,
+    #[serde(default)]
+    pub(super) transform: Transform,
+    pub(super) children: Option<Vec<NodeIn>>,
+    pub(super) polygon: Option<Polygon>,
+}
+
+impl TryFrom<RawNode> for NodeIn {
+    type Error = String;
+    fn try_from(r: RawNode) -> Result<Self, String> {
+        let body = match (r.children, r.polygon) {
+            (Some(c), None) => NodeBody::Children(c),
+            (None, Some(p)) => NodeBody::Polygon(p),
+            _ => {
+                return Err(format!(
+                    "node \"{}\" needs exactly one of `children` (a group) or `polygon` (geometry)",
+                    r.name.0
+                ))
+            }
+        };
+        Ok(NodeIn {
+            name: r.name,
+            transform: r.transform,
+            body,
+        })
+    }
+}

@@ -1,0 +1,47 @@
+//! A grid lesson's fields: the bounds, the cells and the ray.
+
+use super::*;
+use serde::de::{self};
+use serde::{Deserialize, Serialize};
+
+/// A grid lesson: bounds, cell counts, and a ray to walk.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GridScene {
+    pub bounds: Bounds,
+    pub cells: Cells,
+    pub ray: RayIn,
+}
+
+/// `[nx, ny]`: 1 to 4096 cells on each axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "[u32; 2]", into = "[u32; 2]")]
+pub struct Cells(pub u32, pub u32);
+
+impl From<Cells> for [u32; 2] {
+    fn from(c: Cells) -> Self {
+        [c.0, c.1]
+    }
+}
+
+impl TryFrom<[u32; 2]> for Cells {
+    type Error = String;
+    fn try_from([nx, ny]: [u32; 2]) -> Result<Self, String> {
+        if !(1..=4096).contains(&nx) || !(1..=4096).contains(&ny) {
+            return Err(format!("a grid needs 1 to 4096 cells on each axis, found [{nx}, {ny}]"));
+        }
+        Ok(Cells(nx, ny))
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename = "grid lesson")]
+pub(super) struct GridLesson {
+    pub(super) title: Title,
+    #[allow(dead_code)]
+    pub(super) kind: de::IgnoredAny,
+    #[serde(default)]
+    pub(super) intro: String,
+    pub(super) bounds: Bounds,
+    pub(super) cells: Cells,
+    pub(super) ray: RayIn,
+}

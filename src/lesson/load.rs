@@ -1,0 +1,306 @@
+//! Reading a lesson: the JSON, each kind's fields, and the checks that need the whole lesson.
+
+use super::*;
+use serde::Deserialize;
+use std::path::Path;
+
+/// Reads and validates a lesson file.
+pub fn load(path: &Path) -> Result<Lesson, LessonError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| LessonError {
+        file: file.clone(),
+        field: None,
+        position: None,
+        message: format!("cannot read the lesson: {e}"),
+    })?;
+    parse(&text, &file)
+}
+
+/// Validates lesson text; `file` names it in errors.
+pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
+    #[derive(Deserialize)]
+    #[serde(rename = "lesson")]
+    struct Probe {
+        kind: Kind,
+    }
+    #[derive(Deserialize)]
+    #[serde(rename_all = "snake_case")]
+    enum Kind {
+        Bsp,
+        Aabb,
+        Quadtree,
+        Grid,
+    }
+    let kind = read::<Probe>(text, file)?.kind;
+    let at = |field: &str, message: String| LessonError {
+        file: file.to_string(),
+        field: Some(field.to_string()),
+        position: find_key(text, field),
+        message,
+    };
+    let (title, intro, scene) = match kind {
+        Kind::Bsp => {
+            let (t, i, sc) = read::<BspLesson>(text, file)?.split();
+            (t, i, Scene::Bsp(sc))
+        }
+        Kind::Aabb => {
+            let l: AabbLesson = read(text, file)?;
+            let tree = match (l.shapes, l.root, l.build) {
+                (Some(shapes), None, build) => Tree::Shapes {
+                    shapes,
+                    build: build.unwrap_or_default(),
+                },
+                (None, Some(root), None) => Tree::Hierarchy(root),
+                (None, Some(_), Some(_)) => {
+                    return Err(at(
+                        "build",
+                        "`build` applies only to `shapes`; a given `root` is used as it is".into(),
+                    ))
+                }
+                (Some(_), Some(_), _) => {
+                    return Err(at(
+                        "root",
+                        "give either `shapes` (built automatically) or `root` (a hierarchy), not both".into(),
+                    ))
+                }
+                (None, None, _) => {
+                    return Err(LessonError {
+                        file: file.to_string(),
+                        field: None,
+                        position: None,
+                        message: "an aabb lesson needs `shapes` (built automatically) or `root` (a hierarchy)".into(),
+                    })
+                }
+            };
+            let scene = AabbScene {
+                tree,
+                ray: l.ray,
+                boxes: l.boxes,
+                search: l.search,
+            };
+            (l.title, l.intro, Scene::Aabb(scene))
+        }
+        Kind::Quadtree => {
+            let l: QuadtreeLesson = read(text, file)?;
+            let scene = if let Some(image) = l.image {
+                for (key, given) in [
+                    ("bounds", l.bounds.is_some()),
+                    ("capacity", l.capacity.is_some()),
+                    ("max_depth", l.max_depth.is_some()),
+                    ("points", l.points.is_some()),
+                    ("query", l.query.is_some()),
+                ] {
+                    if given {
+                        return Err(at(
+                            key,
+                            format!("an image lesson takes no `{key}`: the image is the whole scene"),
+                        ));
+                    }
+                }
+                QuadtreeScene::Image(image)
+            } else {
+                let need = |key: &str| LessonError {
+                    file: file.to_string(),
+                    field: Some(key.to_string()),
+                    position: None,
+                    message: format!("missing field `{key}` (or give an `image` instead)"),
+                };
+                let capacity = l.capacity.unwrap_or(1);
+                if !(1..=1_000_000).contains(&capacity) {
+                    return Err(at(
+                        "capacity",
+                        format!("capacity {capacity} is out of range (1 to 1000000)"),
+                    ));
+                }
+                let max_depth = l.max_depth.unwrap_or(DEFAULT_MAX_DEPTH);
+                if max_depth > MAX_QUADTREE_DEPTH {
+                    return Err(at(
+                        "max_depth",
+                        format!("max_depth {max_depth} is out of range (0 to {MAX_QUADTREE_DEPTH})"),
+                    ));
+                }
+                QuadtreeScene::Points(PointScene {
+                    bounds: l.bounds.ok_or_else(|| need("bounds"))?,
+                    capacity,
+                    max_depth,
+                    points: l.points.ok_or_else(|| need("points"))?,
+                    query: l.query.ok_or_else(|| need("query"))?,
+                })
+            };
+            (l.title, l.intro, Scene::Quadtree(scene))
+        }
+        Kind::Grid => {
+            let l: GridLesson = read(text, file)?;
+            let scene = GridScene {
+                bounds: l.bounds,
+                cells: l.cells,
+                ray: l.ray,
+            };
+            (l.title, l.intro, Scene::Grid(scene))
+        }
+    };
+    let lesson = Lesson {
+        title: title.0,
+        intro,
+        scene,
+    };
+    check(&lesson, text, file)?;
+    Ok(lesson)
+}
+
+pub(super) fn read<T: for<'de> Deserialize<'de>>(text: &str, file: &str) -> Result<T, LessonError> {
+    let mut de = serde_json::Deserializer::from_str(text);
+    let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let path = e.path().to_string();
+        json_error(file, (path != ".").then_some(path), e.into_inner())
+    })?;
+    de.end().map_err(|e| json_error(file, None, e))?;
+    Ok(value)
+}
+
+pub(super) fn json_error(file: &str, field: Option<String>, e: serde_json::Error) -> LessonError {
+    let text = e.to_string();
+    let message = match text.rfind(" at line ") {
+        Some(i) if e.line() > 0 => text[..i].to_string(),
+        _ => text,
+    };
+    LessonError {
+        file: file.to_string(),
+        field,
+        position: (e.line() > 0).then(|| (e.line(), e.column())),
+        message,
+    }
+}
+
+/// The line:column of the first `"key":` in the text, for errors found after
+/// reading.
+pub(super) fn find_key(text: &str, key: &str) -> Option<(usize, usize)> {
+    let needle = format!("\"{key}\"");
+    let mut from = 0;
+    while let Some(i) = text[from..].find(&needle) {
+        let at = from + i;
+        let rest = text[at + needle.len()..].trim_start();
+        if rest.starts_with(':') {
+            let line = text[..at].matches('\n').count() + 1;
+            let col = at - text[..at].rfind('\n').map_or(0, |n| n + 1) + 1;
+            return Some((line, col));
+        }
+        from = at + needle.len();
+    }
+    None
+}
+
+/// Checks that need the whole lesson.
+pub(super) fn check(lesson: &Lesson, text: &str, file: &str) -> Result<(), LessonError> {
+    let err = |field: &str, key: &str, message: String| LessonError {
+        file: file.to_string(),
+        field: Some(field.to_string()),
+        position: find_key(text, key),
+        message,
+    };
+    match &lesson.scene {
+        Scene::Aabb(a) => {
+            if let Tree::Hierarchy(root) = &a.tree {
+                let mut seen = std::collections::HashMap::new();
+                let mut stack = vec![(root, "root".to_string())];
+                while let Some((n, path)) = stack.pop() {
+                    if let Some(first) = seen.insert(n.name.0.clone(), path.clone()) {
+                        return Err(err(
+                            &format!("{path}.name"),
+                            "root",
+                            format!("duplicate name \"{}\" (also at {first})", n.name.0),
+                        ));
+                    }
+                    if let NodeBody::Children(kids) = &n.body {
+                        for (i, k) in kids.iter().enumerate().rev() {
+                            stack.push((k, format!("{path}.children[{i}]")));
+                        }
+                    }
+                }
+            }
+        }
+        Scene::Quadtree(QuadtreeScene::Points(p)) => {
+            for (i, pt) in p.points.0.iter().enumerate() {
+                if !p.bounds.0.contains(pt.at.0) {
+                    return Err(err(
+                        &format!("points[{i}].at"),
+                        "points",
+                        format!("point \"{}\" lies outside the bounds", pt.name.0),
+                    ));
+                }
+            }
+        }
+        Scene::Bsp(b) => {
+            if let Some((i, message)) = cut_name_clash(b) {
+                let name = &b.segments.0[i].name.0;
+                return Err(LessonError {
+                    file: file.to_string(),
+                    field: Some(format!("segments[{i}].name")),
+                    position: find_value(text, "name", name).or_else(|| find_key(text, "segments")),
+                    message,
+                });
+            }
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// Where `"key": "value"` is in the text, if it is there.
+fn find_value(text: &str, key: &str, value: &str) -> Option<(usize, usize)> {
+    let needle = format!("\"{key}\"");
+    let want = serde_json::to_string(value).ok()?;
+    let mut from = 0;
+    while let Some(i) = text[from..].find(&needle) {
+        let at = from + i;
+        let rest = text[at + needle.len()..].trim_start();
+        if let Some(v) = rest.strip_prefix(':') {
+            if v.trim_start().starts_with(&want) {
+                let line = text[..at].matches('\n').count() + 1;
+                let col = at - text[..at].rfind('\n').map_or(0, |n| n + 1) + 1;
+                return Some((line, col));
+            }
+        }
+        from = at + needle.len();
+    }
+    None
+}
+
+/// A segment whose name a cut would give to a piece of another segment
+/// (cutting `A` makes `A+` and `A-`): its index, and what to tell the
+/// author. Only a lesson that has such a pair of names is built to see
+/// whether the cut happens.
+pub fn cut_name_clash(b: &BspScene) -> Option<(usize, String)> {
+    use std::collections::HashMap;
+    let index: HashMap<&str, usize> = b
+        .segments
+        .0
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (s.name.0.as_str(), i))
+        .collect();
+    let maybe = b.segments.0.iter().any(|s| {
+        let base = s.name.0.trim_end_matches(['+', '-']);
+        base.len() < s.name.0.len() && index.contains_key(base)
+    });
+    if !maybe {
+        return None;
+    }
+    let segs = b
+        .segments
+        .0
+        .iter()
+        .map(|s| (s.name.0.clone(), crate::geom::Segment::new(s.a.0, s.b.0)));
+    let tree = crate::bsp::BspTree::build(segs, b.splitter.rule());
+    tree.frags.iter().filter(|f| f.parent.is_some()).find_map(|f| {
+        index.get(f.name.as_str()).map(|&i| {
+            (
+                i,
+                format!(
+                    "cutting a segment makes a piece named \"{}\", which is already the name of a segment; rename it",
+                    f.name
+                ),
+            )
+        })
+    })
+}

@@ -1,0 +1,61 @@
+//! The lesson file: a JSON scene, its schema, and its validation.
+//!
+//! A lesson has a `title`, a `kind` (`bsp`, `aabb`, `quadtree` or `grid`), an
+//! optional `intro` paragraph, and the fields of its kind (see
+//! `docs/lessons.md`). Unknown fields are errors, and every error names the
+//! file, the field and the line:column where it was found.
+//!
+//! Checks that concern one value (a point, a polygon, a ray, a list of names)
+//! run while the JSON is read, so the error points at that value. World
+//! coordinates have y pointing up.
+
+use serde::Serialize;
+
+mod error;
+pub use error::*;
+mod load;
+pub use load::*;
+mod values;
+pub use values::*;
+mod bsp;
+pub use bsp::*;
+mod aabb;
+pub use aabb::*;
+mod quadtree;
+pub use quadtree::*;
+mod grid;
+pub use grid::*;
+
+/// The largest coordinate magnitude a lesson may use. Far beyond any scene,
+/// and small enough that products of coordinates stay exact enough.
+pub const MAX_COORD: f64 = 1e9;
+
+/// A parsed, validated lesson.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Lesson {
+    pub title: String,
+    pub intro: String,
+    #[serde(flatten)]
+    pub scene: Scene,
+}
+
+/// The kind of lesson, with its fields.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Scene {
+    Bsp(BspScene),
+    Aabb(AabbScene),
+    Quadtree(QuadtreeScene),
+    Grid(GridScene),
+}
+
+impl Scene {
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Scene::Bsp(_) => "bsp",
+            Scene::Aabb(_) => "aabb",
+            Scene::Quadtree(_) => "quadtree",
+            Scene::Grid(_) => "grid",
+        }
+    }
+}
