@@ -182,17 +182,8 @@ pub(super) fn prefetch<T>(x: &T) {
     let _ = x;
 }
 
-#[cfg(test)]
-mod tests {
-    use super::{Pair, Slot};
-    use std::mem::size_of;
-
-    /// The query's memory traffic is these sizes: a change that grows them
-    /// should be a decision, not an accident.
-    #[test]
-    fn the_packed_layout_stays_small() {
-        assert_eq!(size_of::<Slot>(), 8);
-        assert_eq!(size_of::<Pair>(), 80);
-        assert_eq!(size_of::<crate::aabb::Node>(), 40);
-    }
-}
+// The query's memory traffic is these sizes: a change that grows them must
+// be a decision, not an accident (see docs/architecture.md).
+const _: () = assert!(std::mem::size_of::<Slot>() == 8);
+const _: () = assert!(std::mem::size_of::<Pair>() == 80);
+const _: () = assert!(std::mem::size_of::<crate::aabb::Node>() == 40);

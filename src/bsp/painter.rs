@@ -31,6 +31,9 @@ pub(super) struct Walk {
     frags_len: u32,
 }
 
+// What the traversal reads at each node: 16 bytes (see docs/architecture.md).
+const _: () = assert!(std::mem::size_of::<Walk>() == 16);
+
 /// Working space for [`BspTree::paint_order_into`], reusable across calls.
 #[derive(Clone, Debug, Default)]
 pub struct PaintScratch {
