@@ -159,8 +159,23 @@ impl AabbTree {
         scratch: &mut RayScratch,
         t: &mut T,
     ) -> (Option<RayHit>, RayStats) {
-        let RayOptions { order, cull } = opts;
-        let at_pop = cull == Cull::AtPop;
+        // Each cull is its own copy of the loop, so the choice costs nothing
+        // inside it.
+        match opts.cull {
+            Cull::AtPop => self.walk::<T, true>(ray, opts.order, scratch, t),
+            Cull::AtPush => self.walk::<T, false>(ray, opts.order, scratch, t),
+        }
+    }
+
+    #[inline(always)]
+    fn walk<T: Tracer<AabbStep>, const AT_POP: bool>(
+        &self,
+        ray: &Ray,
+        order: ChildOrder,
+        scratch: &mut RayScratch,
+        t: &mut T,
+    ) -> (Option<RayHit>, RayStats) {
+        let at_pop = AT_POP;
         let mut stats = RayStats::default();
         let mut best: Option<RayHit> = None;
         let RayScratch { stack, rays } = scratch;

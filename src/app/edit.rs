@@ -206,6 +206,29 @@ pub fn resolve(l: &Lesson, key: &HandleKey) -> Option<Handle> {
     Some(h)
 }
 
+/// Up to this many handles, every one is drawn; beyond, only those that
+/// matter now.
+pub const MANY_HANDLES: usize = 200;
+
+/// The handles to draw: all of them in a small scene, so students see what
+/// they can drag. In a big one a circle at every end is a grey blob, so
+/// only the one under the pointer and the one being dragged, with the eye,
+/// the ray and the query, which are always there.
+pub fn handles_to_draw(
+    hs: &[(Handle, DVec2)],
+    hovered: Option<Handle>,
+    dragged: Option<Handle>,
+) -> impl Iterator<Item = (Handle, DVec2)> + '_ {
+    let all = hs.len() <= MANY_HANDLES;
+    hs.iter().copied().filter(move |&(h, _)| {
+        let single = matches!(
+            h,
+            Handle::Eye | Handle::RayOrigin | Handle::RayDir | Handle::QueryMin | Handle::QueryMax | Handle::QueryPoint
+        );
+        all || single || Some(h) == hovered || Some(h) == dragged
+    })
+}
+
 /// Every handle and where it is, in world coordinates.
 pub fn handles(l: &Lesson, world: &Aabb) -> Vec<(Handle, DVec2)> {
     let mut v = Vec::new();
@@ -533,6 +556,33 @@ mod tests {
             }
         }
         assert!(refused > 10, "only {refused} drags were refused");
+    }
+
+    #[test]
+    fn a_big_scene_draws_only_the_handles_that_matter_now() {
+        let small = shipped("bsp-painter");
+        let w = Aabb::new(DVec2::ZERO, DVec2::splat(10.0));
+        let hs = handles(&small, &w);
+        assert_eq!(
+            handles_to_draw(&hs, None, None).count(),
+            hs.len(),
+            "a small scene shows them all"
+        );
+        let mut big = small.clone();
+        let Scene::Bsp(b) = &mut big.scene else { unreachable!() };
+        for i in 0..300 {
+            let x = i as f64 * 0.01;
+            b.segments.0.push(SegmentIn {
+                name: Name(format!("N{i}")),
+                a: P2(DVec2::new(x, 20.0)),
+                b: P2(DVec2::new(x, 21.0)),
+            });
+        }
+        let hs = handles(&big, &w);
+        let shown: Vec<Handle> = handles_to_draw(&hs, Some(Handle::SegA(3)), Some(Handle::SegB(250)))
+            .map(|h| h.0)
+            .collect();
+        assert_eq!(shown, vec![Handle::SegA(3), Handle::SegB(250), Handle::Eye]);
     }
 
     #[test]

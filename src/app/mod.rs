@@ -579,10 +579,13 @@ impl TreestepApp {
                 .min_by(|a, b| a.1.total_cmp(&b.1))
                 .map(|(h, _)| h)
         };
-        // Handles, so students see what they can drag.
+        // Handles, so students see what they can drag. In a big scene a
+        // circle at every end is a grey blob: only the one under the pointer
+        // and the one being dragged are drawn, with the eye, the ray and the
+        // query, which are always there.
         if let Some(m) = list.scene {
             let hov = pointer.and_then(near_handle);
-            for &(hd, wp) in &hs {
+            for (hd, wp) in edit::handles_to_draw(&hs, hov, self.session.dragged()) {
                 let sp = m.to_screen(wp);
                 if !m.area.contains(sp) {
                     continue;

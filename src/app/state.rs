@@ -184,6 +184,11 @@ impl Session {
         self.drag.is_some()
     }
 
+    /// The handle being dragged, where it is now.
+    pub fn dragged(&self) -> Option<Handle> {
+        self.drag.as_ref().and_then(|d| edit::resolve(&self.lesson, &d.key))
+    }
+
     /// Carries out one command.
     pub fn apply(&mut self, c: Command) {
         match c {
