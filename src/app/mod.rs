@@ -51,6 +51,7 @@ pub struct TreestepApp {
     /// Where the canvas's panels divide; drag the gaps to change it.
     pub split: crate::render::Split,
     resizing: Option<Divider>,
+    frame_log: bool,
 }
 
 /// A gap between canvas panels that can be dragged.
@@ -86,6 +87,7 @@ impl TreestepApp {
             status: None,
             split: Default::default(),
             resizing: None,
+            frame_log: std::env::var_os("TREESTEP_FRAME_LOG").is_some(),
         }
     }
 
@@ -750,7 +752,37 @@ fn slug(s: &str) -> String {
 
 impl eframe::App for TreestepApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let started = std::time::Instant::now();
         let ctx = ui.ctx().clone();
+        self.ui_inner(ui, &ctx);
+        // `TREESTEP_FRAME_LOG=1`: how long each repaint's work takes, for
+        // measuring the real window (the README's Xvfb recipe).
+        if self.frame_log {
+            eprintln!(
+                "treestep frame at {:.1} ms: {:.2} ms of work (frame {} of {})",
+                ctx.input(|i| i.time) * 1e3,
+                started.elapsed().as_secs_f64() * 1e3,
+                self.session.player().frame() + 1,
+                self.session.player().frames()
+            );
+        }
+    }
+
+    /// The window's own settings (its size is kept by eframe itself).
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::set_value(storage, "split", &self.split);
+        eframe::set_value(storage, "dark", &self.dark);
+        self.session.save_now();
+    }
+
+    fn on_exit(&mut self, _gl: Option<&eframe::glow::Context>) {
+        self.session.save_now();
+    }
+}
+
+impl TreestepApp {
+    fn ui_inner(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
+        let ctx = ctx.clone();
         self.keys(&ctx);
         self.dropped_files(&ctx);
         let dt = ctx.input(|i| i.stable_dt) as f64;
@@ -771,17 +803,6 @@ impl eframe::App for TreestepApp {
             self.controls(ui);
         });
         egui::CentralPanel::default().show(ui, |ui| self.canvas(ui));
-    }
-
-    /// The window's own settings (its size is kept by eframe itself).
-    fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        eframe::set_value(storage, "split", &self.split);
-        eframe::set_value(storage, "dark", &self.dark);
-        self.session.save_now();
-    }
-
-    fn on_exit(&mut self, _gl: Option<&eframe::glow::Context>) {
-        self.session.save_now();
     }
 }
 

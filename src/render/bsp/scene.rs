@@ -119,6 +119,10 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
     });
     let placed = |f: FragId| tree.frag(f).node.is_some_and(node_made) && tree.frag(f).pieces.is_none();
     let mut labels: Vec<FragId> = Vec::with_capacity(live.len());
+    // Thousands of fragments drawn at full width are one blob: thinner
+    // lines as they crowd the view, down to a hairline.
+    let crowd = live.len() as f32 / (view_r.width() * view_r.height() / 400.0).max(1.0);
+    let thin = (1.0 / crowd.max(1.0).sqrt()).max(0.4);
     for &f in &live {
         let fr = tree.frag(f);
         let (a, bb) = (sp(fr.seg.a), sp(fr.seg.b));
@@ -128,11 +132,11 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
             c.line(a, bb, Stroke::new(th.current.alpha(110), 9.0));
         }
         let st = if num.is_some() {
-            Stroke::new(th.done, 3.6)
+            Stroke::new(th.done, 3.6 * thin)
         } else if placed(f) && cx.phase != Phase::Query {
-            Stroke::new(th.ink, 3.0)
+            Stroke::new(th.ink, 3.0 * thin)
         } else {
-            Stroke::new(th.ink, 2.0)
+            Stroke::new(th.ink, 2.0 * thin)
         };
         c.line(a, bb, st);
         c.list.targets.push((
