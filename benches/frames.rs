@@ -96,7 +96,11 @@ fn frames_cost(c: &mut Criterion) {
         let mut f = Frames::new(&lesson, &outcome);
         let steps = f.len() - 1;
         assert!(steps >= 100_000, "{name}: {steps} steps");
-        for (at, frame) in [("first", 100), ("last", f.len() - 1)] {
+        // `first` and `last` are the points; `query_first` is frame
+        // 100 of the query, which shows the whole tree as `last` does, after
+        // all of the build's history.
+        let build = f.phase_lengths().0;
+        for (at, frame) in [("first", 100), ("query_first", build + 100), ("last", f.len() - 1)] {
             f.seek(frame);
             g.bench_function(format!("{name}/{at}"), |b| b.iter(|| f.draw(&style).items.len()));
         }
