@@ -8,6 +8,7 @@
 
 use super::canvas::Canvas;
 use super::layout::Layout;
+use crate::run::{Ran, TraceFields, TraceWriter};
 use crate::trace::{Effect, Facts, FrameState, Replay, TraceStep};
 use std::sync::Arc;
 
@@ -215,5 +216,25 @@ impl<R: Drawn> FrameSource for Phased<R> {
 
     fn draw(&self, c: &mut Canvas, lay: &Layout, hot: Option<u32>) {
         self.run.draw(c, lay, &self.ctx(), hot)
+    }
+}
+
+/// Every run that writes its trace and draws its frames is a [`Ran`]: its
+/// frames are a [`Phased`] cursor over it.
+impl<R: Drawn + TraceFields> Ran for R {
+    fn write_trace(&self, w: &mut TraceWriter<'_>) -> std::io::Result<()> {
+        self.write_fields(w)
+    }
+
+    fn frames(self: Arc<Self>) -> Box<dyn FrameSource> {
+        Box::new(Phased::new(self))
+    }
+
+    fn step_count(&self) -> usize {
+        self.build().len() + self.query().len()
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
 }

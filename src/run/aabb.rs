@@ -1,7 +1,7 @@
 //! An AABB lesson's run: the tree (by median split or from a transform
 //! hierarchy), and a ray cast through it or against every object.
 
-use super::{bx, pt, TraceWriter};
+use super::{bx, pt, TraceFields, TraceWriter};
 use crate::aabb::{
     AabbStep, AabbTree, BoxMethod, ChildOrder, Cull, NodeId, RayHit, RayOptions, RayStats, SceneNode, ShapeDesc,
 };
@@ -105,8 +105,10 @@ impl AabbRun {
             &self.build
         }
     }
+}
 
-    pub(crate) fn write_fields(&self, w: &mut TraceWriter<'_>) -> io::Result<()> {
+impl TraceFields for AabbRun {
+    fn write_fields(&self, w: &mut TraceWriter<'_>) -> io::Result<()> {
         let (tree, ray) = (&self.tree, &self.ray);
         let hit = self
             .hit

@@ -1,7 +1,7 @@
 //! A BSP lesson's run: the tree built from the segments, and the painter's
 //! order from the eye.
 
-use super::{pt, TraceWriter};
+use super::{pt, TraceFields, TraceWriter};
 use crate::bsp::{BspStep, BspTree, FragId, NodeId};
 use crate::geom::Segment;
 use crate::lesson::BspScene;
@@ -59,8 +59,8 @@ pub(super) fn rerun(prev: &BspRun, b: &BspScene) -> BspRun {
     }
 }
 
-impl BspRun {
-    pub(crate) fn write_fields(&self, w: &mut TraceWriter<'_>) -> io::Result<()> {
+impl TraceFields for BspRun {
+    fn write_fields(&self, w: &mut TraceWriter<'_>) -> io::Result<()> {
         let tree = &self.tree;
         w.lines(
             "fragments",

@@ -1,6 +1,6 @@
 //! A uniform grid lesson's run: a ray walking the grid cell by cell.
 
-use super::TraceWriter;
+use super::{TraceFields, TraceWriter};
 use crate::geom::Ray;
 use crate::grid::{GridStep, UniformGrid};
 use crate::lesson::GridScene;
@@ -30,8 +30,8 @@ pub(super) fn run(g: &GridScene) -> GridRun {
     }
 }
 
-impl GridRun {
-    pub(crate) fn write_fields(&self, w: &mut TraceWriter<'_>) -> io::Result<()> {
+impl TraceFields for GridRun {
+    fn write_fields(&self, w: &mut TraceWriter<'_>) -> io::Result<()> {
         w.lines("cells", &self.cells)?;
         w.lines("steps", self.steps.iter().map(|s| s.to_json()))
     }

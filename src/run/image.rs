@@ -1,7 +1,7 @@
 //! A region quadtree lesson's run: a pixel image split into square cells
 //! until each cell is one colour.
 
-use super::{pt, TraceWriter};
+use super::{pt, TraceFields, TraceWriter};
 use crate::lesson::ImageIn;
 use crate::quadtree::{RegionQuadtree, RegionStep};
 use crate::trace::Recorder;
@@ -21,8 +21,8 @@ pub(super) fn run(im: &ImageIn) -> ImageRun {
     ImageRun { tree, steps: rec.steps }
 }
 
-impl ImageRun {
-    pub(crate) fn write_fields(&self, w: &mut TraceWriter<'_>) -> io::Result<()> {
+impl TraceFields for ImageRun {
+    fn write_fields(&self, w: &mut TraceWriter<'_>) -> io::Result<()> {
         let tree = &self.tree;
         w.lines(
             "leaves",

@@ -26,7 +26,15 @@ use std::any::Any;
 use std::io::{self, Write};
 use std::sync::Arc;
 
-/// What one structure's run offers the rest of treestep.
+/// A run's own fields of the trace JSON: the answer, the structure, and
+/// every step.
+pub trait TraceFields {
+    fn write_fields(&self, w: &mut TraceWriter<'_>) -> io::Result<()>;
+}
+
+/// What one structure's run offers the rest of treestep. Every run that
+/// has [`TraceFields`] and draws its frames (`render::source::Drawn`) has
+/// it.
 pub trait Ran: Any + Send + Sync {
     /// Writes the run's own trace fields (the answer, the structure, the
     /// steps) after the title and kind.

@@ -1,7 +1,7 @@
 //! A point quadtree lesson's run: the tree, and a range, nearest or locate
 //! query.
 
-use super::{bx, TraceWriter};
+use super::{bx, TraceFields, TraceWriter};
 use crate::lesson::{PointScene, QueryIn};
 use crate::quadtree::{Located, NearestQueue, PointQuadtree, QuadStep};
 use crate::trace::Recorder;
@@ -71,8 +71,8 @@ fn ask(p: &PointScene, tree: Arc<PointQuadtree>, names: Arc<Vec<String>>, build:
     }
 }
 
-impl PointsRun {
-    pub(crate) fn write_fields(&self, w: &mut TraceWriter<'_>) -> io::Result<()> {
+impl TraceFields for PointsRun {
+    fn write_fields(&self, w: &mut TraceWriter<'_>) -> io::Result<()> {
         let (tree, names) = (&self.tree, &self.names);
         match &self.answer {
             PointAnswer::Range(found) => {

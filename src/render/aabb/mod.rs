@@ -9,11 +9,10 @@ mod scene;
 
 use super::canvas::Canvas;
 use super::layout::Layout;
-use super::source::{Drawn, FrameSource, Phased, StepCtx};
+use super::source::{Drawn, StepCtx};
 use crate::aabb::{AabbStep, BoxMethod, NodeId};
-use crate::run::{AabbRun, Ran, TraceWriter};
+use crate::run::AabbRun;
 use crate::trace::Facts;
-use std::sync::Arc;
 
 /// What AABB frames need beyond the stack and the output: the tests counted
 /// so far, every closest hit so far, and every box fitted so far with its
@@ -120,23 +119,5 @@ impl Drawn for AabbRun {
 
     fn draw(&self, c: &mut Canvas, lay: &Layout, cx: &StepCtx<'_, Self>, hot: Option<u32>) {
         scene::draw(c, lay, self, cx, hot)
-    }
-}
-
-impl Ran for AabbRun {
-    fn write_trace(&self, w: &mut TraceWriter<'_>) -> std::io::Result<()> {
-        self.write_fields(w)
-    }
-
-    fn frames(self: Arc<Self>) -> Box<dyn FrameSource> {
-        Box::new(Phased::new(self))
-    }
-
-    fn step_count(&self) -> usize {
-        self.build.len() + self.query.len()
-    }
-
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
     }
 }

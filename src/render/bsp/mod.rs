@@ -11,11 +11,10 @@ pub use geometry::{strip_angles, strip_columns, strip_owners, StripColumns};
 
 use super::canvas::Canvas;
 use super::layout::Layout;
-use super::source::{Drawn, FrameSource, Phased, StepCtx};
+use super::source::{Drawn, StepCtx};
 use crate::bsp::{BspStep, BspTree, Class, EyeSide, FragId, NodeId, Order};
-use crate::run::{BspRun, Ran, TraceWriter};
+use crate::run::BspRun;
 use crate::trace::{Facts, ItemMap, ItemSet};
-use std::sync::Arc;
 
 /// How one segment fell at the node being split, as the build panel lists it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -164,23 +163,5 @@ impl Drawn for BspRun {
 
     fn draw(&self, c: &mut Canvas, lay: &Layout, cx: &StepCtx<'_, Self>, hot: Option<u32>) {
         scene::draw(c, lay, self, cx, hot)
-    }
-}
-
-impl Ran for BspRun {
-    fn write_trace(&self, w: &mut TraceWriter<'_>) -> std::io::Result<()> {
-        self.write_fields(w)
-    }
-
-    fn frames(self: Arc<Self>) -> Box<dyn FrameSource> {
-        Box::new(Phased::new(self))
-    }
-
-    fn step_count(&self) -> usize {
-        self.build.len() + self.query.len()
-    }
-
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
     }
 }

@@ -5,11 +5,10 @@ mod draw;
 
 use super::canvas::Canvas;
 use super::layout::Layout;
-use super::source::{Drawn, FrameSource, Phased, StepCtx};
+use super::source::{Drawn, StepCtx};
 use crate::grid::{GridStep, Stepped};
-use crate::run::{GridRun, Ran, TraceWriter};
+use crate::run::GridRun;
 use crate::trace::Facts;
-use std::sync::Arc;
 
 /// The cells visited so far: each cell, the ray's t on entering and on
 /// leaving it, and the wall it came through.
@@ -64,23 +63,5 @@ impl Drawn for GridRun {
 
     fn draw(&self, c: &mut Canvas, lay: &Layout, cx: &StepCtx<'_, Self>, hot: Option<u32>) {
         draw::draw(c, lay, self, cx, hot)
-    }
-}
-
-impl Ran for GridRun {
-    fn write_trace(&self, w: &mut TraceWriter<'_>) -> std::io::Result<()> {
-        self.write_fields(w)
-    }
-
-    fn frames(self: Arc<Self>) -> Box<dyn FrameSource> {
-        Box::new(Phased::new(self))
-    }
-
-    fn step_count(&self) -> usize {
-        self.steps.len()
-    }
-
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
     }
 }

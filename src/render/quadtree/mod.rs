@@ -6,12 +6,11 @@ mod points;
 
 use super::canvas::Canvas;
 use super::layout::Layout;
-use super::source::{Drawn, FrameSource, Phased, StepCtx};
+use super::source::{Drawn, StepCtx};
 use super::tree::{EdgeKind, TreeNode};
 use crate::quadtree::{NodeId, QuadItem, QuadStep, RegionStep, QUADRANTS};
-use crate::run::{ImageRun, PointsRun, Ran, TraceWriter};
+use crate::run::{ImageRun, PointsRun};
 use crate::trace::{Facts, ItemSet};
-use std::sync::Arc;
 
 /// What point quadtree frames need beyond the stack, queue and output: the
 /// cells split so far (build), and for the query the cells opened, the
@@ -183,24 +182,6 @@ impl Drawn for PointsRun {
     }
 }
 
-impl Ran for PointsRun {
-    fn write_trace(&self, w: &mut TraceWriter<'_>) -> std::io::Result<()> {
-        self.write_fields(w)
-    }
-
-    fn frames(self: Arc<Self>) -> Box<dyn FrameSource> {
-        Box::new(Phased::new(self))
-    }
-
-    fn step_count(&self) -> usize {
-        self.build.len() + self.query.len()
-    }
-
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
-    }
-}
-
 /// A region quadtree is only built: its frames are all build frames.
 impl Drawn for ImageRun {
     type Step = RegionStep;
@@ -220,23 +201,5 @@ impl Drawn for ImageRun {
 
     fn draw(&self, c: &mut Canvas, lay: &Layout, cx: &StepCtx<'_, Self>, hot: Option<u32>) {
         image::draw(c, lay, self, cx, hot)
-    }
-}
-
-impl Ran for ImageRun {
-    fn write_trace(&self, w: &mut TraceWriter<'_>) -> std::io::Result<()> {
-        self.write_fields(w)
-    }
-
-    fn frames(self: Arc<Self>) -> Box<dyn FrameSource> {
-        Box::new(Phased::new(self))
-    }
-
-    fn step_count(&self) -> usize {
-        self.steps.len()
-    }
-
-    fn as_any(&self) -> &dyn std::any::Any {
-        self
     }
 }
