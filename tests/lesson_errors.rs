@@ -322,3 +322,13 @@ fn coordinates_are_read_exactly() {
     };
     assert_eq!(g.ray.origin.0.x, "12.290169488970193".parse::<f64>().unwrap());
 }
+
+#[test]
+fn a_pruning_must_be_one_the_lesson_knows() {
+    let e = err(
+        r#"{"title": "t", "kind": "aabb", "shapes": [], "ray": {"origin": [0, 0], "dir": [1, 0]}, "cull": "sometimes"}"#,
+    );
+    assert_eq!(e.field.as_deref(), Some("cull"), "{e}");
+    let e = err(r##"{"title": "t", "kind": "quadtree", "image": ["#.", ".#"], "queue": "contenders"}"##);
+    assert_eq!(e.field.as_deref(), Some("queue"), "{e}");
+}

@@ -203,3 +203,67 @@ fn a_rerun_after_a_drag_traces_as_a_fresh_run() {
     }
     assert!(reused > 100, "{reused} edits compared");
 }
+
+/// The named prunings a lesson may choose: the answer is the same, and the
+/// trace shows each box culled at its push, or the nearest search's seed and
+/// each item it never queues, every one with a caption saying why.
+#[test]
+fn a_lesson_that_chooses_a_pruning_traces_and_captions_each_skip() {
+    let style = Style {
+        width: 1280,
+        height: 720,
+        theme: ThemeName::Light.theme(),
+        hot: None,
+        split: Default::default(),
+        pin: None,
+    };
+    for (name, key, value, ops, words) in [
+        ("aabb-tree-ray", "cull", "at_push", &["cull"][..], "without pushing it"),
+        (
+            "quadtree-nearest",
+            "queue",
+            "contenders",
+            &["seed", "skip"][..],
+            "never queued",
+        ),
+    ] {
+        let json = treestep::lessons::builtin(name).unwrap();
+        let mut v: Value = serde_json::from_str(json).unwrap();
+        v[key] = Value::from(value);
+        let text = serde_json::to_string_pretty(&v).unwrap();
+        let plain = treestep::lesson::parse(json, name).unwrap();
+        let pruned = treestep::lesson::parse(&text, name).unwrap_or_else(|e| panic!("{e}"));
+        let (a, b) = (run(&plain), run(&pruned));
+        let (ta, tb): (Value, Value) = (
+            serde_json::from_str(&trace_text(&plain, &a)).unwrap(),
+            serde_json::from_str(&trace_text(&pruned, &b)).unwrap(),
+        );
+        for answer in ["hit", "nearest"] {
+            assert_eq!(ta.get(answer), tb.get(answer), "{name}: the same {answer}");
+        }
+        let steps = tb["steps"].as_array().unwrap();
+        for op in ops {
+            assert!(steps.iter().any(|s| s["op"] == *op), "{name}: no {op} step");
+        }
+        let queued = |t: &Value| {
+            t["steps"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|s| s["op"] == "push" || s["op"] == "enqueue")
+                .count()
+        };
+        assert!(queued(&tb) < queued(&ta), "{name}: less is pushed or queued");
+        let mut f = Frames::new(&pruned, &b);
+        let mut said = false;
+        for k in 0..f.len() {
+            f.seek(k);
+            said |= f.caption().contains(words);
+            assert!(!f.draw(&style).items.is_empty());
+        }
+        assert!(said, "{name}: a caption says why");
+        // The edit round trip keeps the choice.
+        let again = treestep::app::edit::checked(&pruned).unwrap();
+        assert_eq!(again, pruned);
+    }
+}

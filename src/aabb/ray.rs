@@ -68,7 +68,8 @@ pub enum ChildOrder {
 
 /// What RayHitSubTree does with a child box that the ray misses, or enters
 /// only beyond the closest hit so far.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Cull {
     /// Push it, and skip it when it is popped: the slides' recursion, with
     /// every call made.

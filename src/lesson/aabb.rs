@@ -1,7 +1,7 @@
 //! An AABB lesson's fields: shapes or a transform hierarchy, the box method, the ray and the search.
 
 use super::*;
-use crate::aabb::{BoxMethod, SplitAxis};
+use crate::aabb::{BoxMethod, Cull, SplitAxis};
 use serde::de::{self};
 use serde::{Deserialize, Serialize};
 
@@ -13,6 +13,14 @@ pub struct AabbScene {
     pub ray: RayIn,
     pub boxes: BoxMethod,
     pub search: Search,
+    /// When a box out of the ray's reach is skipped: at its pop, as the
+    /// slides' recursion does (the default), or at its push.
+    #[serde(skip_serializing_if = "is_default")]
+    pub cull: Cull,
+}
+
+pub(super) fn is_default<T: Default + PartialEq>(v: &T) -> bool {
+    *v == T::default()
 }
 
 /// Where an AABB lesson's tree comes from.
@@ -76,6 +84,8 @@ pub(super) struct AabbLesson {
     pub(super) boxes: BoxMethod,
     #[serde(default)]
     pub(super) search: Search,
+    #[serde(default)]
+    pub(super) cull: Cull,
 }
 
 /// A polygon with its transform, for the automatic build. Names starting with

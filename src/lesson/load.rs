@@ -77,6 +77,7 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
                 ray: l.ray,
                 boxes: l.boxes,
                 search: l.search,
+                cull: l.cull,
             };
             (l.title, l.intro, Scene::Aabb(scene))
         }
@@ -89,6 +90,7 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
                     ("max_depth", l.max_depth.is_some()),
                     ("points", l.points.is_some()),
                     ("query", l.query.is_some()),
+                    ("queue", l.queue.is_some()),
                 ] {
                     if given {
                         return Err(at(
@@ -125,6 +127,7 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
                     max_depth,
                     points: l.points.ok_or_else(|| need("points"))?,
                     query: l.query.ok_or_else(|| need("query"))?,
+                    queue: l.queue.unwrap_or_default(),
                 })
             };
             (l.title, l.intro, Scene::Quadtree(scene))

@@ -1,6 +1,7 @@
 //! A quadtree lesson's fields: points and a query, or a pixel image.
 
 use super::*;
+use crate::quadtree::NearestQueue;
 use serde::de::{self};
 use serde::{Deserialize, Serialize};
 
@@ -33,6 +34,10 @@ pub struct PointScene {
     pub max_depth: u8,
     pub points: NamedList<PointIn>,
     pub query: QueryIn,
+    /// What a nearest-neighbour search queues: everything it meets (the
+    /// default), or only the contenders.
+    #[serde(skip_serializing_if = "is_default")]
+    pub queue: NearestQueue,
 }
 
 /// The deepest a point quadtree may go.
@@ -126,5 +131,6 @@ pub(super) struct QuadtreeLesson {
     pub(super) max_depth: Option<u8>,
     pub(super) points: Option<NamedList<PointIn>>,
     pub(super) query: Option<QueryIn>,
+    pub(super) queue: Option<NearestQueue>,
     pub(super) image: Option<ImageIn>,
 }

@@ -3,7 +3,7 @@
 
 use super::{bx, pt, TraceFields, TraceWriter};
 use crate::aabb::{
-    AabbStep, AabbTree, BoxMethod, ChildOrder, Cull, NodeId, RayHit, RayOptions, RayStats, SceneNode, ShapeDesc,
+    AabbStep, AabbTree, BoxMethod, ChildOrder, NodeId, RayHit, RayOptions, RayStats, SceneNode, ShapeDesc,
 };
 use crate::geom::Ray;
 use crate::lesson::{AabbScene, NodeBody, NodeIn, Search, Tree};
@@ -60,12 +60,13 @@ fn cast(a: &AabbScene, tree: Arc<AabbTree>, build: Arc<Vec<AabbStep>>) -> AabbRu
     let ray = a.ray.ray();
     let mut query = Recorder::new();
     let (hit, stats) = match a.search {
-        Search::Tree => tree.cast_ray_with(&ray, &mut Default::default(), &mut query),
-        Search::TreeNearFirst => {
-            let opts = RayOptions {
-                order: ChildOrder::NearFirst,
-                cull: Cull::AtPop,
+        Search::Tree | Search::TreeNearFirst => {
+            let order = if a.search == Search::Tree {
+                ChildOrder::AsStored
+            } else {
+                ChildOrder::NearFirst
             };
+            let opts = RayOptions { order, cull: a.cull };
             tree.cast_ray_ordered(&ray, opts, &mut Default::default(), &mut query)
         }
         Search::BruteForce => tree.cast_ray_brute(&ray, &mut query),

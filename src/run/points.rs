@@ -3,7 +3,7 @@
 
 use super::{bx, TraceFields, TraceWriter};
 use crate::lesson::{PointScene, QueryIn};
-use crate::quadtree::{Located, NearestQueue, PointQuadtree, QuadStep};
+use crate::quadtree::{Located, PointQuadtree, QuadStep};
 use crate::trace::Recorder;
 use serde_json::json;
 use std::io;
@@ -57,7 +57,7 @@ fn ask(p: &PointScene, tree: Arc<PointQuadtree>, names: Arc<Vec<String>>, build:
     let answer = match p.query {
         QueryIn::Range(r) => PointAnswer::Range(tree.locate_in_rect_with(&r.0, &mut Vec::new(), &mut query)),
         QueryIn::Nearest(q) => {
-            PointAnswer::Nearest(tree.nearest_with(q.0, NearestQueue::Everything, &mut Default::default(), &mut query))
+            PointAnswer::Nearest(tree.nearest_with(q.0, p.queue, &mut Default::default(), &mut query))
         }
         QueryIn::Locate(q) => PointAnswer::Locate(tree.locate_with(q.0, &mut query)),
     };
