@@ -181,6 +181,14 @@ fn a_rerun_after_a_drag_traces_as_a_fresh_run() {
     use treestep::geom::{Aabb, DVec2};
     let mut rng = treestep::rng::SplitMix64::new(42);
     let mut reused = 0;
+    let style = Style {
+        width: 960,
+        height: 540,
+        theme: ThemeName::Light.theme(),
+        hot: None,
+        split: Default::default(),
+        pin: None,
+    };
     for (name, json) in BUILTIN {
         let lesson = treestep::lesson::parse(json, name).unwrap();
         let first = run(&lesson);
@@ -196,6 +204,20 @@ fn a_rerun_after_a_drag_traces_as_a_fresh_run() {
                     trace_text(&l, &again),
                     trace_text(&l, &fresh),
                     "{name}: {h:?} moved to {to}"
+                );
+                // A cursor over the re-run that takes over what the old
+                // cursor replayed draws what a fresh cursor draws.
+                let mut old = Frames::new(&lesson, &first);
+                old.seek(rng.below(old.len()));
+                let mut adopted = Frames::new(&l, &again);
+                adopted.adopt(old);
+                let mut new = Frames::new(&l, &fresh);
+                let k = rng.below(new.len());
+                adopted.seek(k);
+                new.seek(k);
+                assert!(
+                    svg::render(&adopted.draw(&style)) == svg::render(&new.draw(&style)),
+                    "{name}: frame {k} after {h:?} moved"
                 );
                 reused += 1;
             }

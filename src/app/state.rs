@@ -242,7 +242,8 @@ impl Session {
     /// A new run in place of the old: a fresh cursor at the player's frame.
     fn set_run(&mut self, l: Lesson, o: Outcome) -> Lesson {
         let prev = std::mem::replace(&mut self.lesson, l);
-        self.frames = Frames::new(&self.lesson, &o);
+        let old = std::mem::replace(&mut self.frames, Frames::new(&self.lesson, &o));
+        self.frames.adopt(old);
         self.outcome = o;
         prev
     }

@@ -75,6 +75,12 @@ impl Frames {
         self.source.len()
     }
 
+    /// Takes over what `old`, the cursor of the run this one re-ran, has
+    /// replayed of the steps both share.
+    pub fn adopt(&mut self, old: Frames) {
+        self.source.adopt(old.source);
+    }
+
     pub fn is_empty(&self) -> bool {
         false
     }

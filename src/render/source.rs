@@ -60,6 +60,11 @@ pub trait FrameSource {
     fn caption(&self) -> String;
     /// Draws the structure's panels of the frame shown now.
     fn draw(&self, c: &mut Canvas, lay: &Layout, hot: Option<u32>);
+    /// Takes over what `old`, a cursor over an earlier run of the same
+    /// lesson, has already replayed and this run shares (the build, when an
+    /// edit kept the tree), so that a re-run does not replay it again.
+    fn adopt(&mut self, old: Box<dyn FrameSource>);
+    fn into_any(self: Box<Self>) -> Box<dyn std::any::Any>;
 }
 
 /// A structure's run, as its frames show it.
@@ -216,6 +221,21 @@ impl<R: Drawn> FrameSource for Phased<R> {
 
     fn draw(&self, c: &mut Canvas, lay: &Layout, hot: Option<u32>) {
         self.run.draw(c, lay, &self.ctx(), hot)
+    }
+
+    fn adopt(&mut self, old: Box<dyn FrameSource>) {
+        let Ok(old) = old.into_any().downcast::<Phased<R>>() else {
+            return;
+        };
+        let (mine, theirs) = (self.run.build(), old.run.build());
+        // The same steps, not merely equal ones: the tree was kept.
+        if std::ptr::eq(mine, theirs) && self.build.frame() == 0 {
+            self.build = old.build;
+        }
+    }
+
+    fn into_any(self: Box<Self>) -> Box<dyn std::any::Any> {
+        self
     }
 }
 
