@@ -32,6 +32,25 @@ fn screen(app: &TreestepApp, p: glam::DVec2) -> egui::Pos2 {
     *origin + egui::vec2(s.x, s.y)
 }
 
+/// The number of segments in the session's BSP scene.
+fn segments(h: &Harness<TreestepApp>) -> usize {
+    match &h.state().session.lesson().scene {
+        Scene::Bsp(b) => b.segments.0.len(),
+        _ => 0,
+    }
+}
+
+/// Draws a new segment from (6.5, 1.5) to (8.5, 2.0) with the Add tool;
+/// returns where its second end is on the screen.
+fn draw_a_segment(h: &mut Harness<'static, TreestepApp>) -> egui::Pos2 {
+    h.get_by_label("Add").click();
+    h.run();
+    let a = screen(h.state(), glam::DVec2::new(6.5, 1.5));
+    let b = screen(h.state(), glam::DVec2::new(8.5, 2.0));
+    drag(h, a, b);
+    b
+}
+
 fn drag(h: &mut Harness<'static, TreestepApp>, from: egui::Pos2, to: egui::Pos2) {
     h.hover_at(from);
     h.run();
@@ -152,23 +171,15 @@ fn a_dragged_handle_stays_under_the_pointer_as_the_scene_grows() {
 #[test]
 fn adding_a_segment_and_undoing_it() {
     let mut h = harness();
-    let count = |h: &Harness<TreestepApp>| match &h.state().session.lesson().scene {
-        Scene::Bsp(b) => b.segments.0.len(),
-        _ => 0,
-    };
-    assert_eq!(count(&h), 7);
-    h.get_by_label("Add").click();
-    h.run();
-    let a = screen(h.state(), glam::DVec2::new(6.5, 1.5));
-    let b = screen(h.state(), glam::DVec2::new(8.5, 2.0));
-    drag(&mut h, a, b);
-    assert_eq!(count(&h), 8, "{:?}", h.state().session.error());
+    assert_eq!(segments(&h), 7);
+    draw_a_segment(&mut h);
+    assert_eq!(segments(&h), 8, "{:?}", h.state().session.error());
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run();
-    assert_eq!(count(&h), 7);
+    assert_eq!(segments(&h), 7);
     h.get_by_label("Redo").click();
     h.run();
-    assert_eq!(count(&h), 8);
+    assert_eq!(segments(&h), 8);
 }
 
 /// The crash of the architecture issue: Ctrl+Z while holding the end of a
@@ -178,16 +189,8 @@ fn adding_a_segment_and_undoing_it() {
 #[test]
 fn undo_while_dragging_a_new_segments_end_ends_the_drag() {
     let mut h = harness();
-    let count = |h: &Harness<TreestepApp>| match &h.state().session.lesson().scene {
-        Scene::Bsp(b) => b.segments.0.len(),
-        _ => 0,
-    };
-    h.get_by_label("Add").click();
-    h.run();
-    let a = screen(h.state(), glam::DVec2::new(6.5, 1.5));
-    let b = screen(h.state(), glam::DVec2::new(8.5, 2.0));
-    drag(&mut h, a, b);
-    assert_eq!(count(&h), 8);
+    let b = draw_a_segment(&mut h);
+    assert_eq!(segments(&h), 8);
     // Grab the new segment's end and hold it.
     h.hover_at(b);
     h.run();
@@ -207,7 +210,7 @@ fn undo_while_dragging_a_new_segments_end_ends_the_drag() {
     h.run();
     // The undo took back the tiny move of the held end; the segment stays,
     // where it was drawn, and the moves after the undo changed nothing.
-    assert_eq!(count(&h), 8);
+    assert_eq!(segments(&h), 8);
     let Scene::Bsp(s) = &h.state().session.lesson().scene else {
         unreachable!()
     };
@@ -216,7 +219,7 @@ fn undo_while_dragging_a_new_segments_end_ends_the_drag() {
     // A second undo removes the segment itself.
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run();
-    assert_eq!(count(&h), 7);
+    assert_eq!(segments(&h), 7);
 }
 
 /// The same in the Move tool with the end pressed but not yet moved: the
@@ -225,15 +228,7 @@ fn undo_while_dragging_a_new_segments_end_ends_the_drag() {
 #[test]
 fn undo_before_a_held_end_moves_removes_the_segment_and_the_drag() {
     let mut h = harness();
-    let count = |h: &Harness<TreestepApp>| match &h.state().session.lesson().scene {
-        Scene::Bsp(b) => b.segments.0.len(),
-        _ => 0,
-    };
-    h.get_by_label("Add").click();
-    h.run();
-    let a = screen(h.state(), glam::DVec2::new(6.5, 1.5));
-    let b = screen(h.state(), glam::DVec2::new(8.5, 2.0));
-    drag(&mut h, a, b);
+    let b = draw_a_segment(&mut h);
     let before_draw = {
         let mut l = h.state().session.lesson().clone();
         if let Scene::Bsp(s) = &mut l.scene {
@@ -249,14 +244,14 @@ fn undo_before_a_held_end_moves_removes_the_segment_and_the_drag() {
     h.run();
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run();
-    assert_eq!(count(&h), 7);
+    assert_eq!(segments(&h), 7);
     for k in 1..=6 {
         h.hover_at(b + egui::vec2(10.0 * k as f32, 8.0 * k as f32));
         h.run();
     }
     h.drop_at(b + egui::vec2(70.0, 50.0));
     h.run();
-    assert_eq!(count(&h), 7);
+    assert_eq!(segments(&h), 7);
     assert_eq!(h.state().session.lesson(), &before_draw, "nothing else moved");
 }
 

@@ -9,6 +9,17 @@ use treestep::lessons::BUILTIN;
 use treestep::render::{svg, Frames, Style, ThemeName};
 use treestep::run::{run, trace_text, Outcome};
 
+fn style(width: u32, height: u32) -> Style {
+    Style {
+        width,
+        height,
+        theme: ThemeName::Light.theme(),
+        hot: None,
+        split: Default::default(),
+        pin: None,
+    }
+}
+
 fn traced(name: &str, json: &str) -> (Value, String, Outcome) {
     let lesson = treestep::lesson::parse(json, name).unwrap_or_else(|e| panic!("{e}"));
     assert!(!lesson.intro.is_empty(), "{name} has an intro");
@@ -85,14 +96,7 @@ fn every_push_is_matched_by_a_pop_in_stack_order_and_bsp_emits_are_the_order() {
 /// structure's own facts undo exactly what they did.
 #[test]
 fn any_frame_can_be_rebuilt_by_stepping_and_seeking() {
-    let style = Style {
-        width: 960,
-        height: 540,
-        theme: ThemeName::Light.theme(),
-        hot: None,
-        split: Default::default(),
-        pin: None,
-    };
+    let style = style(960, 540);
     for (name, json) in BUILTIN {
         let (_, _, outcome) = traced(name, json);
         let lesson = treestep::lesson::parse(json, name).unwrap();
@@ -181,14 +185,7 @@ fn a_rerun_after_a_drag_traces_as_a_fresh_run() {
     use treestep::geom::{Aabb, DVec2};
     let mut rng = treestep::rng::SplitMix64::new(42);
     let mut reused = 0;
-    let style = Style {
-        width: 960,
-        height: 540,
-        theme: ThemeName::Light.theme(),
-        hot: None,
-        split: Default::default(),
-        pin: None,
-    };
+    let style = style(960, 540);
     for (name, json) in BUILTIN {
         let lesson = treestep::lesson::parse(json, name).unwrap();
         let first = run(&lesson);
@@ -231,14 +228,7 @@ fn a_rerun_after_a_drag_traces_as_a_fresh_run() {
 /// each item it never queues, every one with a caption saying why.
 #[test]
 fn a_lesson_that_chooses_a_pruning_traces_and_captions_each_skip() {
-    let style = Style {
-        width: 1280,
-        height: 720,
-        theme: ThemeName::Light.theme(),
-        hot: None,
-        split: Default::default(),
-        pin: None,
-    };
+    let style = style(1280, 720);
     for (name, key, value, ops, words) in [
         ("aabb-tree-ray", "cull", "at_push", &["cull"][..], "without pushing it"),
         (

@@ -109,14 +109,15 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
         let code = i as u32;
         let b = cx.build;
         let n = tree.node(NodeId(code));
-        let (fill, ring, marker) = if b.output.contains(&code) {
+        let leaf = b.output_places().contains_key(&code);
+        let (fill, ring, marker) = if leaf {
             let f = if n.value() {
                 th.tint(th.ink, 0.75)
             } else {
                 th.background
             };
             (f, Stroke::new(th.hit, 2.0), None)
-        } else if b.stack.contains(&code) {
+        } else if b.is_pending(code) {
             (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None)
         } else if b.mark(code) == Mark::Miss {
             (
@@ -128,7 +129,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
             (th.background, Stroke::new(th.ink, 1.4), None)
         };
         Look {
-            visible: b.mark(code) != Mark::Untested || b.stack.contains(&code) || b.output.contains(&code),
+            visible: b.mark(code) != Mark::Untested || b.is_pending(code) || leaf,
             fill,
             ring,
             marker,
