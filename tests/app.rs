@@ -232,7 +232,7 @@ fn undo_before_a_held_end_moves_removes_the_segment_and_the_drag() {
     let before_draw = {
         let mut l = h.state().session.lesson().clone();
         if let Scene::Bsp(s) = &mut l.scene {
-            s.segments.0.pop();
+            s.segments.make_mut().pop();
         }
         l
     };

@@ -9,7 +9,7 @@ use treestep::bsp::{BspTree, Order, SplitRule};
 use treestep::geom::{DVec2, Ray, Segment};
 use treestep::lesson::{self, Lesson};
 use treestep::render::display::{DisplayList, Item};
-use treestep::render::{skia, strip_angles, strip_columns, strip_owners, svg, text, Frames, Style, ThemeName};
+use treestep::render::{skia, strip_angles, strip_columns, strip_owners, svg, text, Frames, Strip, Style, ThemeName};
 use treestep::run::{self, Outcome};
 
 fn shipped() -> Vec<(String, Lesson, Outcome)> {
@@ -411,6 +411,23 @@ proptest! {
             prop_assert_eq!(got.count[c] as usize, hits.len(), "column {}", c);
             prop_assert_eq!(got.last[c].map(|f| f.0), hits.last().copied());
             prop_assert_eq!(got.first[c].map(|f| f.0), hits.first().copied());
+        }
+    }
+
+    /// A strip moved to one prefix of the painter's order after another, by
+    /// painting and unpainting, holds what painting that prefix afresh holds.
+    #[test]
+    fn a_strip_stepped_back_and_forth_matches_a_fresh_one(raw in seg_strategy(), ex in -25..25i32, ey in -25..25i32, cuts in proptest::collection::vec(0usize..100, 1..8)) {
+        let (tree, eye) = scene(&raw, ex, ey);
+        let order = tree.paint_order(eye, Order::BackToFront);
+        let finals: Vec<Segment> = tree.final_fragments().map(|f| tree.frag(f).seg).collect();
+        let angles = strip_angles(&finals, eye, 200);
+        let mut strip = Strip::new(eye, angles.clone());
+        for cut in cuts {
+            let painted = &order[..cut.min(order.len())];
+            strip.sync(&tree, painted);
+            prop_assert_eq!(strip.painted(), painted);
+            prop_assert_eq!(&strip.columns, &strip_columns(&tree, eye, painted, &angles));
         }
     }
 }

@@ -197,7 +197,7 @@ pub fn resolve(l: &Lesson, key: &HandleKey) -> Option<Handle> {
         HandleKey::Turn(n) => Handle::Turn(find(Handle::Turn(0), n)?),
         // The eye, ray and query handles exist only in scenes that have them.
         HandleKey::Single(h) => {
-            let there = handles(l, &Aabb::new(DVec2::ZERO, DVec2::ONE))
+            let there = singles(l, &Aabb::new(DVec2::ZERO, DVec2::ONE))
                 .iter()
                 .any(|(x, _)| x == h);
             return there.then_some(*h);
@@ -232,53 +232,55 @@ pub fn handles_to_draw(
 /// Every handle and where it is, in world coordinates.
 pub fn handles(l: &Lesson, world: &Aabb) -> Vec<(Handle, DVec2)> {
     let mut v = Vec::new();
-    let ray = |v: &mut Vec<(Handle, DVec2)>, r: &lesson::RayIn| {
-        v.push((Handle::RayOrigin, r.origin.0));
-        let d = r.dir.0.normalize_or_zero() * ray_handle_len(world);
-        v.push((Handle::RayDir, r.origin.0 + d));
-    };
     match &l.scene {
         Scene::Bsp(b) => {
             for (i, s) in b.segments.0.iter().enumerate() {
                 v.push((Handle::SegA(i), s.a.0));
                 v.push((Handle::SegB(i), s.b.0));
             }
-            v.push((Handle::Eye, b.eye.0));
         }
-        Scene::Aabb(a) => {
-            match &a.tree {
-                Tree::Shapes { shapes, .. } => {
-                    for (i, s) in shapes.0.iter().enumerate() {
-                        v.push((Handle::Shape(i), shape_center(s)));
-                    }
-                }
-                Tree::Hierarchy(root) => {
-                    for (i, (up, n)) in nodes_of(root, is_part).into_iter().enumerate() {
-                        v.push((Handle::Part(i), part_center(&up, n)));
-                    }
-                    for (i, (up, n)) in nodes_of(root, is_group).into_iter().enumerate() {
-                        v.push((Handle::Turn(i), lever(&up, n, lever_len(world)).1));
-                    }
+        Scene::Aabb(a) => match &a.tree {
+            Tree::Shapes { shapes, .. } => {
+                for (i, s) in shapes.0.iter().enumerate() {
+                    v.push((Handle::Shape(i), shape_center(s)));
                 }
             }
-            ray(&mut v, &a.ray);
-        }
+            Tree::Hierarchy(root) => {
+                for (i, (up, n)) in nodes_of(root, is_part).into_iter().enumerate() {
+                    v.push((Handle::Part(i), part_center(&up, n)));
+                }
+                for (i, (up, n)) in nodes_of(root, is_group).into_iter().enumerate() {
+                    v.push((Handle::Turn(i), lever(&up, n, lever_len(world)).1));
+                }
+            }
+        },
         Scene::Quadtree(QuadtreeScene::Points(p)) => {
             for (i, q) in p.points.0.iter().enumerate() {
                 v.push((Handle::Point(i), q.at.0));
             }
-            match p.query {
-                QueryIn::Range(r) => {
-                    v.push((Handle::QueryMin, r.0.min));
-                    v.push((Handle::QueryMax, r.0.max));
-                }
-                QueryIn::Nearest(q) | QueryIn::Locate(q) => v.push((Handle::QueryPoint, q.0)),
-            }
         }
-        Scene::Quadtree(QuadtreeScene::Image(_)) => {}
-        Scene::Grid(g) => ray(&mut v, &g.ray),
+        Scene::Quadtree(QuadtreeScene::Image(_)) | Scene::Grid(_) => {}
     }
+    v.extend(singles(l, world));
     v
+}
+
+/// The handles there is one of: the eye, the ray's two, the query's.
+fn singles(l: &Lesson, world: &Aabb) -> Vec<(Handle, DVec2)> {
+    let ray = |r: &lesson::RayIn| {
+        let d = r.dir.0.normalize_or_zero() * ray_handle_len(world);
+        vec![(Handle::RayOrigin, r.origin.0), (Handle::RayDir, r.origin.0 + d)]
+    };
+    match &l.scene {
+        Scene::Bsp(b) => vec![(Handle::Eye, b.eye.0)],
+        Scene::Aabb(a) => ray(&a.ray),
+        Scene::Grid(g) => ray(&g.ray),
+        Scene::Quadtree(QuadtreeScene::Points(p)) => match p.query {
+            QueryIn::Range(r) => vec![(Handle::QueryMin, r.0.min), (Handle::QueryMax, r.0.max)],
+            QueryIn::Nearest(q) | QueryIn::Locate(q) => vec![(Handle::QueryPoint, q.0)],
+        },
+        Scene::Quadtree(QuadtreeScene::Image(_)) => vec![],
+    }
 }
 
 /// Moves a handle to `to`. The caller checks the result with [`checked`].
@@ -297,15 +299,15 @@ pub fn drag(l: &mut Lesson, h: Handle, to: DVec2) {
     };
     match &mut l.scene {
         Scene::Bsp(b) => match h {
-            Handle::SegA(i) => b.segments.0[i].a = P2(to),
-            Handle::SegB(i) => b.segments.0[i].b = P2(to),
+            Handle::SegA(i) => b.segments.make_mut()[i].a = P2(to),
+            Handle::SegB(i) => b.segments.make_mut()[i].b = P2(to),
             Handle::Eye => b.eye = P2(to),
             _ => {}
         },
         Scene::Aabb(a) => match h {
             Handle::Shape(i) => {
                 if let Tree::Shapes { shapes, .. } = &mut a.tree {
-                    let s = &mut shapes.0[i];
+                    let s = &mut shapes.make_mut()[i];
                     let d = to - shape_center(s);
                     s.transform.translate = P2(s.transform.translate.0 + d);
                 }
@@ -344,7 +346,7 @@ pub fn drag(l: &mut Lesson, h: Handle, to: DVec2) {
             // Points stay inside the bounds.
             let inside = to.clamp(b.min, b.max - (b.max - b.min) * 1e-9);
             match (h, &mut p.query) {
-                (Handle::Point(i), _) => p.points.0[i].at = P2(inside),
+                (Handle::Point(i), _) => p.points.make_mut()[i].at = P2(inside),
                 (Handle::QueryMin, QueryIn::Range(r)) => r.0.min = to.min(r.0.max - DVec2::splat(1e-6)),
                 (Handle::QueryMax, QueryIn::Range(r)) => r.0.max = to.max(r.0.min + DVec2::splat(1e-6)),
                 (Handle::QueryPoint, QueryIn::Nearest(q) | QueryIn::Locate(q)) => *q = P2(to),
@@ -367,7 +369,7 @@ fn fresh_name(prefix: &str, taken: impl Fn(&str) -> bool) -> String {
 pub fn add_segment(l: &mut Lesson, a: DVec2, b: DVec2) -> bool {
     let Scene::Bsp(s) = &mut l.scene else { return false };
     let name = fresh_name("S", |n| s.segments.0.iter().any(|x| x.name.0 == n));
-    s.segments.0.push(SegmentIn {
+    s.segments.make_mut().push(SegmentIn {
         name: Name(name),
         a: P2(a),
         b: P2(b),
@@ -381,7 +383,7 @@ pub fn add_at(l: &mut Lesson, at: DVec2, size: f64) -> bool {
     match &mut l.scene {
         Scene::Quadtree(QuadtreeScene::Points(p)) => {
             let name = fresh_name("P", |n| p.points.0.iter().any(|x| x.name.0 == n));
-            p.points.0.push(PointIn {
+            p.points.make_mut().push(PointIn {
                 name: Name(name),
                 at: P2(at),
             });
@@ -400,7 +402,7 @@ pub fn add_at(l: &mut Lesson, at: DVec2, size: f64) -> bool {
             }))
             .expect("a square is a valid shape");
             s.transform.translate = P2(at);
-            shapes.0.push(s);
+            shapes.make_mut().push(s);
             true
         }
         _ => false,
@@ -412,16 +414,16 @@ pub fn add_at(l: &mut Lesson, at: DVec2, size: f64) -> bool {
 pub fn delete(l: &mut Lesson, h: Handle) -> bool {
     match (&mut l.scene, h) {
         (Scene::Bsp(b), Handle::SegA(i) | Handle::SegB(i)) => {
-            b.segments.0.remove(i);
+            b.segments.make_mut().remove(i);
             true
         }
         (Scene::Quadtree(QuadtreeScene::Points(p)), Handle::Point(i)) => {
-            p.points.0.remove(i);
+            p.points.make_mut().remove(i);
             true
         }
         (Scene::Aabb(a), Handle::Shape(i)) => match &mut a.tree {
             Tree::Shapes { shapes, .. } => {
-                shapes.0.remove(i);
+                shapes.make_mut().remove(i);
                 true
             }
             _ => false,
@@ -572,7 +574,7 @@ mod tests {
         let Scene::Bsp(b) = &mut big.scene else { unreachable!() };
         for i in 0..300 {
             let x = i as f64 * 0.01;
-            b.segments.0.push(SegmentIn {
+            b.segments.make_mut().push(SegmentIn {
                 name: Name(format!("N{i}")),
                 a: P2(DVec2::new(x, 20.0)),
                 b: P2(DVec2::new(x, 21.0)),

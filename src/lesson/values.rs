@@ -77,10 +77,32 @@ pub trait Named {
     fn name(&self) -> &Name;
 }
 
-/// A list whose names are distinct.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+/// A list whose names are distinct. It is shared, not copied, when a
+/// lesson is cloned (for the undo history, a drag's start, each run), so an
+/// edit that leaves the list alone costs nothing at 100,000 points; an edit
+/// of one element copies the list once, through [`NamedList::make_mut`].
+#[derive(Clone, Debug, Serialize)]
 #[serde(transparent)]
-pub struct NamedList<T>(pub Vec<T>);
+pub struct NamedList<T>(pub std::sync::Arc<Vec<T>>);
+
+impl<T> NamedList<T> {
+    pub fn new(items: Vec<T>) -> Self {
+        NamedList(std::sync::Arc::new(items))
+    }
+}
+
+impl<T: Clone> NamedList<T> {
+    /// The list to change, copied first if another lesson shares it.
+    pub fn make_mut(&mut self) -> &mut Vec<T> {
+        std::sync::Arc::make_mut(&mut self.0)
+    }
+}
+
+impl<T: PartialEq> PartialEq for NamedList<T> {
+    fn eq(&self, o: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.0, &o.0) || self.0 == o.0
+    }
+}
 
 impl<'de, T: Deserialize<'de> + Named> Deserialize<'de> for NamedList<T> {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
@@ -94,7 +116,7 @@ impl<'de, T: Deserialize<'de> + Named> Deserialize<'de> for NamedList<T> {
                 )));
             }
         }
-        Ok(NamedList(items))
+        Ok(NamedList::new(items))
     }
 }
 

@@ -23,7 +23,7 @@ pub mod text;
 pub mod theme;
 pub mod tree;
 
-pub use bsp::{strip_angles, strip_columns, strip_owners, StripColumns};
+pub use bsp::{strip_angles, strip_columns, strip_owners, Strip, StripColumns};
 pub use display::DisplayList;
 pub use frame::{Frames, Split, Style};
 pub use source::{FrameSource, Phase};

@@ -8,9 +8,10 @@
 
 use super::canvas::Canvas;
 use super::layout::Layout;
+use super::tree::Shape;
 use crate::run::{Ran, TraceFields, TraceWriter};
 use crate::trace::{Effect, Facts, FrameState, Replay, TraceStep};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 /// Which part of the lesson a frame belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -72,12 +73,22 @@ pub trait Drawn: Send + Sync + Sized + 'static {
     type Step: TraceStep;
     /// What the drawers need beyond the shared picture, kept step by step.
     type Facts: Facts<Self::Step>;
+    /// What the drawers work out once and keep while the cursor lives (a
+    /// layout-dependent picture that a frame extends rather than redraws).
+    type Memo: Default + Send + Sync;
     /// The build steps the frames show.
     fn build(&self) -> &[Self::Step];
     /// The query steps the frames show.
     fn query(&self) -> &[Self::Step];
     fn caption(&self, cx: &StepCtx<'_, Self>) -> String;
     fn draw(&self, c: &mut Canvas, lay: &Layout, cx: &StepCtx<'_, Self>, hot: Option<u32>);
+    /// The tree's diagram: its nodes, worked out once per tree (none for a
+    /// structure with no tree).
+    fn tree_shape(&self) -> Shape {
+        Shape::default()
+    }
+    /// Keeps what of `old`, the memo of a run with the same tree, still holds.
+    fn adopt_memo(_mine: &mut Self::Memo, _old: Self::Memo) {}
 }
 
 /// What a structure's drawer knows about the frame it draws: the state, never
@@ -96,6 +107,9 @@ pub struct StepCtx<'r, R: Drawn> {
     pub built: bool,
     /// Whether the frames show a build at all.
     pub has_build: bool,
+    /// The tree's diagram, from [`Drawn::tree_shape`].
+    pub shape: &'r Shape,
+    pub memo: &'r R::Memo,
 }
 
 impl<R: Drawn> StepCtx<'_, R> {
@@ -121,6 +135,10 @@ pub struct Phased<R: Drawn> {
     query: Replay<R::Step, R::Facts>,
     /// Predict mode's events, (frame, item), in frame order.
     events: Vec<(usize, u32)>,
+    /// Made at the first frame drawn, and shared with the next run's cursor
+    /// when an edit keeps the tree.
+    shape: OnceLock<Arc<Shape>>,
+    memo: R::Memo,
 }
 
 impl<R: Drawn> Phased<R> {
@@ -143,6 +161,8 @@ impl<R: Drawn> Phased<R> {
             build: Replay::new(),
             query: Replay::new(),
             events,
+            shape: OnceLock::new(),
+            memo: R::Memo::default(),
         }
     }
 
@@ -171,6 +191,8 @@ impl<R: Drawn> Phased<R> {
             query_facts: self.query.facts(),
             built: self.build.frame() == b,
             has_build: b > 0,
+            shape: self.shape.get_or_init(|| Arc::new(self.run.tree_shape())),
+            memo: &self.memo,
         }
     }
 }
@@ -231,6 +253,10 @@ impl<R: Drawn> FrameSource for Phased<R> {
         // The same steps, not merely equal ones: the tree was kept.
         if std::ptr::eq(mine, theirs) && self.build.frame() == 0 {
             self.build = old.build;
+            if let Some(shape) = old.shape.get() {
+                let _ = self.shape.set(shape.clone());
+            }
+            R::adopt_memo(&mut self.memo, old.memo);
         }
     }
 

@@ -42,53 +42,102 @@ pub struct Look {
 const MIN_SLOT: f32 = 6.0;
 const MIN_LEVEL: f32 = 14.0;
 
-/// Each node's depth (nodes not under the root keep 0).
-fn depths(nodes: &[TreeNode], root: usize) -> Vec<u32> {
-    let mut d = vec![0u32; nodes.len()];
-    let mut stack = vec![root];
-    while let Some(n) = stack.pop() {
-        for &k in &nodes[n].children {
-            d[k] = d[n] + 1;
-            stack.push(k);
-        }
-    }
-    d
+/// A tree's shape, worked out once per tree rather than once per frame: its
+/// nodes, and what folding needs (each node's parent, depth and subtree
+/// size, and the nodes and leaves on each level).
+#[derive(Clone, Debug, Default)]
+pub struct Shape {
+    pub nodes: Vec<TreeNode>,
+    pub root: Option<usize>,
+    /// In-order layout (BSP: front left, back right), else leaves side by side.
+    pub binary: bool,
+    parent: Vec<Option<usize>>,
+    depth: Vec<u32>,
+    /// Nodes in the subtree, itself included.
+    size: Vec<u32>,
+    /// Nodes and leaves under the root on each level.
+    count: Vec<usize>,
+    leaves: Vec<usize>,
+    by_code: std::collections::HashMap<u32, usize>,
 }
 
-/// The deepest level to draw in a panel `width` × `height`: all of the tree
-/// if it fits, else the deepest cut whose slots and levels fit.
-fn fold_depth(nodes: &[TreeNode], root: usize, depth: &[u32], binary: bool, width: f32, height: f32) -> u32 {
-    let mut under_root = vec![false; nodes.len()];
-    let mut stack = vec![root];
-    while let Some(n) = stack.pop() {
-        under_root[n] = true;
-        stack.extend(nodes[n].children.iter().copied());
-    }
-    let max = (0..nodes.len())
-        .filter(|&i| under_root[i])
-        .map(|i| depth[i])
-        .max()
-        .unwrap_or(0);
-    let mut count = vec![0usize; max as usize + 1];
-    let mut leaves = vec![0usize; max as usize + 1];
-    for i in (0..nodes.len()).filter(|&i| under_root[i]) {
-        count[depth[i] as usize] += 1;
-        if nodes[i].children.is_empty() {
-            leaves[depth[i] as usize] += 1;
+impl Shape {
+    pub fn new(nodes: Vec<TreeNode>, root: Option<usize>, binary: bool) -> Shape {
+        let n = nodes.len();
+        let (mut parent, mut depth, mut size) = (vec![None; n], vec![0u32; n], vec![1u32; n]);
+        let (mut count, mut leaves) = (Vec::new(), Vec::new());
+        // Preorder, iterative so that deep trees cannot overflow the stack.
+        let mut order = Vec::with_capacity(n);
+        let mut stack: Vec<usize> = root.into_iter().collect();
+        while let Some(i) = stack.pop() {
+            order.push(i);
+            let d = depth[i] as usize;
+            if count.len() <= d {
+                count.resize(d + 1, 0);
+                leaves.resize(d + 1, 0);
+            }
+            count[d] += 1;
+            if nodes[i].children.is_empty() {
+                leaves[d] += 1;
+            }
+            for &k in &nodes[i].children {
+                parent[k] = Some(i);
+                depth[k] = depth[i] + 1;
+                stack.push(k);
+            }
+        }
+        for &i in order.iter().rev() {
+            if let Some(p) = parent[i] {
+                size[p] += size[i];
+            }
+        }
+        let by_code = nodes.iter().enumerate().map(|(i, n)| (n.code, i)).collect();
+        Shape {
+            by_code,
+            nodes,
+            root,
+            binary,
+            parent,
+            depth,
+            size,
+            count,
+            leaves,
         }
     }
-    let slots = |cut: usize| -> usize {
-        if binary {
-            count[..=cut].iter().sum()
-        } else {
-            count[cut] + leaves[..cut].iter().sum::<usize>()
+
+    /// The deepest level to draw in a panel `width` × `height`: all of the
+    /// tree if it fits, else the deepest cut whose slots and levels fit.
+    fn fold_depth(&self, width: f32, height: f32) -> u32 {
+        let max = self.count.len().saturating_sub(1);
+        let slots = |cut: usize| -> usize {
+            if self.binary {
+                self.count[..=cut].iter().sum()
+            } else {
+                self.count[cut] + self.leaves[..cut].iter().sum::<usize>()
+            }
+        };
+        let fits = |cut: usize| width / slots(cut).max(1) as f32 >= MIN_SLOT && height / (cut + 1) as f32 >= MIN_LEVEL;
+        if self.count.is_empty() || fits(max) {
+            return max as u32;
         }
-    };
-    let fits = |cut: usize| width / slots(cut).max(1) as f32 >= MIN_SLOT && height / (cut + 1) as f32 >= MIN_LEVEL;
-    if fits(max as usize) {
-        return max;
+        (0..max).rev().find(|&c| fits(c)).unwrap_or(0) as u32
     }
-    (0..max as usize).rev().find(|&c| fits(c)).unwrap_or(0) as u32
+
+    /// The node whose replay code is `code`.
+    pub fn index_of(&self, code: u32) -> Option<usize> {
+        self.by_code.get(&code).copied()
+    }
+
+    /// The node at depth `cut` that `i` lies under (`i` itself above it).
+    fn folded_into(&self, mut i: usize, cut: u32) -> usize {
+        while self.depth[i] > cut {
+            match self.parent[i] {
+                Some(p) => i = p,
+                None => break,
+            }
+        }
+        i
+    }
 }
 
 /// Positions in slots (x) and levels (y).
@@ -150,21 +199,31 @@ fn layout_to(nodes: &[TreeNode], root: Option<usize>, binary: bool, cut: u32) ->
     pos
 }
 
+/// The nodes (by index) that a folded node stands for when it hides them:
+/// the current node and the hovered one.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Focus {
+    pub current: Option<usize>,
+    pub hot: Option<usize>,
+}
+
 /// Draws the tree into `area`, each node as `look` says and labelled by
 /// `label`. Labels that do not fit beside their node are left out, the
-/// current node's first. A tree too big for the area is folded.
-#[allow(clippy::too_many_arguments)]
+/// current node's first. A tree too big for the area is folded. When
+/// `all_visible` (the build is done), a folded node's count is its subtree's
+/// size, with no walk of what lies under it.
 pub fn draw(
     c: &mut Canvas,
     area: Rect,
-    nodes: &[TreeNode],
-    root: Option<usize>,
-    binary: bool,
+    shape: &Shape,
+    all_visible: bool,
+    focus: Focus,
     look: &dyn Fn(usize) -> Look,
     label: &dyn Fn(usize) -> String,
 ) {
     let th = c.theme.clone();
-    let Some(r) = root else {
+    let (nodes, binary, depth) = (&shape.nodes, shape.binary, &shape.depth);
+    let Some(r) = shape.root else {
         c.text(
             area.min,
             "(empty tree)",
@@ -175,8 +234,7 @@ pub fn draw(
         );
         return;
     };
-    let depth = depths(nodes, r);
-    let cut = fold_depth(nodes, r, &depth, binary, area.width(), area.height());
+    let cut = shape.fold_depth(area.width(), area.height());
     let pos = layout_to(nodes, Some(r), binary, cut);
     // The nodes drawn: the root and every node down to the cut, in preorder.
     let mut shown = Vec::new();
@@ -205,19 +263,34 @@ pub fn draw(
     let mut looks = looks;
     for (i, l) in looks.iter_mut() {
         if depth[*i] == cut && l.visible && !nodes[*i].children.is_empty() {
-            let mut n = 0;
-            let mut st: Vec<usize> = nodes[*i].children.clone();
-            while let Some(k) = st.pop() {
-                let lk = look(k);
-                if lk.visible {
-                    n += 1;
-                    l.current |= lk.current;
-                    l.hot |= lk.hot;
-                    st.extend(nodes[k].children.iter().copied());
+            let n = if all_visible {
+                shape.size[*i] as usize - 1
+            } else {
+                let mut n = 0;
+                let mut st: Vec<usize> = nodes[*i].children.clone();
+                while let Some(k) = st.pop() {
+                    if look(k).visible {
+                        n += 1;
+                        st.extend(nodes[k].children.iter().copied());
+                    }
                 }
-            }
+                n
+            };
             if n > 0 {
                 folded.push((*i, n));
+            }
+        }
+    }
+    for (f, is_current) in [(focus.current, true), (focus.hot, false)] {
+        let Some(f) = f.filter(|&f| f < nodes.len() && depth[f] > cut) else {
+            continue;
+        };
+        let at = shape.folded_into(f, cut);
+        if let Ok(k) = looks.binary_search_by_key(&at, |e| e.0) {
+            if is_current {
+                looks[k].1.current = true;
+            } else {
+                looks[k].1.hot = true;
             }
         }
     }

@@ -104,6 +104,7 @@ fn method_words(m: BoxMethod) -> &'static str {
 impl Drawn for AabbRun {
     type Step = AabbStep;
     type Facts = AabbFacts;
+    type Memo = ();
 
     fn build(&self) -> &[AabbStep] {
         self.shown_build()
@@ -119,5 +120,9 @@ impl Drawn for AabbRun {
 
     fn draw(&self, c: &mut Canvas, lay: &Layout, cx: &StepCtx<'_, Self>, hot: Option<u32>) {
         scene::draw(c, lay, self, cx, hot)
+    }
+
+    fn tree_shape(&self) -> super::tree::Shape {
+        panels::tree_shape(&self.tree)
     }
 }

@@ -43,6 +43,18 @@ pub(super) const BUILD: &[&str] = &[
     "    (2) transform the box: adds slop",
 ];
 
+/// The diagram's nodes: each node's children, in order.
+pub(super) fn tree_shape(tree: &AabbTree) -> tree::Shape {
+    let nodes: Vec<TreeNode> = (0..tree.nodes.len())
+        .map(|i| TreeNode {
+            children: tree.children(NodeId(i as u32)).iter().map(|k| k.0 as usize).collect(),
+            edge: EdgeKind::Plain,
+            code: i as u32,
+        })
+        .collect();
+    tree::Shape::new(nodes, tree.root.map(|r| r.0 as usize), false)
+}
+
 #[allow(clippy::too_many_arguments)]
 pub(super) fn draw_tree(
     c: &mut Canvas,
@@ -61,13 +73,6 @@ pub(super) fn draw_tree(
         "AABB tree   (a transform at every node)"
     };
     let area = layout::panel(c, lay.tree, title);
-    let nodes: Vec<TreeNode> = (0..tree.nodes.len())
-        .map(|i| TreeNode {
-            children: tree.children(NodeId(i as u32)).iter().map(|k| k.0 as usize).collect(),
-            edge: EdgeKind::Plain,
-            code: i as u32,
-        })
-        .collect();
     let closest = cx.query.output.last().copied();
     let look = |i: usize| {
         let code = i as u32;
@@ -104,7 +109,11 @@ pub(super) fn draw_tree(
         }
     };
     let label = |i: usize| tree.name(NodeId(i as u32)).to_string();
-    tree::draw(c, area, &nodes, tree.root.map(|r| r.0 as usize), false, &look, &label);
+    let focus = tree::Focus {
+        current: step_node.map(|n| n.0 as usize),
+        hot: hot.map(|h| h as usize),
+    };
+    tree::draw(c, area, cx.shape, cx.built, focus, &look, &label);
 }
 
 pub(super) fn draw_lists(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, brute: bool) {

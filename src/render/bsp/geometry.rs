@@ -116,51 +116,110 @@ pub fn strip_angles(segments: &[Segment], eye: DVec2, columns: usize) -> Vec<f64
 
 /// What the strip's columns hold once `painted` is painted: the last
 /// fragment painted in each, the first, and how many were.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct StripColumns {
     pub last: Vec<Option<FragId>>,
     pub first: Vec<Option<FragId>>,
     pub count: Vec<u32>,
 }
 
-/// Paints `painted`, in order, onto the columns at `angles` (as made by
-/// [`strip_angles`]). Each fragment tests only the columns near its angular
-/// extent; the test itself is exact.
-pub fn strip_columns(tree: &BspTree, eye: DVec2, painted: &[FragId], angles: &[f64]) -> StripColumns {
-    let n = angles.len();
-    let mut out = StripColumns {
-        last: vec![None; n],
-        first: vec![None; n],
-        count: vec![0; n],
-    };
-    if n == 0 {
-        return out;
+/// The eye's strip, painted one fragment at a time and unpainted in reverse,
+/// so that the next or the previous frame changes only one fragment's
+/// columns. Each fragment tests only the columns near its angular extent;
+/// the test itself is exact.
+#[derive(Clone, Debug, Default)]
+pub struct Strip {
+    pub eye: DVec2,
+    pub angles: Vec<f64>,
+    pub columns: StripColumns,
+    start: f64,
+    span: f64,
+    painted: Vec<FragId>,
+    /// Per painted fragment, where its changes begin in `log`.
+    marks: Vec<usize>,
+    /// (column, the last fragment before, whether this one became the first).
+    log: Vec<(u32, Option<FragId>, bool)>,
+}
+
+impl Strip {
+    /// An unpainted strip with columns at `angles` (as made by [`strip_angles`]).
+    pub fn new(eye: DVec2, angles: Vec<f64>) -> Strip {
+        use std::f64::consts::TAU;
+        let n = angles.len();
+        // angles[i] = start + span - (i + 0.5) / n * span
+        let span = if n > 1 {
+            (angles[0] - angles[n - 1]) * n as f64 / (n as f64 - 1.0)
+        } else {
+            TAU
+        };
+        let start = if n > 0 {
+            angles[n - 1] - 0.5 / n as f64 * span
+        } else {
+            0.0
+        };
+        Strip {
+            eye,
+            columns: StripColumns {
+                last: vec![None; n],
+                first: vec![None; n],
+                count: vec![0; n],
+            },
+            angles,
+            start,
+            span,
+            ..Strip::default()
+        }
     }
-    use std::f64::consts::TAU;
-    // angles[i] = start + span - (i + 0.5) / n * span
-    let span = if n > 1 {
-        (angles[0] - angles[n - 1]) * n as f64 / (n as f64 - 1.0)
-    } else {
-        TAU
-    };
-    let start = angles[n - 1] - 0.5 / n as f64 * span;
-    let column = |p: DVec2| {
-        let d = p - eye;
-        let phi = (d.y.atan2(d.x) - start).rem_euclid(TAU);
-        ((span - phi) / span * n as f64 - 0.5, phi)
-    };
-    for &f in painted {
+
+    /// The fragments painted so far, in order.
+    pub fn painted(&self) -> &[FragId] {
+        &self.painted
+    }
+
+    /// Paints `painted` exactly: unpaints back to what it shares with what is
+    /// painted now, then paints the rest.
+    pub fn sync(&mut self, tree: &BspTree, painted: &[FragId]) {
+        let same = self.painted.iter().zip(painted).take_while(|(a, b)| a == b).count();
+        while self.painted.len() > same {
+            self.unpaint();
+        }
+        for &f in &painted[same..] {
+            self.paint(tree, f);
+        }
+    }
+
+    /// Paints fragment `f` over the columns it covers.
+    pub fn paint(&mut self, tree: &BspTree, f: FragId) {
+        use std::f64::consts::{PI, TAU};
+        self.marks.push(self.log.len());
+        self.painted.push(f);
+        let n = self.angles.len();
+        if n == 0 {
+            return;
+        }
+        let (eye, start, span) = (self.eye, self.start, self.span);
+        let column = |p: DVec2| {
+            let d = p - eye;
+            let phi = (d.y.atan2(d.x) - start).rem_euclid(TAU);
+            ((span - phi) / span * n as f64 - 0.5, phi)
+        };
         let seg = tree.frag(f).seg;
         let ((ca, pa), (cb, pb)) = (column(seg.a), column(seg.b));
         let (lo, hi) = (ca.min(cb).floor() as i64 - 1, ca.max(cb).ceil() as i64 + 1);
+        let (angles, out, log) = (&self.angles, &mut self.columns, &mut self.log);
         let mut visit = |c: usize| {
             let th = angles[c];
             if covers(&seg, eye, DVec2::new(th.cos(), th.sin())) {
+                let first = out.first[c].is_none();
+                log.push((c as u32, out.last[c], first));
                 out.last[c] = Some(f);
-                out.first[c].get_or_insert(f);
+                if first {
+                    out.first[c] = Some(f);
+                }
                 out.count[c] += 1;
             }
         };
-        if (pa - pb).abs() <= std::f64::consts::PI {
+        if (pa - pb).abs() <= PI {
             for c in lo.max(0)..=hi.min(n as i64 - 1) {
                 visit(c as usize);
             }
@@ -173,7 +232,29 @@ pub fn strip_columns(tree: &BspTree, eye: DVec2, painted: &[FragId], angles: &[f
             }
         }
     }
-    out
+
+    /// Takes the last painted fragment off again.
+    pub fn unpaint(&mut self) {
+        let (Some(mark), Some(_)) = (self.marks.pop(), self.painted.pop()) else {
+            return;
+        };
+        for (c, last, first) in self.log.drain(mark..).rev() {
+            let c = c as usize;
+            self.columns.last[c] = last;
+            if first {
+                self.columns.first[c] = None;
+            }
+            self.columns.count[c] -= 1;
+        }
+    }
+}
+
+/// Paints `painted`, in order, onto the columns at `angles` (as made by
+/// [`strip_angles`]).
+pub fn strip_columns(tree: &BspTree, eye: DVec2, painted: &[FragId], angles: &[f64]) -> StripColumns {
+    let mut s = Strip::new(eye, angles.to_vec());
+    s.sync(tree, painted);
+    s.columns
 }
 
 /// Which painted fragment each column of the strip shows. Back to front,

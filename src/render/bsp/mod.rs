@@ -4,10 +4,12 @@
 
 mod caption;
 mod geometry;
+mod memo;
 mod panels;
 mod scene;
 
-pub use geometry::{strip_angles, strip_columns, strip_owners, StripColumns};
+pub use geometry::{strip_angles, strip_columns, strip_owners, Strip, StripColumns};
+pub use memo::BspMemo;
 
 use super::canvas::Canvas;
 use super::layout::Layout;
@@ -148,6 +150,7 @@ fn side_word(s: EyeSide) -> &'static str {
 impl Drawn for BspRun {
     type Step = BspStep;
     type Facts = BspFacts;
+    type Memo = BspMemo;
 
     fn build(&self) -> &[BspStep] {
         &self.build
@@ -163,5 +166,13 @@ impl Drawn for BspRun {
 
     fn draw(&self, c: &mut Canvas, lay: &Layout, cx: &StepCtx<'_, Self>, hot: Option<u32>) {
         scene::draw(c, lay, self, cx, hot)
+    }
+
+    fn tree_shape(&self) -> super::tree::Shape {
+        panels::tree_shape(&self.tree)
+    }
+
+    fn adopt_memo(mine: &mut BspMemo, old: BspMemo) {
+        mine.adopt(old)
     }
 }

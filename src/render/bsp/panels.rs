@@ -35,17 +35,8 @@ pub(super) const PAINT_CODE: &[&str] = &[
     "    node = child {near} the eye",
 ];
 
-pub(super) fn draw_tree(
-    c: &mut Canvas,
-    lay: &Layout,
-    tree: &BspTree,
-    cx: &StepCtx<BspRun>,
-    node_made: &dyn Fn(NodeId) -> bool,
-    step_node: Option<NodeId>,
-    hot: Option<u32>,
-) {
-    let th = c.theme.clone();
-    let area = layout::panel(c, lay.tree, "BSP tree   (front edges solid, back edges dashed)");
+/// The diagram's nodes: front child, then back.
+pub(super) fn tree_shape(tree: &BspTree) -> tree::Shape {
     let nodes: Vec<TreeNode> = tree
         .nodes
         .iter()
@@ -67,6 +58,20 @@ pub(super) fn draw_tree(
             }
         })
         .collect();
+    tree::Shape::new(nodes, tree.root.map(|r| r.0 as usize), true)
+}
+
+pub(super) fn draw_tree(
+    c: &mut Canvas,
+    lay: &Layout,
+    tree: &BspTree,
+    cx: &StepCtx<BspRun>,
+    node_made: &dyn Fn(NodeId) -> bool,
+    step_node: Option<NodeId>,
+    hot: Option<u32>,
+) {
+    let th = c.theme.clone();
+    let area = layout::panel(c, lay.tree, "BSP tree   (front edges solid, back edges dashed)");
     let pending = cx.query;
     let saved_at = cx.query.output_places();
     let look = |i: usize| {
@@ -105,7 +110,11 @@ pub(super) fn draw_tree(
             .collect();
         names.join(",")
     };
-    tree::draw(c, area, &nodes, tree.root.map(|r| r.0 as usize), true, &look, &label);
+    let focus = tree::Focus {
+        current: step_node.map(|n| n.0 as usize),
+        hot: hot.and_then(|h| cx.shape.index_of(h)),
+    };
+    tree::draw(c, area, cx.shape, cx.built, focus, &look, &label);
 }
 
 pub(super) fn draw_lists(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>) {

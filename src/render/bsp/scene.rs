@@ -10,7 +10,7 @@ use super::geometry::*;
 use super::panels::{draw_lists, draw_tree};
 use super::*;
 use crate::bsp::{BspStep, BspTree, FragId, NodeId, Order};
-use crate::geom::{Aabb, DVec2, Segment};
+use crate::geom::{Aabb, DVec2};
 use crate::run::BspRun;
 
 pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, hot: Option<u32>) {
@@ -27,7 +27,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
     world = world.grown(eye);
     let view = c.scene_view(world, view_r, 0.06);
     c.list.scene = Some(view.map());
-    let regions = regions(tree, &view.world);
+    let regions = cx.memo.regions(tree, &view.world);
 
     // Which nodes exist, and which fragments, in this frame.
     let built = cx.built;
@@ -211,7 +211,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
         );
     }
 
-    draw_strip(c, strip_r, tree, b.order, eye, &live, &painted, cur_frag);
+    draw_strip(c, strip_r, tree, cx.memo, b.order, eye, &painted, cur_frag);
     draw_tree(c, lay, tree, cx, &node_made, step_node, hot);
     draw_lists(c, lay, run, cx);
 }
@@ -221,9 +221,9 @@ fn draw_strip(
     c: &mut Canvas,
     r: Rect,
     tree: &BspTree,
+    memo: &BspMemo,
     order: Order,
     eye: DVec2,
-    live: &[FragId],
     painted: &[FragId],
     cur: Option<FragId>,
 ) {
@@ -237,10 +237,26 @@ fn draw_strip(
     let bar = Rect::from_min_max(Pt::new(r.min.x, r.min.y + 18.0), Pt::new(r.max.x, r.max.y - 12.0));
     c.rect(bar, Some(th.background), Some(Stroke::new(th.panel_edge, 1.0)));
     let cols = bar.width().max(1.0) as usize;
-    let segs: Vec<Segment> = live.iter().map(|&f| tree.frag(f).seg).collect();
-    let angles = strip_angles(&segs, eye, cols);
+    if painted.is_empty() {
+        return;
+    }
     let later_wins = order == Order::BackToFront;
-    let columns = strip_columns(tree, eye, painted, &angles);
+    memo.with_strip(tree, eye, cols, painted, |strip| {
+        draw_strip_columns(c, r, bar, tree, &strip.columns, later_wins, cur)
+    });
+}
+
+fn draw_strip_columns(
+    c: &mut Canvas,
+    r: Rect,
+    bar: Rect,
+    tree: &BspTree,
+    columns: &StripColumns,
+    later_wins: bool,
+    cur: Option<FragId>,
+) {
+    let th = c.theme.clone();
+    let cols = columns.last.len();
     let owners = if later_wins { &columns.last } else { &columns.first };
     // Overdraw: columns that more than one painted fragment covers.
     let mut i = 0;
@@ -282,7 +298,7 @@ fn draw_strip(
             );
         }
     }
-    if !painted.is_empty() {
+    {
         let word = if later_wins { "painted over" } else { "already covered" };
         let s = format!("{word}: {}%", (over * 100 + cols / 2) / cols.max(1));
         c.text(

@@ -48,6 +48,7 @@ impl Facts<GridStep> for GridFacts {
 impl Drawn for GridRun {
     type Step = GridStep;
     type Facts = GridFacts;
+    type Memo = ();
 
     fn build(&self) -> &[GridStep] {
         &[]

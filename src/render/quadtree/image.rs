@@ -100,7 +100,6 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
 
     // Tree: only squares visited so far.
     let area = layout::panel(c, lay.tree, "Region quadtree   (children NW, NE, SW, SE)");
-    let nodes = quad_nodes(tree.nodes.len(), |id| tree.node(id).children());
     let label = |i: usize| {
         let n = tree.node(NodeId(i as u32));
         short(n.depth, n.path)
@@ -137,7 +136,11 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
             hot: hot == Some(code),
         }
     };
-    tree::draw(c, area, &nodes, Some(0), false, &look, &label);
+    let focus = tree::Focus {
+        current: step_item.map(|c| c as usize),
+        hot: hot.map(|c| c as usize),
+    };
+    tree::draw(c, area, cx.shape, cx.built, focus, &look, &label);
     layout::stack_of(c, lay.stack, "Stack (top first)", "top", &cx.build.stack, |code| {
         tree.node(NodeId(code)).name()
     });

@@ -7,7 +7,7 @@ mod points;
 use super::canvas::Canvas;
 use super::layout::Layout;
 use super::source::{Drawn, StepCtx};
-use super::tree::{EdgeKind, TreeNode};
+use super::tree::{EdgeKind, Shape, TreeNode};
 use crate::quadtree::{NodeId, QuadItem, QuadStep, RegionStep, QUADRANTS};
 use crate::run::{ImageRun, PointsRun};
 use crate::trace::{Facts, ItemSet};
@@ -164,6 +164,7 @@ fn quad_nodes(count: usize, node: impl Fn(NodeId) -> Option<[NodeId; 4]>) -> Vec
 impl Drawn for PointsRun {
     type Step = QuadStep;
     type Facts = PointsFacts;
+    type Memo = ();
 
     fn build(&self) -> &[QuadStep] {
         &self.build
@@ -180,12 +181,21 @@ impl Drawn for PointsRun {
     fn draw(&self, c: &mut Canvas, lay: &Layout, cx: &StepCtx<'_, Self>, hot: Option<u32>) {
         points::draw(c, lay, self, cx, hot)
     }
+
+    fn tree_shape(&self) -> Shape {
+        Shape::new(
+            quad_nodes(self.tree.nodes.len(), |id| self.tree.node(id).children()),
+            Some(0),
+            false,
+        )
+    }
 }
 
 /// A region quadtree is only built: its frames are all build frames.
 impl Drawn for ImageRun {
     type Step = RegionStep;
     type Facts = ();
+    type Memo = ();
 
     fn build(&self) -> &[RegionStep] {
         &self.steps
@@ -201,5 +211,13 @@ impl Drawn for ImageRun {
 
     fn draw(&self, c: &mut Canvas, lay: &Layout, cx: &StepCtx<'_, Self>, hot: Option<u32>) {
         image::draw(c, lay, self, cx, hot)
+    }
+
+    fn tree_shape(&self) -> Shape {
+        Shape::new(
+            quad_nodes(self.tree.nodes.len(), |id| self.tree.node(id).children()),
+            Some(0),
+            false,
+        )
     }
 }

@@ -264,12 +264,18 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
     // Points.
     let found = cx.query_facts.found();
     let nearest = cx.query_facts.nearest();
-    let mut order: Vec<usize> = (0..tree.points.len()).collect();
-    order.sort_by_key(|&i| (step_item != Some(i as u32 | POINT_ITEM), i));
+    // The current point is drawn first, so that its neighbours' labels give way.
+    let order = || {
+        let cur = step_item
+            .filter(|&c| c & POINT_ITEM != 0)
+            .map(|c| (c & !POINT_ITEM) as usize);
+        cur.into_iter()
+            .chain((0..tree.points.len()).filter(move |&i| Some(i) != cur))
+    };
     if tree.points.len() > DENSE {
         draw_dense(c, tree, &view, cx, step_item.or(hot));
     } else {
-        for &i in &order {
+        for i in order() {
             let q = sp(tree.points[i]);
             let code = i as u32 | POINT_ITEM;
             let is_cur = step_item == Some(code) || hot == Some(code);
@@ -296,7 +302,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
         c.label(&Canvas::spots_around(s, 10.0), "q", 13.0, th.ray, &inner);
     }
     if tree.points.len() <= 200 {
-        for &i in &order {
+        for i in order() {
             let q = sp(tree.points[i]);
             let col = if step_item == Some(i as u32 | POINT_ITEM) {
                 th.current
@@ -309,7 +315,6 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
 
     // Tree.
     let area = layout::panel(c, lay.tree, "Quadtree   (children NW, NE, SW, SE)");
-    let nodes = quad_nodes(tree.nodes.len(), |id| tree.node(id).children());
     let label = |i: usize| {
         let n = tree.node(NodeId(i as u32));
         short(n.depth, n.path)
@@ -343,7 +348,11 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
             hot: hot == Some(code),
         }
     };
-    tree::draw(c, area, &nodes, Some(0), false, &look, &label);
+    let focus = tree::Focus {
+        current: step_item.filter(|&c| c & POINT_ITEM == 0).map(|c| c as usize),
+        hot: hot.filter(|&c| c & POINT_ITEM == 0).map(|c| c as usize),
+    };
+    tree::draw(c, area, cx.shape, cx.built, focus, &look, &label);
 
     // Stack or queue, output, code.
     let query_side = cx.phase == Phase::Query;
@@ -483,18 +492,25 @@ fn draw_dense(c: &mut Canvas, tree: &PointQuadtree, view: &View, cx: &StepCtx<Po
         let cell = &mut patch[y * cols + x];
         *cell = (*cell).max(rank);
     }
-    for (k, &rank) in patch.iter().enumerate() {
-        if rank == 0 {
-            continue;
+    // One rectangle per run of like patches along a row: a dense cloud is
+    // a few hundred rectangles, not tens of thousands.
+    for (y, row) in patch.chunks(cols).enumerate() {
+        let mut x = 0;
+        while x < cols {
+            let rank = row[x];
+            let run = row[x..].iter().take_while(|&&r| r == rank).count();
+            if rank != 0 {
+                let col = match rank {
+                    3 => th.done,
+                    2 => th.miss,
+                    _ => th.muted,
+                };
+                let min = area.min + Pt::new(x as f32 * PATCH, y as f32 * PATCH);
+                let size = Pt::new(run as f32 * PATCH, PATCH);
+                c.rect(Rect::from_min_max(min, min + size), Some(col), None);
+            }
+            x += run;
         }
-        let (x, y) = ((k % cols) as f32, (k / cols) as f32);
-        let min = area.min + Pt::new(x * PATCH, y * PATCH);
-        let col = match rank {
-            3 => th.done,
-            2 => th.miss,
-            _ => th.muted,
-        };
-        c.rect(Rect::from_min_max(min, min + Pt::splat(PATCH)), Some(col), None);
     }
     if let Some(i) = current
         .filter(|&c| c & POINT_ITEM != 0)
