@@ -144,9 +144,11 @@ pub fn caption(run: &AabbRun, cx: &StepCtx<AabbRun>) -> String {
     if cx.is_last() && cx.phase == Phase::Query {
         let (boxes, shapes) = cx.query_facts.counts();
         let closest = cx.query.output.last().map(|&c| n(NodeId(c)));
+        let plural = |n: usize, what: &str| format!("{n} {what} test{}", if n == 1 { "" } else { "s" });
+        let tests = format!("{} and {}", plural(boxes, "box"), plural(shapes, "shape"));
         s.push_str(&match closest {
-            Some(c) => format!(" Done: {c} is hit first; {boxes} box tests and {shapes} shape tests."),
-            None => format!(" Done: the ray hits nothing; {boxes} box tests and {shapes} shape tests."),
+            Some(c) => format!(" Done: {c} is hit first; {tests}."),
+            None => format!(" Done: the ray hits nothing; {tests}."),
         });
         if !brute {
             s.push_str(&format!(

@@ -104,7 +104,7 @@ fn method_words(m: BoxMethod) -> &'static str {
 impl Drawn for AabbRun {
     type Step = AabbStep;
     type Facts = AabbFacts;
-    type Memo = ();
+    type Memo = std::sync::OnceLock<std::sync::Arc<scene::Geometry>>;
 
     fn build(&self) -> &[AabbStep] {
         self.shown_build()
@@ -124,5 +124,12 @@ impl Drawn for AabbRun {
 
     fn tree_shape(&self) -> super::tree::Shape {
         panels::tree_shape(&self.tree)
+    }
+
+    /// The world geometry depends only on the tree.
+    fn adopt_memo(mine: &mut Self::Memo, old: Self::Memo) {
+        if let Some(g) = old.into_inner() {
+            let _ = mine.set(g);
+        }
     }
 }

@@ -11,6 +11,7 @@ use crate::geom::{Aabb, DAffine2, DVec2, Ray};
 use crate::lesson::Search;
 use crate::run::AabbRun;
 use crate::trace::Mark;
+use std::sync::Arc;
 
 pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, hot: Option<u32>) {
     let th = c.theme.clone();
@@ -26,25 +27,9 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     );
     let side_r = Rect::from_min_max(Pt::new(view_r.max.x + 10.0, view_r.min.y), inner.max);
 
-    // World geometry.
-    let shapes_world: Vec<(NodeId, Vec<DVec2>)> = tree
-        .shapes
-        .iter()
-        .enumerate()
-        .map(|(i, s)| {
-            let m = tree.to_world(s.node);
-            let poly = tree.polygon(crate::aabb::ShapeId(i as u32));
-            (s.node, poly.iter().map(|&p| m.transform_point2(p)).collect())
-        })
-        .collect();
-    let mut world = Aabb::from_points(shapes_world.iter().flat_map(|(_, p)| p.iter().copied()));
-    for (i, _) in tree.nodes.iter().enumerate() {
-        let id = NodeId(i as u32);
-        let b = tree.boxes(id).xf_bb;
-        if !b.is_empty() {
-            world = world.union(&Aabb::from_points(quad(&tree.parent_to_world(id), &b)));
-        }
-    }
+    // World geometry, worked out once per tree.
+    let geo = cx.memo.get_or_init(|| Arc::new(Geometry::new(tree)));
+    let (shapes_world, mut world) = (&geo.shapes, geo.world);
     world = world.grown(ray.origin);
     let view = c.scene_view(world, view_r, 0.05);
     c.list.scene = Some(view.map());
@@ -70,7 +55,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     }
     // Shapes.
     let closest = cx.query.output.last().map(|&n| NodeId(n));
-    for (node, poly) in &shapes_world {
+    for (node, poly) in shapes_world {
         let pts: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
         let is_cur = step_node == Some(*node) || hot == Some(node.0);
         let fill = if closest == Some(*node) {
@@ -84,8 +69,13 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
             Stroke::new(th.ink, 1.4)
         };
         let bb = pts.iter().fold((pts[0], pts[0]), |(a, b), &p| (a.min(p), b.max(p)));
-        c.list.targets.push((Rect::from_min_max(bb.0, bb.1), node.0));
-        c.polygon(pts, fill, Some(st));
+        let size = (bb.1 - bb.0).max_element();
+        if size >= MIN_TARGET || is_cur {
+            c.list.targets.push((Rect::from_min_max(bb.0, bb.1), node.0));
+        }
+        // A shape a few pixels across is its fill: an outline would cover it.
+        let st = (size >= MIN_OUTLINE || is_cur).then_some(st);
+        c.polygon(pts, fill, st);
     }
     // Boxes by depth: thinner and lighter deeper down; tested ones by outcome.
     if !brute {
@@ -94,14 +84,20 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
             if !fitted(id) {
                 continue;
             }
-            let b = tree.boxes(id).xf_bb;
-            if b.is_empty() {
+            let Some(world_q) = &geo.boxes[i] else {
+                continue;
+            };
+            let q: Vec<Pt> = world_q.iter().map(|&p| sp(p)).collect();
+            let mark = cx.query.mark(id.0);
+            // Untested boxes too small to tell apart are left out; tested
+            // ones are the story, and stay.
+            let (lo, hi) = q.iter().fold((q[0], q[0]), |(a, b), &p| (a.min(p), b.max(p)));
+            if (hi - lo).max_element() < MIN_BOX && mark == Mark::Untested && step_node != Some(id) {
                 continue;
             }
-            let q: Vec<Pt> = quad(&tree.parent_to_world(id), &b).iter().map(|&p| sp(p)).collect();
             let depth_col = th.cycle[n.depth as usize % th.cycle.len()];
             let w = (2.2 - 0.35 * n.depth as f32).max(0.9);
-            let st = match cx.query.mark(id.0) {
+            let st = match mark {
                 Mark::Hit => Stroke::new(th.hit, w + 0.8),
                 Mark::Miss => Stroke::new(th.miss, w + 0.8).dashed(Dash::Dashed),
                 _ => Stroke::new(depth_col, w).dashed(Dash::Dotted),
@@ -141,9 +137,30 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     }
     c.label(&Canvas::spots_around(r0, 8.0), "ray", 13.0, th.ray, &view_r);
     // Shape labels.
+    // A view holds a few hundred labels at most: the current shape's and the
+    // first others are tried. (Keys are distinct, so picking the first
+    // LABELS and sorting them is the same as sorting all.)
+    // The current shape first, then those the query tested, then a spread
+    // of the rest (node ids follow the build's split, so a stride spreads).
     let mut order: Vec<&(NodeId, Vec<DVec2>)> = shapes_world.iter().collect();
-    order.sort_by_key(|(n, _)| (step_node != Some(*n), n.0));
+    let stride = (order.len() / LABELS).max(1) as u32;
+    let key = |e: &&(NodeId, Vec<DVec2>)| {
+        let untested = cx.query.mark(e.0 .0) == Mark::Untested;
+        (step_node != Some(e.0), untested, e.0 .0 % stride, e.0 .0)
+    };
+    if order.len() > LABELS {
+        order.select_nth_unstable_by_key(LABELS, key);
+        order.truncate(LABELS);
+    }
+    order.sort_unstable_by_key(key);
     for (node, poly) in order {
+        // In a crowded view a label would hide its shape and the ray: only
+        // shapes big enough to carry one, and those the step and query name.
+        let named = step_node == Some(*node) || cx.query.mark(node.0) != Mark::Untested;
+        let (lo, hi) = poly.iter().fold((poly[0], poly[0]), |(a, b), &p| (a.min(p), b.max(p)));
+        if !named && ((hi - lo) * view.scale).max_element() < MIN_LABELLED as f64 {
+            continue;
+        }
         let cen = poly.iter().fold(DVec2::ZERO, |a, &p| a + p) / poly.len() as f64;
         let p = sp(cen);
         let mut spots = vec![(p, Anchor::Center)];
@@ -179,6 +196,53 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
 
     draw_tree(c, lay, tree, cx, &fitted, step_node, hot, brute);
     draw_lists(c, lay, run, cx, brute);
+}
+
+/// Shapes under this many pixels across are not hover targets, and under
+/// `MIN_OUTLINE` have no outline; untested boxes under `MIN_BOX` are left out.
+const MIN_TARGET: f32 = 3.0;
+const MIN_OUTLINE: f32 = 4.0;
+const MIN_BOX: f32 = 16.0;
+/// Shapes under this many pixels across are labelled only when the step or
+/// the query concerns them.
+const MIN_LABELLED: f32 = 24.0;
+/// The most shape labels tried in one frame.
+const LABELS: usize = 400;
+
+/// What an AABB frame draws in the world frame, worked out once per tree:
+/// each shape's polygon, each node's box (its xfBB in its parent's frame),
+/// and the box around them all.
+pub struct Geometry {
+    shapes: Vec<(NodeId, Vec<DVec2>)>,
+    boxes: Vec<Option<[DVec2; 4]>>,
+    world: Aabb,
+}
+
+impl Geometry {
+    fn new(tree: &AabbTree) -> Geometry {
+        let shapes: Vec<(NodeId, Vec<DVec2>)> = tree
+            .shapes
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let m = tree.to_world(s.node);
+                let poly = tree.polygon(crate::aabb::ShapeId(i as u32));
+                (s.node, poly.iter().map(|&p| m.transform_point2(p)).collect())
+            })
+            .collect();
+        let boxes: Vec<Option<[DVec2; 4]>> = (0..tree.nodes.len())
+            .map(|i| {
+                let id = NodeId(i as u32);
+                let b = tree.boxes(id).xf_bb;
+                (!b.is_empty()).then(|| quad(&tree.parent_to_world(id), &b))
+            })
+            .collect();
+        let mut world = Aabb::from_points(shapes.iter().flat_map(|(_, p)| p.iter().copied()));
+        for q in boxes.iter().flatten() {
+            world = world.union(&Aabb::from_points(q.iter().copied()));
+        }
+        Geometry { shapes, boxes, world }
+    }
 }
 
 /// Cuts a screen segment at the rectangle's edge (from a point inside it).
