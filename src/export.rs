@@ -143,31 +143,114 @@ pub fn render_frame(frames: &mut Frames, i: usize, style: &Style, format: Format
 }
 
 const MARK: &str = "treestep export";
+/// Written first into every export folder, so that a folder left by a
+/// killed export can be told from anything else before it is removed.
+const STAMP: &str = ".treestep-export";
 
-/// Whether `dir` may be replaced: absent, empty, or an earlier export.
+/// Whether `dir` holds an earlier export to replace (false: it is absent
+/// or empty). A folder may be replaced only if every entry in it is one
+/// that earlier export wrote, as its `index.json` lists; anything else
+/// the user put there is named, and nothing is touched.
 fn replaceable(dir: &Path) -> Result<bool, ExportError> {
-    match std::fs::read_dir(dir) {
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(false),
-        Err(e) => Err(ExportError(format!(
-            "{}: cannot read the output folder: {e}",
+    let cannot = |e: std::io::Error| ExportError(format!("{}: cannot read the output folder: {e}", dir.display()));
+    let entries = match std::fs::read_dir(dir) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(false),
+        Err(e) => return Err(cannot(e)),
+        Ok(entries) => entries.collect::<Result<Vec<_>, _>>().map_err(cannot)?,
+    };
+    if entries.is_empty() {
+        return Ok(false);
+    }
+    let index = std::fs::read_to_string(dir.join("index.json")).unwrap_or_default();
+    let index = serde_json::from_str::<serde_json::Value>(&index)
+        .ok()
+        .filter(|v| v["generator"] == MARK);
+    let Some(index) = index else {
+        return Err(ExportError(format!(
+            "{}: the folder is not empty and was not written by treestep export; choose another --out",
             dir.display()
-        ))),
-        Ok(mut entries) => {
-            if entries.next().is_none() {
-                return Ok(true);
-            }
-            let index = std::fs::read_to_string(dir.join("index.json")).unwrap_or_default();
-            let ours = serde_json::from_str::<serde_json::Value>(&index)
-                .ok()
-                .is_some_and(|v| v["generator"] == MARK);
-            if ours {
-                Ok(true)
-            } else {
-                Err(ExportError(format!(
-                    "{}: the folder is not empty and was not written by treestep export; choose another --out",
-                    dir.display()
-                )))
-            }
+        )));
+    };
+    let mut ours: std::collections::HashSet<String> = ["index.json", STAMP].map(String::from).into();
+    ours.extend(index["contact_sheet"].as_str().map(String::from));
+    if let Some(frames) = index["frames"].as_array() {
+        ours.extend(frames.iter().filter_map(|f| f["file"].as_str().map(String::from)));
+    }
+    let mut names: Vec<String> = entries
+        .iter()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    let is_file = |n: &str| std::fs::symlink_metadata(dir.join(n)).is_ok_and(|m| m.is_file());
+    if let Some(other) = names.iter().find(|n| !ours.contains(*n) || !is_file(n)) {
+        return Err(ExportError(format!(
+            "{}: the folder holds {other}, which no earlier export wrote; move it away or choose another --out",
+            dir.display()
+        )));
+    }
+    Ok(true)
+}
+
+/// Swaps the folders at `a` and `b` in one step, so that `b` holds either
+/// the old or the new folder at every moment.
+#[cfg(target_os = "linux")]
+fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
+    use std::ffi::CString;
+    use std::os::unix::ffi::OsStrExt;
+    let c = |p: &Path| CString::new(p.as_os_str().as_bytes()).map_err(std::io::Error::other);
+    let (ca, cb) = (c(a)?, c(b)?);
+    // SAFETY: both are valid NUL-terminated paths that outlive the call.
+    let r = unsafe {
+        libc::renameat2(
+            libc::AT_FDCWD,
+            ca.as_ptr(),
+            libc::AT_FDCWD,
+            cb.as_ptr(),
+            libc::RENAME_EXCHANGE,
+        )
+    };
+    if r == 0 {
+        Ok(())
+    } else {
+        Err(std::io::Error::last_os_error())
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn exchange(_: &Path, _: &Path) -> std::io::Result<()> {
+    Err(std::io::Error::from(std::io::ErrorKind::Unsupported))
+}
+
+/// Whether process `pid` is still running (where that cannot be known, it
+/// is taken to be).
+fn alive(pid: u32) -> bool {
+    if cfg!(target_os = "linux") {
+        Path::new("/proc").join(pid.to_string()).exists()
+    } else {
+        true
+    }
+}
+
+/// Removes what killed exports into `parent` left: `.NAME.tmp-PID` and
+/// `.NAME.old-PID` folders of processes no longer running, and only those
+/// holding the stamp every export writes first.
+fn sweep(parent: &Path) {
+    let Ok(entries) = std::fs::read_dir(parent) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let Some(rest) = name.strip_prefix('.') else { continue };
+        let pid = rest
+            .rsplit_once(".tmp-")
+            .or_else(|| rest.rsplit_once(".old-"))
+            .and_then(|(_, pid)| pid.parse::<u32>().ok());
+        let Some(pid) = pid else { continue };
+        let path = e.path();
+        let stamped = std::fs::read_to_string(path.join(STAMP)).is_ok_and(|s| s.trim() == MARK);
+        let is_dir = std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_dir());
+        if pid != std::process::id() && is_dir && stamped && !alive(pid) {
+            let _ = std::fs::remove_dir_all(&path);
         }
     }
 }
@@ -201,35 +284,59 @@ pub fn export(lesson: &Lesson, outcome: &Outcome, job: &Job) -> Result<Summary, 
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
+    sweep(parent);
     let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&tmp);
     std::fs::create_dir_all(&tmp)
+        .and_then(|()| std::fs::write(tmp.join(STAMP), format!("{MARK}\n")))
         .map_err(|e| ExportError(format!("{}: cannot create the output folder: {e}", dir.display())))?;
     let result = write_all(lesson, outcome, job, &wanted, &tmp);
     if let Err(e) = result {
         let _ = std::fs::remove_dir_all(&tmp);
         return Err(e);
     }
-    // Swap the new folder in.
-    let old = parent.join(format!(".{name}.old-{}", std::process::id()));
+    // Swap the new folder in: in one step where the system can, so that the
+    // target holds the old export or the new one, whole, at every moment.
     if exists {
-        std::fs::rename(&dir, &old).map_err(|e| {
-            let _ = std::fs::remove_dir_all(&tmp);
-            ExportError(format!("{}: cannot replace the old export: {e}", dir.display()))
-        })?;
-    }
-    if let Err(e) = std::fs::rename(&tmp, &dir) {
-        if exists {
-            let _ = std::fs::rename(&old, &dir);
+        let old = parent.join(format!(".{name}.old-{}", std::process::id()));
+        let swapped = match exchange(&tmp, &dir) {
+            Ok(()) => Ok(tmp.clone()),
+            Err(_) => std::fs::rename(&dir, &old)
+                .and_then(|()| {
+                    std::fs::rename(&tmp, &dir).inspect_err(|_| {
+                        let _ = std::fs::rename(&old, &dir);
+                    })
+                })
+                .map(|()| old.clone()),
+        };
+        match swapped {
+            // `gone` holds the old export; checked again, in case a file
+            // was put there while this export ran.
+            Ok(gone) => {
+                if replaceable(&gone).is_ok() {
+                    let _ = std::fs::remove_dir_all(&gone);
+                } else {
+                    return Err(ExportError(format!(
+                        "{}: written, but a file was added to the old export while it ran; the old export, with that file, is kept at {}",
+                        dir.display(),
+                        gone.display()
+                    )));
+                }
+            }
+            Err(e) => {
+                let _ = std::fs::remove_dir_all(&tmp);
+                return Err(ExportError(format!(
+                    "{}: cannot replace the old export: {e}",
+                    dir.display()
+                )));
+            }
         }
+    } else if let Err(e) = std::fs::rename(&tmp, &dir) {
         let _ = std::fs::remove_dir_all(&tmp);
         return Err(ExportError(format!(
             "{}: cannot write the output folder: {e}",
             dir.display()
         )));
-    }
-    if exists {
-        let _ = std::fs::remove_dir_all(&old);
     }
     Ok(Summary {
         frames: wanted.len(),

@@ -84,6 +84,7 @@ fn two_exports_are_byte_identical_and_a_re_export_replaces_the_old() {
     assert_eq!(
         files(&a),
         vec![
+            ".treestep-export",
             "contact-sheet.png",
             "frame-0001.svg",
             "frame-0002.svg",
@@ -152,4 +153,100 @@ fn a_folder_that_cannot_be_written_is_an_error_not_a_panic() {
         &["bsp-painter", "--out", d.join("out").to_str().unwrap()],
         "cannot create",
     );
+}
+
+/// Whether `dir` holds one whole export: an index, and every file it lists.
+fn whole_export(dir: &Path) -> Result<usize, String> {
+    let text = std::fs::read_to_string(dir.join("index.json")).map_err(|e| format!("index.json: {e}"))?;
+    let index: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("index.json: {e}"))?;
+    let frames = index["frames"].as_array().ok_or("no frames")?;
+    for f in frames {
+        let name = f["file"].as_str().ok_or("no file")?;
+        let bytes = std::fs::read(dir.join(name)).map_err(|e| format!("{name}: {e}"))?;
+        if bytes.is_empty() {
+            return Err(format!("{name} is empty"));
+        }
+    }
+    std::fs::read(dir.join("contact-sheet.png")).map_err(|e| format!("contact sheet: {e}"))?;
+    Ok(frames.len())
+}
+
+#[test]
+fn a_re_export_never_deletes_a_file_it_did_not_write() {
+    let d = tmp("others");
+    let out = d.join("slides");
+    let o = out.to_str().unwrap();
+    let args = ["bsp-painter", "--out", o, "--size", "320x180"];
+    assert!(export(&args).status.success());
+    let before = files(&out);
+    // A file the user added to an earlier export.
+    std::fs::write(out.join("my-notes.txt"), "keep me").unwrap();
+    refused(&args, "my-notes.txt");
+    assert_eq!(std::fs::read_to_string(out.join("my-notes.txt")).unwrap(), "keep me");
+    std::fs::remove_file(out.join("my-notes.txt")).unwrap();
+    assert_eq!(files(&out), before, "the earlier export is untouched");
+    // A folder of the user's own.
+    std::fs::create_dir(out.join("drafts")).unwrap();
+    refused(&args, "drafts");
+    std::fs::remove_dir(out.join("drafts")).unwrap();
+    // A folder whose index.json only claims to be an export.
+    let fake = d.join("fake");
+    std::fs::create_dir(&fake).unwrap();
+    std::fs::write(fake.join("index.json"), r#"{"generator":"treestep export"}"#).unwrap();
+    std::fs::write(fake.join("thesis.tex"), "chapter 1").unwrap();
+    refused(&["bsp-painter", "--out", fake.to_str().unwrap()], "thesis.tex");
+    assert_eq!(std::fs::read_to_string(fake.join("thesis.tex")).unwrap(), "chapter 1");
+    // With nothing but its own files, a re-export replaces it.
+    assert!(export(&args).status.success());
+    assert_eq!(files(&out), before);
+}
+
+#[cfg(target_os = "linux")]
+#[test]
+fn a_kill_at_any_moment_leaves_the_old_export_or_the_new_one_and_the_next_export_sweeps_up() {
+    let d = tmp("killed");
+    let out = d.join("slides");
+    let o = out.to_str().unwrap();
+    let small = ["bsp-painter", "--out", o, "--size", "320x180"];
+    assert!(export(&small).status.success());
+    whole_export(&out).unwrap();
+    // Kill re-exports of another frame count at moments spread over their run.
+    let mut run = bin();
+    run.arg("export")
+        .args(["bsp-painter", "--out", o, "--size", "320x180", "--frames", "1-9"]);
+    let t = std::time::Instant::now();
+    assert!(run.output().unwrap().status.success());
+    let full = t.elapsed();
+    assert_eq!(whole_export(&out), Ok(9));
+    let mut seed = 0x5eed_u64;
+    for k in 0..12 {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let frames = if k % 2 == 0 { "1-9" } else { "1-20" };
+        let mut child = bin()
+            .arg("export")
+            .args(["bsp-painter", "--out", o, "--size", "320x180", "--frames", frames])
+            .spawn()
+            .unwrap();
+        let at = full.mul_f64((seed >> 11) as f64 / (1u64 << 53) as f64 * 1.2);
+        std::thread::sleep(at);
+        let _ = child.kill();
+        let _ = child.wait();
+        let n = whole_export(&out).unwrap_or_else(|e| panic!("after a kill at {at:?}: {e}"));
+        assert!([9, 20].contains(&n), "{n} frames");
+    }
+    // Whatever the kills left beside it is stamped, and the next export
+    // removes it, as it removes a stamped folder of a process that is gone;
+    // a look-alike folder without the stamp is not touched.
+    let mut gone = bin().arg("--version").spawn().unwrap();
+    let dead = gone.id();
+    gone.wait().unwrap();
+    let stamped = d.join(format!(".slides.tmp-{dead}"));
+    std::fs::create_dir(&stamped).unwrap();
+    std::fs::write(stamped.join(".treestep-export"), "treestep export\n").unwrap();
+    let mine = d.join(format!(".notes.old-{dead}"));
+    std::fs::create_dir(&mine).unwrap();
+    std::fs::write(mine.join("mine.txt"), "keep").unwrap();
+    assert!(export(&small).status.success());
+    assert_eq!(files(&d), vec![format!(".notes.old-{dead}"), "slides".to_string()]);
+    assert!(whole_export(&out).is_ok());
 }
