@@ -785,8 +785,10 @@ impl TreestepApp {
         let ctx = ctx.clone();
         self.keys(&ctx);
         self.dropped_files(&ctx);
-        let dt = ctx.input(|i| i.stable_dt) as f64;
-        self.command(Command::Tick(dt.min(0.25)));
+        // Playback follows the wall clock: egui's stable_dt is fixed at 1/60 s
+        // on timed wake-ups, which made Play run at a fraction of its speed.
+        let now = ctx.input(|i| i.time);
+        self.command(Command::Tick(now));
         if let Some(t) = self.session.player().until_next() {
             ctx.request_repaint_after(std::time::Duration::from_secs_f64(t.max(0.005)));
         }

@@ -13,6 +13,9 @@ pub struct Player {
     speed: usize,
     /// Seconds played since the last step.
     carry: f64,
+    /// The wall-clock time of the last tick while playing.
+    #[serde(skip)]
+    clock: Option<f64>,
 }
 
 impl Default for Player {
@@ -31,6 +34,7 @@ impl Player {
             playing: false,
             speed: 3,
             carry: 0.0,
+            clock: None,
         }
     }
 
@@ -93,6 +97,7 @@ impl Player {
             }
             self.playing = true;
             self.carry = 0.0;
+            self.clock = None;
         }
     }
 
@@ -122,6 +127,20 @@ impl Player {
             self.carry = 0.0;
         }
         moved
+    }
+
+    /// Advances playback to the wall-clock time `now`, in seconds: as many
+    /// steps as the time since the last tick holds, however irregular the
+    /// wake-ups, so that playback keeps to its speed. A gap of over two
+    /// seconds (the window was asleep) counts as two.
+    pub fn tick_at(&mut self, now: f64) -> bool {
+        if !self.playing {
+            self.clock = None;
+            return false;
+        }
+        let dt = self.clock.map_or(0.0, |t| (now - t).clamp(0.0, 2.0));
+        self.clock = Some(now);
+        self.tick(dt)
     }
 
     /// Seconds until the next step while playing (to schedule a repaint).
@@ -201,6 +220,38 @@ mod tests {
         // Any manual step pauses.
         p.forward();
         assert!(!p.is_playing());
+    }
+
+    /// egui wakes an idle window late and unevenly: playback follows the
+    /// clock, not the number of wake-ups.
+    #[test]
+    fn plays_by_the_wall_clock_whatever_the_wake_ups() {
+        let mut p = Player::new(1000);
+        p.toggle();
+        // Wake-ups 50 to 700 ms apart, from a fixed seed, over 20 s.
+        let mut rng = crate::rng::SplitMix64::new(7);
+        let mut t = 100.0;
+        p.tick_at(t);
+        let mut wakeups = 0;
+        while t < 120.0 {
+            t += 0.05 + 0.65 * rng.unit();
+            p.tick_at(t);
+            wakeups += 1;
+        }
+        let want = ((t - 100.0) * 2.0).floor() as usize;
+        assert_eq!(p.frame(), want, "{wakeups} wake-ups in {:.1} s", t - 100.0);
+        assert!((39..=42).contains(&p.frame()));
+        // Paused, the clock does not run; playing again starts from now.
+        p.toggle();
+        p.tick_at(t + 50.0);
+        p.toggle();
+        p.tick_at(t + 60.0);
+        assert_eq!(p.frame(), want);
+        p.tick_at(t + 60.5);
+        assert_eq!(p.frame(), want + 1);
+        // A long sleep counts as two seconds: four steps, not a jump.
+        p.tick_at(t + 600.0);
+        assert_eq!(p.frame(), want + 5);
     }
 
     #[test]

@@ -46,7 +46,8 @@ pub enum Command {
     Seek(usize),
     Faster,
     Slower,
-    /// Time has passed, in seconds.
+    /// The wall clock, in seconds (egui's `i.time`): playback moves on by
+    /// the time since the last tick.
     Tick(f64),
     // Lessons.
     OpenBuiltin(String),
@@ -200,8 +201,8 @@ impl Session {
             Command::Seek(f) => self.player.seek(f),
             Command::Faster => self.player.faster(),
             Command::Slower => self.player.slower(),
-            Command::Tick(dt) => {
-                self.player.tick(dt);
+            Command::Tick(now) => {
+                self.player.tick_at(now);
             }
             Command::OpenBuiltin(name) => self.open_builtin(&name),
             Command::OpenFile(p) => self.open_file(&p),
