@@ -134,7 +134,7 @@ pub struct Phased<R: Drawn> {
     build: Replay<R::Step, R::Facts>,
     query: Replay<R::Step, R::Facts>,
     /// Predict mode's events, (frame, item), in frame order.
-    events: Vec<(usize, u32)>,
+    events: OnceLock<Vec<(usize, u32)>>,
     /// Made at the first frame drawn, and shared with the next run's cursor
     /// when an edit keeps the tree.
     shape: OnceLock<Arc<Shape>>,
@@ -143,27 +143,35 @@ pub struct Phased<R: Drawn> {
 
 impl<R: Drawn> Phased<R> {
     pub fn new(run: Arc<R>) -> Self {
-        let b = run.build().len();
-        let mut events = Vec::new();
-        for (offset, steps) in [(0, run.build()), (b, run.query())] {
-            let pops = steps.iter().any(|s| is_pop(s.effect()));
-            for (i, s) in steps.iter().enumerate() {
-                let e = s.effect();
-                if if pops { is_pop(e) } else { matches!(e, Effect::Emit(_)) } {
-                    if let Some(it) = s.item() {
-                        events.push((offset + i + 1, it));
-                    }
-                }
-            }
-        }
         Phased {
             run,
             build: Replay::new(),
             query: Replay::new(),
-            events,
+            events: OnceLock::new(),
             shape: OnceLock::new(),
             memo: R::Memo::default(),
         }
+    }
+
+    /// Predict mode's events, found on first use: a drag re-runs the lesson
+    /// at every move, and predict mode is off while dragging.
+    fn events(&self) -> &[(usize, u32)] {
+        self.events.get_or_init(|| {
+            let b = self.run.build().len();
+            let mut events = Vec::new();
+            for (offset, steps) in [(0, self.run.build()), (b, self.run.query())] {
+                let pops = steps.iter().any(|s| is_pop(s.effect()));
+                for (i, s) in steps.iter().enumerate() {
+                    let e = s.effect();
+                    if if pops { is_pop(e) } else { matches!(e, Effect::Emit(_)) } {
+                        if let Some(it) = s.item() {
+                            events.push((offset + i + 1, it));
+                        }
+                    }
+                }
+            }
+            events
+        })
     }
 
     pub fn run(&self) -> &R {
@@ -233,8 +241,9 @@ impl<R: Drawn> FrameSource for Phased<R> {
 
     fn next_event(&self) -> Option<(usize, u32)> {
         let f = self.frame();
-        let i = self.events.partition_point(|&(at, _)| at <= f);
-        self.events.get(i).copied()
+        let events = self.events();
+        let i = events.partition_point(|&(at, _)| at <= f);
+        events.get(i).copied()
     }
 
     fn caption(&self) -> String {

@@ -131,6 +131,8 @@ pub struct StripColumns {
 pub struct Strip {
     pub eye: DVec2,
     pub angles: Vec<f64>,
+    /// Each column's direction, as a unit vector.
+    dirs: Vec<DVec2>,
     pub columns: StripColumns,
     start: f64,
     span: f64,
@@ -159,6 +161,7 @@ impl Strip {
         };
         Strip {
             eye,
+            dirs: angles.iter().map(|&a| DVec2::new(a.cos(), a.sin())).collect(),
             columns: StripColumns {
                 last: vec![None; n],
                 first: vec![None; n],
@@ -206,10 +209,9 @@ impl Strip {
         let seg = tree.frag(f).seg;
         let ((ca, pa), (cb, pb)) = (column(seg.a), column(seg.b));
         let (lo, hi) = (ca.min(cb).floor() as i64 - 1, ca.max(cb).ceil() as i64 + 1);
-        let (angles, out, log) = (&self.angles, &mut self.columns, &mut self.log);
+        let (dirs, out, log) = (&self.dirs, &mut self.columns, &mut self.log);
         let mut visit = |c: usize| {
-            let th = angles[c];
-            if covers(&seg, eye, DVec2::new(th.cos(), th.sin())) {
+            if covers(&seg, eye, dirs[c]) {
                 let first = out.first[c].is_none();
                 log.push((c as u32, out.last[c], first));
                 out.last[c] = Some(f);
