@@ -74,6 +74,37 @@ fn opens_on_the_default_lesson() {
     assert_eq!(h.state().session.player().frame(), 0);
 }
 
+/// Presses that come faster than the window repaints are each one step:
+/// 40 Right presses queued before one repaint move 40 frames, and the order
+/// of mixed presses is kept.
+#[test]
+fn no_key_press_is_lost_however_fast_they_come() {
+    // All in one frame's input, as a slow repaint receives them (kittest's
+    // own key_press gives each press a frame of its own).
+    let press = |key| egui::Event::Key {
+        key,
+        physical_key: None,
+        pressed: true,
+        repeat: false,
+        modifiers: egui::Modifiers::NONE,
+    };
+    let mut h = harness();
+    h.input_mut()
+        .events
+        .extend((0..40).map(|_| press(egui::Key::ArrowRight)));
+    h.run();
+    assert_eq!(h.state().session.player().frame(), 40);
+    let mixed = [
+        egui::Key::ArrowLeft,
+        egui::Key::ArrowLeft,
+        egui::Key::ArrowRight,
+        egui::Key::ArrowLeft,
+    ];
+    h.input_mut().events.extend(mixed.map(press));
+    h.run();
+    assert_eq!(h.state().session.player().frame(), 38);
+}
+
 #[test]
 fn keys_move_the_step() {
     let mut h = harness();

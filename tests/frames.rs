@@ -74,18 +74,21 @@ fn no_label_overlaps_in_any_frame_of_any_lesson() {
     }
 }
 
+/// Every caption, label, panel title and line of pseudo-code of every frame
+/// of every shipped lesson: a character the font lacks is drawn as a box.
 #[test]
 fn every_character_drawn_has_a_glyph() {
     for (name, l, o) in shipped() {
         let mut f = Frames::new(&l, &o);
-        for i in [0, f.len() / 3, f.len() / 2, f.len() - 1] {
+        for i in 0..f.len() {
             f.seek(i);
             for it in &f.draw(&style(1280, 720, ThemeName::Light)).items {
                 if let Item::Text(t) = it {
                     for ch in t.text.chars() {
                         assert!(
                             text::has_glyph(t.font, ch),
-                            "{name}: no glyph for {ch:?} in {:?}",
+                            "{name} frame {}: no glyph for {ch:?} in {:?}",
+                            i + 1,
                             t.text
                         );
                     }

@@ -3,6 +3,7 @@
 //! egui backend; [`state::Session`] holds everything else as plain data.
 
 pub mod edit;
+pub mod keys;
 pub mod player;
 pub mod state;
 
@@ -10,7 +11,7 @@ use crate::export::{self, Format};
 use crate::render::display::{DisplayList, Pt};
 use crate::render::{skia, svg, Style, ThemeName};
 use edit::{Handle, Tool};
-use eframe::egui::{self, Key, Modifiers, Pos2, Sense};
+use eframe::egui::{self, Pos2, Sense};
 use state::{Command, Session, Verdict};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -104,40 +105,7 @@ impl TreestepApp {
         if ctx.egui_wants_keyboard_input() {
             return;
         }
-        let mut cmds = Vec::new();
-        ctx.input_mut(|i| {
-            if i.consume_key(Modifiers::NONE, Key::Space) {
-                cmds.push(Command::TogglePlay);
-            }
-            if i.consume_key(Modifiers::NONE, Key::ArrowRight) {
-                cmds.push(Command::Forward);
-            }
-            if i.consume_key(Modifiers::NONE, Key::ArrowLeft) {
-                cmds.push(Command::Back);
-            }
-            if i.consume_key(Modifiers::NONE, Key::Home) {
-                cmds.push(Command::First);
-            }
-            if i.consume_key(Modifiers::NONE, Key::End) {
-                cmds.push(Command::Last);
-            }
-            if i.consume_key(Modifiers::NONE, Key::Plus)
-                || i.consume_key(Modifiers::NONE, Key::Equals)
-                || i.consume_key(Modifiers::SHIFT, Key::Equals)
-            {
-                cmds.push(Command::Faster);
-            }
-            if i.consume_key(Modifiers::NONE, Key::Minus) {
-                cmds.push(Command::Slower);
-            }
-            if i.consume_key(Modifiers::COMMAND | Modifiers::SHIFT, Key::Z) || i.consume_key(Modifiers::COMMAND, Key::Y)
-            {
-                cmds.push(Command::Redo);
-            }
-            if i.consume_key(Modifiers::COMMAND, Key::Z) {
-                cmds.push(Command::Undo);
-            }
-        });
+        let cmds = ctx.input_mut(|i| keys::take_commands(&mut i.events));
         for c in cmds {
             self.command(c);
         }

@@ -162,7 +162,7 @@ pub(super) fn draw_lists(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCt
                 }
             }
             Sorted::Cut(front, back) => Entry {
-                name: format!("→ {}, {}", n(front.0), n(back.0)),
+                name: format!("cut: {}, {}", n(front.0), n(back.0)),
                 key: None,
                 code: None,
             },
