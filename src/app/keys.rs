@@ -5,8 +5,11 @@
 use super::state::Command;
 use eframe::egui::{Event, Key, Modifiers};
 
+/// A key with its modifiers, and the command it gives.
+type Binding = (Modifiers, Key, fn() -> Command);
+
 /// The keys, most specific first: Ctrl+Shift+Z is checked before Ctrl+Z.
-const KEYS: &[(Modifiers, Key, fn() -> Command)] = &[
+const KEYS: &[Binding] = &[
     (Modifiers::NONE, Key::Space, || Command::TogglePlay),
     (Modifiers::NONE, Key::ArrowRight, || Command::Forward),
     (Modifiers::NONE, Key::ArrowLeft, || Command::Back),
