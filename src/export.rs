@@ -233,7 +233,7 @@ fn alive(pid: u32) -> bool {
 
 /// Removes what killed exports into `parent` left: `.NAME.tmp-PID` and
 /// `.NAME.old-PID` folders of processes no longer running, and only those
-/// holding the stamp every export writes first.
+/// holding the stamp every export writes first (or empty: killed before it).
 fn sweep(parent: &Path) {
     let Ok(entries) = std::fs::read_dir(parent) else {
         return;
@@ -247,7 +247,8 @@ fn sweep(parent: &Path) {
             .and_then(|(_, pid)| pid.parse::<u32>().ok());
         let Some(pid) = pid else { continue };
         let path = e.path();
-        let stamped = std::fs::read_to_string(path.join(STAMP)).is_ok_and(|s| s.trim() == MARK);
+        let stamped = std::fs::read_to_string(path.join(STAMP)).is_ok_and(|s| s.trim() == MARK)
+            || std::fs::read_dir(&path).is_ok_and(|mut d| d.next().is_none());
         let is_dir = std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_dir());
         if pid != std::process::id() && is_dir && stamped && !alive(pid) {
             let _ = std::fs::remove_dir_all(&path);

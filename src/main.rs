@@ -64,12 +64,14 @@ const BAD_INPUT: u8 = 2;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // Bare `treestep` and `treestep open` fail the same way (no display, a
+    // bad lesson): one line on stderr, exit 2.
     let Some(command) = cli.command else {
         return match treestep::app::run(None) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
-                eprintln!("{e}");
-                ExitCode::FAILURE
+                eprintln!("error: {e}");
+                ExitCode::from(BAD_INPUT)
             }
         };
     };

@@ -341,6 +341,74 @@ fn predict_mode_scores_the_next_pop() {
     assert_eq!(h.state().session.score().right, 1);
 }
 
+/// The question fits the structure's step, a wrong answer names both
+/// items, and the end says the score.
+#[test]
+fn predict_mode_asks_what_the_step_does_and_ends_with_the_score() {
+    use treestep::app::state::{Session, Verdict};
+    let ask = |name: &str| {
+        let l = treestep::lesson::parse(treestep::lessons::builtin(name).unwrap(), name).unwrap();
+        let o = treestep::run::run(&l);
+        let mut s = Session::from_run(name.into(), l, o);
+        s.apply(Command::SetPredict(true));
+        s
+    };
+    for (name, build, query) in [
+        (
+            "bsp-painter",
+            "Which segment is the next splitter?",
+            "Which node is popped next?",
+        ),
+        (
+            "aabb-tree-ray",
+            "Which node's box is fitted next?",
+            "Which box is tested next?",
+        ),
+        (
+            "quadtree-nearest",
+            "Which cell becomes the next leaf?",
+            "Which cell or point is dequeued next?",
+        ),
+        (
+            "grid-ray-walk",
+            "Which cell does the ray enter next?",
+            "Which cell does the ray enter next?",
+        ),
+    ] {
+        let mut s = ask(name);
+        assert_eq!(s.question(), Some(build), "{name}");
+        s.apply(Command::Seek(s.frames().phase_lengths().0 + 1));
+        assert_eq!(s.question(), Some(query), "{name}");
+    }
+    let mut s = ask("bsp-painter");
+    s.apply(Command::Seek(s.frames().phase_lengths().0 + 1));
+    let (_, want) = s.next_event().unwrap();
+    let other = (0..64)
+        .find(|&c| c != want && s.frames().item_name(c) != s.frames().item_name(want))
+        .unwrap();
+    let (picked, answer) = (s.frames().item_name(other), s.frames().item_name(want));
+    s.apply(Command::PredictClick(other));
+    match s.verdict() {
+        Some(Verdict::Wrong(m)) => {
+            assert!(
+                m.starts_with(&format!("You picked {picked}; the answer was {answer}.")),
+                "{m}"
+            )
+        }
+        v => panic!("{v:?}"),
+    }
+    // Right to the end.
+    while let Some((_, want)) = s.next_event() {
+        s.apply(Command::PredictClick(want));
+    }
+    let sc = s.score();
+    assert_eq!(sc.right + 1, sc.tried);
+    assert_eq!(s.question(), None);
+    s.apply(Command::PredictClick(0));
+    assert_eq!(s.verdict(), Some(&Verdict::Done));
+    assert_eq!(s.score(), sc, "a click after the end is not scored");
+}
+
 #[test]
 fn jumping_to_the_traversal_skips_the_build() {
     let mut h = harness();
@@ -383,15 +451,25 @@ fn edits_are_autosaved_and_come_back() {
 
 #[test]
 fn without_a_display_the_app_points_to_export() {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_treestep"))
-        .env_remove("DISPLAY")
-        .env_remove("WAYLAND_DISPLAY")
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("treestep export"), "{err}");
-    assert!(!err.contains("panicked"), "{err}");
+    // Bare `treestep` and `treestep open` say the same, with the same code.
+    let mut said = Vec::new();
+    for args in [&[][..], &["open", "bsp-painter"][..]] {
+        let home = std::env::temp_dir().join(format!("treestep-nodisplay-{}", std::process::id()));
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_treestep"))
+            .args(args)
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .env("XDG_DATA_HOME", &home)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert!(err.contains("treestep export"), "{err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert_eq!(err.lines().count(), 1, "one line: {err}");
+        said.push(err);
+    }
+    assert_eq!(said[0], said[1]);
 }
 
 #[test]

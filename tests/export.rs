@@ -247,6 +247,16 @@ fn a_kill_at_any_moment_leaves_the_old_export_or_the_new_one_and_the_next_export
     std::fs::create_dir(&mine).unwrap();
     std::fs::write(mine.join("mine.txt"), "keep").unwrap();
     assert!(export(&small).status.success());
-    assert_eq!(files(&d), vec![format!(".notes.old-{dead}"), "slides".to_string()]);
+    // Only a folder whose process id now names a live process (ids are
+    // reused, and other tests run beside this one) may be left.
+    let left: Vec<String> = files(&d)
+        .into_iter()
+        .filter(|n| match n.rsplit_once(".tmp-").or_else(|| n.rsplit_once(".old-")) {
+            Some((_, pid)) => !Path::new("/proc").join(pid).exists(),
+            None => true,
+        })
+        .collect();
+    assert_eq!(left, vec![format!(".notes.old-{dead}"), "slides".to_string()]);
+    assert!(d.join(format!(".notes.old-{dead}/mine.txt")).exists());
     assert!(whole_export(&out).is_ok());
 }

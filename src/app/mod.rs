@@ -287,7 +287,7 @@ impl TreestepApp {
         ui.separator();
         let mut predict = self.session.predict();
         ui.checkbox(&mut predict, "Predict mode")
-            .on_hover_text("Click the node you think is popped (or visited) next.");
+            .on_hover_text("Say what the traversal does next: click the node, cell or point it takes next.");
         if predict != self.session.predict() {
             self.command(Command::SetPredict(predict));
         }
@@ -301,8 +301,14 @@ impl TreestepApp {
                 Some(Verdict::Wrong(m)) => {
                     ui.colored_label(egui::Color32::from_rgb(0xD5, 0x5E, 0x00), format!("No: {m}"));
                 }
+                Some(Verdict::Done) | None => {}
+            }
+            match self.session.question() {
+                Some(q) => {
+                    ui.small(format!("{q} Click it in the tree or the scene."));
+                }
                 None => {
-                    ui.small("Which node is popped next? Click it in the tree or the scene.");
+                    ui.label(format!("Done: {} of {} right.", sc.right, sc.tried));
                 }
             }
         }

@@ -150,11 +150,14 @@ impl Player {
 
     /// After an edit the trace changes length. Stay at the same place within
     /// the same phase: the same build step, or the same query step, clamped.
-    /// `old` and `new` are (build steps, query steps).
+    /// `old` and `new` are (build steps, query steps). The last frame stays
+    /// the last: the end of what the edit changed.
     pub fn retarget(&mut self, old: (usize, usize), new: (usize, usize)) {
         let f = self.frame;
         let target = if f == 0 {
             0
+        } else if f == old.0 + old.1 {
+            new.0 + new.1
         } else if f <= old.0 {
             // In the build: keep the build step if the build still has it.
             f.min(new.0.max(1)).min(new.0 + new.1)
@@ -270,5 +273,17 @@ mod tests {
         p.seek(0);
         p.retarget((2, 3), (7, 7));
         assert_eq!(p.frame(), 0);
+        // The last frame stays the last, longer or shorter, with or without a
+        // query (an image quadtree has only a build: 661 of 661 was 661 of 677).
+        let mut p = Player::new(661);
+        p.last();
+        p.retarget((660, 0), (676, 0));
+        assert_eq!((p.frame() + 1, p.frames()), (677, 677));
+        p.retarget((676, 0), (600, 0));
+        assert_eq!((p.frame() + 1, p.frames()), (601, 601));
+        let mut p = Player::new(31);
+        p.last();
+        p.retarget((10, 20), (10, 25));
+        assert!(p.is_last());
     }
 }

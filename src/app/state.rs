@@ -31,6 +31,8 @@ pub struct Score {
 pub enum Verdict {
     Right(String),
     Wrong(String),
+    /// Nothing is left to predict.
+    Done,
 }
 
 /// What the UI asks of the session. Every change to the session goes
@@ -437,12 +439,11 @@ impl Session {
 
     fn predict_click(&mut self, code: u32) {
         let Some((frame, want)) = self.next_event() else {
-            self.verdict = Some(Verdict::Wrong(
-                "Nothing is left to predict: the traversal is done.".into(),
-            ));
+            self.verdict = Some(Verdict::Done);
             return;
         };
         self.score.tried += 1;
+        let (picked, answer) = (self.frames.item_name(code), self.frames.item_name(want));
         self.player.seek(frame);
         self.frames.seek(frame);
         let caption = self.frames.caption();
@@ -450,8 +451,16 @@ impl Session {
             self.score.right += 1;
             self.verdict = Some(Verdict::Right(caption));
         } else {
-            self.verdict = Some(Verdict::Wrong(caption));
+            self.verdict = Some(Verdict::Wrong(format!(
+                "You picked {picked}; the answer was {answer}. {caption}"
+            )));
         }
+    }
+
+    /// What predict mode asks now: the question for the next event, or
+    /// none when the traversal is done.
+    pub fn question(&self) -> Option<&'static str> {
+        self.frames.question()
     }
 
     /// Whether the shown frame is in the query (after the build).

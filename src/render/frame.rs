@@ -96,6 +96,16 @@ impl Frames {
         self.source.next_event()
     }
 
+    /// What predict mode asks about the next event.
+    pub fn question(&self) -> Option<&'static str> {
+        self.source.question()
+    }
+
+    /// A replay item's name.
+    pub fn item_name(&self, code: u32) -> String {
+        self.source.item_name(code)
+    }
+
     /// Moves to frame `f` (clamped to the last).
     pub fn seek(&mut self, f: usize) {
         self.source.seek(f)

@@ -59,6 +59,10 @@ pub trait FrameSource {
     fn next_event(&self) -> Option<(usize, u32)>;
     /// The caption of a frame after the first (frame 0 shows the intro).
     fn caption(&self) -> String;
+    /// What predict mode asks about the next event, if there is one.
+    fn question(&self) -> Option<&'static str>;
+    /// A replay item's name (a node, fragment, point or cell).
+    fn item_name(&self, code: u32) -> String;
     /// Draws the structure's panels of the frame shown now.
     fn draw(&self, c: &mut Canvas, lay: &Layout, hot: Option<u32>);
     /// Takes over what `old`, a cursor over an earlier run of the same
@@ -89,6 +93,18 @@ pub trait Drawn: Send + Sync + Sized + 'static {
     }
     /// Keeps what of `old`, the memo of a run with the same tree, still holds.
     fn adopt_memo(_mine: &mut Self::Memo, _old: Self::Memo) {}
+    /// What predict mode asks before a step with this effect.
+    fn question(&self, e: Effect) -> &'static str {
+        match e {
+            Effect::Pop(_) => "Which node is popped next?",
+            Effect::Dequeue(_) => "Which item is dequeued next?",
+            _ => "Which node is made next?",
+        }
+    }
+    /// A replay item's name, as captions give it.
+    fn item_name(&self, code: u32) -> String {
+        format!("#{code}")
+    }
 }
 
 /// What a structure's drawer knows about the frame it draws: the state, never
@@ -248,6 +264,21 @@ impl<R: Drawn> FrameSource for Phased<R> {
 
     fn caption(&self) -> String {
         self.run.caption(&self.ctx())
+    }
+
+    fn question(&self) -> Option<&'static str> {
+        let (frame, _) = self.next_event()?;
+        let b = self.run.build().len();
+        let step = if frame <= b {
+            self.run.build().get(frame.checked_sub(1)?)
+        } else {
+            self.run.query().get(frame - b - 1)
+        }?;
+        Some(self.run.question(step.effect()))
+    }
+
+    fn item_name(&self, code: u32) -> String {
+        self.run.item_name(code)
     }
 
     fn draw(&self, c: &mut Canvas, lay: &Layout, hot: Option<u32>) {

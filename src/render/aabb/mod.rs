@@ -106,6 +106,17 @@ impl Drawn for AabbRun {
     type Facts = AabbFacts;
     type Memo = std::sync::OnceLock<std::sync::Arc<scene::Geometry>>;
 
+    fn question(&self, e: crate::trace::Effect) -> &'static str {
+        match e {
+            crate::trace::Effect::Pop(_) => "Which box is tested next?",
+            _ => "Which node's box is fitted next?",
+        }
+    }
+
+    fn item_name(&self, code: u32) -> String {
+        self.tree.name(NodeId(code)).to_string()
+    }
+
     fn build(&self) -> &[AabbStep] {
         self.shown_build()
     }

@@ -152,6 +152,17 @@ impl Drawn for BspRun {
     type Facts = BspFacts;
     type Memo = BspMemo;
 
+    fn question(&self, e: crate::trace::Effect) -> &'static str {
+        match e {
+            crate::trace::Effect::Pop(_) => "Which node is popped next?",
+            _ => "Which segment is the next splitter?",
+        }
+    }
+
+    fn item_name(&self, code: u32) -> String {
+        self.tree.frag(FragId(code)).name.clone()
+    }
+
     fn build(&self) -> &[BspStep] {
         &self.build
     }

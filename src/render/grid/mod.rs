@@ -50,6 +50,14 @@ impl Drawn for GridRun {
     type Facts = GridFacts;
     type Memo = ();
 
+    fn question(&self, _: crate::trace::Effect) -> &'static str {
+        "Which cell does the ray enter next?"
+    }
+
+    fn item_name(&self, code: u32) -> String {
+        format!("cell ({}, {})", code % 65536, code / 65536)
+    }
+
     fn build(&self) -> &[GridStep] {
         &[]
     }

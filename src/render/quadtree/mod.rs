@@ -166,6 +166,18 @@ impl Drawn for PointsRun {
     type Facts = PointsFacts;
     type Memo = ();
 
+    fn question(&self, e: crate::trace::Effect) -> &'static str {
+        match e {
+            crate::trace::Effect::Dequeue(_) => "Which cell or point is dequeued next?",
+            crate::trace::Effect::Pop(_) => "Which cell is popped next?",
+            _ => "Which cell becomes the next leaf?",
+        }
+    }
+
+    fn item_name(&self, code: u32) -> String {
+        points::item_name(&self.tree, &self.names, code)
+    }
+
     fn build(&self) -> &[QuadStep] {
         &self.build
     }
@@ -196,6 +208,17 @@ impl Drawn for ImageRun {
     type Step = RegionStep;
     type Facts = ();
     type Memo = ();
+
+    fn question(&self, e: crate::trace::Effect) -> &'static str {
+        match e {
+            crate::trace::Effect::Pop(_) => "Which square is popped next?",
+            _ => "Which square becomes the next leaf?",
+        }
+    }
+
+    fn item_name(&self, code: u32) -> String {
+        self.tree.node(NodeId(code)).name()
+    }
 
     fn build(&self) -> &[RegionStep] {
         &self.steps

@@ -49,7 +49,7 @@ pub(super) const LOCATE: &[&str] = &[
     "  report cell and its points",
 ];
 
-fn item_name(tree: &PointQuadtree, names: &[String], code: u32) -> String {
+pub(super) fn item_name(tree: &PointQuadtree, names: &[String], code: u32) -> String {
     if code & POINT_ITEM != 0 {
         format!("point {}", names[(code & !POINT_ITEM) as usize])
     } else {
