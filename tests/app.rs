@@ -105,6 +105,21 @@ fn no_key_press_is_lost_however_fast_they_come() {
     assert_eq!(h.state().session.player().frame(), 38);
 }
 
+/// The theme chosen applies to the whole window, the side panel and the
+/// bottom bar too, not only the canvas.
+#[test]
+fn the_light_theme_applies_to_the_whole_window() {
+    let mut h = harness();
+    h.get_by_label("Light").click();
+    h.run();
+    assert!(!h.ctx.global_style().visuals.dark_mode);
+    assert_eq!(h.ctx.theme(), egui::Theme::Light);
+    h.get_by_label("Dark").click();
+    h.run();
+    assert_eq!(h.ctx.theme(), egui::Theme::Dark);
+    assert!(h.ctx.global_style().visuals.dark_mode);
+}
+
 #[test]
 fn keys_move_the_step() {
     let mut h = harness();

@@ -42,6 +42,8 @@ pub struct TreestepApp {
     pub session: Session,
     /// Follow the system's light or dark setting unless the user chose.
     pub dark: Option<bool>,
+    /// The choice the whole window was last set to (panels and bars too).
+    window_theme: Option<Option<bool>>,
     pub path: String,
     pub export_dir: String,
     gesture: Option<Gesture>,
@@ -79,6 +81,7 @@ impl TreestepApp {
         TreestepApp {
             session,
             dark: None,
+            window_theme: None,
             path: String::new(),
             export_dir: "treestep-export".into(),
             gesture: None,
@@ -757,6 +760,14 @@ impl eframe::App for TreestepApp {
 impl TreestepApp {
     fn ui_inner(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
         let ctx = ctx.clone();
+        if self.window_theme != Some(self.dark) {
+            ctx.set_theme(match self.dark {
+                None => egui::ThemePreference::System,
+                Some(true) => egui::ThemePreference::Dark,
+                Some(false) => egui::ThemePreference::Light,
+            });
+            self.window_theme = Some(self.dark);
+        }
         self.keys(&ctx);
         self.dropped_files(&ctx);
         // Playback follows the wall clock: egui's stable_dt is fixed at 1/60 s
