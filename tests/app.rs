@@ -500,3 +500,13 @@ fn the_panels_resize_by_dragging_their_gaps() {
     // The scene was not edited by the drag.
     assert!(!h.state().session.can_undo());
 }
+
+/// A file dialog that answers at once was never shown (Xvfb has none): the
+/// app says so and points to the path field; a slower answer is a cancel.
+#[test]
+fn browse_without_a_file_dialog_says_so() {
+    use std::time::Duration;
+    let said = treestep::app::no_dialog(Duration::from_millis(3), "Open").expect("a note");
+    assert!(said.contains("File field") && said.contains("Open"), "{said}");
+    assert_eq!(treestep::app::no_dialog(Duration::from_secs(2), "Open"), None);
+}

@@ -37,6 +37,16 @@ enum Gesture {
     Drawing(crate::geom::DVec2),
 }
 
+/// What to say when a file dialog gave no file after `waited`: a person
+/// takes longer than a quarter of a second to cancel one, so a quicker
+/// answer means no dialog could be shown (under Xvfb, or with no desktop
+/// portal), and the path field is the way instead.
+pub fn no_dialog(waited: std::time::Duration, button: &str) -> Option<String> {
+    (waited < std::time::Duration::from_millis(250)).then(|| {
+        format!("No file dialog can be shown here: type the lesson's path in the File field and press {button}.")
+    })
+}
+
 /// The eframe app: the session plus what only the window needs.
 pub struct TreestepApp {
     pub session: Session,
@@ -51,6 +61,8 @@ pub struct TreestepApp {
     last: Option<(DisplayList, Pos2)>,
     export: Option<ExportRun>,
     pub status: Option<String>,
+    /// Said under the File row: that no file dialog could be shown.
+    file_note: Option<String>,
     /// Where the canvas's panels divide; drag the gaps to change it.
     pub split: crate::render::Split,
     resizing: Option<Divider>,
@@ -89,6 +101,7 @@ impl TreestepApp {
             last: None,
             export: None,
             status: None,
+            file_note: None,
             split: Default::default(),
             resizing: None,
             frame_log: std::env::var_os("TREESTEP_FRAME_LOG").is_some(),
@@ -234,26 +247,38 @@ impl TreestepApp {
             }
             // The desktop's own file dialog (through the XDG portal on Linux).
             if ui.button("Browse…").clicked() {
-                if let Some(p) = rfd::FileDialog::new().add_filter("lesson", &["json"]).pick_file() {
-                    self.path = p.display().to_string();
-                    self.command(Command::OpenFile(p));
+                let asked = std::time::Instant::now();
+                match rfd::FileDialog::new().add_filter("lesson", &["json"]).pick_file() {
+                    Some(p) => {
+                        self.file_note = None;
+                        self.path = p.display().to_string();
+                        self.command(Command::OpenFile(p));
+                    }
+                    None => self.file_note = no_dialog(asked.elapsed(), "Open"),
                 }
             }
             if ui.button("Save as…").clicked() {
                 let name = format!("{}.json", slug(self.session.source()));
-                if let Some(p) = rfd::FileDialog::new()
+                let asked = std::time::Instant::now();
+                match rfd::FileDialog::new()
                     .add_filter("lesson", &["json"])
                     .set_file_name(name)
                     .save_file()
                 {
-                    self.path = p.display().to_string();
-                    if self.session.save_file(&p).is_ok() {
-                        self.status = Some(format!("saved {}", p.display()));
+                    Some(p) => {
+                        self.path = p.display().to_string();
+                        if self.session.save_file(&p).is_ok() {
+                            self.status = Some(format!("saved {}", p.display()));
+                        }
                     }
+                    None => self.file_note = no_dialog(asked.elapsed(), "Save"),
                 }
             }
         });
         ui.small("Or drop a lesson file on the window.");
+        if let Some(n) = &self.file_note {
+            ui.colored_label(egui::Color32::from_rgb(0xD5, 0x5E, 0x00), n);
+        }
         ui.separator();
         ui.label("Edit the scene");
         ui.horizontal(|ui| {
