@@ -510,3 +510,17 @@ fn browse_without_a_file_dialog_says_so() {
     assert!(said.contains("File field") && said.contains("Open"), "{said}");
     assert_eq!(treestep::app::no_dialog(Duration::from_secs(2), "Open"), None);
 }
+
+/// The lesson list stays where it is whatever the title above it: a long
+/// title is cut to one line, not wrapped.
+#[test]
+fn the_lesson_list_does_not_shift_with_a_long_title() {
+    let mut h = harness();
+    let top = |h: &Harness<TreestepApp>| h.get_by_label("grid-ray-walk").rect().top();
+    let before = top(&h);
+    let mut l = h.state().session.lesson().clone();
+    l.title = "A very long lesson title that would wrap over two or three lines of the side panel".into();
+    h.state_mut().session.apply(Command::SetLesson(Box::new(l)));
+    h.run();
+    assert_eq!(top(&h), before);
+}

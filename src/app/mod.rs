@@ -215,7 +215,11 @@ impl TreestepApp {
 
     fn side_panel(&mut self, ui: &mut egui::Ui) {
         ui.heading("treestep");
-        ui.label(egui::RichText::new(&self.session.lesson().title).strong());
+        // One line, whatever the title: a wrapped title would push the
+        // lesson list down, and a click meant for one lesson open another.
+        let title = &self.session.lesson().title;
+        ui.add(egui::Label::new(egui::RichText::new(title).strong()).truncate())
+            .on_hover_text(title);
         ui.separator();
         ui.label("Lessons");
         for (name, _) in crate::lessons::BUILTIN {
