@@ -524,3 +524,31 @@ fn the_lesson_list_does_not_shift_with_a_long_title() {
     h.run();
     assert_eq!(top(&h), before);
 }
+
+/// Undoing an open brings back where the lesson came from too, in the
+/// autosave and the lesson list, and that survives a restart.
+#[test]
+fn undoing_an_open_brings_back_its_source() {
+    use treestep::app::state::Session;
+    let path = std::env::temp_dir().join(format!("treestep-undo-open-{}.json", std::process::id()));
+    let l = treestep::lesson::parse(treestep::lessons::builtin("bsp-painter").unwrap(), "bsp-painter").unwrap();
+    let o = treestep::run::run(&l);
+    let mut s = Session::from_run("bsp-painter".into(), l, o);
+    s.autosave_to(path.clone());
+    s.apply(Command::OpenBuiltin("grid-ray-walk".into()));
+    assert_eq!(s.source(), "grid-ray-walk");
+    s.apply(Command::Undo);
+    assert_eq!(s.source(), "bsp-painter");
+    assert_eq!(
+        s.lesson().title,
+        treestep::lesson::parse(treestep::lessons::builtin("bsp-painter").unwrap(), "x")
+            .unwrap()
+            .title
+    );
+    let back = Session::restore_from(&path).expect("the autosave reads back");
+    assert_eq!(back.source(), "bsp-painter");
+    s.apply(Command::Redo);
+    assert_eq!(s.source(), "grid-ray-walk");
+    assert_eq!(Session::restore_from(&path).unwrap().source(), "grid-ray-walk");
+    let _ = std::fs::remove_file(&path);
+}

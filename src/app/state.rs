@@ -103,8 +103,9 @@ pub struct Session {
     predict: bool,
     score: Score,
     verdict: Option<Verdict>,
-    undo: Vec<Lesson>,
-    redo: Vec<Lesson>,
+    /// Earlier lessons, each with where it came from.
+    undo: Vec<(String, Lesson)>,
+    redo: Vec<(String, Lesson)>,
     drag: Option<Drag>,
     autosave: Option<PathBuf>,
 }
@@ -256,9 +257,9 @@ impl Session {
         let o = run::run(&l);
         self.end_drag();
         let prev = self.set_run(l, o);
-        self.undo.push(prev);
+        let was = std::mem::replace(&mut self.source, source);
+        self.undo.push((was, prev));
         self.redo.clear();
-        self.source = source;
         self.player = Player::new(self.frames.len());
         self.score = Score::default();
         self.verdict = None;
@@ -341,7 +342,7 @@ impl Session {
         let before = self.lesson.clone();
         let kept = self.try_edit(f);
         if kept {
-            self.undo.push(before);
+            self.undo.push((self.source.clone(), before));
             self.redo.clear();
             self.save();
         }
@@ -380,7 +381,7 @@ impl Session {
     fn end_drag(&mut self) {
         if let Some(d) = self.drag.take() {
             if d.start != self.lesson {
-                self.undo.push(d.start);
+                self.undo.push((self.source.clone(), d.start));
                 self.redo.clear();
                 self.save();
             }
@@ -413,20 +414,23 @@ impl Session {
 
     /// Undo replaces the scene, so a drag in progress ends first and is
     /// itself the step undone.
+    /// Undoes an edit or an open: the lesson, and where it came from.
     fn undo(&mut self) {
         self.end_drag();
-        if let Some(l) = self.undo.pop() {
+        if let Some((src, l)) = self.undo.pop() {
             let prev = self.restore(l);
-            self.redo.push(prev);
+            let was = std::mem::replace(&mut self.source, src);
+            self.redo.push((was, prev));
             self.save();
         }
     }
 
     fn redo(&mut self) {
         self.end_drag();
-        if let Some(l) = self.redo.pop() {
+        if let Some((src, l)) = self.redo.pop() {
             let prev = self.restore(l);
-            self.undo.push(prev);
+            let was = std::mem::replace(&mut self.source, src);
+            self.undo.push((was, prev));
             self.save();
         }
     }
