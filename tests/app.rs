@@ -552,3 +552,32 @@ fn undoing_an_open_brings_back_its_source() {
     assert_eq!(Session::restore_from(&path).unwrap().source(), "grid-ray-walk");
     let _ = std::fs::remove_file(&path);
 }
+
+/// The Delete tool takes the element under the click, anywhere on it: here
+/// the body of a segment, well away from its ends.
+#[test]
+fn delete_works_anywhere_on_an_element() {
+    let mut h = harness();
+    h.get_by_label("Delete").click();
+    h.run();
+    let (name, on) = match &h.state().session.lesson().scene {
+        Scene::Bsp(b) => {
+            let s = b.segments.0.iter().find(|s| s.name.0 == "E").expect("segment E");
+            (s.name.0.clone(), s.a.0 + (s.b.0 - s.a.0) * 0.4)
+        }
+        _ => panic!("a BSP lesson"),
+    };
+    let before = segments(&h);
+    let at = screen(h.state(), on);
+    h.hover_at(at);
+    h.run();
+    h.drag_at(at);
+    h.run();
+    h.drop_at(at);
+    h.run();
+    assert_eq!(segments(&h), before - 1);
+    match &h.state().session.lesson().scene {
+        Scene::Bsp(b) => assert!(b.segments.0.iter().all(|s| s.name.0 != name)),
+        _ => unreachable!(),
+    }
+}

@@ -432,6 +432,63 @@ pub fn delete(l: &mut Lesson, h: Handle) -> bool {
     }
 }
 
+/// The element under a world point, for Delete: a segment within `tol` of
+/// its body, a shape whose polygon holds the point (or within `tol` of
+/// it), a point within `tol`. The topmost (last drawn) wins a tie.
+pub fn element_at(l: &Lesson, at: DVec2, tol: f64) -> Option<Handle> {
+    fn to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+        let ab = b - a;
+        let t = if ab.length_squared() > 0.0 {
+            ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        p.distance(a + ab * t)
+    }
+    fn inside(p: DVec2, poly: &[DVec2]) -> bool {
+        let mut odd = false;
+        for i in 0..poly.len() {
+            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+            if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
+                odd = !odd;
+            }
+        }
+        odd
+    }
+    let nearest = |it: &mut dyn Iterator<Item = (usize, f64)>| {
+        it.filter(|&(_, d)| d <= tol)
+            .min_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
+            .map(|(i, _)| i)
+    };
+    match &l.scene {
+        Scene::Bsp(b) => nearest(
+            &mut b
+                .segments
+                .0
+                .iter()
+                .enumerate()
+                .map(|(i, s)| (i, to_segment(at, s.a.0, s.b.0))),
+        )
+        .map(Handle::SegA),
+        Scene::Quadtree(QuadtreeScene::Points(p)) => {
+            nearest(&mut p.points.0.iter().enumerate().map(|(i, q)| (i, q.at.0.distance(at)))).map(Handle::Point)
+        }
+        Scene::Aabb(a) => match &a.tree {
+            Tree::Shapes { shapes, .. } => nearest(&mut shapes.0.iter().enumerate().map(|(i, s)| {
+                let m = s.transform.affine();
+                let poly: Vec<DVec2> = s.polygon.points().iter().map(|&q| m.transform_point2(q)).collect();
+                let edge = (0..poly.len())
+                    .map(|k| to_segment(at, poly[k], poly[(k + 1) % poly.len()]))
+                    .fold(f64::INFINITY, f64::min);
+                (i, if inside(at, &poly) { 0.0 } else { edge })
+            }))
+            .map(Handle::Shape),
+            Tree::Hierarchy(_) => None,
+        },
+        _ => None,
+    }
+}
+
 /// Flips the pixel at a world point of an image lesson.
 pub fn toggle_pixel(l: &mut Lesson, at: DVec2) -> bool {
     let Scene::Quadtree(QuadtreeScene::Image(im)) = &mut l.scene else {
@@ -717,5 +774,41 @@ mod tests {
         assert!(toggle_pixel(&mut im, DVec2::new(0.5, 0.5)));
         assert_eq!(checked(&im).unwrap(), before);
         assert!(!toggle_pixel(&mut im, DVec2::new(-1.0, 0.5)));
+    }
+
+    /// A click anywhere on an element finds it: a segment's body, a
+    /// shape's inside, a point; empty space finds nothing.
+    #[test]
+    fn element_at_finds_any_part_of_an_element() {
+        let l = shipped("bsp-painter");
+        let Scene::Bsp(b) = &l.scene else { panic!() };
+        for (i, s) in b.segments.0.iter().enumerate() {
+            // A point on the body, off the crossings of the shipped scene.
+            let on = s.a.0 + (s.b.0 - s.a.0) * 0.3;
+            let got = element_at(&l, on, 0.01);
+            assert_eq!(got, Some(Handle::SegA(i)), "{}", s.name.0);
+            assert!(delete(&mut l.clone(), got.unwrap()));
+        }
+        assert_eq!(element_at(&l, DVec2::new(-1e6, -1e6), 1.0), None);
+        let l = shipped("aabb-tree-ray");
+        let Scene::Aabb(a) = &l.scene else { panic!() };
+        let Tree::Shapes { shapes, .. } = &a.tree else { panic!() };
+        for (i, s) in shapes.0.iter().enumerate() {
+            assert_eq!(
+                element_at(&l, shape_center(s), 0.0),
+                Some(Handle::Shape(i)),
+                "{}",
+                s.name.0
+            );
+        }
+        let l = shipped("quadtree-range");
+        let Scene::Quadtree(QuadtreeScene::Points(p)) = &l.scene else {
+            panic!()
+        };
+        let q = &p.points.0[3];
+        assert_eq!(
+            element_at(&l, q.at.0 + DVec2::new(0.001, 0.0), 0.01),
+            Some(Handle::Point(3))
+        );
     }
 }

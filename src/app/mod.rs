@@ -664,6 +664,12 @@ impl TreestepApp {
             return;
         };
         let to_world = |p: Pos2| m.to_world(local(p));
+        // What a click deletes: any part of an element, within GRAB pixels.
+        let lesson_now = self.session.lesson().clone();
+        let element_under = move |p: Pos2| {
+            let tol = to_world(p).distance(to_world(p + egui::vec2(GRAB, 0.0)));
+            edit::element_at(&lesson_now, to_world(p), tol)
+        };
 
         if resp.drag_started() {
             // Where the button went down, not where the drag was noticed.
@@ -716,7 +722,7 @@ impl TreestepApp {
                 } else {
                     match self.session.tool() {
                         Tool::Delete => {
-                            if let Some(h) = near_handle(lp) {
+                            if let Some(h) = element_under(p).or_else(|| near_handle(lp)) {
                                 self.command(Command::Delete(h));
                             }
                         }
@@ -733,7 +739,10 @@ impl TreestepApp {
             }
         }
         if resp.secondary_clicked() {
-            if let Some(h) = resp.interact_pointer_pos().and_then(|p| near_handle(local(p))) {
+            if let Some(h) = resp
+                .interact_pointer_pos()
+                .and_then(|p| element_under(p).or_else(|| near_handle(local(p))))
+            {
                 self.command(Command::Delete(h));
             }
         }
