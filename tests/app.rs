@@ -581,3 +581,25 @@ fn delete_works_anywhere_on_an_element() {
         _ => unreachable!(),
     }
 }
+
+/// The timeline jumps from event to event (pops, dequeues, visits), both
+/// ways, with buttons and Page Up / Page Down.
+#[test]
+fn the_timeline_jumps_to_the_next_and_previous_event() {
+    let mut h = harness();
+    let b = h.state().session.frames().phase_lengths().0;
+    h.state_mut().session.apply(Command::Seek(b));
+    let first = h.state().session.next_event().expect("an event ahead").0;
+    h.state_mut().session.apply(Command::NextEvent);
+    assert_eq!(h.state().session.player().frame(), first);
+    let second = h.state().session.next_event().unwrap().0;
+    h.key_press(egui::Key::PageDown);
+    h.run();
+    assert_eq!(h.state().session.player().frame(), second);
+    h.key_press(egui::Key::PageUp);
+    h.run();
+    assert_eq!(h.state().session.player().frame(), first);
+    h.get_by_label("Event >").click();
+    h.run();
+    assert_eq!(h.state().session.player().frame(), second);
+}

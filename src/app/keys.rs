@@ -18,6 +18,8 @@ const KEYS: &[Binding] = &[
     (Modifiers::NONE, Key::Plus, || Command::Faster),
     (Modifiers::NONE, Key::Equals, || Command::Faster),
     (Modifiers::NONE, Key::Minus, || Command::Slower),
+    (Modifiers::NONE, Key::PageDown, || Command::NextEvent),
+    (Modifiers::NONE, Key::PageUp, || Command::PrevEvent),
     (
         Modifiers {
             shift: true,

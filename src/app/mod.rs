@@ -162,6 +162,21 @@ impl TreestepApp {
             if ui.button("Last >|").clicked() {
                 cmds.push(Command::Last);
             }
+            let what = "pop, dequeue or visit";
+            if ui
+                .button("< Event")
+                .on_hover_text(format!("The previous {what} (Page Up)"))
+                .clicked()
+            {
+                cmds.push(Command::PrevEvent);
+            }
+            if ui
+                .button("Event >")
+                .on_hover_text(format!("The next {what} (Page Down)"))
+                .clicked()
+            {
+                cmds.push(Command::NextEvent);
+            }
             ui.separator();
             if ui.button("-").on_hover_text("Slower (-)").clicked() {
                 cmds.push(Command::Slower);
@@ -192,11 +207,25 @@ impl TreestepApp {
             let mut f = s.player().frame() + 1;
             let n = s.player().frames();
             let label = ui.label("Frame");
+            // The slider takes the rest of the bar: at 64,000 frames a fixed
+            // 100 px would be 640 frames a pixel.
+            ui.spacing_mut().slider_width = (ui.available_width() - 80.0).max(100.0);
             let slider = ui
                 .add(egui::Slider::new(&mut f, 1..=n).clamping(egui::SliderClamping::Always))
                 .labelled_by(label.id);
             if slider.changed() {
                 cmds.push(Command::Seek(f - 1));
+            }
+            // Where the build ends and the query begins.
+            if build > 0 && query > 0 && n > 1 {
+                let r = slider.rect;
+                let w = ui.spacing().slider_width;
+                let handle = r.height() / 2.0;
+                let x = r.left() + handle + (w - 2.0 * handle) * (build as f32) / (n - 1) as f32;
+                ui.painter().line_segment(
+                    [egui::pos2(x, r.top()), egui::pos2(x, r.bottom())],
+                    egui::Stroke::new(2.0, egui::Color32::from_rgb(0xE6, 0x9F, 0x00)),
+                );
             }
         });
         for c in cmds {

@@ -48,6 +48,9 @@ pub enum Command {
     Seek(usize),
     Faster,
     Slower,
+    /// To the next or the previous pop, dequeue or visit.
+    NextEvent,
+    PrevEvent,
     /// The wall clock, in seconds (egui's `i.time`): playback moves on by
     /// the time since the last tick.
     Tick(f64),
@@ -204,6 +207,18 @@ impl Session {
             Command::Seek(f) => self.player.seek(f),
             Command::Faster => self.player.faster(),
             Command::Slower => self.player.slower(),
+            Command::NextEvent => {
+                if let Some((f, _)) = self.frames.next_event() {
+                    self.player.first();
+                    self.player.seek(f);
+                }
+            }
+            Command::PrevEvent => {
+                if let Some((f, _)) = self.frames.prev_event() {
+                    self.player.first();
+                    self.player.seek(f);
+                }
+            }
             Command::Tick(now) => {
                 self.player.tick_at(now);
             }

@@ -96,6 +96,11 @@ impl Frames {
         self.source.next_event()
     }
 
+    /// The last pop or dequeue (or visit) before this frame.
+    pub fn prev_event(&self) -> Option<(usize, u32)> {
+        self.source.prev_event()
+    }
+
     /// What predict mode asks about the next event.
     pub fn question(&self) -> Option<&'static str> {
         self.source.question()

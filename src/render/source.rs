@@ -57,6 +57,8 @@ pub trait FrameSource {
     /// trace with neither, the next emit) after this frame, as (its frame,
     /// its item).
     fn next_event(&self) -> Option<(usize, u32)>;
+    /// The last such step before this frame.
+    fn prev_event(&self) -> Option<(usize, u32)>;
     /// The caption of a frame after the first (frame 0 shows the intro).
     fn caption(&self) -> String;
     /// What predict mode asks about the next event, if there is one.
@@ -260,6 +262,13 @@ impl<R: Drawn> FrameSource for Phased<R> {
         let events = self.events();
         let i = events.partition_point(|&(at, _)| at <= f);
         events.get(i).copied()
+    }
+
+    fn prev_event(&self) -> Option<(usize, u32)> {
+        let f = self.frame();
+        let events = self.events();
+        let i = events.partition_point(|&(at, _)| at < f);
+        i.checked_sub(1).map(|i| events[i])
     }
 
     fn caption(&self) -> String {
