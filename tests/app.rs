@@ -603,3 +603,34 @@ fn the_timeline_jumps_to_the_next_and_previous_event() {
     h.run();
     assert_eq!(h.state().session.player().frame(), second);
 }
+
+/// From 800×500 to 1920×1080, the timeline and its frame box are never
+/// under the side panel.
+#[test]
+fn the_timeline_is_never_under_the_side_panel() {
+    use egui::accesskit::Role;
+    for (w, hgt) in [(800.0, 500.0), (1024.0, 640.0), (1280.0, 720.0), (1920.0, 1080.0)] {
+        let mut h = Harness::builder()
+            .with_size(egui::vec2(w, hgt))
+            .build_eframe(|_cc| TreestepApp::new(None));
+        h.run();
+        let panel_left = h.get_by_label("treestep").rect().left();
+        let slider = h.get_by_role_and_label(Role::Slider, "Frame").rect();
+        assert!(
+            slider.right() <= panel_left,
+            "{w}x{hgt}: slider to {} under the panel at {panel_left}",
+            slider.right()
+        );
+        assert!(slider.bottom() <= hgt, "{w}x{hgt}: slider below the window");
+        for b in h.get_all_by_role(Role::SpinButton) {
+            let r = b.rect();
+            if r.top() > hgt - 120.0 {
+                assert!(
+                    r.right() <= panel_left,
+                    "{w}x{hgt}: frame box to {} under the panel at {panel_left}",
+                    r.right()
+                );
+            }
+        }
+    }
+}

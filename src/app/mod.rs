@@ -145,7 +145,9 @@ impl TreestepApp {
     fn controls(&mut self, ui: &mut egui::Ui) {
         let mut cmds = Vec::new();
         let s = &self.session;
-        ui.horizontal(|ui| {
+        // Wrapped: in a narrow window the bar takes two rows rather than
+        // running under the side panel.
+        ui.horizontal_wrapped(|ui| {
             if ui.button("|< First").clicked() {
                 cmds.push(Command::First);
             }
@@ -206,10 +208,16 @@ impl TreestepApp {
             }
             let mut f = s.player().frame() + 1;
             let n = s.player().frames();
+            // (A wrapped row's available_width is the whole row's, not what
+            // is left of it.)
+            let left = |ui: &egui::Ui| ui.max_rect().right() - ui.cursor().min.x;
+            if left(ui) < 320.0 {
+                ui.end_row();
+            }
             let label = ui.label("Frame");
             // The slider takes the rest of the bar: at 64,000 frames a fixed
             // 100 px would be 640 frames a pixel.
-            ui.spacing_mut().slider_width = (ui.available_width() - 80.0).max(100.0);
+            ui.spacing_mut().slider_width = (left(ui) - 110.0).max(100.0);
             let slider = ui
                 .add(egui::Slider::new(&mut f, 1..=n).clamping(egui::SliderClamping::Always))
                 .labelled_by(label.id);
