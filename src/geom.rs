@@ -34,6 +34,30 @@ impl Segment {
     pub fn at(&self, s: f64) -> DVec2 {
         self.a + (self.b - self.a) * s
     }
+
+    /// The distance from `p` to the nearest point of the segment.
+    pub fn distance(&self, p: DVec2) -> f64 {
+        let ab = self.b - self.a;
+        let len2 = ab.length_squared();
+        let s = if len2 > 0.0 {
+            ((p - self.a).dot(ab) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        p.distance(self.at(s))
+    }
+}
+
+/// Whether `p` lies inside the polygon (even-odd rule, any winding).
+pub fn polygon_contains(poly: &[DVec2], p: DVec2) -> bool {
+    let mut odd = false;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
+            odd = !odd;
+        }
+    }
+    odd
 }
 
 /// A ray `origin + t·dir` for `0 < t <= max_t`. The reciprocal of the

@@ -3,7 +3,7 @@
 //! back with the same validation as a file, so an edit can never make a
 //! lesson the command line would refuse.
 
-use crate::geom::{Aabb, DAffine2, DVec2};
+use crate::geom::{polygon_contains, Aabb, DAffine2, DVec2, Segment};
 use crate::lesson::{
     self, Lesson, Name, NodeBody, NodeIn, PointIn, QuadtreeScene, QueryIn, Scene, SegmentIn, ShapeIn, Tree, P2,
 };
@@ -436,25 +436,6 @@ pub fn delete(l: &mut Lesson, h: Handle) -> bool {
 /// its body, a shape whose polygon holds the point (or within `tol` of
 /// it), a point within `tol`. The topmost (last drawn) wins a tie.
 pub fn element_at(l: &Lesson, at: DVec2, tol: f64) -> Option<Handle> {
-    fn to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
-        let ab = b - a;
-        let t = if ab.length_squared() > 0.0 {
-            ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        p.distance(a + ab * t)
-    }
-    fn inside(p: DVec2, poly: &[DVec2]) -> bool {
-        let mut odd = false;
-        for i in 0..poly.len() {
-            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-            if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
-                odd = !odd;
-            }
-        }
-        odd
-    }
     let nearest = |it: &mut dyn Iterator<Item = (usize, f64)>| {
         it.filter(|&(_, d)| d <= tol)
             .min_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
@@ -467,7 +448,7 @@ pub fn element_at(l: &Lesson, at: DVec2, tol: f64) -> Option<Handle> {
                 .0
                 .iter()
                 .enumerate()
-                .map(|(i, s)| (i, to_segment(at, s.a.0, s.b.0))),
+                .map(|(i, s)| (i, Segment::new(s.a.0, s.b.0).distance(at))),
         )
         .map(Handle::SegA),
         Scene::Quadtree(QuadtreeScene::Points(p)) => {
@@ -478,9 +459,9 @@ pub fn element_at(l: &Lesson, at: DVec2, tol: f64) -> Option<Handle> {
                 let m = s.transform.affine();
                 let poly: Vec<DVec2> = s.polygon.points().iter().map(|&q| m.transform_point2(q)).collect();
                 let edge = (0..poly.len())
-                    .map(|k| to_segment(at, poly[k], poly[(k + 1) % poly.len()]))
+                    .map(|k| Segment::new(poly[k], poly[(k + 1) % poly.len()]).distance(at))
                     .fold(f64::INFINITY, f64::min);
-                (i, if inside(at, &poly) { 0.0 } else { edge })
+                (i, if polygon_contains(&poly, at) { 0.0 } else { edge })
             }))
             .map(Handle::Shape),
             Tree::Hierarchy(_) => None,

@@ -702,10 +702,9 @@ impl TreestepApp {
         };
         let to_world = |p: Pos2| m.to_world(local(p));
         // What a click deletes: any part of an element, within GRAB pixels.
-        let lesson_now = self.session.lesson().clone();
-        let element_under = move |p: Pos2| {
+        let element_under = |l: &crate::lesson::Lesson, p: Pos2| {
             let tol = to_world(p).distance(to_world(p + egui::vec2(GRAB, 0.0)));
-            edit::element_at(&lesson_now, to_world(p), tol)
+            edit::element_at(l, to_world(p), tol)
         };
 
         if resp.drag_started() {
@@ -759,7 +758,7 @@ impl TreestepApp {
                 } else {
                     match self.session.tool() {
                         Tool::Delete => {
-                            if let Some(h) = element_under(p).or_else(|| near_handle(lp)) {
+                            if let Some(h) = element_under(self.session.lesson(), p).or_else(|| near_handle(lp)) {
                                 self.command(Command::Delete(h));
                             }
                         }
@@ -778,7 +777,7 @@ impl TreestepApp {
         if resp.secondary_clicked() {
             if let Some(h) = resp
                 .interact_pointer_pos()
-                .and_then(|p| element_under(p).or_else(|| near_handle(local(p))))
+                .and_then(|p| element_under(self.session.lesson(), p).or_else(|| near_handle(local(p))))
             {
                 self.command(Command::Delete(h));
             }

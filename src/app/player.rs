@@ -67,6 +67,10 @@ impl Player {
         }
     }
 
+    pub fn pause(&mut self) {
+        self.playing = false;
+    }
+
     pub fn first(&mut self) {
         self.playing = false;
         self.seek(0);

@@ -209,13 +209,13 @@ impl Session {
             Command::Slower => self.player.slower(),
             Command::NextEvent => {
                 if let Some((f, _)) = self.frames.next_event() {
-                    self.player.first();
+                    self.player.pause();
                     self.player.seek(f);
                 }
             }
             Command::PrevEvent => {
                 if let Some((f, _)) = self.frames.prev_event() {
-                    self.player.first();
+                    self.player.pause();
                     self.player.seek(f);
                 }
             }

@@ -196,16 +196,22 @@ impl<R: Drawn> Phased<R> {
         &self.run
     }
 
+    /// The phase of frame `f`, and the step it shows (none for frame 0).
+    fn step_at(&self, f: usize) -> (Phase, Option<&R::Step>) {
+        let b = self.run.build().len();
+        if f == 0 {
+            (Phase::Intro, None)
+        } else if f <= b {
+            (Phase::Build, self.run.build().get(f - 1))
+        } else {
+            (Phase::Query, self.run.query().get(f - b - 1))
+        }
+    }
+
     fn ctx(&self) -> StepCtx<'_, R> {
         let f = self.frame();
         let b = self.run.build().len();
-        let (phase, step) = if f == 0 {
-            (Phase::Intro, None)
-        } else if f <= b {
-            (Phase::Build, Some(&self.run.build()[f - 1]))
-        } else {
-            (Phase::Query, Some(&self.run.query()[f - b - 1]))
-        };
+        let (phase, step) = self.step_at(f);
         StepCtx {
             frame: f,
             frames: self.len(),
@@ -277,12 +283,7 @@ impl<R: Drawn> FrameSource for Phased<R> {
 
     fn question(&self) -> Option<&'static str> {
         let (frame, _) = self.next_event()?;
-        let b = self.run.build().len();
-        let step = if frame <= b {
-            self.run.build().get(frame.checked_sub(1)?)
-        } else {
-            self.run.query().get(frame - b - 1)
-        }?;
+        let step = self.step_at(frame).1?;
         Some(self.run.question(step.effect()))
     }
 

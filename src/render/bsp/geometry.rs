@@ -130,7 +130,6 @@ pub struct StripColumns {
 #[derive(Clone, Debug, Default)]
 pub struct Strip {
     pub eye: DVec2,
-    pub angles: Vec<f64>,
     /// Each column's direction, as a unit vector.
     dirs: Vec<DVec2>,
     pub columns: StripColumns,
@@ -167,7 +166,6 @@ impl Strip {
                 first: vec![None; n],
                 count: vec![0; n],
             },
-            angles,
             start,
             span,
             ..Strip::default()
@@ -196,7 +194,7 @@ impl Strip {
         use std::f64::consts::{PI, TAU};
         self.marks.push(self.log.len());
         self.painted.push(f);
-        let n = self.angles.len();
+        let n = self.dirs.len();
         if n == 0 {
             return;
         }
