@@ -69,7 +69,8 @@ pub trait FrameSource {
     fn draw(&self, c: &mut Canvas, lay: &Layout, hot: Option<u32>);
     /// Takes over what `old`, a cursor over an earlier run of the same
     /// lesson, has already replayed and this run shares (the build, when an
-    /// edit kept the tree), so that a re-run does not replay it again.
+    /// edit kept the tree), so that a re-run does not replay it again, and
+    /// reuses the allocations of the rest.
     fn adopt(&mut self, old: Box<dyn FrameSource>);
     fn into_any(self: Box<Self>) -> Box<dyn std::any::Any>;
 }
@@ -299,15 +300,24 @@ impl<R: Drawn> FrameSource for Phased<R> {
         let Ok(old) = old.into_any().downcast::<Phased<R>>() else {
             return;
         };
+        if self.frame() != 0 {
+            return;
+        }
+        let old = *old;
         let (mine, theirs) = (self.run.build(), old.run.build());
         // The same steps, not merely equal ones: the tree was kept.
-        if std::ptr::eq(mine, theirs) && self.build.frame() == 0 {
-            self.build = old.build;
+        let kept = std::ptr::eq(mine, theirs);
+        self.build = old.build;
+        if kept {
             if let Some(shape) = old.shape.get() {
                 let _ = self.shape.set(shape.clone());
             }
             R::adopt_memo(&mut self.memo, old.memo);
+        } else {
+            self.build.rewind();
         }
+        self.query = old.query;
+        self.query.rewind();
     }
 
     fn into_any(self: Box<Self>) -> Box<dyn std::any::Any> {

@@ -25,19 +25,24 @@ pub struct BspRun {
 /// Runs a lesson's BSP scene. Its segments' names never clash with the
 /// names of cut pieces: the lesson's own check refuses such a scene.
 pub(super) fn run(b: &BspScene) -> BspRun {
+    run_sized(b, (0, 0))
+}
+
+/// [`run`], with room for about `steps` (build, query) steps.
+fn run_sized(b: &BspScene, steps: (usize, usize)) -> BspRun {
     let segs = b
         .segments
         .0
         .iter()
         .map(|s| (s.name.0.clone(), Segment::new(s.a.0, s.b.0)));
-    let mut build = Recorder::new();
+    let mut build = Recorder::with_capacity(steps.0);
     let tree = BspTree::build_traced(segs, b.splitter.rule(), &mut build);
-    paint(b, Arc::new(tree), Arc::new(build.steps))
+    paint(b, Arc::new(tree), Arc::new(build.steps), steps.1)
 }
 
 /// The painter's traversal of a built tree.
-fn paint(b: &BspScene, tree: Arc<BspTree>, build: Arc<Vec<BspStep>>) -> BspRun {
-    let mut query = Recorder::new();
+fn paint(b: &BspScene, tree: Arc<BspTree>, build: Arc<Vec<BspStep>>, steps: usize) -> BspRun {
+    let mut query = Recorder::with_capacity(steps);
     let mut order = Vec::new();
     tree.paint_order_into(b.eye.0, b.order, &mut order, &mut Default::default(), &mut query);
     BspRun {
@@ -50,12 +55,13 @@ fn paint(b: &BspScene, tree: Arc<BspTree>, build: Arc<Vec<BspStep>>) -> BspRun {
 }
 
 /// The run of `b` after `prev`: if only the eye or the order changed, the
-/// tree is kept and only the traversal runs again.
+/// tree is kept and only the traversal runs again. An edit changes the
+/// step counts little, so the recorders start with the room `prev` needed.
 pub(super) fn rerun(prev: &BspRun, b: &BspScene) -> BspRun {
     if prev.scene.segments == b.segments && prev.scene.splitter == b.splitter {
-        paint(b, prev.tree.clone(), prev.build.clone())
+        paint(b, prev.tree.clone(), prev.build.clone(), prev.query.len())
     } else {
-        run(b)
+        run_sized(b, (prev.build.len(), prev.query.len()))
     }
 }
 

@@ -5,9 +5,11 @@
 //! compiles to the plain algorithm; a [`Recorder`] keeps the steps so that any
 //! frame can be rebuilt later by a [`Replay`].
 
+mod items;
 mod replay;
 
-pub use replay::{Effect, Facts, FrameState, ItemHasher, ItemMap, ItemSet, Mark, Replay, ReplayError, TraceStep};
+pub use items::{ItemHasher, ItemMap, ItemSet};
+pub use replay::{Effect, Facts, FrameState, Mark, Replay, ReplayError, TraceStep};
 
 /// An observer of an algorithm's steps `S`, in the manner of ripgrep's `Sink`.
 pub trait Tracer<S> {
@@ -41,6 +43,13 @@ impl<S> Default for Recorder<S> {
 impl<S> Recorder<S> {
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// A recorder with room for `n` steps (an earlier run's count, say).
+    pub fn with_capacity(n: usize) -> Self {
+        Recorder {
+            steps: Vec::with_capacity(n),
+        }
     }
 }
 

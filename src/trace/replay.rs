@@ -13,36 +13,8 @@
 //! closest hit so far) it keeps in its own [`Facts`], updated and undone step
 //! by step like the picture, so that no drawer rescans the history.
 
+use super::items::ItemMap;
 use serde::Serialize;
-use std::collections::{HashMap, HashSet};
-use std::hash::{BuildHasherDefault, Hasher};
-
-/// The hasher of the replay's maps, keyed by item codes: one multiply. The
-/// codes come from the structures, not from an adversary, and replaying a
-/// long trace does a few lookups a step.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct ItemHasher(u64);
-
-impl Hasher for ItemHasher {
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = (self.0.rotate_left(8) ^ b as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-        }
-    }
-
-    fn write_u32(&mut self, n: u32) {
-        self.0 = (self.0 ^ n as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    }
-
-    fn finish(&self) -> u64 {
-        self.0
-    }
-}
-
-/// A map from item codes.
-pub type ItemMap<V> = HashMap<u32, V, BuildHasherDefault<ItemHasher>>;
-/// A set of item codes.
-pub type ItemSet = HashSet<u32, BuildHasherDefault<ItemHasher>>;
 
 /// What a step does to the frame. Items are the structure's own indices
 /// (nodes, fragments, points or cells); the structure knows what they mean.
@@ -95,6 +67,10 @@ pub trait Facts<S>: Default {
     /// Apply step number `index` (counted from 0 in its phase).
     fn apply(&mut self, index: usize, step: &S) -> Self::Undo;
     fn undo(&mut self, undo: Self::Undo);
+    /// Back to the summary of no steps; an override keeps its allocations.
+    fn clear(&mut self) {
+        *self = Self::default();
+    }
 }
 
 /// No facts beyond the shared picture.
@@ -117,8 +93,7 @@ pub struct FrameState {
     pub output: Vec<u32>,
     /// The item of the last applied step that had one.
     pub current: Option<u32>,
-    /// The last mark of every item that has one. (Items may be sparse codes,
-    /// so this is a map, not a vector.)
+    /// The last mark of every item that has one.
     pub marks: ItemMap<Mark>,
     /// Each output item's place in the output (the first, if repeated).
     places: ItemMap<usize>,
@@ -127,6 +102,17 @@ pub struct FrameState {
 }
 
 impl FrameState {
+    /// The picture of no steps, keeping the allocations.
+    fn clear(&mut self) {
+        self.stack.clear();
+        self.queue.clear();
+        self.output.clear();
+        self.current = None;
+        self.marks.clear();
+        self.places.clear();
+        self.pending.clear();
+    }
+
     /// Each output item's place in the output (the first, if repeated),
     /// kept step by step, for drawing a frame without a search per item.
     pub fn output_places(&self) -> &ItemMap<usize> {
@@ -139,14 +125,19 @@ impl FrameState {
     }
 
     fn add_pending(&mut self, item: u32) {
-        *self.pending.entry(item).or_insert(0) += 1;
+        match self.pending.get_mut(&item) {
+            Some(n) => *n += 1,
+            None => {
+                self.pending.insert(item, 1);
+            }
+        }
     }
 
     fn remove_pending(&mut self, item: u32) {
-        if let std::collections::hash_map::Entry::Occupied(mut e) = self.pending.entry(item) {
-            *e.get_mut() -= 1;
-            if *e.get() == 0 {
-                e.remove();
+        if let Some(n) = self.pending.get_mut(&item) {
+            *n -= 1;
+            if *n == 0 {
+                self.pending.remove(&item);
             }
         }
     }
@@ -231,6 +222,15 @@ impl<S: TraceStep, F: Facts<S>> Replay<S, F> {
             undo: Vec::new(),
             _steps: std::marker::PhantomData,
         }
+    }
+
+    /// Back to frame 0 at once, keeping the allocations for the next
+    /// replay, which may be of other steps: a cursor over a re-run reuses
+    /// its predecessor's rather than growing its own from nothing.
+    pub fn rewind(&mut self) {
+        self.state.clear();
+        self.facts.clear();
+        self.undo.clear();
     }
 
     /// The frame shown now: the number of steps applied.
@@ -342,6 +342,7 @@ impl<S: TraceStep, F: Facts<S>> Replay<S, F> {
     /// time from where the cursor is.
     pub fn seek(&mut self, steps: &[S], k: usize) {
         let k = k.min(steps.len());
+        self.undo.reserve(k.saturating_sub(self.frame()));
         while self.frame() > k {
             self.back();
         }

@@ -103,6 +103,13 @@ impl Facts<BspStep> for BspFacts {
         }
     }
 
+    fn clear(&mut self) {
+        self.sides.clear();
+        self.cut.clear();
+        self.sorted.clear();
+        self.splits.clear();
+    }
+
     fn undo(&mut self, u: BspUndo) {
         match u {
             BspUndo::Nothing => {}
