@@ -17,6 +17,8 @@ use std::sync::Mutex;
 /// The smallest and largest frame sizes.
 pub const MIN_SIZE: (u32, u32) = (320, 180);
 pub const MAX_SIZE: (u32, u32) = (7680, 4320);
+/// The most frames one export writes unless told otherwise.
+pub const DEFAULT_MAX_FRAMES: usize = 20_000;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
@@ -118,6 +120,8 @@ pub struct Job {
     pub source: String,
     /// Counts the frames written, for a progress display elsewhere.
     pub counter: Option<std::sync::Arc<AtomicUsize>>,
+    /// The most frames this export may write.
+    pub max_frames: usize,
 }
 
 /// What an export wrote.
@@ -274,6 +278,15 @@ pub fn export(lesson: &Lesson, outcome: &Outcome, job: &Job) -> Result<Summary, 
     let (w, h) = job.size;
     if w < MIN_SIZE.0 || h < MIN_SIZE.1 || w > MAX_SIZE.0 || h > MAX_SIZE.1 {
         return Err(ExportError(format!("size {w}x{h} is outside 320x180 to 7680x4320")));
+    }
+    if wanted.len() > job.max_frames {
+        return Err(ExportError(format!(
+            "{}: an export of {} frames is over the limit of {}; choose some with --frames (1-{}, say), or raise the limit with --max-frames",
+            job.source,
+            wanted.len(),
+            job.max_frames,
+            job.max_frames
+        )));
     }
     let dir = job.out.clone();
     let exists = replaceable(&dir)?;

@@ -33,7 +33,10 @@ pub fn builtin(name: &str) -> Option<&'static str> {
 
 /// Loads a lesson from a path, or a shipped lesson by name (a file of that
 /// name wins), and runs it.
-pub fn open(arg: Option<&str>) -> Result<(crate::lesson::Lesson, crate::run::Outcome), String> {
+pub fn open(
+    arg: Option<&str>,
+    budget: crate::run::Budget,
+) -> Result<(crate::lesson::Lesson, crate::run::Outcome), String> {
     use std::path::Path;
     let name = arg.unwrap_or(DEFAULT);
     let l = match builtin(name) {
@@ -41,6 +44,11 @@ pub fn open(arg: Option<&str>) -> Result<(crate::lesson::Lesson, crate::run::Out
         _ => crate::lesson::load(Path::new(name)),
     }
     .map_err(|e| e.to_string())?;
-    let outcome = crate::run::run(&l);
+    let file = if builtin(name).is_some() && !Path::new(name).exists() {
+        format!("builtin:{name}")
+    } else {
+        name.to_string()
+    };
+    let outcome = crate::run::try_run(&l, budget).map_err(|e| format!("{file}: {e}"))?;
     Ok((l, outcome))
 }

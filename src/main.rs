@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use treestep::export::{self, Format, Job};
-use treestep::lesson::{self, Lesson};
+use treestep::lesson;
 use treestep::render::{Frames, ThemeName};
 use treestep::{lessons, run};
 
@@ -16,6 +16,10 @@ struct Cli {
     /// Without a command, open the sandbox window on the built-in lesson.
     #[command(subcommand)]
     command: Option<Command>,
+    /// The most steps a lesson's run may record; a larger lesson is refused
+    /// before its trace is kept.
+    #[arg(long, global = true, default_value_t = run::Budget::DEFAULT_MAX_STEPS)]
+    max_steps: usize,
 }
 
 #[derive(Subcommand)]
@@ -38,36 +42,53 @@ enum Command {
     Open { lesson: String },
     /// Draw every step as a slide: frame-0001.png onwards, index.json with
     /// the captions, and contact-sheet.png.
-    Export {
-        /// A lesson file, or the name of a shipped lesson.
-        lesson: String,
-        /// The folder to write. An earlier export there is replaced whole.
-        #[arg(long)]
-        out: PathBuf,
-        /// png or svg.
-        #[arg(long, default_value = "png", value_parser = ["png", "svg"])]
-        format: String,
-        /// WIDTHxHEIGHT, from 320x180 to 7680x4320.
-        #[arg(long, default_value = "1280x720", value_parser = export::parse_size)]
-        size: (u32, u32),
-        /// light (for slides), dark or print.
-        #[arg(long, default_value = "light", value_parser = ["light", "dark", "print"])]
-        theme: String,
-        /// Which frames, numbered from 1 as the files are: 1-20,31.
-        #[arg(long)]
-        frames: Option<String>,
-    },
+    Export(ExportArgs),
+}
+
+#[derive(clap::Args)]
+struct ExportArgs {
+    /// A lesson file, or the name of a shipped lesson.
+    lesson: String,
+    /// The folder to write. An earlier export there is replaced whole.
+    #[arg(long)]
+    out: PathBuf,
+    /// png or svg.
+    #[arg(long, default_value = "png", value_parser = ["png", "svg"])]
+    format: String,
+    /// WIDTHxHEIGHT, from 320x180 to 7680x4320.
+    #[arg(long, default_value = "1280x720", value_parser = export::parse_size)]
+    size: (u32, u32),
+    /// light (for slides), dark or print.
+    #[arg(long, default_value = "light", value_parser = ["light", "dark", "print"])]
+    theme: String,
+    /// Which frames, numbered from 1 as the files are: 1-20,31.
+    #[arg(long)]
+    frames: Option<String>,
+    /// The most frames one export may write.
+    #[arg(long, default_value_t = export::DEFAULT_MAX_FRAMES)]
+    max_frames: usize,
 }
 
 /// Bad input: exit 2 with one message on stderr.
 const BAD_INPUT: u8 = 2;
 
 fn main() -> ExitCode {
+    // A closed output pipe (`treestep check ... | head -1`) ends the process
+    // quietly, as it does any Unix filter, instead of a panic on the write.
+    #[cfg(target_os = "linux")]
+    // SAFETY: setting a signal's disposition to the default, before any
+    // thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
+    let budget = run::Budget {
+        max_steps: cli.max_steps,
+    };
     // Bare `treestep` and `treestep open` fail the same way (no display, a
     // bad lesson): one line on stderr, exit 2.
     let Some(command) = cli.command else {
-        return match treestep::app::run(None) {
+        return match treestep::app::run(None, budget) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
                 eprintln!("error: {e}");
@@ -76,17 +97,10 @@ fn main() -> ExitCode {
         };
     };
     match command {
-        Command::Trace { lesson } => trace(lesson.as_deref()),
-        Command::Check { lessons } => check(&lessons),
-        Command::Export {
-            lesson,
-            out,
-            format,
-            size,
-            theme,
-            frames,
-        } => export_lesson(&lesson, out, &format, size, &theme, frames.as_deref()),
-        Command::Open { lesson } => match treestep::app::run(Some(&lesson)) {
+        Command::Trace { lesson } => trace(lesson.as_deref(), budget),
+        Command::Check { lessons } => check(&lessons, budget),
+        Command::Export(args) => export_lesson(&args, budget),
+        Command::Open { lesson } => match treestep::app::run(Some(&lesson), budget) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
                 eprintln!("error: {e}");
@@ -106,12 +120,8 @@ fn main() -> ExitCode {
     }
 }
 
-fn run_lesson(arg: Option<&str>) -> Result<(Lesson, run::Outcome), String> {
-    lessons::open(arg)
-}
-
-fn trace(arg: Option<&str>) -> ExitCode {
-    match run_lesson(arg) {
+fn trace(arg: Option<&str>, budget: run::Budget) -> ExitCode {
+    match lessons::open(arg, budget) {
         Ok((l, outcome)) => {
             // Streamed as it is written. A closed pipe (`| head`) is not an
             // error worth reporting.
@@ -125,12 +135,17 @@ fn trace(arg: Option<&str>) -> ExitCode {
     }
 }
 
-fn check(paths: &[PathBuf]) -> ExitCode {
+fn check(paths: &[PathBuf], budget: run::Budget) -> ExitCode {
     let mut bad = 0;
+    let mut out = std::io::stdout().lock();
     for p in paths {
         let arg = p.to_string_lossy();
-        match run_lesson(Some(&arg)) {
-            Ok((l, _)) => println!("ok: {} ({}: {})", p.display(), l.scene.kind(), l.title),
+        match lessons::open(Some(&arg), budget) {
+            Ok((l, _)) => {
+                if writeln!(out, "ok: {} ({}: {})", p.display(), l.scene.kind(), l.title).is_err() {
+                    break;
+                }
+            }
             Err(e) => {
                 eprintln!("error: {e}");
                 bad += 1;
@@ -144,36 +159,37 @@ fn check(paths: &[PathBuf]) -> ExitCode {
     }
 }
 
-fn export_lesson(
-    arg: &str,
-    out: PathBuf,
-    format: &str,
-    size: (u32, u32),
-    theme: &str,
-    frames: Option<&str>,
-) -> ExitCode {
+fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {
     let fail = |e: String| {
         eprintln!("error: {e}");
         ExitCode::from(BAD_INPUT)
     };
-    let (l, outcome) = match run_lesson(Some(arg)) {
+    let arg = args.lesson.as_str();
+    let (l, outcome) = match lessons::open(Some(arg), budget) {
         Ok(x) => x,
         Err(e) => return fail(e),
     };
     let count = Frames::new(&l, &outcome).len();
-    let frames = match frames.map(|f| export::parse_frames(f, count)).transpose() {
+    let frames = match args
+        .frames
+        .as_deref()
+        .map(|f| export::parse_frames(f, count))
+        .transpose()
+    {
         Ok(f) => f,
         Err(e) => return fail(e),
     };
+
     let job = Job {
-        out,
-        format: Format::parse(format).expect("clap checks the format"),
-        size,
-        theme: ThemeName::parse(theme).expect("clap checks the theme"),
+        out: args.out.clone(),
+        format: Format::parse(&args.format).expect("clap checks the format"),
+        size: args.size,
+        theme: ThemeName::parse(&args.theme).expect("clap checks the theme"),
         frames,
         progress: true,
         source: arg.to_string(),
         counter: None,
+        max_frames: args.max_frames,
     };
     let started = std::time::Instant::now();
     match export::export(&l, &outcome, &job) {

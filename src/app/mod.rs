@@ -566,6 +566,7 @@ impl TreestepApp {
             progress: false,
             source: self.session.source().to_string(),
             counter: Some(done.clone()),
+            max_frames: export::DEFAULT_MAX_FRAMES,
         };
         let r2 = result.clone();
         let ctx2 = ctx.clone();
@@ -871,10 +872,10 @@ impl TreestepApp {
 /// display.
 /// With `lesson`, the window opens on it (a file or a shipped lesson's
 /// name); without, on the last session or the default lesson.
-pub fn run(lesson: Option<&str>) -> Result<(), String> {
+pub fn run(lesson: Option<&str>, budget: crate::run::Budget) -> Result<(), String> {
     let opened = match lesson {
         Some(name) => {
-            let (l, o) = crate::lessons::open(Some(name))?;
+            let (l, o) = crate::lessons::open(Some(name), budget)?;
             Some((name.to_string(), l, o))
         }
         None => None,
@@ -907,6 +908,7 @@ pub fn run(lesson: Option<&str>) -> Result<(), String> {
                     app.session.autosave_to(p);
                 }
             }
+            app.session.set_budget(budget);
             Ok(Box::new(app))
         }),
     )

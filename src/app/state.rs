@@ -8,7 +8,7 @@ use super::player::Player;
 use crate::geom::DVec2;
 use crate::lesson::{self, Lesson};
 use crate::render::{Frames, Phase};
-use crate::run::{self, Outcome};
+use crate::run::{self, Budget, Outcome};
 use std::path::{Path, PathBuf};
 
 /// What an autosave holds.
@@ -111,12 +111,15 @@ pub struct Session {
     redo: Vec<(String, Lesson)>,
     drag: Option<Drag>,
     autosave: Option<PathBuf>,
+    /// What an open or an edit may cost; one over it is refused, and the
+    /// scene stays as it was.
+    budget: Budget,
 }
 
 impl Session {
     /// A session on a shipped lesson.
     pub fn builtin(name: &str) -> Result<Session, String> {
-        let (l, o) = crate::lessons::open(Some(name))?;
+        let (l, o) = crate::lessons::open(Some(name), Budget::default())?;
         Ok(Session::with(name.to_string(), l, o))
     }
 
@@ -142,7 +145,13 @@ impl Session {
             redo: Vec::new(),
             drag: None,
             autosave: None,
+            budget: Budget::default(),
         }
+    }
+
+    /// Sets what an open or an edit may cost (`--max-steps`).
+    pub fn set_budget(&mut self, budget: Budget) {
+        self.budget = budget;
     }
 
     pub fn source(&self) -> &str {
@@ -269,7 +278,7 @@ impl Session {
 
     /// Switches to another lesson (kept in the undo history).
     fn switch(&mut self, source: String, l: Lesson) -> Result<(), String> {
-        let o = run::run(&l);
+        let o = run::try_run(&l, self.budget).map_err(|e| format!("{source}: {e}"))?;
         self.end_drag();
         let prev = self.set_run(l, o);
         let was = std::mem::replace(&mut self.source, source);
@@ -341,7 +350,13 @@ impl Session {
                 return false;
             }
         };
-        let o = run::rerun(&l, &self.outcome);
+        let o = match run::try_rerun(&l, &self.outcome, self.budget) {
+            Ok(o) => o,
+            Err(e) => {
+                self.error = Some(e.to_string());
+                return false;
+            }
+        };
         let old = self.frames.phase_lengths();
         self.set_run(l, o);
         let new = self.frames.phase_lengths();
@@ -518,7 +533,7 @@ impl Session {
         let text = std::fs::read_to_string(path).ok()?;
         let s: Saved = serde_json::from_str(&text).ok()?;
         let l = lesson::parse(&s.lesson, &s.source).ok()?;
-        let o = run::run(&l);
+        let o = run::try_run(&l, Budget::default()).ok()?;
         let mut sess = Session::with(s.source, l, o);
         sess.apply(Command::Seek(s.frame));
         sess.autosave = Some(path.to_path_buf());

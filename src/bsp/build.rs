@@ -71,7 +71,9 @@ impl BspTree {
     }
 
     /// Builds the tree, reporting each choice, classification and cut. The
-    /// front side of a node is built before its back side.
+    /// front side of a node is built before its back side. A tracer that is
+    /// [`Tracer::full`] stops the build: cuts can make the tree grow as the
+    /// square of its segments, and a refused run should not build it all.
     pub fn build_traced<I, T>(segments: I, rule: SplitRule, t: &mut T) -> BspTree
     where
         I: IntoIterator<Item = (String, Segment)>,
@@ -99,6 +101,9 @@ impl BspTree {
             branch: Branch::Root,
         }];
         while let Some(Pending { list, parent, branch }) = work.pop() {
+            if t.full() {
+                break;
+            }
             let parent_frag = parent.map(|p| tree.splitter(p));
             if list.is_empty() {
                 if let Some(p) = parent_frag {
@@ -140,6 +145,7 @@ impl BspTree {
                     Class::Back => back.push(f),
                     Class::Spanning => {
                         let ([fp, bp], at) = tree.cut(f, da, db);
+                        t.spend(2 * tree.frag(fp).name.len());
                         t.step(BspStep::Cut {
                             node: splitter,
                             frag: f,
@@ -213,18 +219,22 @@ impl BspTree {
     /// values of its ends. Returns the front piece and the back piece (both
     /// keep the direction of `f`) and the cut point.
     fn cut(&mut self, f: FragId, da: f64, db: f64) -> ([FragId; 2], DVec2) {
-        let parent = self.frag(f).clone();
-        let p = parent.seg.at(da / (da - db));
-        let first = Segment::new(parent.seg.a, p);
-        let second = Segment::new(p, parent.seg.b);
+        let parent = self.frag(f);
+        let (seg, line, source) = (parent.seg, parent.line, parent.source);
+        let p = seg.at(da / (da - db));
+        let first = Segment::new(seg.a, p);
+        let second = Segment::new(p, seg.b);
         let (front, back) = if da > 0.0 { (first, second) } else { (second, first) };
         let mut piece = |seg: Segment, suffix: char| {
             let id = FragId(self.frags.len() as u32);
+            let mut name = String::with_capacity(self.frags[f.0 as usize].name.len() + 1);
+            name.push_str(&self.frags[f.0 as usize].name);
+            name.push(suffix);
             self.frags.push(Fragment {
-                name: format!("{}{suffix}", parent.name),
+                name,
                 seg,
-                line: parent.line,
-                source: parent.source,
+                line,
+                source,
                 parent: Some(f),
                 pieces: None,
                 node: None,

@@ -7,6 +7,18 @@ use std::path::Path;
 /// Reads and validates a lesson file.
 pub fn load(path: &Path) -> Result<Lesson, LessonError> {
     let file = path.display().to_string();
+    // A FIFO or a device would block the read, or never end.
+    if let Ok(m) = std::fs::metadata(path) {
+        if !m.is_file() {
+            let what = if m.is_dir() { "a folder" } else { "not a regular file" };
+            return Err(LessonError {
+                file,
+                field: None,
+                position: None,
+                message: format!("cannot read the lesson: it is {what}"),
+            });
+        }
+    }
     let text = std::fs::read_to_string(path).map_err(|e| LessonError {
         file: file.clone(),
         field: None,

@@ -7,7 +7,7 @@ use crate::aabb::{
 };
 use crate::geom::Ray;
 use crate::lesson::{AabbScene, NodeBody, NodeIn, Search, Tree};
-use crate::trace::Recorder;
+use crate::trace::{Overflow, Recorder};
 use serde_json::json;
 use std::io;
 use std::sync::Arc;
@@ -26,8 +26,8 @@ pub struct AabbRun {
     pub stats: RayStats,
 }
 
-pub(super) fn run(a: &AabbScene) -> AabbRun {
-    let mut build = Recorder::new();
+pub(super) fn run(a: &AabbScene, limit: usize) -> Result<AabbRun, Overflow> {
+    let mut build = Recorder::limited(limit, 0);
     let tree = match &a.tree {
         Tree::Shapes { shapes, build: how } => {
             let descs: Vec<ShapeDesc> = shapes
@@ -43,22 +43,22 @@ pub(super) fn run(a: &AabbScene) -> AabbRun {
         }
         Tree::Hierarchy(root) => AabbTree::from_hierarchy_traced(&scene_node(root), a.boxes, &mut build),
     };
-    cast(a, Arc::new(tree), Arc::new(build.steps))
+    cast(a, Arc::new(tree), Arc::new(build.finish()?), limit)
 }
 
 /// The run of `a` after `prev`: if only the ray or the search changed, the
 /// tree is kept and only the ray is cast again.
-pub(super) fn rerun(prev: &AabbRun, a: &AabbScene) -> AabbRun {
-    if prev.scene.tree == a.tree && prev.scene.boxes == a.boxes {
-        cast(a, prev.tree.clone(), prev.build.clone())
+pub(super) fn rerun(prev: &AabbRun, a: &AabbScene, limit: usize) -> Result<AabbRun, Overflow> {
+    if prev.scene.tree == a.tree && prev.scene.boxes == a.boxes && prev.build.len() <= limit {
+        cast(a, prev.tree.clone(), prev.build.clone(), limit)
     } else {
-        run(a)
+        run(a, limit)
     }
 }
 
-fn cast(a: &AabbScene, tree: Arc<AabbTree>, build: Arc<Vec<AabbStep>>) -> AabbRun {
+fn cast(a: &AabbScene, tree: Arc<AabbTree>, build: Arc<Vec<AabbStep>>, limit: usize) -> Result<AabbRun, Overflow> {
     let ray = a.ray.ray();
-    let mut query = Recorder::new();
+    let mut query = Recorder::limited(limit.saturating_sub(build.len()), 0);
     let (hit, stats) = match a.search {
         Search::Tree | Search::TreeNearFirst => {
             let order = if a.search == Search::Tree {
@@ -71,15 +71,15 @@ fn cast(a: &AabbScene, tree: Arc<AabbTree>, build: Arc<Vec<AabbStep>>) -> AabbRu
         }
         Search::BruteForce => tree.cast_ray_brute(&ray, &mut query),
     };
-    AabbRun {
+    Ok(AabbRun {
         scene: a.clone(),
         tree,
         ray,
         build,
-        query: query.steps,
+        query: query.finish()?,
         hit,
         stats,
-    }
+    })
 }
 
 fn scene_node(n: &NodeIn) -> SceneNode {

@@ -5,7 +5,7 @@ use super::{pt, TraceFields, TraceWriter};
 use crate::bsp::{BspStep, BspTree, FragId, NodeId};
 use crate::geom::Segment;
 use crate::lesson::BspScene;
-use crate::trace::Recorder;
+use crate::trace::{Overflow, Recorder};
 use serde_json::json;
 use std::io;
 use std::sync::Arc;
@@ -24,44 +24,50 @@ pub struct BspRun {
 
 /// Runs a lesson's BSP scene. Its segments' names never clash with the
 /// names of cut pieces: the lesson's own check refuses such a scene.
-pub(super) fn run(b: &BspScene) -> BspRun {
-    run_sized(b, (0, 0))
+pub(super) fn run(b: &BspScene, limit: usize) -> Result<BspRun, Overflow> {
+    run_sized(b, limit, (0, 0))
 }
 
 /// [`run`], with room for about `steps` (build, query) steps.
-fn run_sized(b: &BspScene, steps: (usize, usize)) -> BspRun {
+fn run_sized(b: &BspScene, limit: usize, steps: (usize, usize)) -> Result<BspRun, Overflow> {
     let segs = b
         .segments
         .0
         .iter()
         .map(|s| (s.name.0.clone(), Segment::new(s.a.0, s.b.0)));
-    let mut build = Recorder::with_capacity(steps.0);
+    let mut build = Recorder::limited(limit, steps.0);
     let tree = BspTree::build_traced(segs, b.splitter.rule(), &mut build);
-    paint(b, Arc::new(tree), Arc::new(build.steps), steps.1)
+    paint(b, Arc::new(tree), Arc::new(build.finish()?), limit, steps.1)
 }
 
 /// The painter's traversal of a built tree.
-fn paint(b: &BspScene, tree: Arc<BspTree>, build: Arc<Vec<BspStep>>, steps: usize) -> BspRun {
-    let mut query = Recorder::with_capacity(steps);
+fn paint(
+    b: &BspScene,
+    tree: Arc<BspTree>,
+    build: Arc<Vec<BspStep>>,
+    limit: usize,
+    steps: usize,
+) -> Result<BspRun, Overflow> {
+    let mut query = Recorder::limited(limit.saturating_sub(build.len()), steps);
     let mut order = Vec::new();
     tree.paint_order_into(b.eye.0, b.order, &mut order, &mut Default::default(), &mut query);
-    BspRun {
+    Ok(BspRun {
         scene: b.clone(),
         tree,
         build,
-        query: query.steps,
+        query: query.finish()?,
         order,
-    }
+    })
 }
 
 /// The run of `b` after `prev`: if only the eye or the order changed, the
 /// tree is kept and only the traversal runs again. An edit changes the
 /// step counts little, so the recorders start with the room `prev` needed.
-pub(super) fn rerun(prev: &BspRun, b: &BspScene) -> BspRun {
-    if prev.scene.segments == b.segments && prev.scene.splitter == b.splitter {
-        paint(b, prev.tree.clone(), prev.build.clone(), prev.query.len())
+pub(super) fn rerun(prev: &BspRun, b: &BspScene, limit: usize) -> Result<BspRun, Overflow> {
+    if prev.scene.segments == b.segments && prev.scene.splitter == b.splitter && prev.build.len() <= limit {
+        paint(b, prev.tree.clone(), prev.build.clone(), limit, prev.query.len())
     } else {
-        run_sized(b, (prev.build.len(), prev.query.len()))
+        run_sized(b, limit, (prev.build.len(), prev.query.len()))
     }
 }
 

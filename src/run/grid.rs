@@ -4,7 +4,7 @@ use super::{TraceFields, TraceWriter};
 use crate::geom::Ray;
 use crate::grid::{GridStep, UniformGrid};
 use crate::lesson::GridScene;
-use crate::trace::Recorder;
+use crate::trace::{Overflow, Recorder};
 use std::io;
 
 /// The traced walk of a ray through a uniform grid.
@@ -16,18 +16,18 @@ pub struct GridRun {
     pub cells: Vec<[u32; 2]>,
 }
 
-pub(super) fn run(g: &GridScene) -> GridRun {
+pub(super) fn run(g: &GridScene, limit: usize) -> Result<GridRun, Overflow> {
     let grid = UniformGrid::new(g.bounds.0, g.cells.0, g.cells.1);
     let ray = g.ray.ray();
-    let mut rec = Recorder::new();
+    let mut rec = Recorder::limited(limit, 0);
     let mut cells = Vec::new();
     grid.cast_ray_into(&ray, &mut cells, &mut rec);
-    GridRun {
+    Ok(GridRun {
         grid,
         ray,
-        steps: rec.steps,
+        steps: rec.finish()?,
         cells,
-    }
+    })
 }
 
 impl TraceFields for GridRun {

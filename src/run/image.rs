@@ -4,7 +4,7 @@
 use super::{pt, TraceFields, TraceWriter};
 use crate::lesson::ImageIn;
 use crate::quadtree::{RegionQuadtree, RegionStep};
-use crate::trace::Recorder;
+use crate::trace::{Overflow, Recorder};
 use serde_json::json;
 use std::io;
 
@@ -15,10 +15,13 @@ pub struct ImageRun {
     pub steps: Vec<RegionStep>,
 }
 
-pub(super) fn run(im: &ImageIn) -> ImageRun {
-    let mut rec = Recorder::new();
+pub(super) fn run(im: &ImageIn, limit: usize) -> Result<ImageRun, Overflow> {
+    let mut rec = Recorder::limited(limit, 0);
     let tree = RegionQuadtree::build_traced(im.side, im.pixels.clone(), &mut rec);
-    ImageRun { tree, steps: rec.steps }
+    Ok(ImageRun {
+        tree,
+        steps: rec.finish()?,
+    })
 }
 
 impl TraceFields for ImageRun {

@@ -77,38 +77,138 @@ impl Outcome {
     }
 }
 
-/// Builds, queries and records a lesson (one that [`crate::lesson::parse`]
-/// accepted). This is the registry: the one place that matches on the
-/// lesson's kind.
-pub fn run(lesson: &Lesson) -> Outcome {
-    match &lesson.scene {
-        Scene::Bsp(s) => Outcome::new(bsp::run(s)),
-        Scene::Aabb(s) => Outcome::new(aabb::run(s)),
-        Scene::Quadtree(QuadtreeScene::Points(s)) => Outcome::new(points::run(s)),
-        Scene::Quadtree(QuadtreeScene::Image(s)) => Outcome::new(image::run(s)),
-        Scene::Grid(s) => Outcome::new(grid::run(s)),
+/// How much work a run may do. A lesson over it is refused before its
+/// trace is kept, so that no input can take unbounded time or memory.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Budget {
+    /// The most steps a run records (a step costs 24 to 40 bytes, and a
+    /// frame in the app or a slide).
+    pub max_steps: usize,
+}
+
+impl Budget {
+    pub const DEFAULT_MAX_STEPS: usize = 10_000_000;
+}
+
+impl Default for Budget {
+    fn default() -> Self {
+        Budget {
+            max_steps: Self::DEFAULT_MAX_STEPS,
+        }
     }
+}
+
+/// A lesson whose run would go over its [`Budget`]: the field to change and
+/// one line that says why.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TooBig {
+    pub field: &'static str,
+    pub message: String,
+}
+
+impl std::fmt::Display for TooBig {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "field `{}`: {}", self.field, self.message)
+    }
+}
+
+/// The field whose size sets a lesson's work, and that size in words.
+fn size_of_scene(lesson: &Lesson) -> (&'static str, String) {
+    match &lesson.scene {
+        Scene::Bsp(s) => ("segments", format!("{} segments", s.segments.0.len())),
+        Scene::Aabb(s) => match &s.tree {
+            crate::lesson::Tree::Shapes { shapes, .. } => ("shapes", format!("{} shapes", shapes.0.len())),
+            crate::lesson::Tree::Hierarchy(_) => ("root", "the hierarchy".into()),
+        },
+        Scene::Quadtree(QuadtreeScene::Points(s)) => ("points", format!("{} points", s.points.0.len())),
+        Scene::Quadtree(QuadtreeScene::Image(s)) => ("image", format!("a {0}x{0} image", s.side)),
+        Scene::Grid(s) => ("cells", format!("{}x{} cells", s.cells.0, s.cells.1)),
+    }
+}
+
+/// Refuses, before any work, a lesson whose cost is known to be over the
+/// budget from its size alone.
+fn check_size(lesson: &Lesson, budget: Budget) -> Result<(), TooBig> {
+    if let Scene::Bsp(s) = &lesson.scene {
+        let n = s.segments.0.len();
+        let tests = n.saturating_mul(n);
+        if s.splitter.rule == crate::lesson::RuleName::LeastSplits && tests > budget.max_steps {
+            return Err(TooBig {
+                field: "splitter",
+                message: format!(
+                    "least_splits tests every segment against every other at each node: {n} segments need over {tests} tests, and the limit is {}; split by `first` or `random`, use at most {} segments, or raise the limit with --max-steps",
+                    budget.max_steps,
+                    (budget.max_steps as f64).sqrt() as usize
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+fn too_big(lesson: &Lesson, o: crate::trace::Overflow) -> TooBig {
+    let (field, size) = size_of_scene(lesson);
+    TooBig {
+        field,
+        message: format!(
+            "{size} take more than the limit of {} steps to trace; use fewer, or raise the limit with --max-steps",
+            o.limit
+        ),
+    }
+}
+
+/// Builds, queries and records a lesson (one that [`crate::lesson::parse`]
+/// accepted), within `budget`. This is the registry: the one place that
+/// matches on the lesson's kind.
+pub fn try_run(lesson: &Lesson, budget: Budget) -> Result<Outcome, TooBig> {
+    check_size(lesson, budget)?;
+    let limit = budget.max_steps;
+    match &lesson.scene {
+        Scene::Bsp(s) => bsp::run(s, limit).map(Outcome::new),
+        Scene::Aabb(s) => aabb::run(s, limit).map(Outcome::new),
+        Scene::Quadtree(QuadtreeScene::Points(s)) => points::run(s, limit).map(Outcome::new),
+        Scene::Quadtree(QuadtreeScene::Image(s)) => image::run(s, limit).map(Outcome::new),
+        Scene::Grid(s) => grid::run(s, limit).map(Outcome::new),
+    }
+    .map_err(|o| too_big(lesson, o))
 }
 
 /// Runs `lesson`, an edit of the lesson that gave `prev`, re-running only
 /// what the edit changed: a moved eye, ray or query keeps the built tree.
-/// The result is the same as [`run`]'s.
-pub fn rerun(lesson: &Lesson, prev: &Outcome) -> Outcome {
+/// The result is the same as [`try_run`]'s.
+pub fn try_rerun(lesson: &Lesson, prev: &Outcome, budget: Budget) -> Result<Outcome, TooBig> {
+    check_size(lesson, budget)?;
+    let limit = budget.max_steps;
     match &lesson.scene {
-        Scene::Bsp(s) => Outcome::new(match prev.get::<BspRun>() {
-            Some(p) => bsp::rerun(p, s),
-            None => bsp::run(s),
-        }),
-        Scene::Aabb(s) => Outcome::new(match prev.get::<AabbRun>() {
-            Some(p) => aabb::rerun(p, s),
-            None => aabb::run(s),
-        }),
-        Scene::Quadtree(QuadtreeScene::Points(s)) => Outcome::new(match prev.get::<PointsRun>() {
-            Some(p) => points::rerun(p, s),
-            None => points::run(s),
-        }),
-        _ => run(lesson),
+        Scene::Bsp(s) => match prev.get::<BspRun>() {
+            Some(p) => bsp::rerun(p, s, limit),
+            None => bsp::run(s, limit),
+        }
+        .map(Outcome::new),
+        Scene::Aabb(s) => match prev.get::<AabbRun>() {
+            Some(p) => aabb::rerun(p, s, limit),
+            None => aabb::run(s, limit),
+        }
+        .map(Outcome::new),
+        Scene::Quadtree(QuadtreeScene::Points(s)) => match prev.get::<PointsRun>() {
+            Some(p) => points::rerun(p, s, limit),
+            None => points::run(s, limit),
+        }
+        .map(Outcome::new),
+        _ => return try_run(lesson, budget),
     }
+    .map_err(|o| too_big(lesson, o))
+}
+
+/// [`try_run`] with no limit, for lessons known to be small: the shipped
+/// ones, and tests.
+pub fn run(lesson: &Lesson) -> Outcome {
+    try_run(lesson, Budget { max_steps: usize::MAX }).expect("no budget to go over")
+}
+
+/// [`try_rerun`] with no limit.
+pub fn rerun(lesson: &Lesson, prev: &Outcome) -> Outcome {
+    try_rerun(lesson, prev, Budget { max_steps: usize::MAX }).expect("no budget to go over")
 }
 
 /// Streams the `treestep trace` output: the title and kind, the answer, then

@@ -4,7 +4,7 @@
 use super::{bx, TraceFields, TraceWriter};
 use crate::lesson::{PointScene, QueryIn};
 use crate::quadtree::{Located, PointQuadtree, QuadStep};
-use crate::trace::Recorder;
+use crate::trace::{Overflow, Recorder};
 use serde_json::json;
 use std::io;
 use std::sync::Arc;
@@ -30,30 +30,37 @@ pub struct PointsRun {
     pub answer: PointAnswer,
 }
 
-pub(super) fn run(p: &PointScene) -> PointsRun {
+pub(super) fn run(p: &PointScene, limit: usize) -> Result<PointsRun, Overflow> {
     let pts = p.points.0.iter().map(|q| q.at.0).collect();
     let names = p.points.0.iter().map(|q| q.name.0.clone()).collect();
-    let mut build = Recorder::new();
+    let mut build = Recorder::limited(limit, 0);
     let tree = PointQuadtree::build_traced(p.bounds.0, pts, p.capacity as usize, p.max_depth, &mut build);
-    ask(p, Arc::new(tree), Arc::new(names), Arc::new(build.steps))
+    ask(p, Arc::new(tree), Arc::new(names), Arc::new(build.finish()?), limit)
 }
 
 /// The run of `p` after `prev`: if only the query changed, the tree is kept
 /// and only the query runs again.
-pub(super) fn rerun(prev: &PointsRun, p: &PointScene) -> PointsRun {
+pub(super) fn rerun(prev: &PointsRun, p: &PointScene, limit: usize) -> Result<PointsRun, Overflow> {
     let same = prev.scene.bounds == p.bounds
         && prev.scene.capacity == p.capacity
         && prev.scene.max_depth == p.max_depth
-        && prev.scene.points == p.points;
+        && prev.scene.points == p.points
+        && prev.build.len() <= limit;
     if same {
-        ask(p, prev.tree.clone(), prev.names.clone(), prev.build.clone())
+        ask(p, prev.tree.clone(), prev.names.clone(), prev.build.clone(), limit)
     } else {
-        run(p)
+        run(p, limit)
     }
 }
 
-fn ask(p: &PointScene, tree: Arc<PointQuadtree>, names: Arc<Vec<String>>, build: Arc<Vec<QuadStep>>) -> PointsRun {
-    let mut query = Recorder::new();
+fn ask(
+    p: &PointScene,
+    tree: Arc<PointQuadtree>,
+    names: Arc<Vec<String>>,
+    build: Arc<Vec<QuadStep>>,
+    limit: usize,
+) -> Result<PointsRun, Overflow> {
+    let mut query = Recorder::limited(limit.saturating_sub(build.len()), 0);
     let answer = match p.query {
         QueryIn::Range(r) => PointAnswer::Range(tree.locate_in_rect_with(&r.0, &mut Vec::new(), &mut query)),
         QueryIn::Nearest(q) => {
@@ -61,14 +68,14 @@ fn ask(p: &PointScene, tree: Arc<PointQuadtree>, names: Arc<Vec<String>>, build:
         }
         QueryIn::Locate(q) => PointAnswer::Locate(tree.locate_with(q.0, &mut query)),
     };
-    PointsRun {
+    Ok(PointsRun {
         scene: p.clone(),
         tree,
         names,
         build,
-        query: query.steps,
+        query: query.finish()?,
         answer,
-    }
+    })
 }
 
 impl TraceFields for PointsRun {

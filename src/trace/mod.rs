@@ -20,6 +20,19 @@ pub trait Tracer<S> {
     /// Called once for every step, in order.
     #[inline]
     fn step(&mut self, _step: S) {}
+
+    /// Reports memory a step made beyond its own size (a cut piece's name),
+    /// in bytes, so that a limited recorder counts it against its limit.
+    #[inline]
+    fn spend(&mut self, _bytes: usize) {}
+
+    /// True once the tracer will keep no more steps. A builder whose work
+    /// can grow faster than its input (a BSP tree's cuts) stops there; the
+    /// result is then refused, never shown.
+    #[inline]
+    fn full(&self) -> bool {
+        false
+    }
 }
 
 /// The tracer that records nothing and costs nothing.
@@ -28,15 +41,33 @@ pub struct NoTrace;
 
 impl<S> Tracer<S> for NoTrace {}
 
-/// A tracer that keeps every step.
+/// A tracer that keeps every step, up to a limit.
 #[derive(Clone, Debug)]
 pub struct Recorder<S> {
     pub steps: Vec<S>,
+    limit: usize,
+    /// Memory reported by [`Tracer::spend`], in steps of [`STEP_BYTES`].
+    spent: usize,
+    over: bool,
+}
+
+/// What a recorded step costs, about, for counting other memory in steps.
+pub const STEP_BYTES: usize = 40;
+
+/// A run that went past its recorder's limit of steps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Overflow {
+    pub limit: usize,
 }
 
 impl<S> Default for Recorder<S> {
     fn default() -> Self {
-        Recorder { steps: Vec::new() }
+        Recorder {
+            steps: Vec::new(),
+            limit: usize::MAX,
+            spent: 0,
+            over: false,
+        }
     }
 }
 
@@ -45,10 +76,23 @@ impl<S> Recorder<S> {
         Self::default()
     }
 
-    /// A recorder with room for `n` steps (an earlier run's count, say).
-    pub fn with_capacity(n: usize) -> Self {
+    /// A recorder that keeps at most `limit` steps, with room for `n` (an
+    /// earlier run's count, say).
+    pub fn limited(limit: usize, n: usize) -> Self {
         Recorder {
-            steps: Vec::with_capacity(n),
+            steps: Vec::with_capacity(n.min(limit)),
+            limit,
+            spent: 0,
+            over: false,
+        }
+    }
+
+    /// The steps, or the limit if there were more.
+    pub fn finish(self) -> Result<Vec<S>, Overflow> {
+        if self.over {
+            Err(Overflow { limit: self.limit })
+        } else {
+            Ok(self.steps)
         }
     }
 }
@@ -58,6 +102,21 @@ impl<S> Tracer<S> for Recorder<S> {
 
     #[inline]
     fn step(&mut self, step: S) {
-        self.steps.push(step);
+        if self.steps.len() < self.limit.saturating_sub(self.spent) {
+            self.steps.push(step);
+        } else {
+            self.over = true;
+        }
+    }
+
+    #[inline]
+    fn spend(&mut self, bytes: usize) {
+        self.spent = self.spent.saturating_add(bytes / STEP_BYTES);
+        self.over |= self.steps.len().saturating_add(self.spent) > self.limit;
+    }
+
+    #[inline]
+    fn full(&self) -> bool {
+        self.over
     }
 }

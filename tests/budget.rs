@@ -1,0 +1,215 @@
+//! Bounded work: a lesson whose run would take more than the budget of steps
+//! (or an export more than its frames) is refused with one line naming the
+//! field to change, before the work grows; the app keeps its scene. Also the
+//! command line's handling of a closed pipe and of a path that is no file.
+
+use std::process::{Command, Stdio};
+use treestep::app::state::{Command as Cmd, Session};
+use treestep::geom::DVec2;
+use treestep::run::{try_run, Budget};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_treestep"))
+}
+
+fn write(name: &str, json: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("treestep-budget-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, json).unwrap();
+    p
+}
+
+/// `n` horizontal segments, one above the other: each node's list holds all
+/// those below it, so the build classifies about n²/2 times.
+fn parallel(n: usize) -> String {
+    let segs: Vec<String> = (0..n)
+        .map(|i| format!(r#"{{"name": "P{i}", "a": [0, {i}], "b": [10, {i}]}}"#))
+        .collect();
+    format!(
+        r#"{{"title": "parallel", "kind": "bsp", "segments": [{}], "eye": [5, -3]}}"#,
+        segs.join(",")
+    )
+}
+
+/// `n` near-horizontal and `n` near-vertical long segments that all cross:
+/// cuts make about n² pieces, with names as long as the cuts are deep.
+fn crossing(n: usize) -> String {
+    let mut segs = Vec::new();
+    for i in 0..n {
+        let f = i as f64;
+        segs.push(format!(
+            r#"{{"name": "H{i}", "a": [0, {f}], "b": [{}, {}]}}"#,
+            2.0 * n as f64,
+            f + 0.3
+        ));
+        segs.push(format!(
+            r#"{{"name": "V{i}", "a": [{}, -1], "b": [{}, {}]}}"#,
+            2.0 * f,
+            2.0 * f + 0.1,
+            n as f64
+        ));
+    }
+    format!(
+        r#"{{"title": "crossing", "kind": "bsp", "segments": [{}], "eye": [1, -3]}}"#,
+        segs.join(",")
+    )
+}
+
+/// Every shipped lesson runs within the default budget, and is refused
+/// under half its steps, the message naming the option that raises it.
+#[test]
+fn the_budget_counts_the_steps_of_every_shipped_lesson() {
+    for (name, json) in treestep::lessons::BUILTIN {
+        let l = treestep::lesson::parse(json, name).unwrap();
+        let steps = treestep::run::run(&l).step_count();
+        let o = try_run(&l, Budget::default()).unwrap();
+        assert_eq!(o.step_count(), steps, "{name}");
+        let e = try_run(&l, Budget { max_steps: steps / 2 }).unwrap_err();
+        assert!(e.message.contains("--max-steps"), "{name}: {e}");
+    }
+    // Exact where every recorded step is shown: the budget of its own steps
+    // passes, one fewer is refused.
+    let l = treestep::lesson::parse(&parallel(50), "p.json").unwrap();
+    let steps = treestep::run::run(&l).step_count();
+    assert!(try_run(&l, Budget { max_steps: steps }).is_ok());
+    assert!(try_run(&l, Budget { max_steps: steps - 1 }).is_err());
+}
+
+#[test]
+fn quadratic_builds_are_refused_early_and_small() {
+    let l = treestep::lesson::parse(&parallel(2000), "p.json").unwrap();
+    let steps = treestep::run::run(&l).step_count();
+    assert!(steps > 1_900_000, "{steps}");
+    let e = try_run(&l, Budget { max_steps: 1_000_000 }).unwrap_err();
+    assert_eq!(e.field, "segments");
+    assert!(e.message.contains("2000 segments"), "{e}");
+    // Cuts: the pieces' names count against the budget too, so the build
+    // stops long before its 600 x 600 pieces (and their names) are made.
+    let l = treestep::lesson::parse(&crossing(300), "c.json").unwrap();
+    let full = treestep::run::run(&l).step_count();
+    let e = try_run(&l, Budget { max_steps: full / 4 }).unwrap_err();
+    assert_eq!(e.field, "segments", "{e}");
+    // least_splits is refused from its size alone: n² tests.
+    let json = parallel(200).replace(r#""eye""#, r#""splitter": {"rule": "least_splits"}, "eye""#);
+    let l = treestep::lesson::parse(&json, "ls.json").unwrap();
+    let e = try_run(
+        &l,
+        Budget {
+            max_steps: 200 * 200 - 1,
+        },
+    )
+    .unwrap_err();
+    assert_eq!(e.field, "splitter");
+    assert!(try_run(
+        &l,
+        Budget {
+            max_steps: 4 * 200 * 200
+        }
+    )
+    .is_ok());
+}
+
+#[test]
+fn the_command_line_refuses_with_one_line_and_max_steps_raises_the_limit() {
+    let p = write("parallel.json", &parallel(1500));
+    let out = bin().args(["trace", "--max-steps", "100000"]).arg(&p).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("parallel.json: field `segments`: 1500 segments"), "{err}");
+    let out = bin()
+        .args(["check", "--max-steps", "2000000"])
+        .arg(&p)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn an_export_over_its_frames_is_refused_before_writing() {
+    let dir = std::env::temp_dir().join(format!("treestep-budget-export-{}", std::process::id()));
+    let out = bin()
+        .args(["export", "quadtree-image", "--max-frames", "50", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("--frames") && err.contains("--max-frames"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(!dir.exists(), "nothing written");
+    // Choosing frames within the limit exports them.
+    let out = bin()
+        .args([
+            "export",
+            "quadtree-image",
+            "--max-frames",
+            "50",
+            "--frames",
+            "1-50",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// An edit that would go over the budget shows the message and keeps the
+/// scene as it was.
+#[test]
+fn the_app_refuses_an_edit_over_the_budget_and_keeps_the_scene() {
+    let mut s = Session::builtin("bsp-painter").unwrap();
+    let steps = s.outcome().step_count();
+    s.set_budget(Budget { max_steps: steps + 2 });
+    let before = s.lesson().clone();
+    s.apply(Cmd::AddSegment(DVec2::new(-3.0, -3.0), DVec2::new(30.0, 31.0)));
+    assert_eq!(s.lesson(), &before, "the scene is kept");
+    let e = s.error().expect("the refusal is shown");
+    assert!(e.contains("--max-steps"), "{e}");
+    assert!(!s.can_undo(), "nothing to undo");
+}
+
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    let lessons: Vec<_> = std::fs::read_dir("lessons")
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    for args in [&["check"][..], &["trace"][..], &["lessons"][..]] {
+        let mut cmd = bin();
+        cmd.args(args);
+        if args[0] == "check" {
+            cmd.args(&lessons);
+        }
+        let mut child = cmd.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !err.contains("panicked") && !err.contains("Broken pipe"),
+            "{args:?}: {err}"
+        );
+        assert_ne!(out.status.code(), Some(101), "{args:?}");
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn a_path_that_is_no_regular_file_is_refused_at_once() {
+    let dir = std::env::temp_dir().join(format!("treestep-fifo-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let fifo = dir.join("lesson.json");
+    let _ = std::fs::remove_file(&fifo);
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    for path in [fifo.as_path(), dir.as_path(), std::path::Path::new("/dev/zero")] {
+        let out = bin().arg("check").arg(path).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{}", path.display());
+        let err = String::from_utf8(out.stderr).unwrap();
+        assert!(err.contains("cannot read the lesson"), "{err}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
