@@ -217,8 +217,23 @@ pub(super) fn check(lesson: &Lesson, text: &str, file: &str) -> Result<(), Lesso
         Scene::Aabb(a) => {
             if let Tree::Hierarchy(root) = &a.tree {
                 let mut seen = std::collections::HashMap::new();
-                let mut stack = vec![(root, "root".to_string())];
-                while let Some((n, path)) = stack.pop() {
+                // (node, its path, the largest and the smallest scale above it)
+                let mut stack = vec![(root, "root".to_string(), 1.0f64, 1.0f64)];
+                while let Some((n, path, big, small)) = stack.pop() {
+                    let s = n.transform.scale.0.abs();
+                    let (big, small) = (big * s.max_element(), small * s.min_element());
+                    if big > MAX_PATH_SCALE || small < 1.0 / MAX_PATH_SCALE {
+                        return Err(LessonError {
+                            file: file.to_string(),
+                            field: Some(format!("{path}.transform.scale")),
+                            position: find_value(text, "name", &n.name.0).or_else(|| find_key(text, "root")),
+                            message: format!(
+                                "the scales from the root down to \"{}\" multiply to {:.1e}, beyond {MAX_PATH_SCALE:e} (or its inverse): world coordinates would not stay finite",
+                                n.name.0,
+                                if big > MAX_PATH_SCALE { big } else { small }
+                            ),
+                        });
+                    }
                     if let Some(first) = seen.insert(n.name.0.clone(), path.clone()) {
                         return Err(err(
                             &format!("{path}.name"),
@@ -228,7 +243,7 @@ pub(super) fn check(lesson: &Lesson, text: &str, file: &str) -> Result<(), Lesso
                     }
                     if let NodeBody::Children(kids) = &n.body {
                         for (i, k) in kids.iter().enumerate().rev() {
-                            stack.push((k, format!("{path}.children[{i}]")));
+                            stack.push((k, format!("{path}.children[{i}]"), big, small));
                         }
                     }
                 }

@@ -29,6 +29,11 @@ pub use grid::*;
 /// The largest coordinate magnitude a lesson may use. Far beyond any scene,
 /// and small enough that products of coordinates stay exact enough.
 pub const MAX_COORD: f64 = 1e9;
+/// The shortest ray direction: shorter ones lose their angle when normalised.
+pub const MIN_DIR: f64 = 1e-6;
+/// The most a hierarchy's transforms may scale, all the way down a path
+/// (and the least, 1 / this), so that world boxes and areas stay finite.
+pub const MAX_PATH_SCALE: f64 = 1e6;
 
 /// A parsed, validated lesson.
 #[derive(Clone, Debug, PartialEq, Serialize)]

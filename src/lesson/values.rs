@@ -224,6 +224,12 @@ impl TryFrom<RawRay> for RayIn {
         if r.dir.0 == DVec2::ZERO {
             return Err("the ray's direction `dir` must not be zero".into());
         }
+        let len = r.dir.0.length();
+        if len < MIN_DIR {
+            return Err(format!(
+                "the ray's direction `dir` is too short to normalise (length {len:.1e}; at least {MIN_DIR:e})"
+            ));
+        }
         if let Some(t) = r.max_t {
             if !(t > 0.0 && t.is_finite()) {
                 return Err(format!("`max_t` must be a positive number, found {t}"));
