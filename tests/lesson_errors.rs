@@ -332,3 +332,28 @@ fn a_pruning_must_be_one_the_lesson_knows() {
     let e = err(r##"{"title": "t", "kind": "quadtree", "image": ["#.", ".#"], "queue": "contenders"}"##);
     assert_eq!(e.field.as_deref(), Some("queue"), "{e}");
 }
+
+/// serde reads a struct from an array of its fields in order; the lesson
+/// format has no such form, so each is refused with its field and place.
+#[test]
+fn structs_written_as_arrays_are_refused() {
+    for (json, field) in [
+        (format!(r#"{{{BSP}, "segments": [["A", [2, 5], [8, 5]]]}}"#), "segments"),
+        (format!(r#"{{{BSP}, "segments": [], "splitter": ["first", 0]}}"#), "splitter"),
+        (
+            r#"{"title": "t", "kind": "grid", "bounds": [[0, 0], [8, 6]], "cells": [4, 4], "ray": {"origin": [0, 0], "dir": [1, 1]}}"#.to_string(),
+            "bounds",
+        ),
+        (format!(r#"{{{GRID}, "ray": [[0, 0], [1, 1], 3]}}"#), "ray"),
+        (
+            r#"{"title": "t", "kind": "aabb", "shapes": [{"name": "A", "polygon": [[0, 0], [1, 0], [0, 1]], "transform": [[1, 1], 0, [1, 1]]}], "ray": {"origin": [0, 0], "dir": [1, 1]}}"#.to_string(),
+            "shapes[0].transform",
+        ),
+    ] {
+        expect(&json, Some(field), "array");
+    }
+    // The arrays the format has still load: points, lists, polygons, images.
+    for (name, json) in treestep::lessons::BUILTIN {
+        parse(json, name).unwrap();
+    }
+}

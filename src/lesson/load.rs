@@ -159,8 +159,47 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
         intro,
         scene,
     };
+    // After the typed read, which explains a wrong type better: an array
+    // left now is one that serde took for a struct.
+    if let Some(field) = array_for_object(&read::<serde_json::Value>(text, file)?, "") {
+        let key = field.rsplit(['.', '[']).find(|k| !k.ends_with(']')).unwrap_or("");
+        return Err(LessonError {
+            file: file.to_string(),
+            position: find_key(text, key),
+            message: "this is an array, where the lesson format has an object with named fields; write each field by its name".into(),
+            field: Some(field),
+        });
+    }
     check(&lesson, text, file)?;
     Ok(lesson)
+}
+
+/// The first place where an array stands for an object. serde reads a
+/// struct from an array of its fields in order, so `"splitter": ["first",
+/// 0]` would load; the lesson format has no such form. Its arrays are
+/// points and sizes (numbers), lists (objects), a polygon (points) and an
+/// image (strings); any other array is a struct written as one.
+fn array_for_object(v: &serde_json::Value, path: &str) -> Option<String> {
+    use serde_json::Value;
+    let key = path.rsplit('.').next().unwrap_or(path);
+    match v {
+        Value::Object(m) => m.iter().find_map(|(k, x)| {
+            let sub = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+            array_for_object(x, &sub)
+        }),
+        Value::Array(a) => {
+            let all = |f: fn(&Value) -> bool| a.iter().all(f);
+            let fine = all(Value::is_number)
+                || all(Value::is_object)
+                || (key == "image" && all(Value::is_string))
+                || (key == "polygon" && all(|p| p.as_array().is_some_and(|p| p.iter().all(Value::is_number))));
+            if !fine {
+                return Some(path.to_string());
+            }
+            a.iter().enumerate().find_map(|(i, x)| array_for_object(x, &format!("{path}[{i}]")))
+        }
+        _ => None,
+    }
 }
 
 pub(super) fn read<T: for<'de> Deserialize<'de>>(text: &str, file: &str) -> Result<T, LessonError> {
