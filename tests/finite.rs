@@ -36,7 +36,10 @@ fn nested(depth: usize, scale: f64, dir: [f64; 2]) -> String {
 fn scales_that_multiply_past_the_limit_are_refused_with_the_node_named() {
     let e = treestep::lesson::parse(&nested(26, 1e6, [1.0, 0.0]), "deep.json").unwrap_err();
     let field = e.field.as_deref().unwrap();
-    assert!(field.starts_with("root.children[0]") && field.ends_with(".transform.scale"), "{e}");
+    assert!(
+        field.starts_with("root.children[0]") && field.ends_with(".transform.scale"),
+        "{e}"
+    );
     assert!(e.message.contains("multiply"), "{e}");
     assert!(e.position.is_some(), "{e}");
     // Shrinking is refused as well as growing.

@@ -31,7 +31,7 @@ fn malformed_json_reports_line_and_column() {
     assert_eq!(e.position, Some((3, 17)), "the second comma");
     assert!(e.to_string().starts_with("bad.json:3:17: "), "{e}");
     let e = err("");
-    assert!(e.message.contains("EOF"), "{e}");
+    assert!(e.message.contains("empty"), "{e}");
     let e = err(r#"{"title": "t", "kind": "bsp", "segments": [], "eye": [0, 0]} trailing"#);
     assert!(e.message.contains("trailing"), "{e}");
 }
@@ -356,4 +356,56 @@ fn structs_written_as_arrays_are_refused() {
     for (name, json) in treestep::lessons::BUILTIN {
         parse(json, name).unwrap();
     }
+}
+
+/// Every message is one readable line: control characters escaped, long
+/// values cut, numbers short, no Rust type names, and a line:column.
+#[test]
+fn every_message_is_one_readable_line_with_its_place() {
+    let long = "n".repeat(100_000);
+    let cases = [
+        "null".to_string(),
+        "[1, 2, 3, 4, 5, 6, 7]".to_string(),
+        r#"{"title": "t", "kind": "grid\n"}"#.to_string(),
+        format!(r#"{{{BSP}, "segments": [], "x\ny": 1}}"#),
+        r#"{"title": "t", "kind": "\u001b[31m"}"#.to_string(),
+        format!(r#"{{{BSP}, "segments": [{{"name": "{long}", "a": [0, 0], "b": [1, 1]}}]}}"#),
+        r#"{"title": "t", "kind": "bsp", "eye": [1e300, 0], "segments": []}"#.to_string(),
+        r#"{"title": "t", "kind": "quadtree", "max_depth": 300, "points": [], "bounds": {"min": [0, 0], "max": [1, 1]}, "query": {"nearest": [0, 0]}}"#.to_string(),
+        r#"{"title": "t", "kind": "quadtree", "points": [], "query": {"nearest": [0, 0]}}"#.to_string(),
+        r#"{"title": "t", "kind": "aabb", "ray": {"origin": [0, 0], "dir": [1, 0]}}"#.to_string(),
+        format!(r#"{{{GRID}, "ray": {{"origin": [0, 0], "dir": [1, 1]}}, "bounds": 5}}"#),
+        r#"{"title": "t", "kind": "grid", "cells": [4e10, 4]}"#.to_string(),
+        format!(r#"{{{BSP}, "segments": [{{"name": "A", "a": [NaN, 0], "b": [1, 1]}}]}}"#),
+    ];
+    for json in &cases {
+        let e = err(json);
+        let text = e.to_string();
+        assert!(!text.contains('\n') && !text.contains('\u{1b}'), "{text:?}");
+        assert!(text.chars().count() < 240, "{text}");
+        for rust in ["struct ", "enum ", "u8", "u32", "f64", "Probe", "Raw"] {
+            assert!(!text.contains(rust), "{rust} in {text}");
+        }
+        assert!(!text.contains(&"0".repeat(20)), "a long number in {text}");
+        assert!(e.position.is_some(), "no line:column in {text}");
+    }
+    assert!(
+        err(&cases[12]).message.contains("NaN is not a number"),
+        "{}",
+        err(&cases[12])
+    );
+    // A byte-order mark is fine; an empty file says so.
+    let bom = format!("\u{feff}{{{BSP}, \"segments\": []}}");
+    assert!(parse(&bom, "bom.json").is_ok());
+    assert!(err("  \n").message.contains("empty"));
+}
+
+#[test]
+fn text_that_is_not_utf8_is_refused_with_its_place() {
+    let p = std::env::temp_dir().join(format!("treestep-not-utf8-{}.json", std::process::id()));
+    std::fs::write(&p, b"{\"title\": \"t\",\n  \"kind\": \"bsp\xff\"}").unwrap();
+    let e = treestep::lesson::load(&p).unwrap_err();
+    assert_eq!(e.position, Some((2, 15)), "{e}");
+    assert!(e.message.contains("UTF-8"), "{e}");
+    let _ = std::fs::remove_file(&p);
 }

@@ -19,17 +19,48 @@ pub fn load(path: &Path) -> Result<Lesson, LessonError> {
             });
         }
     }
-    let text = std::fs::read_to_string(path).map_err(|e| LessonError {
+    let bytes = std::fs::read(path).map_err(|e| LessonError {
         file: file.clone(),
         field: None,
         position: None,
         message: format!("cannot read the lesson: {e}"),
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
+        let last = good.iter().rposition(|&b| b == b'\n').map_or(0, |n| n + 1);
+        let column = String::from_utf8_lossy(&good[last..]).chars().count() + 1;
+        LessonError {
+            file: file.clone(),
+            field: None,
+            position: Some((line, column)),
+            message: "this is not UTF-8 text (save the lesson as UTF-8)".into(),
+        }
     })?;
     parse(&text, &file)
 }
 
 /// Validates lesson text; `file` names it in errors.
 pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let whole = |message: &str| LessonError {
+        file: file.to_string(),
+        field: None,
+        position: None,
+        message: message.to_string(),
+    };
+    if text.trim().is_empty() {
+        return Err(whole(
+            "the file is empty; a lesson is a JSON object such as {\"title\": ..., \"kind\": \"bsp\", ...}",
+        ));
+    }
+    let value = read::<serde_json::Value>(text, file)?;
+    if !value.is_object() {
+        return Err(LessonError {
+            position: Some((1, 1)),
+            ..whole("a lesson is a JSON object such as {\"title\": ..., \"kind\": \"bsp\", ...}")
+        });
+    }
     #[derive(Deserialize)]
     #[serde(rename = "lesson")]
     struct Probe {
@@ -78,8 +109,8 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
                 (None, None, _) => {
                     return Err(LessonError {
                         file: file.to_string(),
-                        field: None,
-                        position: None,
+                        field: Some("shapes".into()),
+                        position: end_of(text),
                         message: "an aabb lesson needs `shapes` (built automatically) or `root` (a hierarchy)".into(),
                     })
                 }
@@ -116,7 +147,7 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
                 let need = |key: &str| LessonError {
                     file: file.to_string(),
                     field: Some(key.to_string()),
-                    position: None,
+                    position: end_of(text),
                     message: format!("missing field `{key}` (or give an `image` instead)"),
                 };
                 let capacity = l.capacity.unwrap_or(1);
@@ -161,7 +192,7 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
     };
     // After the typed read, which explains a wrong type better: an array
     // left now is one that serde took for a struct.
-    if let Some(field) = array_for_object(&read::<serde_json::Value>(text, file)?, "") {
+    if let Some(field) = array_for_object(&value, "") {
         let key = field.rsplit(['.', '[']).find(|k| !k.ends_with(']')).unwrap_or("");
         return Err(LessonError {
             file: file.to_string(),
@@ -184,7 +215,11 @@ fn array_for_object(v: &serde_json::Value, path: &str) -> Option<String> {
     let key = path.rsplit('.').next().unwrap_or(path);
     match v {
         Value::Object(m) => m.iter().find_map(|(k, x)| {
-            let sub = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+            let sub = if path.is_empty() {
+                k.clone()
+            } else {
+                format!("{path}.{k}")
+            };
             array_for_object(x, &sub)
         }),
         Value::Array(a) => {
@@ -196,7 +231,9 @@ fn array_for_object(v: &serde_json::Value, path: &str) -> Option<String> {
             if !fine {
                 return Some(path.to_string());
             }
-            a.iter().enumerate().find_map(|(i, x)| array_for_object(x, &format!("{path}[{i}]")))
+            a.iter()
+                .enumerate()
+                .find_map(|(i, x)| array_for_object(x, &format!("{path}[{i}]")))
         }
         _ => None,
     }
@@ -206,10 +243,23 @@ pub(super) fn read<T: for<'de> Deserialize<'de>>(text: &str, file: &str) -> Resu
     let mut de = serde_json::Deserializer::from_str(text);
     let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
-        json_error(file, (path != ".").then_some(path), e.into_inner())
+        let mut err = json_error(file, (path != ".").then_some(path), e.into_inner());
+        if let Some(word) = err.position.and_then(|p| not_a_number(text, p)) {
+            err.message = format!("{word} is not a number in JSON; write a finite number");
+        }
+        err
     })?;
     de.end().map_err(|e| json_error(file, None, e))?;
     Ok(value)
+}
+
+/// A NaN or infinity just before `(line, column)`, where serde stops at it.
+fn not_a_number(text: &str, (line, column): (usize, usize)) -> Option<&'static str> {
+    let l = text.lines().nth(line.checked_sub(1)?)?;
+    let near: String = l.chars().skip(column.saturating_sub(4)).take(12).collect();
+    ["NaN", "nan", "Infinity", "infinity", "inf"]
+        .into_iter()
+        .find(|w| near.contains(w))
 }
 
 pub(super) fn json_error(file: &str, field: Option<String>, e: serde_json::Error) -> LessonError {
@@ -224,6 +274,15 @@ pub(super) fn json_error(file: &str, field: Option<String>, e: serde_json::Error
         position: (e.line() > 0).then(|| (e.line(), e.column())),
         message,
     }
+}
+
+/// The line:column of the lesson's closing brace, where serde too reports a
+/// missing field.
+fn end_of(text: &str) -> Option<(usize, usize)> {
+    let at = text.rfind('}')?;
+    let line = text[..at].matches('\n').count() + 1;
+    let col = text[..at].rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    Some((line, col))
 }
 
 /// The line:column of the first `"key":` in the text, for errors found after
