@@ -21,9 +21,9 @@ impl BspTree {
             }
             for &f in self.node_frags(id) {
                 held[f.0 as usize] += 1;
-                let s = self.frag(f).seg;
-                if !near_zero(&line, &s, orient(line.a, line.b, s.a))
-                    || !near_zero(&line, &s, orient(line.a, line.b, s.b))
+                let (s, size) = (self.frag(f).seg, self.source_size(f));
+                if !near_zero(&line, &s, size, orient(line.a, line.b, s.a))
+                    || !near_zero(&line, &s, size, orient(line.a, line.b, s.b))
                 {
                     return Err(format!(
                         "{} is not on the line of node {}",
@@ -43,10 +43,10 @@ impl BspTree {
                 let mut stack = vec![child];
                 while let Some(n) = stack.pop() {
                     for &f in self.node_frags(n) {
-                        let s = self.frag(f).seg;
+                        let (s, size) = (self.frag(f).seg, self.source_size(f));
                         for p in [s.a, s.b] {
                             let v = orient(line.a, line.b, p) * sign;
-                            if v < 0.0 && !near_zero(&line, &s, v) {
+                            if v < 0.0 && !near_zero(&line, &s, size, v) {
                                 return Err(format!(
                                     "{} is on the wrong side of node {}",
                                     self.frag(f).name,
@@ -75,6 +75,12 @@ impl BspTree {
         Ok(())
     }
 
+    /// The largest coordinate of the lesson's segment that `f` is a piece of.
+    fn source_size(&self, f: FragId) -> f64 {
+        let src = self.frags[self.frag(f).source as usize].seg;
+        src.a.abs().max(src.b.abs()).max_element()
+    }
+
     fn check_pieces(&self, f: FragId, a: FragId, b: FragId) -> Result<(), String> {
         let (whole, pa, pb) = (self.frag(f).seg, self.frag(a).seg, self.frag(b).seg);
         let joined = if pa.a == whole.a {
@@ -91,7 +97,11 @@ impl BspTree {
 
 /// Whether an orientation value is zero up to rounding, relative to the sizes
 /// involved.
-fn near_zero(line: &Segment, s: &Segment, v: f64) -> bool {
-    let scale = line.length() * (s.a - line.a).length().max((s.b - line.a).length()).max(1.0);
-    v.abs() <= 1e-9 * scale
+/// Whether an orientation value `v` of an end of `s` against `line` is zero
+/// but for rounding. A cut piece's end is computed on the segment it came
+/// from, so it is off by rounding in proportion to that segment's
+/// coordinates (`size`), however close the end lies to the line.
+fn near_zero(line: &Segment, s: &Segment, size: f64, v: f64) -> bool {
+    let reach = (s.a - line.a).length().max((s.b - line.a).length());
+    v.abs() <= 1e-9 * line.length() * reach.max(size).max(1.0)
 }
