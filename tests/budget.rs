@@ -213,3 +213,30 @@ fn a_path_that_is_no_regular_file_is_refused_at_once() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A trace that takes over a second shows a spinner on a terminal (here a
+/// pseudo-terminal made by `script`), and writes nothing to a stderr that is
+/// a file or a pipe.
+#[test]
+fn a_slow_trace_shows_progress_only_on_a_terminal() {
+    let p = write("slow.json", &parallel(3000));
+    let out = bin().arg("trace").arg(&p).stdout(Stdio::null()).output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+    if Command::new("script").arg("--version").output().is_err() {
+        eprintln!("no `script` here to make a terminal; the terminal half is not run");
+        return;
+    }
+    let cmd = format!("{} trace {} > /dev/null", env!("CARGO_BIN_EXE_treestep"), p.display());
+    let out = Command::new("script")
+        .args(["-qec", &cmd, "/dev/null"])
+        .stdin(Stdio::null())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let shown = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        shown.contains("building and tracing") || shown.contains("writing the trace"),
+        "{shown}"
+    );
+}
