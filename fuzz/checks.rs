@@ -111,7 +111,7 @@ pub fn bsp(u: &mut Unstructured) -> Result<()> {
         1 => SplitRule::Random { seed: u.arbitrary()? },
         _ => SplitRule::LeastSplits,
     };
-    let tree = BspTree::build(segs.clone(), rule);
+    let tree = BspTree::build(segs, rule);
     tree.validate().expect("the BSP tree validates");
     let mut finals: Vec<u32> = tree.final_fragments().map(|f| f.0).collect();
     finals.sort_unstable();
@@ -159,23 +159,36 @@ pub fn aabb(u: &mut Unstructured) -> Result<()> {
         return Ok(());
     }
     let ray = Ray::new(point(u)?, dir);
-    let (hit, _) = tree.cast_ray(&ray);
-    let (brute, _) = tree.cast_ray_brute(&ray, &mut NoTrace);
-    // A ray that starts on a shape's outline touches it at t = 0, give or
-    // take rounding, which differs between the world frame (brute force) and
-    // the shape's own frame (the tree): either answer is right.
-    let touch = 1e-9 * (1.0 + ray.origin.abs().max_element());
-    match (hit, brute) {
-        (None, None) => {}
-        (_, Some(b)) if b.t <= touch => {}
-        (Some(a), Some(b)) => assert!(
-            (a.t - b.t).abs() <= 1e-9 * (1.0 + b.t.abs()),
-            "tree t {} against brute force {}",
-            a.t,
-            b.t
-        ),
-        (Some(a), None) if a.t <= touch => {}
-        (a, b) => panic!("tree {a:?} against brute force {b:?}"),
+    // Rounding decides a ray that only grazes a shape (along an edge,
+    // through a vertex, from a start on the outline), and it rounds
+    // differently in the world frame (brute force) and the shape's own frame
+    // (the tree). So a ray on which the two differ must be such a ray: moved
+    // a little to either side, the two agree. A tree that loses real hits
+    // loses them on the moved rays too.
+    let agree = |ray: &Ray| {
+        let (hit, _) = tree.cast_ray(ray);
+        let (brute, _) = tree.cast_ray_brute(ray, &mut NoTrace);
+        match (hit, brute) {
+            (None, None) => true,
+            (Some(a), Some(b)) => (a.t - b.t).abs() <= 1e-9 * (1.0 + b.t.abs()),
+            _ => false,
+        }
+    };
+    if !agree(&ray) {
+        let size = shapes
+            .iter()
+            .flat_map(|s| s.polygon.iter().map(|&p| s.xf.transform_point2(p).abs().max_element()))
+            .fold(ray.origin.abs().max_element(), f64::max);
+        let side = ray.dir.perp().normalize() * 1e-7 * (1.0 + size);
+        for d in [side, -side] {
+            let moved = Ray::new(ray.origin + d, ray.dir);
+            assert!(
+                agree(&moved),
+                "the tree and brute force differ on {ray:?} and on it moved by {d}: {:?} against {:?}",
+                tree.cast_ray(&moved).0,
+                tree.cast_ray_brute(&moved, &mut NoTrace).0
+            );
+        }
     }
     Ok(())
 }

@@ -26,8 +26,11 @@ impl Segment {
         Segment { a, b }
     }
 
+    /// The length, without the underflow of squaring: a segment 1e-200
+    /// long has that length, not 0.
     pub fn length(&self) -> f64 {
-        (self.b - self.a).length()
+        let d = self.b - self.a;
+        d.x.hypot(d.y)
     }
 
     /// The point at parameter `s` along the segment (0 at `a`, 1 at `b`).

@@ -48,9 +48,10 @@ impl BspTree {
                             let v = orient(line.a, line.b, p) * sign;
                             if v < 0.0 && !near_zero(&line, &s, size, v) {
                                 return Err(format!(
-                                    "{} is on the wrong side of node {}",
+                                    "{} is on the wrong side of node {}: its end {p} is {:e} off the line",
                                     self.frag(f).name,
-                                    self.node_name(id)
+                                    self.node_name(id),
+                                    -v / line.length()
                                 ));
                             }
                         }
