@@ -155,6 +155,27 @@ const STAMP: &str = ".treestep-export";
 /// or empty). A folder may be replaced only if every entry in it is one
 /// that earlier export wrote, as its `index.json` lists; anything else
 /// the user put there is named, and nothing is touched.
+/// The bytes free to this user on the file system holding `dir`.
+#[cfg(target_os = "linux")]
+fn free_space(dir: &Path) -> Option<u64> {
+    use std::os::unix::ffi::OsStrExt;
+    let path = std::ffi::CString::new(dir.as_os_str().as_bytes()).ok()?;
+    let mut st = std::mem::MaybeUninit::<libc::statvfs>::uninit();
+    // SAFETY: a NUL-terminated path and a buffer the size statvfs writes.
+    let st = unsafe {
+        if libc::statvfs(path.as_ptr(), st.as_mut_ptr()) != 0 {
+            return None;
+        }
+        st.assume_init()
+    };
+    Some(st.f_bavail as u64 * st.f_frsize as u64)
+}
+
+#[cfg(not(target_os = "linux"))]
+fn free_space(_: &Path) -> Option<u64> {
+    None
+}
+
 fn replaceable(dir: &Path) -> Result<bool, ExportError> {
     let cannot = |e: std::io::Error| ExportError(format!("{}: cannot read the output folder: {e}", dir.display()));
     let entries = match std::fs::read_dir(dir) {
@@ -299,6 +320,18 @@ pub fn export(lesson: &Lesson, outcome: &Outcome, job: &Job) -> Result<Summary, 
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
     sweep(parent);
+    // A slide's PNG takes about a byte per six pixels (more when it is busy);
+    // an eighth is a floor, so an export refused here could never fit.
+    let least = wanted.len() as u64 * (w as u64 * h as u64 / 8);
+    if let Some(free) = free_space(parent).filter(|&free| least > free) {
+        return Err(ExportError(format!(
+            "{} frames at {w}x{h} need at least {} MB, and {} has {} MB free; export fewer with --frames, or a smaller --size",
+            wanted.len(),
+            least >> 20,
+            parent.display(),
+            free >> 20
+        )));
+    }
     let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&tmp);
     std::fs::create_dir_all(&tmp)

@@ -240,3 +240,22 @@ fn a_slow_trace_shows_progress_only_on_a_terminal() {
         "{shown}"
     );
 }
+
+/// An export that could not fit on its disk is refused before it writes.
+#[cfg(target_os = "linux")]
+#[test]
+fn an_export_that_cannot_fit_on_the_disk_is_refused_before_writing() {
+    // About 1.1 million frames at 7680x4320: at least 4 TB.
+    let p = write("huge.json", &parallel(1500));
+    let dir = std::env::temp_dir().join(format!("treestep-budget-disk-{}", std::process::id()));
+    let out = bin()
+        .args(["export", "--size", "7680x4320", "--max-frames", "2000000", "--out"])
+        .arg(&dir)
+        .arg(&p)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(err.contains("MB free"), "{err}");
+    assert!(!dir.exists(), "nothing written");
+}
