@@ -19,7 +19,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
     let eye = b.eye.0;
 
     // Scene panel: the view on top, the eye's screen strip below.
-    let inner = layout::panel(c, lay.scene, "Scene");
+    let inner = layout::panel(c, lay.scene, "Scene   (a tick marks each segment's front side: left, going from a to b)");
     let strip_h = 58.0;
     let view_r = Rect::from_min_max(inner.min, Pt::new(inner.max.x, inner.max.y - strip_h - 8.0));
     let strip_r = Rect::from_min_max(Pt::new(inner.min.x, inner.max.y - strip_h), inner.max);
@@ -139,6 +139,14 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
             Stroke::new(th.ink, 2.0 * thin)
         };
         c.line(a, bb, st);
+        // Front is the left of a to b: a short tick on that side, where the
+        // segment is long enough on screen and the scene not too crowded.
+        let (len, d) = ((bb - a).length(), (bb - a).normalize_or_zero());
+        if len >= 24.0 && crowd <= 1.0 {
+            let mid = (a + bb) * 0.5;
+            let nrm = Pt::new(d.y, -d.x); // screen y is down: the left normal
+            c.line(mid, mid + nrm * 7.0, Stroke::new(st.color, st.width.min(2.4)));
+        }
         c.list.targets.push((
             Rect::from_min_max(a.min(bb) - Pt::splat(4.0), a.max(bb) + Pt::splat(4.0)),
             f.0,
