@@ -84,11 +84,11 @@ impl BspTree {
 
     fn check_pieces(&self, f: FragId, a: FragId, b: FragId) -> Result<(), String> {
         let (whole, pa, pb) = (self.frag(f).seg, self.frag(a).seg, self.frag(b).seg);
-        let joined = if pa.a == whole.a {
-            pa.b == pb.a && pb.b == whole.b
-        } else {
-            pb.a == whole.a && pb.b == pa.a && pa.b == whole.b
-        };
+        // In either order along the segment: a cut that rounds onto an end
+        // leaves a piece of length zero at it, and which piece that is tells
+        // nothing about the order.
+        let joins = |p: Segment, q: Segment| p.a == whole.a && p.b == q.a && q.b == whole.b;
+        let joined = joins(pa, pb) || joins(pb, pa);
         if !joined {
             return Err(format!("the pieces of {} do not join up to it", self.frag(f).name));
         }

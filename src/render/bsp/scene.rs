@@ -19,7 +19,11 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
     let eye = b.eye.0;
 
     // Scene panel: the view on top, the eye's screen strip below.
-    let inner = layout::panel(c, lay.scene, "Scene   (a tick marks each segment's front side: left, going from a to b)");
+    let inner = layout::panel(
+        c,
+        lay.scene,
+        "Scene   (a tick marks each segment's front side: left, going from a to b)",
+    );
     let strip_h = 58.0;
     let view_r = Rect::from_min_max(inner.min, Pt::new(inner.max.x, inner.max.y - strip_h - 8.0));
     let strip_r = Rect::from_min_max(Pt::new(inner.min.x, inner.max.y - strip_h), inner.max);
