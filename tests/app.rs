@@ -634,3 +634,55 @@ fn the_timeline_is_never_under_the_side_panel() {
         }
     }
 }
+
+/// Typing a path and clicking Save in the same frame (a quick click after
+/// the last key) keeps every letter: egui drops the field's focus before it
+/// reads that frame's typing.
+#[test]
+fn save_keeps_a_path_typed_just_before_the_click() {
+    let dir = std::env::temp_dir().join(format!("treestep-app-save-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("my-lesson.json");
+    let text = path.to_str().unwrap();
+    let (head, tail) = text.split_at(text.len() - 4);
+    let mut h = harness();
+    h.get_by_label("File").click();
+    h.run();
+    h.get_by_label("File").type_text(head);
+    h.run();
+    // The last letters, typed as keys are, and the click on Save arrive in
+    // one frame.
+    let save = h.get_by_label("Save").rect().center();
+    h.hover_at(save);
+    h.run();
+    let press = |pressed| egui::Event::PointerButton {
+        pos: save,
+        button: egui::PointerButton::Primary,
+        pressed,
+        modifiers: Default::default(),
+    };
+    h.input_mut()
+        .events
+        .extend([egui::Event::Text(tail.to_string()), press(true), press(false)]);
+    h.run();
+    h.run();
+    assert_eq!(h.state().path, text);
+    assert!(path.exists(), "saved under the whole path");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The intro, which the caption box cuts short for a long one, is shown
+/// whole in the side panel, for every shipped lesson.
+#[test]
+fn every_intro_is_shown_whole() {
+    let mut h = harness();
+    for (name, json) in treestep::lessons::BUILTIN {
+        h.state_mut()
+            .command(treestep::app::state::Command::OpenBuiltin(name.to_string()));
+        h.run();
+        let intro = treestep::lesson::parse(json, name).unwrap().intro;
+        if !intro.is_empty() {
+            h.get_by_label(intro.as_str());
+        }
+    }
+}

@@ -266,14 +266,25 @@ impl TreestepApp {
             }
         }
         ui.separator();
+        // The intro whole: the canvas's caption box cuts a long one short.
+        // Below the list, so that its length never moves the list.
+        let intro = &self.session.lesson().intro;
+        if !intro.is_empty() {
+            egui::CollapsingHeader::new("About this lesson")
+                .default_open(true)
+                .show(ui, |ui| {
+                    // Its own scroll, so that a long intro leaves the rest
+                    // of the panel where it was.
+                    egui::ScrollArea::vertical()
+                        .id_salt("intro")
+                        .max_height(80.0)
+                        .show(ui, |ui| ui.label(intro.as_str()));
+                });
+            ui.separator();
+        }
         ui.horizontal(|ui| {
             let l = ui.label("File");
-            ui.add(
-                egui::TextEdit::singleline(&mut self.path)
-                    .hint_text("lesson.json")
-                    .desired_width(150.0),
-            )
-            .labelled_by(l.id);
+            path_field(ui, "lesson path", &mut self.path, "lesson.json").labelled_by(l.id);
         });
         ui.horizontal(|ui| {
             if ui.button("Open").clicked() {
@@ -481,8 +492,7 @@ impl TreestepApp {
         ui.label("Export");
         ui.horizontal(|ui| {
             let l = ui.label("Folder");
-            ui.add(egui::TextEdit::singleline(&mut self.export_dir).desired_width(150.0))
-                .labelled_by(l.id);
+            path_field(ui, "export folder", &mut self.export_dir, "").labelled_by(l.id);
         });
         ui.horizontal(|ui| {
             if ui.button("Frame PNG").clicked() {
@@ -913,6 +923,53 @@ pub fn run(lesson: Option<&str>, budget: crate::run::Budget) -> Result<(), Strin
         }),
     )
     .map_err(|e| format!("{e}\n{}", no_display_message()))
+}
+
+/// A one-line path field that keeps what was typed in the frame it loses
+/// focus. egui gives up a field's focus when a click lands elsewhere, before
+/// the field reads that frame's typing: a path typed just before a quick
+/// click on Save lost its last letters. That typing goes in here first.
+fn path_field(ui: &mut egui::Ui, salt: &str, text: &mut String, hint: &str) -> egui::Response {
+    let id = ui.make_persistent_id(salt);
+    let ctx = ui.ctx().clone();
+    let focused = ctx.memory(|m| m.has_focus(id));
+    let elsewhere = ctx.input(|i| i.pointer.any_click() && i.pointer.interact_pos().is_some());
+    let on_field = ctx
+        .read_response(id)
+        .zip(ctx.input(|i| i.pointer.interact_pos()))
+        .is_some_and(|(r, p)| r.rect.contains(p));
+    if focused && elsewhere && !on_field {
+        let typed: String = ctx.input(|i| {
+            i.events
+                .iter()
+                .filter_map(|e| match e {
+                    egui::Event::Text(t) | egui::Event::Paste(t) => Some(t.as_str()),
+                    _ => None,
+                })
+                .collect()
+        });
+        if !typed.is_empty() {
+            let chars: Vec<char> = text.chars().collect();
+            let range = egui::text_edit::TextEditState::load(&ctx, id)
+                .and_then(|s| s.cursor.char_range())
+                .map(|r| {
+                    let (a, b) = (r.primary.index.0, r.secondary.index.0);
+                    (a.min(b).min(chars.len()), a.max(b).min(chars.len()))
+                })
+                .unwrap_or((chars.len(), chars.len()));
+            *text = chars[..range.0]
+                .iter()
+                .chain(typed.chars().collect::<Vec<_>>().iter())
+                .chain(chars[range.1..].iter())
+                .collect();
+        }
+    }
+    ui.add(
+        egui::TextEdit::singleline(text)
+            .id(id)
+            .hint_text(hint)
+            .desired_width(150.0),
+    )
 }
 
 fn no_display_message() -> String {
