@@ -404,11 +404,13 @@ fn predict_mode_asks_what_the_step_does_and_ends_with_the_score() {
     let (picked, answer) = (s.frames().item_name(other), s.frames().item_name(want));
     s.apply(Command::PredictClick(other));
     match s.verdict() {
-        Some(Verdict::Wrong(m)) => {
+        Some(Verdict::Wrong(m, code)) => {
             assert!(
                 m.starts_with(&format!("You picked {picked}; the answer was {answer}.")),
                 "{m}"
-            )
+            );
+            assert_eq!(*code, other, "the pick is kept, to be marked");
+            assert_eq!(s.frames().current_item(), Some(want), "the answer is the current item");
         }
         v => panic!("{v:?}"),
     }

@@ -378,7 +378,7 @@ impl TreestepApp {
                 Some(Verdict::Right(m)) => {
                     ui.colored_label(egui::Color32::from_rgb(0x00, 0x9E, 0x73), format!("Right: {m}"));
                 }
-                Some(Verdict::Wrong(m)) => {
+                Some(Verdict::Wrong(m, _)) => {
                     ui.colored_label(egui::Color32::from_rgb(0xD5, 0x5E, 0x00), format!("No: {m}"));
                 }
                 Some(Verdict::Done) | None => {}
@@ -603,7 +603,12 @@ impl TreestepApp {
             width: w.round() as u32,
             height: h.round() as u32,
             theme: theme.theme(),
-            hot: self.hot,
+            // After a wrong prediction the pick is marked as well as the
+            // answer, the current step's item, in the scene and the tree.
+            hot: self.hot.or(match self.session.verdict() {
+                Some(Verdict::Wrong(_, picked)) => Some(*picked),
+                _ => None,
+            }),
             split: self.split,
             pin: match self.gesture {
                 Some(Gesture::Dragging(w)) => Some(w),

@@ -30,7 +30,9 @@ pub struct Score {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Verdict {
     Right(String),
-    Wrong(String),
+    /// What to say, and the item the student picked, which the frames mark
+    /// beside the answer (the current step's item).
+    Wrong(String, u32),
     /// Nothing is left to predict.
     Done,
 }
@@ -485,9 +487,10 @@ impl Session {
             self.score.right += 1;
             self.verdict = Some(Verdict::Right(caption));
         } else {
-            self.verdict = Some(Verdict::Wrong(format!(
-                "You picked {picked}; the answer was {answer}. {caption}"
-            )));
+            self.verdict = Some(Verdict::Wrong(
+                format!("You picked {picked}; the answer was {answer}. {caption}"),
+                code,
+            ));
         }
     }
 
