@@ -688,3 +688,31 @@ fn every_intro_is_shown_whole() {
         }
     }
 }
+
+/// What the pointer is on (a list entry, a tree label, a cell) reads whole
+/// in a tooltip, however short the canvas had to cut it.
+#[test]
+fn the_full_name_of_what_is_under_the_pointer_shows_on_hover() {
+    let mut h = harness();
+    h.state_mut()
+        .command(treestep::app::state::Command::OpenBuiltin("quadtree-image".into()));
+    h.run();
+    h.state_mut().command(treestep::app::state::Command::Last);
+    h.run();
+    let (at, name) = {
+        let app = h.state();
+        let (list, origin) = app.last_frame().expect("a frame was drawn");
+        let (r, code) = list
+            .targets
+            .iter()
+            .max_by_key(|(_, c)| app.session.frames().item_name(*c).len())
+            .expect("targets");
+        let c = r.center();
+        (*origin + egui::vec2(c.x, c.y), app.session.frames().item_name(*code))
+    };
+    assert!(name.len() > 8, "{name}");
+    h.hover_at(at);
+    h.run();
+    h.run();
+    assert!(h.query_all_by_label(name.as_str()).count() > 0, "no tooltip {name}");
+}

@@ -621,6 +621,12 @@ impl TreestepApp {
         let local = |p: Pos2| Pt::new(p.x - origin.x, p.y - origin.y);
         let pointer = resp.hover_pos().map(local);
         self.hot = pointer.and_then(|p| list.target_at(p));
+        // The full name of what is under the pointer: a list entry or a
+        // tree label cut short to fit reads whole here.
+        if let Some(code) = self.hot {
+            resp.clone()
+                .on_hover_text_at_pointer(self.session.frames().item_name(code));
+        }
         let world_box = list
             .scene
             .map(|m| {
