@@ -409,3 +409,24 @@ fn text_that_is_not_utf8_is_refused_with_its_place() {
     assert!(e.message.contains("UTF-8"), "{e}");
     let _ = std::fs::remove_file(&p);
 }
+
+/// A control character in the title or the intro has no glyph on a slide
+/// and no place in an SVG (a fuzzer's find); line breaks and tabs are fine.
+#[test]
+fn control_characters_in_the_title_or_intro_are_refused() {
+    expect(
+        r#"{"title": "t\u0008", "kind": "bsp", "eye": [0, 0], "segments": []}"#,
+        Some("title"),
+        "U+0008",
+    );
+    expect(
+        r#"{"title": "t", "intro": "a\u001bb", "kind": "bsp", "eye": [0, 0], "segments": []}"#,
+        Some("intro"),
+        "U+001B",
+    );
+    parse(
+        r#"{"title": "t", "intro": "one\n\ttwo", "kind": "bsp", "eye": [0, 0], "segments": []}"#,
+        "ok.json",
+    )
+    .unwrap();
+}

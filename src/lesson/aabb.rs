@@ -74,7 +74,7 @@ pub(super) struct AabbLesson {
     pub(super) title: Title,
     #[allow(dead_code)]
     pub(super) kind: de::IgnoredAny,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::values::intro")]
     pub(super) intro: String,
     pub(super) shapes: Option<NamedList<ShapeIn>>,
     pub(super) root: Option<NodeIn>,

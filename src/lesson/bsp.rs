@@ -20,7 +20,7 @@ pub(super) struct BspLesson {
     pub(super) title: Title,
     #[allow(dead_code)]
     pub(super) kind: de::IgnoredAny,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::values::intro")]
     pub(super) intro: String,
     pub(super) segments: NamedList<SegmentIn>,
     #[serde(default)]

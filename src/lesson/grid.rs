@@ -39,7 +39,7 @@ pub(super) struct GridLesson {
     pub(super) title: Title,
     #[allow(dead_code)]
     pub(super) kind: de::IgnoredAny,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::values::intro")]
     pub(super) intro: String,
     pub(super) bounds: Bounds,
     pub(super) cells: Cells,

@@ -124,7 +124,7 @@ pub(super) struct QuadtreeLesson {
     pub(super) title: Title,
     #[allow(dead_code)]
     pub(super) kind: de::IgnoredAny,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "super::values::intro")]
     pub(super) intro: String,
     pub(super) bounds: Option<Bounds>,
     pub(super) capacity: Option<u32>,

@@ -316,6 +316,23 @@ impl<'de> Deserialize<'de> for Title {
         if s.trim().is_empty() {
             return Err(de::Error::custom("the title must not be empty"));
         }
+        prose(&s, "the title").map_err(de::Error::custom)?;
         Ok(Title(s))
+    }
+}
+
+/// The intro: any text without control characters but line breaks and tabs.
+pub(super) fn intro<'de, D: Deserializer<'de>>(d: D) -> Result<String, D::Error> {
+    let s = String::deserialize(d)?;
+    prose(&s, "the intro").map_err(de::Error::custom)?;
+    Ok(s)
+}
+
+/// Text shown on slides: a control character has no glyph, and no place in
+/// an SVG.
+fn prose(s: &str, what: &str) -> Result<(), String> {
+    match s.chars().find(|&c| c.is_control() && !matches!(c, '\n' | '\t')) {
+        Some(c) => Err(format!("{what} has a control character, U+{:04X}", c as u32)),
+        None => Ok(()),
     }
 }

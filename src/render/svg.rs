@@ -56,7 +56,9 @@ fn points(ps: &[Pt]) -> String {
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
+    // XML 1.0 has no place for other control characters, even escaped.
+    s.replace(|c: char| c.is_control() && !matches!(c, '\t' | '\n' | '\r'), "\u{FFFD}")
+        .replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
