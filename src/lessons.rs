@@ -31,24 +31,32 @@ pub fn builtin(name: &str) -> Option<&'static str> {
     BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, j)| *j)
 }
 
-/// Loads a lesson from a path, or a shipped lesson by name (a file of that
-/// name wins), and runs it.
+/// Where [`open`] takes `name` from: `builtin:NAME` for a shipped lesson,
+/// or the path of a file.
+pub fn source_of(name: &str) -> String {
+    if builtin(name).is_some() && !std::path::Path::new(name).is_file() {
+        format!("builtin:{name}")
+    } else {
+        name.to_string()
+    }
+}
+
+/// Loads a lesson from a path, or a shipped lesson by name, and runs it. A
+/// file of that name wins; a folder never does (an export folder is often
+/// named like its lesson), so `grid-ray-walk/` beside you still leaves
+/// `grid-ray-walk` the shipped lesson.
 pub fn open(
     arg: Option<&str>,
     budget: crate::run::Budget,
 ) -> Result<(crate::lesson::Lesson, crate::run::Outcome), String> {
     use std::path::Path;
     let name = arg.unwrap_or(DEFAULT);
-    let l = match builtin(name) {
-        Some(json) if !Path::new(name).exists() => crate::lesson::parse(json, &format!("builtin:{name}")),
-        _ => crate::lesson::load(Path::new(name)),
+    let file = source_of(name);
+    let l = match builtin(name).filter(|_| !Path::new(name).is_file()) {
+        Some(json) => crate::lesson::parse(json, &file),
+        None => crate::lesson::load(Path::new(name)),
     }
     .map_err(|e| e.to_string())?;
-    let file = if builtin(name).is_some() && !Path::new(name).exists() {
-        format!("builtin:{name}")
-    } else {
-        name.to_string()
-    };
     let outcome = crate::run::try_run(&l, budget).map_err(|e| format!("{file}: {e}"))?;
     Ok((l, outcome))
 }

@@ -247,9 +247,18 @@ fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {
     let started = std::time::Instant::now();
     match export::export(&l, &outcome, &job) {
         Ok(s) => {
+            let from = lessons::source_of(arg);
+            let from = match from.strip_prefix("builtin:") {
+                Some(name) => format!("the shipped lesson {name}"),
+                None => from,
+            };
             eprintln!(
-                "wrote {} frames, index.json and contact-sheet.png to {} in {:.1} s",
-                s.frames,
+                "wrote {} of {from}, with index.json and contact-sheet.png, to {} in {:.1} s",
+                if s.frames == 1 {
+                    "1 frame".to_string()
+                } else {
+                    format!("{} frames", s.frames)
+                },
                 s.dir.display(),
                 started.elapsed().as_secs_f64()
             );

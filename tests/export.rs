@@ -260,3 +260,22 @@ fn a_kill_at_any_moment_leaves_the_old_export_or_the_new_one_and_the_next_export
     assert!(d.join(format!(".notes.old-{dead}/mine.txt")).exists());
     assert!(whole_export(&out).is_ok());
 }
+
+/// Exporting a shipped lesson into a folder named like it, twice, works: a
+/// folder is never taken for the lesson (issue 13, item 17), and the message
+/// says which lesson was used.
+#[test]
+fn a_folder_named_like_a_lesson_is_not_the_lesson() {
+    let d = tmp("named");
+    for _ in 0..2 {
+        let out = bin()
+            .current_dir(&d)
+            .args(["export", "grid-ray-walk", "--out", "grid-ray-walk"])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{err}");
+        assert!(err.contains("of the shipped lesson grid-ray-walk"), "{err}");
+    }
+    assert!(d.join("grid-ray-walk/index.json").is_file());
+}
