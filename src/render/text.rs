@@ -35,6 +35,16 @@ fn scale(f: Font, size: f32) -> PxScale {
 }
 
 /// The line height: ascent − descent.
+/// `n` things, in words: "1 pixel", "4 pixels". `one` is the singular; the
+/// plural adds an s, as every count the captions make does.
+pub fn count(n: usize, one: &str) -> String {
+    if n == 1 {
+        format!("1 {one}")
+    } else {
+        format!("{n} {one}s")
+    }
+}
+
 pub fn line_height(f: Font, size: f32) -> f32 {
     let sf = font(f).as_scaled(scale(f, size));
     sf.ascent() - sf.descent()

@@ -2,6 +2,7 @@
 
 use super::super::layout::fmt_num;
 use super::super::source::{Phase, StepCtx};
+use super::super::text;
 use super::*;
 use crate::aabb::{AabbStep, Axis, BoxFrame, NodeId};
 use crate::lesson::Search;
@@ -22,12 +23,12 @@ pub fn caption(run: &AabbRun, cx: &StepCtx<AabbRun>) -> String {
             left,
             right,
         } => format!(
-            "Split {}: QuickSelect the median on {} and split at {} = {}: {} shapes below, {} from it.",
+            "Split {}: QuickSelect the median on {} and split at {} = {}: {} below, {} from it.",
             n(node),
             axis_name(axis),
             axis_name(axis),
             fmt_num(at),
-            left,
+            text::count(left as usize, "shape"),
             right
         ),
         AabbStep::Fit {

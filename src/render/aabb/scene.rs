@@ -5,6 +5,7 @@ use super::super::canvas::{Canvas, Marker, View};
 use super::super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
 use super::super::layout::{self, fmt_num, Layout};
 use super::super::source::{Phase, StepCtx};
+use super::super::text;
 use super::panels::{draw_lists, draw_tree};
 use crate::aabb::{AabbStep, AabbTree, BoxMethod, NodeId};
 use crate::geom::{Aabb, DAffine2, DVec2, Ray};
@@ -175,8 +176,8 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
         format!("the ray tracer loop: {shapes} of {} objects tested", tree.shapes.len())
     } else {
         format!(
-            "box tests {boxes} · shape tests {shapes} · brute force: {} shape tests · {}",
-            tree.shapes.len(),
+            "box tests {boxes} · shape tests {shapes} · brute force: {} · {}",
+            text::count(tree.shapes.len(), "shape test"),
             match tree.method() {
                 BoxMethod::Refit => "method (1)",
                 BoxMethod::TransformBox => "method (2)",

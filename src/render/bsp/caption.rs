@@ -2,6 +2,7 @@
 
 use super::super::layout::fmt_num;
 use super::super::source::StepCtx;
+use super::super::text;
 use super::*;
 use crate::bsp::{Branch, BspStep, Class, EyeSide, FragId, Order};
 use crate::run::BspRun;
@@ -51,9 +52,9 @@ pub fn caption(run: &BspRun, cx: &StepCtx<BspRun>) -> String {
                 n(p)
             ),
             _ => format!(
-                "{} becomes the root: its line splits the plane, and the other {} segments go to its sides.",
+                "{} becomes the root: its line splits the plane, and the other {} go to its sides.",
                 n(node),
-                count.saturating_sub(1)
+                text::count(count.saturating_sub(1) as usize, "segment")
             ),
         },
         BspStep::Classify { node, frag, class, .. } => match class {

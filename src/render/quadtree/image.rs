@@ -5,6 +5,7 @@ use super::super::canvas::{Canvas, Marker};
 use super::super::display::{Dash, Stroke};
 use super::super::layout::{self, Layout};
 use super::super::source::StepCtx;
+use super::super::text;
 use super::super::tree::{self, Look};
 use super::*;
 use crate::geom::DVec2;
@@ -30,7 +31,11 @@ pub fn caption(run: &ImageRun, cx: &StepCtx<ImageRun>) -> String {
         RegionStep::Push { node } => format!("Push square {}.", n(node)),
         RegionStep::Pop { node } => format!("Pop square {}.", n(node)),
         RegionStep::Count { node, filled, total } => {
-            format!("Square {} has {filled} of its {total} pixels set.", n(node))
+            format!(
+                "Square {} has {filled} of its {} set.",
+                n(node),
+                text::count(total as usize, "pixel")
+            )
         }
         RegionStep::Split { node } => format!(
             "Square {} is mixed, neither all set nor all clear: split it into four quadrants.",
@@ -48,9 +53,12 @@ pub fn caption(run: &ImageRun, cx: &StepCtx<ImageRun>) -> String {
     };
     if cx.is_last() {
         s.push_str(&format!(
-            " Done: {} leaves instead of {} pixels.",
-            cx.build.output.len(),
-            tree.side * tree.side
+            " Done: {} instead of {}.",
+            match cx.build.output.len() {
+                1 => "1 leaf".to_string(),
+                k => format!("{k} leaves"),
+            },
+            text::count((tree.side * tree.side) as usize, "pixel")
         ));
     }
     s
