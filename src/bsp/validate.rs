@@ -104,5 +104,7 @@ impl BspTree {
 /// coordinates (`size`), however close the end lies to the line.
 fn near_zero(line: &Segment, s: &Segment, size: f64, v: f64) -> bool {
     let reach = (s.a - line.a).length().max((s.b - line.a).length());
-    v.abs() <= 1e-9 * line.length() * reach.max(size).max(1.0)
+    // As a distance from the line: a product of the line's length and the
+    // tolerance underflows for a line 1e-316 long.
+    v == 0.0 || v.abs() / line.length() <= 1e-9 * reach.max(size).max(1.0)
 }
