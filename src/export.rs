@@ -405,14 +405,7 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
         split: Default::default(),
     };
     let bar = if job.progress {
-        let b = indicatif::ProgressBar::new(wanted.len() as u64);
-        b.set_style(
-            indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames, {eta} left")
-                .expect("the template is valid")
-                .progress_chars("=> "),
-        );
-        b.set_message("exporting");
-        b
+        crate::progress::frames_bar(wanted.len())
     } else {
         indicatif::ProgressBar::hidden()
     };

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use treestep::export::{self, Format, Job};
 use treestep::lesson;
 use treestep::render::{Frames, ThemeName};
-use treestep::{lessons, run};
+use treestep::{lessons, progress, run};
 
 /// treestep: BSP trees, AABB trees, quadtrees and uniform grids, step by step.
 #[derive(Parser)]
@@ -120,60 +120,13 @@ fn main() -> ExitCode {
     }
 }
 
-/// A spinner on stderr for work that takes over a second, and only when
-/// stderr is a terminal: a trace's output is often piped, and its log kept.
-fn slow_spinner(what: &str) -> indicatif::ProgressBar {
-    let bar = indicatif::ProgressBar::hidden();
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{spinner} {msg} ({elapsed})").expect("the template is valid"),
-    );
-    bar.set_message(what.to_string());
-    let shown = bar.clone();
-    std::thread::spawn(move || {
-        std::thread::sleep(std::time::Duration::from_secs(1));
-        if !shown.is_finished() {
-            shown.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-            shown.enable_steady_tick(std::time::Duration::from_millis(120));
-        }
-    });
-    bar
-}
-
-/// Counts what passes through, for the spinner's message.
-struct Counted<W> {
-    inner: W,
-    bytes: u64,
-    bar: indicatif::ProgressBar,
-}
-
-impl<W: Write> Write for Counted<W> {
-    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        let n = self.inner.write(buf)?;
-        let before = self.bytes >> 20;
-        self.bytes += n as u64;
-        if self.bytes >> 20 != before {
-            self.bar
-                .set_message(format!("writing the trace: {} MB", self.bytes >> 20));
-        }
-        Ok(n)
-    }
-
-    fn flush(&mut self) -> std::io::Result<()> {
-        self.inner.flush()
-    }
-}
-
 fn trace(arg: Option<&str>, budget: run::Budget) -> ExitCode {
-    let bar = slow_spinner("building and tracing");
+    let bar = progress::slow_spinner("building and tracing");
     let opened = lessons::open(arg, budget);
     match opened {
         Ok((l, outcome)) => {
             bar.set_message(format!("writing the trace of {} steps", outcome.step_count()));
-            let out = Counted {
-                inner: std::io::stdout().lock(),
-                bytes: 0,
-                bar: bar.clone(),
-            };
+            let out = progress::Counted::new(std::io::stdout().lock(), bar.clone(), "writing the trace");
             // Streamed as it is written. A closed pipe (`| head`) is not an
             // error worth reporting.
             let _ = run::write_trace(&l, &outcome, out);
