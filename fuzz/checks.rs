@@ -4,6 +4,9 @@
 //! refused with one line; each builder's tree validates; each query agrees
 //! with brute force.
 
+// Each fuzz target uses one check.
+#![allow(dead_code)]
+
 use arbitrary::{Result, Unstructured};
 use treestep::aabb::{AabbTree, BoxMethod, ShapeDesc, SplitAxis};
 use treestep::bsp::{BspTree, Order, SplitRule};
@@ -17,7 +20,6 @@ const BUDGET: treestep::run::Budget = treestep::run::Budget { max_steps: 200_000
 
 /// What became of a lesson input.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(dead_code)]
 pub enum Fate {
     Refused,
     TooBig,
