@@ -151,19 +151,19 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
                     message: format!("missing field `{key}` (or give an `image` instead)"),
                 };
                 let capacity = l.capacity.unwrap_or(1);
-                if !(1..=1_000_000).contains(&capacity) {
+                let Some(capacity) = u32::try_from(capacity).ok().filter(|c| (1..=1_000_000).contains(c)) else {
                     return Err(at(
                         "capacity",
                         format!("capacity {capacity} is out of range (1 to 1000000)"),
                     ));
-                }
-                let max_depth = l.max_depth.unwrap_or(DEFAULT_MAX_DEPTH);
-                if max_depth > MAX_QUADTREE_DEPTH {
+                };
+                let max_depth = l.max_depth.unwrap_or(DEFAULT_MAX_DEPTH as u64);
+                let Some(max_depth) = u8::try_from(max_depth).ok().filter(|&d| d <= MAX_QUADTREE_DEPTH) else {
                     return Err(at(
                         "max_depth",
                         format!("max_depth {max_depth} is out of range (0 to {MAX_QUADTREE_DEPTH})"),
                     ));
-                }
+                };
                 QuadtreeScene::Points(PointScene {
                     bounds: l.bounds.ok_or_else(|| need("bounds"))?,
                     capacity,

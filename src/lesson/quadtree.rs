@@ -127,8 +127,9 @@ pub(super) struct QuadtreeLesson {
     #[serde(default, deserialize_with = "super::values::intro")]
     pub(super) intro: String,
     pub(super) bounds: Option<Bounds>,
-    pub(super) capacity: Option<u32>,
-    pub(super) max_depth: Option<u8>,
+    // Read wide, so that any whole number gets the range message.
+    pub(super) capacity: Option<u64>,
+    pub(super) max_depth: Option<u64>,
     pub(super) points: Option<NamedList<PointIn>>,
     pub(super) query: Option<QueryIn>,
     pub(super) queue: Option<NearestQueue>,
