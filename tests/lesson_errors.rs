@@ -394,6 +394,9 @@ fn every_message_is_one_readable_line_with_its_place() {
         "{}",
         err(&cases[12])
     );
+    // A whole number past its Rust type gets the range message, as 65 does.
+    let depth = err(&cases[7]);
+    assert!(depth.message.contains("max_depth 300 is out of range"), "{depth}");
     // A byte-order mark is fine; an empty file says so.
     let bom = format!("\u{feff}{{{BSP}, \"segments\": []}}");
     assert!(parse(&bom, "bom.json").is_ok());
