@@ -310,6 +310,41 @@ fn fifty_segments_stay_readable() {
     );
 }
 
+/// In a crowded view the splitting lines are faint solid hairlines, and those
+/// under 3 px are left out: thousands of dotted lines are a haze over the
+/// fragments (and a dot each for the app to draw). A sparse view keeps them
+/// dotted, as the slides draw them.
+#[test]
+fn a_crowded_scene_draws_its_splitting_lines_as_hairlines() {
+    use treestep::render::display::Dash;
+    let splitting = |n: usize| {
+        let l = lesson::parse(&random_bsp(n, 5), "crowd.json").unwrap();
+        let o = run::run(&l);
+        let nodes = o.get::<treestep::run::BspRun>().expect("a BSP run").tree.nodes.len();
+        let mut f = Frames::new(&l, &o);
+        f.seek(f.len() - 1);
+        let list = f.draw(&style(1280, 720, ThemeName::Light));
+        let lines: Vec<(f32, Dash)> = list
+            .items
+            .iter()
+            .filter_map(|it| match it {
+                Item::Line { a, b, stroke } if stroke.width == 1.0 => Some(((*b - *a).length(), stroke.dash)),
+                _ => None,
+            })
+            .collect();
+        (nodes, lines)
+    };
+    let (nodes, lines) = splitting(3000);
+    assert!(lines.iter().all(|&(len, dash)| dash == Dash::Solid && len >= 3.0));
+    assert!(lines.len() < nodes, "{} lines for {nodes} nodes", lines.len());
+    let (nodes, lines) = splitting(30);
+    let dotted = lines.iter().filter(|l| l.1 == Dash::Dotted).count();
+    assert!(
+        dotted + 2 >= nodes && dotted <= nodes,
+        "{dotted} dotted of {nodes} nodes"
+    );
+}
+
 /// A tree of lattice segments (zero-length ones dropped) and an eye off the
 /// lattice, so that it is never on a line.
 fn scene(raw: &[(i32, i32, i32, i32)], ex: i32, ey: i32) -> (BspTree, DVec2) {

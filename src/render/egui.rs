@@ -8,10 +8,84 @@ fn col(c: Rgba) -> Color32 {
     Color32::from_rgba_unmultiplied(c.0, c.1, c.2, c.3)
 }
 
+/// Solid segments and plain filled rectangles, in order, as one mesh.
+///
+/// A large scene is tens of thousands of them; egui tessellates each shape
+/// through a general path, which costs far more than the few vertices each
+/// needs. The batch writes those vertices itself, with the same one-pixel
+/// feathered edge, and is flushed before any other shape so that the paint
+/// order stays the list's order.
+struct Batch {
+    mesh: epaint::Mesh,
+    /// One pixel, in points: the width of the feathered edge.
+    feather: f32,
+}
+
+impl Batch {
+    fn flush(&mut self, out: &mut Vec<Shape>) {
+        if !self.mesh.is_empty() {
+            out.push(Shape::mesh(std::mem::take(&mut self.mesh)));
+        }
+    }
+
+    /// Vertices across the line at `p`, each `(offset along the normal, color)`.
+    fn strip(&mut self, a: Pos2, b: Pos2, cross: &[(f32, Color32)]) {
+        let d = b - a;
+        let len = d.length();
+        if len <= f32::EPSILON || !len.is_finite() {
+            return;
+        }
+        let n = egui::vec2(-d.y, d.x) / len;
+        let base = self.mesh.vertices.len() as u32;
+        let k = cross.len() as u32;
+        for p in [a, b] {
+            for &(o, c) in cross {
+                self.mesh.colored_vertex(p + n * o, c);
+            }
+        }
+        for i in 0..k - 1 {
+            let (p, q) = (base + i, base + k + i);
+            self.mesh.add_triangle(p, p + 1, q);
+            self.mesh.add_triangle(p + 1, q + 1, q);
+        }
+    }
+
+    fn line(&mut self, a: Pos2, b: Pos2, width: f32, color: Color32) {
+        let f = self.feather;
+        let none = Color32::TRANSPARENT;
+        if width <= f {
+            // Thinner than a pixel: one pixel wide, and fainter.
+            let c = color.gamma_multiply(width / f);
+            self.strip(a, b, &[(-f, none), (0.0, c), (f, none)]);
+        } else {
+            let (i, o) = ((width - f) * 0.5, (width + f) * 0.5);
+            self.strip(a, b, &[(-o, none), (-i, color), (i, color), (o, none)]);
+        }
+    }
+
+    fn rect(&mut self, r: egui::Rect, color: Color32) {
+        let h = self.feather * 0.5;
+        let (inner, outer) = (r.shrink(h.min(r.width() * 0.5).min(r.height() * 0.5)), r.expand(h));
+        let base = self.mesh.vertices.len() as u32;
+        for (q, c) in [(inner, color), (outer, Color32::TRANSPARENT)] {
+            for p in [q.left_top(), q.right_top(), q.right_bottom(), q.left_bottom()] {
+                self.mesh.colored_vertex(p, c);
+            }
+        }
+        self.mesh.add_triangle(base, base + 1, base + 2);
+        self.mesh.add_triangle(base, base + 2, base + 3);
+        for i in 0..4 {
+            let j = (i + 1) % 4;
+            let (a, b, c, d) = (base + i, base + j, base + 4 + j, base + 4 + i);
+            self.mesh.add_triangle(a, b, c);
+            self.mesh.add_triangle(a, c, d);
+        }
+    }
+}
+
 fn stroked(out: &mut Vec<Shape>, pts: &[Pos2], s: &Stroke) {
     let st = egui::Stroke::new(s.width, col(s.color));
     match s.dash.pattern(s.width) {
-        // A segment tessellates as one quad, cheaper than a path.
         None if pts.len() == 2 => out.push(Shape::line_segment([pts[0], pts[1]], st)),
         None => out.push(Shape::line(pts.to_vec(), st)),
         Some([on, off]) if s.dash == Dash::Dashed => out.extend(Shape::dashed_line(pts, st, on, off)),
@@ -122,7 +196,43 @@ pub fn paint(painter: &egui::Painter, list: &DisplayList, origin: Pos2) {
         0.0,
         col(list.background),
     ));
+    let mut batch = Batch {
+        mesh: epaint::Mesh::default(),
+        feather: 1.0 / painter.pixels_per_point(),
+    };
+    // Room for every batched item at once, so that the mesh never regrows.
+    let (mut verts, mut tris) = (0, 0);
     for it in &list.items {
+        let (v, t) = match it {
+            Item::Line { stroke, .. } if stroke.dash == Dash::Solid => (8, 6),
+            Item::Rect {
+                fill: Some(_),
+                stroke: None,
+                ..
+            } => (8, 10),
+            _ => (0, 0),
+        };
+        verts += v;
+        tris += t;
+    }
+    batch.mesh.reserve_vertices(verts);
+    batch.mesh.reserve_triangles(tris);
+    for it in &list.items {
+        match it {
+            Item::Line { a, b, stroke } if stroke.dash == Dash::Solid => {
+                batch.line(at(*a), at(*b), stroke.width, col(stroke.color));
+                continue;
+            }
+            Item::Rect {
+                rect,
+                fill: Some(f),
+                stroke: None,
+            } => {
+                batch.rect(egui::Rect::from_min_max(at(rect.min), at(rect.max)), col(*f));
+                continue;
+            }
+            _ => batch.flush(&mut out),
+        }
         match it {
             Item::Line { a, b, stroke } => stroked(&mut out, &[at(*a), at(*b)], stroke),
             Item::Polyline { points, closed, stroke } => {
@@ -205,5 +315,88 @@ pub fn paint(painter: &egui::Painter, list: &DisplayList, origin: Pos2) {
             }
         }
     }
+    batch.flush(&mut out);
     painter.extend(out);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::display::{Rect, Text};
+
+    /// The shapes egui is given for `list`, painted at the origin.
+    fn shapes(list: &DisplayList) -> Vec<Shape> {
+        let ctx = egui::Context::default();
+        let input = egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(Pos2::ZERO, egui::vec2(200.0, 100.0))),
+            ..Default::default()
+        };
+        let out = ctx.run_ui(input, |ui| paint(ui.painter(), list, Pos2::ZERO));
+        out.shapes.into_iter().map(|c| c.shape).collect()
+    }
+
+    fn mesh(s: &Shape) -> &epaint::Mesh {
+        match s {
+            Shape::Mesh(m) => m,
+            other => panic!("expected a mesh, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn batched_lines_and_rects_keep_the_lists_order_and_their_extent() {
+        let ink = Rgba::rgb(10, 20, 30);
+        let mut list = DisplayList::new(200, 100, Rgba::rgb(255, 255, 255));
+        let line = |a: Pt, b: Pt, w: f32| Item::Line {
+            a,
+            b,
+            stroke: Stroke::new(ink, w),
+        };
+        list.items.push(line(Pt::new(10.0, 10.0), Pt::new(60.0, 10.0), 3.0));
+        list.items.push(line(Pt::new(10.0, 20.0), Pt::new(10.0, 70.0), 0.5));
+        list.items.push(Item::Text(Text {
+            pos: Pt::new(100.0, 50.0),
+            text: "over the lines".into(),
+            size: 13.0,
+            anchor: Anchor::Center,
+            font: Font::Sans,
+            color: ink,
+        }));
+        list.items.push(Item::Rect {
+            rect: Rect::new(120.0, 60.0, 30.0, 20.0),
+            fill: Some(ink),
+            stroke: None,
+        });
+        // A zero-length line draws nothing, and does not break the batch.
+        list.items.push(line(Pt::new(5.0, 5.0), Pt::new(5.0, 5.0), 2.0));
+        let s = shapes(&list);
+        // Background, the two lines as one mesh, the text, the rectangle.
+        assert_eq!(s.len(), 4, "{s:?}");
+        assert!(matches!(s[2], Shape::Text(_)));
+        let (lines, rect) = (mesh(&s[1]), mesh(&s[3]));
+        assert!(lines.is_valid() && rect.is_valid());
+        // A thick line: 4 vertices across each end; a thin one: 3.
+        assert_eq!(lines.vertices.len(), 8 + 6);
+        // The thick line spans its width plus one pixel of feathering.
+        let ys: Vec<f32> = lines.vertices[..8].iter().map(|v| v.pos.y).collect();
+        let (lo, hi) = (
+            ys.iter().cloned().fold(f32::MAX, f32::min),
+            ys.iter().cloned().fold(f32::MIN, f32::max),
+        );
+        assert!((lo - 8.0).abs() < 1e-4 && (hi - 12.0).abs() < 1e-4, "{lo}..{hi}");
+        // Its core is opaque ink; its outer edge is transparent.
+        assert!(lines.vertices[..8].iter().any(|v| v.color == col(ink)));
+        assert!(lines.vertices[..8].iter().any(|v| v.color == Color32::TRANSPARENT));
+        // The thin line is one pixel wide and fainter.
+        let thin = lines.vertices[9].color;
+        assert!(thin.a() < 255 && thin.a() > 0, "{thin:?}");
+        // The rectangle: an opaque inside and a feathered border, its outer
+        // edge half a pixel outside.
+        let xs: Vec<f32> = rect.vertices.iter().map(|v| v.pos.x).collect();
+        let (lo, hi) = (
+            xs.iter().cloned().fold(f32::MAX, f32::min),
+            xs.iter().cloned().fold(f32::MIN, f32::max),
+        );
+        assert!((lo - 119.5).abs() < 1e-4 && (hi - 150.5).abs() < 1e-4, "{lo}..{hi}");
+        assert_eq!(rect.indices.len(), 3 * 10);
+    }
 }

@@ -145,31 +145,40 @@ pub struct Strip {
 impl Strip {
     /// An unpainted strip with columns at `angles` (as made by [`strip_angles`]).
     pub fn new(eye: DVec2, angles: Vec<f64>) -> Strip {
+        let mut s = Strip::default();
+        s.renew(eye, &angles);
+        s
+    }
+
+    /// Makes this strip [`Strip::new`]`(eye, angles)`, keeping its buffers:
+    /// a dragged eye renews its strip at every move.
+    pub fn renew(&mut self, eye: DVec2, angles: &[f64]) {
         use std::f64::consts::TAU;
         let n = angles.len();
         // angles[i] = start + span - (i + 0.5) / n * span
-        let span = if n > 1 {
+        self.span = if n > 1 {
             (angles[0] - angles[n - 1]) * n as f64 / (n as f64 - 1.0)
         } else {
             TAU
         };
-        let start = if n > 0 {
-            angles[n - 1] - 0.5 / n as f64 * span
+        self.start = if n > 0 {
+            angles[n - 1] - 0.5 / n as f64 * self.span
         } else {
             0.0
         };
-        Strip {
-            eye,
-            dirs: angles.iter().map(|&a| DVec2::new(a.cos(), a.sin())).collect(),
-            columns: StripColumns {
-                last: vec![None; n],
-                first: vec![None; n],
-                count: vec![0; n],
-            },
-            start,
-            span,
-            ..Strip::default()
+        self.eye = eye;
+        self.dirs.clear();
+        self.dirs.extend(angles.iter().map(|&a| DVec2::new(a.cos(), a.sin())));
+        let cols = &mut self.columns;
+        for v in [&mut cols.last, &mut cols.first] {
+            v.clear();
+            v.resize(n, None);
         }
+        cols.count.clear();
+        cols.count.resize(n, 0);
+        self.painted.clear();
+        self.marks.clear();
+        self.log.clear();
     }
 
     /// The fragments painted so far, in order.
@@ -201,7 +210,7 @@ impl Strip {
         let (eye, start, span) = (self.eye, self.start, self.span);
         let column = |p: DVec2| {
             let d = p - eye;
-            let phi = (d.y.atan2(d.x) - start).rem_euclid(TAU);
+            let phi = (fast_atan2(d.y, d.x) - start).rem_euclid(TAU);
             ((span - phi) / span * n as f64 - 0.5, phi)
         };
         let seg = tree.frag(f).seg;
@@ -290,6 +299,37 @@ pub(super) fn seg_spots(a: Pt, b: Pt, m: Pt) -> Vec<(Pt, Anchor)> {
 
 /// Which of `samples` directions around the eye, evenly spaced from angle
 /// 0, pass through some segment.
+/// `y.atan2(x)` to within 1e-5 radians, at a fraction of its cost.
+///
+/// The strip only uses it to find the run of columns or samples a segment
+/// may cover; each run is padded by a whole column (at least 0.004 rad) and
+/// its ends are tested exactly, so the error never changes what is seen.
+pub(super) fn fast_atan2(y: f64, x: f64) -> f64 {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let (ax, ay) = (x.abs(), y.abs());
+    if ax == 0.0 && ay == 0.0 {
+        return if x.is_sign_negative() {
+            PI.copysign(y)
+        } else {
+            0.0_f64.copysign(y)
+        };
+    }
+    let (z, swap) = if ay > ax { (ax / ay, true) } else { (ay / ax, false) };
+    let z2 = z * z;
+    // A minimax polynomial for atan on [0, 1].
+    let mut a = z
+        * (0.999_977_26
+            + z2 * (-0.332_623_47
+                + z2 * (0.193_543_46 + z2 * (-0.116_432_87 + z2 * (0.052_653_32 - z2 * 0.011_721_20)))));
+    if swap {
+        a = FRAC_PI_2 - a;
+    }
+    if x < 0.0 {
+        a = PI - a;
+    }
+    a.copysign(y)
+}
+
 fn seen_samples(segments: &[Segment], eye: DVec2, samples: usize) -> Vec<bool> {
     let step = std::f64::consts::TAU / samples as f64;
     let dirs: Vec<DVec2> = (0..samples)
@@ -312,8 +352,9 @@ fn seen_samples(segments: &[Segment], eye: DVec2, samples: usize) -> Vec<bool> {
         }
         // Counter-clockwise from `from` to `to`.
         let (from, to) = if w > 0.0 { (a, b) } else { (b, a) };
-        let lo = from.y.atan2(from.x).rem_euclid(std::f64::consts::TAU) / step;
-        let len = (to.y.atan2(to.x) - from.y.atan2(from.x)).rem_euclid(std::f64::consts::TAU) / step;
+        let at_from = fast_atan2(from.y, from.x);
+        let lo = at_from.rem_euclid(std::f64::consts::TAU) / step;
+        let len = (fast_atan2(to.y, to.x) - at_from).rem_euclid(std::f64::consts::TAU) / step;
         let (k0, k1) = (lo.floor() as i64 - 1, (lo + len).ceil() as i64 + 1);
         let at = |k: i64| k.rem_euclid(samples as i64) as usize;
         if k1 - k0 <= 6 {
@@ -351,6 +392,42 @@ fn seen_samples(segments: &[Segment], eye: DVec2, samples: usize) -> Vec<bool> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fast_atan2_is_within_its_bound_everywhere() {
+        let mut worst = 0.0f64;
+        let (n, mut seed) = (200_000, 0x9e37_79b9_7f4a_7c15u64);
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for k in 0..n {
+            let th = k as f64 / n as f64 * std::f64::consts::TAU;
+            let r = 10f64.powf(next() * 12.0);
+            for (y, x) in [(th.sin() * r, th.cos() * r), (next() * r, next())] {
+                worst = worst.max((fast_atan2(y, x) - y.atan2(x)).abs());
+            }
+        }
+        for (y, x) in [
+            (0.0, 0.0),
+            (-0.0, 0.0),
+            (0.0, -0.0),
+            (-0.0, -0.0),
+            (0.0, -1.0),
+            (-0.0, -1.0),
+            (1.0, 0.0),
+            (-1.0, 0.0),
+        ] {
+            let (f, e): (f64, f64) = (fast_atan2(y, x), y.atan2(x));
+            assert!(
+                (f - e).abs() < 1e-5 && f.is_sign_negative() == e.is_sign_negative(),
+                "({y}, {x}): {f} vs {e}"
+            );
+        }
+        assert!(worst < 1e-5, "worst error {worst}");
+    }
 
     /// The directions seen, testing every direction against every segment.
     fn seen_brute(segments: &[Segment], eye: DVec2, samples: usize) -> Vec<bool> {

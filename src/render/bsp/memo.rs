@@ -44,7 +44,14 @@ impl BspMemo {
         let fresh = !matches!(&*m, Some((n, s)) if *n == columns && s.eye == eye);
         if fresh {
             let finals: Vec<Segment> = tree.final_fragments().map(|f| tree.frag(f).seg).collect();
-            *m = Some((columns, Strip::new(eye, strip_angles(&finals, eye, columns))));
+            let angles = strip_angles(&finals, eye, columns);
+            match &mut *m {
+                Some((n, s)) => {
+                    *n = columns;
+                    s.renew(eye, &angles);
+                }
+                None => *m = Some((columns, Strip::new(eye, angles))),
+            }
         }
         let (_, strip) = m.as_mut().expect("just made");
         strip.sync(tree, painted);

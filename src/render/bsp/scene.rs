@@ -85,20 +85,32 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
         c.polygon(front.iter().map(|&p| sp(p)).collect(), th.tint(th.front, 0.22), None);
         c.polygon(back.iter().map(|&p| sp(p)).collect(), th.tint(th.back, 0.22), None);
     }
-    // Splitting lines, clipped to the region each node owns.
+    // Thousands of fragments drawn at full width are one blob: thinner
+    // lines as they crowd the view, down to a hairline.
+    let crowd = live.len() as f32 / (view_r.width() * view_r.height() / 400.0).max(1.0);
+    let thin = (1.0 / crowd.max(1.0).sqrt()).max(0.4);
+    // Splitting lines, clipped to the region each node owns. In a crowded
+    // view they are faint solid hairlines, and those too short to see are
+    // left out: thousands of dotted lines would be a grey haze over the
+    // fragments, and cost a dot each.
+    let split_line = if crowd > 1.0 {
+        Stroke::new(th.tint(th.muted, 0.45), 1.0)
+    } else {
+        Stroke::new(th.muted, 1.0).dashed(Dash::Dotted)
+    };
     for (i, poly) in regions.iter().enumerate() {
         let id = NodeId(i as u32);
         if !node_made(id) {
             continue;
         }
         if let Some((p, q)) = line_in(poly, &tree.line(id)) {
+            let (p, q) = (sp(p), sp(q));
             let current = step_node == Some(id);
-            let st = if current {
-                Stroke::new(th.current, 1.6).dashed(Dash::Dashed)
-            } else {
-                Stroke::new(th.muted, 1.0).dashed(Dash::Dotted)
-            };
-            c.line(sp(p), sp(q), st);
+            if current {
+                c.line(p, q, Stroke::new(th.current, 1.6).dashed(Dash::Dashed));
+            } else if crowd <= 1.0 || (q - p).length() >= 3.0 {
+                c.line(p, q, split_line);
+            }
         }
     }
 
@@ -123,10 +135,6 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
     });
     let placed = |f: FragId| tree.frag(f).node.is_some_and(node_made) && tree.frag(f).pieces.is_none();
     let mut labels: Vec<FragId> = Vec::with_capacity(live.len());
-    // Thousands of fragments drawn at full width are one blob: thinner
-    // lines as they crowd the view, down to a hairline.
-    let crowd = live.len() as f32 / (view_r.width() * view_r.height() / 400.0).max(1.0);
-    let thin = (1.0 / crowd.max(1.0).sqrt()).max(0.4);
     for &f in &live {
         let fr = tree.frag(f);
         let (a, bb) = (sp(fr.seg.a), sp(fr.seg.b));
