@@ -409,81 +409,8 @@ impl TreestepApp {
     }
 
     fn options(&mut self, ui: &mut egui::Ui) {
-        use crate::lesson::{QuadtreeScene, RuleName, Scene, Tree};
         let mut l = self.session.lesson().clone();
-        let mut changed = false;
-        match &mut l.scene {
-            Scene::Bsp(b) => {
-                ui.horizontal(|ui| {
-                    ui.label("Splitter");
-                    for (r, name) in [
-                        (RuleName::First, "first"),
-                        (RuleName::Random, "random"),
-                        (RuleName::LeastSplits, "least splits"),
-                    ] {
-                        changed |= ui.selectable_value(&mut b.splitter.rule, r, name).changed();
-                    }
-                });
-                if b.splitter.rule == RuleName::Random {
-                    ui.horizontal(|ui| {
-                        let l = ui.label("Seed");
-                        changed |= ui
-                            .add(egui::DragValue::new(&mut b.splitter.seed))
-                            .labelled_by(l.id)
-                            .changed();
-                    });
-                }
-                ui.horizontal(|ui| {
-                    ui.label("Order");
-                    use crate::bsp::Order;
-                    changed |= ui
-                        .selectable_value(&mut b.order, Order::BackToFront, "back to front")
-                        .changed();
-                    changed |= ui
-                        .selectable_value(&mut b.order, Order::FrontToBack, "front to back")
-                        .changed();
-                });
-            }
-            Scene::Quadtree(QuadtreeScene::Points(p)) => {
-                ui.horizontal(|ui| {
-                    let l = ui.label("Capacity");
-                    changed |= ui
-                        .add(egui::DragValue::new(&mut p.capacity).range(1..=64))
-                        .labelled_by(l.id)
-                        .changed();
-                    let l = ui.label("Max depth");
-                    changed |= ui
-                        .add(egui::DragValue::new(&mut p.max_depth).range(0..=16))
-                        .labelled_by(l.id)
-                        .changed();
-                });
-            }
-            Scene::Aabb(a) => {
-                use crate::aabb::{BoxMethod, SplitAxis};
-                ui.horizontal(|ui| {
-                    ui.label("Boxes");
-                    changed |= ui
-                        .selectable_value(&mut a.boxes, BoxMethod::Refit, "method 1")
-                        .changed();
-                    changed |= ui
-                        .selectable_value(&mut a.boxes, BoxMethod::TransformBox, "method 2")
-                        .changed();
-                });
-                if let Tree::Shapes { build, .. } = &mut a.tree {
-                    ui.horizontal(|ui| {
-                        ui.label("Split");
-                        changed |= ui
-                            .selectable_value(&mut build.split, SplitAxis::Alternate, "alternate")
-                            .changed();
-                        changed |= ui
-                            .selectable_value(&mut build.split, SplitAxis::LongestAxis, "longest axis")
-                            .changed();
-                    });
-                }
-            }
-            _ => {}
-        }
-        if changed {
+        if edit::options(&mut l, ui) {
             self.command(Command::SetLesson(Box::new(l)));
         }
     }

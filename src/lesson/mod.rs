@@ -54,6 +54,26 @@ pub enum Scene {
     Grid(GridScene),
 }
 
+/// Runs `$body` with `$s` bound to `$scene`'s own kind's value (`&BspScene`,
+/// `&mut AabbScene`, ...).
+///
+/// This is the one list of lesson kinds that the layers above read: each
+/// layer reaches a kind through its own trait (`run::Runs`,
+/// `app::edit::Editable`), implemented in that kind's own file, and none of
+/// them matches on the kind. A new structure adds its `Scene` variant and its
+/// line here.
+#[macro_export]
+macro_rules! with_scene {
+    ($scene:expr, $s:ident => $body:expr) => {
+        match $scene {
+            $crate::lesson::Scene::Bsp($s) => $body,
+            $crate::lesson::Scene::Aabb($s) => $body,
+            $crate::lesson::Scene::Quadtree($s) => $body,
+            $crate::lesson::Scene::Grid($s) => $body,
+        }
+    };
+}
+
 impl Scene {
     pub fn kind(&self) -> &'static str {
         match self {

@@ -1,7 +1,7 @@
 //! An AABB lesson's run: the tree (by median split or from a transform
 //! hierarchy), and a ray cast through it or against every object.
 
-use super::{bx, pt, TraceFields, TraceWriter};
+use super::{bx, pt, Outcome, Runs, TraceFields, TraceWriter};
 use crate::aabb::{
     AabbStep, AabbTree, BoxMethod, ChildOrder, NodeId, RayHit, RayOptions, RayStats, SceneNode, ShapeDesc,
 };
@@ -26,7 +26,7 @@ pub struct AabbRun {
     pub stats: RayStats,
 }
 
-pub(super) fn run(a: &AabbScene, limit: usize) -> Result<AabbRun, Overflow> {
+fn run(a: &AabbScene, limit: usize) -> Result<AabbRun, Overflow> {
     let mut build = Recorder::limited(limit, 0);
     let tree = match &a.tree {
         Tree::Shapes { shapes, build: how } => {
@@ -48,7 +48,7 @@ pub(super) fn run(a: &AabbScene, limit: usize) -> Result<AabbRun, Overflow> {
 
 /// The run of `a` after `prev`: if only the ray or the search changed, the
 /// tree is kept and only the ray is cast again.
-pub(super) fn rerun(prev: &AabbRun, a: &AabbScene, limit: usize) -> Result<AabbRun, Overflow> {
+fn rerun(prev: &AabbRun, a: &AabbScene, limit: usize) -> Result<AabbRun, Overflow> {
     if prev.scene.tree == a.tree && prev.scene.boxes == a.boxes && prev.build.len() <= limit {
         cast(a, prev.tree.clone(), prev.build.clone(), limit)
     } else {
@@ -105,6 +105,27 @@ impl AabbRun {
         } else {
             &self.build
         }
+    }
+}
+
+impl Runs for AabbScene {
+    fn size(&self) -> (&'static str, String) {
+        match &self.tree {
+            Tree::Shapes { shapes, .. } => ("shapes", format!("{} shapes", shapes.0.len())),
+            Tree::Hierarchy(_) => ("root", "the hierarchy".into()),
+        }
+    }
+
+    fn run(&self, limit: usize) -> Result<Outcome, Overflow> {
+        run(self, limit).map(Outcome::new)
+    }
+
+    fn rerun(&self, prev: &Outcome, limit: usize) -> Result<Outcome, Overflow> {
+        match prev.get::<AabbRun>() {
+            Some(p) => rerun(p, self, limit),
+            None => run(self, limit),
+        }
+        .map(Outcome::new)
     }
 }
 

@@ -1,7 +1,7 @@
 //! A BSP lesson's run: the tree built from the segments, and the painter's
 //! order from the eye.
 
-use super::{pt, TraceFields, TraceWriter};
+use super::{pt, Budget, Outcome, Runs, TooBig, TraceFields, TraceWriter};
 use crate::bsp::{BspStep, BspTree, FragId, NodeId};
 use crate::geom::Segment;
 use crate::lesson::BspScene;
@@ -24,7 +24,7 @@ pub struct BspRun {
 
 /// Runs a lesson's BSP scene. Its segments' names never clash with the
 /// names of cut pieces: the lesson's own check refuses such a scene.
-pub(super) fn run(b: &BspScene, limit: usize) -> Result<BspRun, Overflow> {
+fn run(b: &BspScene, limit: usize) -> Result<BspRun, Overflow> {
     run_sized(b, limit, (0, 0))
 }
 
@@ -63,11 +63,47 @@ fn paint(
 /// The run of `b` after `prev`: if only the eye or the order changed, the
 /// tree is kept and only the traversal runs again. An edit changes the
 /// step counts little, so the recorders start with the room `prev` needed.
-pub(super) fn rerun(prev: &BspRun, b: &BspScene, limit: usize) -> Result<BspRun, Overflow> {
+fn rerun(prev: &BspRun, b: &BspScene, limit: usize) -> Result<BspRun, Overflow> {
     if prev.scene.segments == b.segments && prev.scene.splitter == b.splitter && prev.build.len() <= limit {
         paint(b, prev.tree.clone(), prev.build.clone(), limit, prev.query.len())
     } else {
         run_sized(b, limit, (prev.build.len(), prev.query.len()))
+    }
+}
+
+impl Runs for BspScene {
+    fn size(&self) -> (&'static str, String) {
+        ("segments", format!("{} segments", self.segments.0.len()))
+    }
+
+    /// `least_splits` tests every segment against every other at each node:
+    /// its cost is known from the scene's size alone.
+    fn check_size(&self, budget: Budget) -> Result<(), TooBig> {
+        let n = self.segments.0.len();
+        let tests = n.saturating_mul(n);
+        if self.splitter.rule == crate::lesson::RuleName::LeastSplits && tests > budget.max_steps {
+            return Err(TooBig {
+                field: "splitter",
+                message: format!(
+                    "least_splits tests every segment against every other at each node: {n} segments need over {tests} tests, and the limit is {}; split by `first` or `random`, use at most {} segments, or raise the limit with --max-steps",
+                    budget.max_steps,
+                    (budget.max_steps as f64).sqrt() as usize
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    fn run(&self, limit: usize) -> Result<Outcome, Overflow> {
+        run(self, limit).map(Outcome::new)
+    }
+
+    fn rerun(&self, prev: &Outcome, limit: usize) -> Result<Outcome, Overflow> {
+        match prev.get::<BspRun>() {
+            Some(p) => rerun(p, self, limit),
+            None => run(self, limit),
+        }
+        .map(Outcome::new)
     }
 }
 

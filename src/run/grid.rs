@@ -1,6 +1,6 @@
 //! A uniform grid lesson's run: a ray walking the grid cell by cell.
 
-use super::{TraceFields, TraceWriter};
+use super::{Outcome, Runs, TraceFields, TraceWriter};
 use crate::geom::Ray;
 use crate::grid::{GridStep, UniformGrid};
 use crate::lesson::GridScene;
@@ -16,7 +16,7 @@ pub struct GridRun {
     pub cells: Vec<[u32; 2]>,
 }
 
-pub(super) fn run(g: &GridScene, limit: usize) -> Result<GridRun, Overflow> {
+fn run(g: &GridScene, limit: usize) -> Result<GridRun, Overflow> {
     let grid = UniformGrid::new(g.bounds.0, g.cells.0, g.cells.1);
     let ray = g.ray.ray();
     let mut rec = Recorder::limited(limit, 0);
@@ -28,6 +28,16 @@ pub(super) fn run(g: &GridScene, limit: usize) -> Result<GridRun, Overflow> {
         steps: rec.finish()?,
         cells,
     })
+}
+
+impl Runs for GridScene {
+    fn size(&self) -> (&'static str, String) {
+        ("cells", format!("{}x{} cells", self.cells.0, self.cells.1))
+    }
+
+    fn run(&self, limit: usize) -> Result<Outcome, Overflow> {
+        run(self, limit).map(Outcome::new)
+    }
 }
 
 impl TraceFields for GridRun {

@@ -11,6 +11,7 @@ mod bsp;
 mod grid;
 mod image;
 mod points;
+mod quadtree;
 mod writer;
 
 pub use aabb::AabbRun;
@@ -20,8 +21,9 @@ pub use image::ImageRun;
 pub use points::{PointAnswer, PointsRun};
 pub use writer::TraceWriter;
 
-use crate::lesson::{Lesson, QuadtreeScene, Scene};
+use crate::lesson::Lesson;
 use crate::render::FrameSource;
+use crate::trace::Overflow;
 use std::any::Any;
 use std::io::{self, Write};
 use std::sync::Arc;
@@ -112,42 +114,29 @@ impl std::fmt::Display for TooBig {
     }
 }
 
-/// The field whose size sets a lesson's work, and that size in words.
-fn size_of_scene(lesson: &Lesson) -> (&'static str, String) {
-    match &lesson.scene {
-        Scene::Bsp(s) => ("segments", format!("{} segments", s.segments.0.len())),
-        Scene::Aabb(s) => match &s.tree {
-            crate::lesson::Tree::Shapes { shapes, .. } => ("shapes", format!("{} shapes", shapes.0.len())),
-            crate::lesson::Tree::Hierarchy(_) => ("root", "the hierarchy".into()),
-        },
-        Scene::Quadtree(QuadtreeScene::Points(s)) => ("points", format!("{} points", s.points.0.len())),
-        Scene::Quadtree(QuadtreeScene::Image(s)) => ("image", format!("a {0}x{0} image", s.side)),
-        Scene::Grid(s) => ("cells", format!("{}x{} cells", s.cells.0, s.cells.1)),
+/// How one kind of scene runs: its entry in the registry. Each kind
+/// implements it in its own file (`bsp.rs`, `aabb.rs`, ...), and
+/// [`try_run`] reaches it through [`crate::with_scene!`].
+pub(crate) trait Runs {
+    /// The field whose size sets the scene's work, and that size in words.
+    fn size(&self) -> (&'static str, String);
+    /// Refuses, before any work, a scene whose cost is known to be over the
+    /// budget from its size alone.
+    fn check_size(&self, _budget: Budget) -> Result<(), TooBig> {
+        Ok(())
+    }
+    /// Builds, queries and records the scene, recording at most `limit` steps.
+    fn run(&self, limit: usize) -> Result<Outcome, Overflow>;
+    /// The run of this scene, an edit of the one that gave `prev`: what the
+    /// edit did not change (the built tree, when only the eye, the ray or the
+    /// query moved) is kept. The same result as [`Runs::run`].
+    fn rerun(&self, _prev: &Outcome, limit: usize) -> Result<Outcome, Overflow> {
+        self.run(limit)
     }
 }
 
-/// Refuses, before any work, a lesson whose cost is known to be over the
-/// budget from its size alone.
-fn check_size(lesson: &Lesson, budget: Budget) -> Result<(), TooBig> {
-    if let Scene::Bsp(s) = &lesson.scene {
-        let n = s.segments.0.len();
-        let tests = n.saturating_mul(n);
-        if s.splitter.rule == crate::lesson::RuleName::LeastSplits && tests > budget.max_steps {
-            return Err(TooBig {
-                field: "splitter",
-                message: format!(
-                    "least_splits tests every segment against every other at each node: {n} segments need over {tests} tests, and the limit is {}; split by `first` or `random`, use at most {} segments, or raise the limit with --max-steps",
-                    budget.max_steps,
-                    (budget.max_steps as f64).sqrt() as usize
-                ),
-            });
-        }
-    }
-    Ok(())
-}
-
-fn too_big(lesson: &Lesson, o: crate::trace::Overflow) -> TooBig {
-    let (field, size) = size_of_scene(lesson);
+fn too_big(size: (&'static str, String), o: Overflow) -> TooBig {
+    let (field, size) = size;
     TooBig {
         field,
         message: format!(
@@ -157,47 +146,27 @@ fn too_big(lesson: &Lesson, o: crate::trace::Overflow) -> TooBig {
     }
 }
 
-/// Builds, queries and records a lesson (one that [`crate::lesson::parse`]
-/// accepted), within `budget`. This is the registry: the one place that
-/// matches on the lesson's kind.
-pub fn try_run(lesson: &Lesson, budget: Budget) -> Result<Outcome, TooBig> {
-    check_size(lesson, budget)?;
+fn run_kind<S: Runs>(s: &S, prev: Option<&Outcome>, budget: Budget) -> Result<Outcome, TooBig> {
+    s.check_size(budget)?;
     let limit = budget.max_steps;
-    match &lesson.scene {
-        Scene::Bsp(s) => bsp::run(s, limit).map(Outcome::new),
-        Scene::Aabb(s) => aabb::run(s, limit).map(Outcome::new),
-        Scene::Quadtree(QuadtreeScene::Points(s)) => points::run(s, limit).map(Outcome::new),
-        Scene::Quadtree(QuadtreeScene::Image(s)) => image::run(s, limit).map(Outcome::new),
-        Scene::Grid(s) => grid::run(s, limit).map(Outcome::new),
+    match prev {
+        Some(p) => s.rerun(p, limit),
+        None => s.run(limit),
     }
-    .map_err(|o| too_big(lesson, o))
+    .map_err(|o| too_big(s.size(), o))
+}
+
+/// Builds, queries and records a lesson (one that [`crate::lesson::parse`]
+/// accepted), within `budget`.
+pub fn try_run(lesson: &Lesson, budget: Budget) -> Result<Outcome, TooBig> {
+    crate::with_scene!(&lesson.scene, s => run_kind(s, None, budget))
 }
 
 /// Runs `lesson`, an edit of the lesson that gave `prev`, re-running only
 /// what the edit changed: a moved eye, ray or query keeps the built tree.
 /// The result is the same as [`try_run`]'s.
 pub fn try_rerun(lesson: &Lesson, prev: &Outcome, budget: Budget) -> Result<Outcome, TooBig> {
-    check_size(lesson, budget)?;
-    let limit = budget.max_steps;
-    match &lesson.scene {
-        Scene::Bsp(s) => match prev.get::<BspRun>() {
-            Some(p) => bsp::rerun(p, s, limit),
-            None => bsp::run(s, limit),
-        }
-        .map(Outcome::new),
-        Scene::Aabb(s) => match prev.get::<AabbRun>() {
-            Some(p) => aabb::rerun(p, s, limit),
-            None => aabb::run(s, limit),
-        }
-        .map(Outcome::new),
-        Scene::Quadtree(QuadtreeScene::Points(s)) => match prev.get::<PointsRun>() {
-            Some(p) => points::rerun(p, s, limit),
-            None => points::run(s, limit),
-        }
-        .map(Outcome::new),
-        _ => return try_run(lesson, budget),
-    }
-    .map_err(|o| too_big(lesson, o))
+    crate::with_scene!(&lesson.scene, s => run_kind(s, Some(prev), budget))
 }
 
 /// [`try_run`] with no limit, for lessons known to be small: the shipped

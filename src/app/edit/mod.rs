@@ -2,11 +2,19 @@
 //! edit goes through [`checked`], which writes the lesson out and reads it
 //! back with the same validation as a file, so an edit can never make a
 //! lesson the command line would refuse.
+//!
+//! Each kind of scene says what it offers through [`Editable`], in its own
+//! file; the functions here reach it through [`crate::with_scene!`].
 
-use crate::geom::{polygon_contains, Aabb, DAffine2, DVec2, Segment};
-use crate::lesson::{
-    self, Lesson, Name, NodeBody, NodeIn, PointIn, QuadtreeScene, QueryIn, Scene, SegmentIn, ShapeIn, Tree, P2,
-};
+mod aabb;
+mod bsp;
+mod grid;
+mod quadtree;
+
+use crate::geom::{Aabb, DVec2};
+use crate::lesson::{self, Lesson, P2};
+use crate::with_scene;
+use eframe::egui;
 
 /// Something in the scene that can be dragged.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -42,95 +50,99 @@ pub enum Tool {
     Delete,
 }
 
-fn centroid(p: &[DVec2]) -> DVec2 {
-    p.iter().fold(DVec2::ZERO, |a, &b| a + b) / p.len().max(1) as f64
-}
-
-fn shape_center(s: &ShapeIn) -> DVec2 {
-    s.transform.affine().transform_point2(centroid(&s.polygon.points()))
-}
-
-fn is_part(n: &NodeIn) -> bool {
-    matches!(n.body, NodeBody::Polygon(_))
-}
-
-fn is_group(n: &NodeIn) -> bool {
-    !is_part(n)
-}
-
-/// The nodes of a scene hierarchy of one kind (`is_part` or `is_group`) in
-/// preorder, each with the map from its parent's frame to the world.
-fn nodes_of(root: &NodeIn, kind: fn(&NodeIn) -> bool) -> Vec<(DAffine2, &NodeIn)> {
-    fn walk<'a>(n: &'a NodeIn, up: DAffine2, kind: fn(&NodeIn) -> bool, out: &mut Vec<(DAffine2, &'a NodeIn)>) {
-        if kind(n) {
-            out.push((up, n));
-        }
-        if let NodeBody::Children(kids) = &n.body {
-            let m = up * n.transform.affine();
-            kids.iter().for_each(|k| walk(k, m, kind, out));
-        }
+/// What one kind of scene lets a student do in the sandbox. Everything has
+/// a default of "nothing", so a kind names only what it offers.
+pub trait Editable {
+    /// The handles of the scene's elements (segment ends, points, shapes,
+    /// parts, levers), in world coordinates.
+    fn elements(&self, _world: &Aabb, _out: &mut Vec<(Handle, DVec2)>) {}
+    /// The handles there is one of: the eye, the ray's two, the query's.
+    fn singles(&self, _world: &Aabb) -> Vec<(Handle, DVec2)> {
+        Vec::new()
     }
-    let mut out = Vec::new();
-    walk(root, DAffine2::IDENTITY, kind, &mut out);
-    out
-}
-
-/// The `k`-th node of one kind of a scene hierarchy, in preorder, with the
-/// map from its parent's frame to the world.
-fn nth_mut<'a>(
-    n: &'a mut NodeIn,
-    up: DAffine2,
-    kind: fn(&NodeIn) -> bool,
-    k: &mut usize,
-) -> Option<(DAffine2, &'a mut NodeIn)> {
-    if kind(n) {
-        if *k == 0 {
-            return Some((up, n));
-        }
-        *k -= 1;
+    /// The names of the elements that handles like `h` count through.
+    fn names(&self, _h: Handle) -> Vec<&str> {
+        Vec::new()
     }
-    let m = up * n.transform.affine();
-    match &mut n.body {
-        NodeBody::Children(kids) => kids.iter_mut().find_map(|c| nth_mut(c, m, kind, k)),
-        NodeBody::Polygon(_) => None,
+    /// Moves handle `h` to `to`. The caller checks the result.
+    fn drag(&mut self, _h: Handle, _to: DVec2) {}
+    /// Checks what a drag of `h` moved, as reading the file would: the one
+    /// element, and the rules that tie it to the rest. `None`: the whole
+    /// lesson must be checked.
+    fn check_move(&self, _h: Handle) -> Option<Result<(), String>> {
+        None
     }
-}
-
-/// Where a hierarchy polygon's centre is in the world.
-fn part_center(up: &DAffine2, n: &NodeIn) -> DVec2 {
-    let NodeBody::Polygon(p) = &n.body else {
-        return up.transform_point2(n.transform.translate.0);
-    };
-    (*up * n.transform.affine()).transform_point2(centroid(&p.points()))
-}
-
-/// A group's lever: its origin (the joint it turns about) and the tip of its
-/// own y axis, `len` away in the world. Dragging the tip turns the group.
-fn lever(up: &DAffine2, n: &NodeIn, len: f64) -> (DVec2, DVec2) {
-    let m = *up * n.transform.affine();
-    let pivot = m.translation;
-    (pivot, pivot + (m.matrix2 * DVec2::Y).normalize_or_zero() * len)
-}
-
-/// The world length of a group's lever, for a scene of this size.
-fn lever_len(world: &Aabb) -> f64 {
-    ray_handle_len(world) * 0.6
+    /// Adds a segment from `a` to `b`.
+    fn add_segment(&mut self, _a: DVec2, _b: DVec2) -> bool {
+        false
+    }
+    /// Adds what a click adds (a point, a small square shape). `size` is the
+    /// scene's size.
+    fn add_at(&mut self, _at: DVec2, _size: f64) -> bool {
+        false
+    }
+    /// Deletes the element handle `h` belongs to.
+    fn delete(&mut self, _h: Handle) -> bool {
+        false
+    }
+    /// The element under a world point, within `tol`.
+    fn element_at(&self, _at: DVec2, _tol: f64) -> Option<Handle> {
+        None
+    }
+    /// Flips the pixel at a world point.
+    fn toggle_pixel(&mut self, _at: DVec2) -> bool {
+        false
+    }
+    /// Where the joint of a lever handle is, for drawing the lever.
+    fn pivot(&self, _h: Handle) -> Option<DVec2> {
+        None
+    }
+    /// The scene's own options in the side panel (the splitter, the box
+    /// method, ...). True if one changed.
+    fn options(&mut self, _ui: &mut egui::Ui) -> bool {
+        false
+    }
 }
 
 /// Where the joint of a lever handle is, for drawing the lever.
 pub fn pivot(l: &Lesson, h: Handle) -> Option<DVec2> {
-    let (Scene::Aabb(a), Handle::Turn(i)) = (&l.scene, h) else {
-        return None;
-    };
-    let Tree::Hierarchy(root) = &a.tree else { return None };
-    let (up, n) = *nodes_of(root, is_group).get(i)?;
-    Some(lever(&up, n, 0.0).0)
+    with_scene!(&l.scene, s => s.pivot(h))
 }
 
 /// The length at which the ray's direction handle is drawn, for a scene of
 /// this size.
 pub fn ray_handle_len(world: &Aabb) -> f64 {
     (world.size().max_element() * 0.15).max(1e-6)
+}
+
+/// A ray's two handles: its origin, and the tip of its direction.
+fn ray_handles(r: &lesson::RayIn, world: &Aabb) -> Vec<(Handle, DVec2)> {
+    let d = r.dir.0.normalize_or_zero() * ray_handle_len(world);
+    vec![(Handle::RayOrigin, r.origin.0), (Handle::RayDir, r.origin.0 + d)]
+}
+
+/// Moves a ray's handle.
+fn drag_ray(r: &mut lesson::RayIn, h: Handle, to: DVec2) {
+    match h {
+        Handle::RayOrigin => r.origin = P2(to),
+        Handle::RayDir => {
+            let d = to - r.origin.0;
+            if d.length() > 1e-9 {
+                // Keep the length of the direction, so that max_t keeps its meaning.
+                let len = r.dir.0.length();
+                r.dir = P2(d.normalize() * len);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// The index of the nearest of `(index, distance)` within `tol`; the last
+/// (topmost, drawn last) wins a tie.
+fn nearest(it: impl Iterator<Item = (usize, f64)>, tol: f64) -> Option<usize> {
+    it.filter(|&(_, d)| d <= tol)
+        .min_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
+        .map(|(i, _)| i)
 }
 
 /// A handle named by its element rather than by its place in a list, so
@@ -150,25 +162,12 @@ pub enum HandleKey {
 
 /// The names of a lesson's elements that indexed handles count through.
 fn names_for(l: &Lesson, h: Handle) -> Vec<&str> {
-    match (&l.scene, h) {
-        (Scene::Bsp(b), Handle::SegA(_) | Handle::SegB(_)) => b.segments.0.iter().map(|s| s.name.0.as_str()).collect(),
-        (Scene::Quadtree(QuadtreeScene::Points(p)), Handle::Point(_)) => {
-            p.points.0.iter().map(|q| q.name.0.as_str()).collect()
-        }
-        (Scene::Aabb(a), _) => match (&a.tree, h) {
-            (Tree::Shapes { shapes, .. }, Handle::Shape(_)) => shapes.0.iter().map(|s| s.name.0.as_str()).collect(),
-            (Tree::Hierarchy(root), Handle::Part(_)) => nodes_of(root, is_part)
-                .into_iter()
-                .map(|(_, n)| n.name.0.as_str())
-                .collect(),
-            (Tree::Hierarchy(root), Handle::Turn(_)) => nodes_of(root, is_group)
-                .into_iter()
-                .map(|(_, n)| n.name.0.as_str())
-                .collect(),
-            _ => Vec::new(),
-        },
-        _ => Vec::new(),
-    }
+    with_scene!(&l.scene, s => s.names(h))
+}
+
+/// The handles there is one of.
+fn singles(l: &Lesson, world: &Aabb) -> Vec<(Handle, DVec2)> {
+    with_scene!(&l.scene, s => s.singles(world))
 }
 
 /// The name of the handle `h` of `l`, if `l` has it.
@@ -232,130 +231,14 @@ pub fn handles_to_draw(
 /// Every handle and where it is, in world coordinates.
 pub fn handles(l: &Lesson, world: &Aabb) -> Vec<(Handle, DVec2)> {
     let mut v = Vec::new();
-    match &l.scene {
-        Scene::Bsp(b) => {
-            for (i, s) in b.segments.0.iter().enumerate() {
-                v.push((Handle::SegA(i), s.a.0));
-                v.push((Handle::SegB(i), s.b.0));
-            }
-        }
-        Scene::Aabb(a) => match &a.tree {
-            Tree::Shapes { shapes, .. } => {
-                for (i, s) in shapes.0.iter().enumerate() {
-                    v.push((Handle::Shape(i), shape_center(s)));
-                }
-            }
-            Tree::Hierarchy(root) => {
-                for (i, (up, n)) in nodes_of(root, is_part).into_iter().enumerate() {
-                    v.push((Handle::Part(i), part_center(&up, n)));
-                }
-                for (i, (up, n)) in nodes_of(root, is_group).into_iter().enumerate() {
-                    v.push((Handle::Turn(i), lever(&up, n, lever_len(world)).1));
-                }
-            }
-        },
-        Scene::Quadtree(QuadtreeScene::Points(p)) => {
-            for (i, q) in p.points.0.iter().enumerate() {
-                v.push((Handle::Point(i), q.at.0));
-            }
-        }
-        Scene::Quadtree(QuadtreeScene::Image(_)) | Scene::Grid(_) => {}
-    }
+    with_scene!(&l.scene, s => s.elements(world, &mut v));
     v.extend(singles(l, world));
     v
 }
 
-/// The handles there is one of: the eye, the ray's two, the query's.
-fn singles(l: &Lesson, world: &Aabb) -> Vec<(Handle, DVec2)> {
-    let ray = |r: &lesson::RayIn| {
-        let d = r.dir.0.normalize_or_zero() * ray_handle_len(world);
-        vec![(Handle::RayOrigin, r.origin.0), (Handle::RayDir, r.origin.0 + d)]
-    };
-    match &l.scene {
-        Scene::Bsp(b) => vec![(Handle::Eye, b.eye.0)],
-        Scene::Aabb(a) => ray(&a.ray),
-        Scene::Grid(g) => ray(&g.ray),
-        Scene::Quadtree(QuadtreeScene::Points(p)) => match p.query {
-            QueryIn::Range(r) => vec![(Handle::QueryMin, r.0.min), (Handle::QueryMax, r.0.max)],
-            QueryIn::Nearest(q) | QueryIn::Locate(q) => vec![(Handle::QueryPoint, q.0)],
-        },
-        Scene::Quadtree(QuadtreeScene::Image(_)) => vec![],
-    }
-}
-
 /// Moves a handle to `to`. The caller checks the result with [`checked`].
 pub fn drag(l: &mut Lesson, h: Handle, to: DVec2) {
-    let set_ray = |r: &mut lesson::RayIn| match h {
-        Handle::RayOrigin => r.origin = P2(to),
-        Handle::RayDir => {
-            let d = to - r.origin.0;
-            if d.length() > 1e-9 {
-                // Keep the length of the direction, so that max_t keeps its meaning.
-                let len = r.dir.0.length();
-                r.dir = P2(d.normalize() * len);
-            }
-        }
-        _ => {}
-    };
-    match &mut l.scene {
-        Scene::Bsp(b) => match h {
-            Handle::SegA(i) => b.segments.make_mut()[i].a = P2(to),
-            Handle::SegB(i) => b.segments.make_mut()[i].b = P2(to),
-            Handle::Eye => b.eye = P2(to),
-            _ => {}
-        },
-        Scene::Aabb(a) => match h {
-            Handle::Shape(i) => {
-                if let Tree::Shapes { shapes, .. } = &mut a.tree {
-                    let s = &mut shapes.make_mut()[i];
-                    let d = to - shape_center(s);
-                    s.transform.translate = P2(s.transform.translate.0 + d);
-                }
-            }
-            Handle::Part(i) => {
-                if let Tree::Hierarchy(root) = &mut a.tree {
-                    if let Some((up, n)) = nth_mut(root, DAffine2::IDENTITY, is_part, &mut { i }) {
-                        // The move, in the parent's frame, where the part's
-                        // translation lives.
-                        let d = up.matrix2.inverse() * (to - part_center(&up, n));
-                        if d.is_finite() {
-                            n.transform.translate = P2(n.transform.translate.0 + d);
-                        }
-                    }
-                }
-            }
-            Handle::Turn(i) => {
-                if let Tree::Hierarchy(root) = &mut a.tree {
-                    if let Some((up, n)) = nth_mut(root, DAffine2::IDENTITY, is_group, &mut { i }) {
-                        // The angle, in the parent's frame, at which the
-                        // group's own y axis points at the pointer.
-                        let (pivot, _) = lever(&up, n, 0.0);
-                        let v = up.matrix2.inverse() * (to - pivot);
-                        let y_at = if n.transform.scale.0.y < 0.0 { -90.0 } else { 90.0 };
-                        if v.is_finite() && v != DVec2::ZERO {
-                            let deg = v.y.atan2(v.x).to_degrees() - y_at;
-                            n.transform.rotate_deg = (deg + 540.0) % 360.0 - 180.0;
-                        }
-                    }
-                }
-            }
-            _ => set_ray(&mut a.ray),
-        },
-        Scene::Quadtree(QuadtreeScene::Points(p)) => {
-            let b = p.bounds.0;
-            // Points stay inside the bounds.
-            let inside = to.clamp(b.min, b.max - (b.max - b.min) * 1e-9);
-            match (h, &mut p.query) {
-                (Handle::Point(i), _) => p.points.make_mut()[i].at = P2(inside),
-                (Handle::QueryMin, QueryIn::Range(r)) => r.0.min = to.min(r.0.max - DVec2::splat(1e-6)),
-                (Handle::QueryMax, QueryIn::Range(r)) => r.0.max = to.max(r.0.min + DVec2::splat(1e-6)),
-                (Handle::QueryPoint, QueryIn::Nearest(q) | QueryIn::Locate(q)) => *q = P2(to),
-                _ => {}
-            }
-        }
-        Scene::Quadtree(QuadtreeScene::Image(_)) => {}
-        Scene::Grid(g) => set_ray(&mut g.ray),
-    }
+    with_scene!(&mut l.scene, s => s.drag(h, to))
 }
 
 fn fresh_name(prefix: &str, taken: impl Fn(&str) -> bool) -> String {
@@ -367,123 +250,36 @@ fn fresh_name(prefix: &str, taken: impl Fn(&str) -> bool) -> String {
 
 /// Adds a segment from `a` to `b` (BSP scenes).
 pub fn add_segment(l: &mut Lesson, a: DVec2, b: DVec2) -> bool {
-    let Scene::Bsp(s) = &mut l.scene else { return false };
-    let name = fresh_name("S", |n| s.segments.0.iter().any(|x| x.name.0 == n));
-    s.segments.make_mut().push(SegmentIn {
-        name: Name(name),
-        a: P2(a),
-        b: P2(b),
-    });
-    true
+    with_scene!(&mut l.scene, s => s.add_segment(a, b))
 }
 
 /// Adds what a click adds in this kind of scene: a point (quadtrees) or a
 /// small square shape (flat AABB scenes). `size` is the scene's size.
 pub fn add_at(l: &mut Lesson, at: DVec2, size: f64) -> bool {
-    match &mut l.scene {
-        Scene::Quadtree(QuadtreeScene::Points(p)) => {
-            let name = fresh_name("P", |n| p.points.0.iter().any(|x| x.name.0 == n));
-            p.points.make_mut().push(PointIn {
-                name: Name(name),
-                at: P2(at),
-            });
-            true
-        }
-        Scene::Aabb(a) => {
-            let Tree::Shapes { shapes, .. } = &mut a.tree else {
-                return false;
-            };
-            let name = fresh_name("N", |n| shapes.0.iter().any(|x| x.name.0 == n));
-            let h = (size * 0.03).max(1e-3);
-            let sq = [(-h, -h), (h, -h), (h, h), (-h, h)].map(|(x, y)| P2(DVec2::new(x, y)));
-            let mut s: ShapeIn = serde_json::from_value(serde_json::json!({
-                "name": name,
-                "polygon": sq.iter().map(|p| [p.0.x, p.0.y]).collect::<Vec<_>>(),
-            }))
-            .expect("a square is a valid shape");
-            s.transform.translate = P2(at);
-            shapes.make_mut().push(s);
-            true
-        }
-        _ => false,
-    }
+    with_scene!(&mut l.scene, s => s.add_at(at, size))
 }
 
 /// Deletes the element a handle belongs to. The eye, the ray and the query
 /// cannot be deleted.
 pub fn delete(l: &mut Lesson, h: Handle) -> bool {
-    match (&mut l.scene, h) {
-        (Scene::Bsp(b), Handle::SegA(i) | Handle::SegB(i)) => {
-            b.segments.make_mut().remove(i);
-            true
-        }
-        (Scene::Quadtree(QuadtreeScene::Points(p)), Handle::Point(i)) => {
-            p.points.make_mut().remove(i);
-            true
-        }
-        (Scene::Aabb(a), Handle::Shape(i)) => match &mut a.tree {
-            Tree::Shapes { shapes, .. } => {
-                shapes.make_mut().remove(i);
-                true
-            }
-            _ => false,
-        },
-        _ => false,
-    }
+    with_scene!(&mut l.scene, s => s.delete(h))
 }
 
 /// The element under a world point, for Delete: a segment within `tol` of
 /// its body, a shape whose polygon holds the point (or within `tol` of
 /// it), a point within `tol`. The topmost (last drawn) wins a tie.
 pub fn element_at(l: &Lesson, at: DVec2, tol: f64) -> Option<Handle> {
-    let nearest = |it: &mut dyn Iterator<Item = (usize, f64)>| {
-        it.filter(|&(_, d)| d <= tol)
-            .min_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
-            .map(|(i, _)| i)
-    };
-    match &l.scene {
-        Scene::Bsp(b) => nearest(
-            &mut b
-                .segments
-                .0
-                .iter()
-                .enumerate()
-                .map(|(i, s)| (i, Segment::new(s.a.0, s.b.0).distance(at))),
-        )
-        .map(Handle::SegA),
-        Scene::Quadtree(QuadtreeScene::Points(p)) => {
-            nearest(&mut p.points.0.iter().enumerate().map(|(i, q)| (i, q.at.0.distance(at)))).map(Handle::Point)
-        }
-        Scene::Aabb(a) => match &a.tree {
-            Tree::Shapes { shapes, .. } => nearest(&mut shapes.0.iter().enumerate().map(|(i, s)| {
-                let m = s.transform.affine();
-                let poly: Vec<DVec2> = s.polygon.points().iter().map(|&q| m.transform_point2(q)).collect();
-                let edge = (0..poly.len())
-                    .map(|k| Segment::new(poly[k], poly[(k + 1) % poly.len()]).distance(at))
-                    .fold(f64::INFINITY, f64::min);
-                (i, if polygon_contains(&poly, at) { 0.0 } else { edge })
-            }))
-            .map(Handle::Shape),
-            Tree::Hierarchy(_) => None,
-        },
-        _ => None,
-    }
+    with_scene!(&l.scene, s => s.element_at(at, tol))
 }
 
 /// Flips the pixel at a world point of an image lesson.
 pub fn toggle_pixel(l: &mut Lesson, at: DVec2) -> bool {
-    let Scene::Quadtree(QuadtreeScene::Image(im)) = &mut l.scene else {
-        return false;
-    };
-    let side = im.side as f64;
-    if at.x < 0.0 || at.y < 0.0 || at.x >= side || at.y >= side {
-        return false;
-    }
-    let col = at.x as usize;
-    let row = (side - at.y) as usize;
-    let i = row.min(im.side as usize - 1) * im.side as usize + col;
-    im.pixels[i] = !im.pixels[i];
-    true
+    with_scene!(&mut l.scene, s => s.toggle_pixel(at))
+}
+
+/// The scene's own options in the side panel. True if one changed.
+pub fn options(l: &mut Lesson, ui: &mut egui::Ui) -> bool {
+    with_scene!(&mut l.scene, s => s.options(ui))
 }
 
 /// The lesson as JSON, as a lesson file has it.
@@ -508,44 +304,17 @@ fn reread<T: serde::Serialize + serde::de::DeserializeOwned>(field: &str, v: &T)
 /// but reading back only what the drag moved: the one element, and the
 /// rules that tie it to the rest. A drag at 5,000 segments repaints live.
 pub fn checked_move(l: Lesson, h: Handle) -> Result<Lesson, String> {
-    let ok = match (&l.scene, h) {
-        (Scene::Bsp(b), Handle::SegA(i) | Handle::SegB(i)) => {
-            reread(&format!("segments[{i}]"), b.segments.0.get(i).ok_or("no such segment")?)?;
-            match lesson::cut_name_clash(b) {
-                Some((k, message)) => Err(format!("the edited scene: field `segments[{k}].name`: {message}")),
-                None => Ok(()),
-            }
-        }
-        (Scene::Bsp(b), Handle::Eye) => reread("eye", &b.eye),
-        (Scene::Aabb(a), Handle::RayOrigin | Handle::RayDir) => reread("ray", &a.ray),
-        (Scene::Grid(g), Handle::RayOrigin | Handle::RayDir) => reread("ray", &g.ray),
-        (Scene::Aabb(a), Handle::Shape(i)) => match &a.tree {
-            Tree::Shapes { shapes, .. } => reread(&format!("shapes[{i}]"), shapes.0.get(i).ok_or("no such shape")?),
-            Tree::Hierarchy(_) => return checked(&l),
-        },
-        (Scene::Quadtree(QuadtreeScene::Points(p)), Handle::Point(i)) => {
-            let pt = p.points.0.get(i).ok_or("no such point")?;
-            reread(&format!("points[{i}]"), pt)?;
-            if p.bounds.0.contains(pt.at.0) {
-                Ok(())
-            } else {
-                Err(format!(
-                    "the edited scene: field `points[{i}].at`: point \"{}\" lies outside the bounds",
-                    pt.name.0
-                ))
-            }
-        }
-        (Scene::Quadtree(QuadtreeScene::Points(p)), Handle::QueryMin | Handle::QueryMax | Handle::QueryPoint) => {
-            reread("query", &p.query)
-        }
-        _ => return checked(&l),
-    };
-    ok.map(|()| l)
+    match with_scene!(&l.scene, s => s.check_move(h)) {
+        Some(ok) => ok.map(|()| l),
+        None => checked(&l),
+    }
 }
 
 #[cfg(test)]
 mod tests {
+    use super::aabb::{centroid, is_group, is_part, nodes_of, shape_center};
     use super::*;
+    use crate::lesson::{Name, QuadtreeScene, Scene, SegmentIn, Tree};
 
     fn shipped(name: &str) -> Lesson {
         lesson::parse(crate::lessons::builtin(name).unwrap(), name).unwrap()

@@ -1,0 +1,248 @@
+//! What a student edits in an AABB scene: the shapes (or a hierarchy's
+//! parts and the levers that turn its groups), the ray, and how boxes are
+//! made and split.
+
+use super::{drag_ray, fresh_name, nearest, ray_handle_len, ray_handles, reread, Editable, Handle};
+use crate::aabb::{BoxMethod, SplitAxis};
+use crate::geom::{polygon_contains, Aabb, DAffine2, DVec2, Segment};
+use crate::lesson::{AabbScene, NodeBody, NodeIn, ShapeIn, Tree, P2};
+use eframe::egui;
+
+pub(super) fn centroid(p: &[DVec2]) -> DVec2 {
+    p.iter().fold(DVec2::ZERO, |a, &b| a + b) / p.len().max(1) as f64
+}
+
+pub(super) fn shape_center(s: &ShapeIn) -> DVec2 {
+    s.transform.affine().transform_point2(centroid(&s.polygon.points()))
+}
+
+pub(super) fn is_part(n: &NodeIn) -> bool {
+    matches!(n.body, NodeBody::Polygon(_))
+}
+
+pub(super) fn is_group(n: &NodeIn) -> bool {
+    !is_part(n)
+}
+
+/// The nodes of a scene hierarchy of one kind (`is_part` or `is_group`) in
+/// preorder, each with the map from its parent's frame to the world.
+pub(super) fn nodes_of(root: &NodeIn, kind: fn(&NodeIn) -> bool) -> Vec<(DAffine2, &NodeIn)> {
+    fn walk<'a>(n: &'a NodeIn, up: DAffine2, kind: fn(&NodeIn) -> bool, out: &mut Vec<(DAffine2, &'a NodeIn)>) {
+        if kind(n) {
+            out.push((up, n));
+        }
+        if let NodeBody::Children(kids) = &n.body {
+            let m = up * n.transform.affine();
+            kids.iter().for_each(|k| walk(k, m, kind, out));
+        }
+    }
+    let mut out = Vec::new();
+    walk(root, DAffine2::IDENTITY, kind, &mut out);
+    out
+}
+
+/// The `k`-th node of one kind of a scene hierarchy, in preorder, with the
+/// map from its parent's frame to the world.
+fn nth_mut<'a>(
+    n: &'a mut NodeIn,
+    up: DAffine2,
+    kind: fn(&NodeIn) -> bool,
+    k: &mut usize,
+) -> Option<(DAffine2, &'a mut NodeIn)> {
+    if kind(n) {
+        if *k == 0 {
+            return Some((up, n));
+        }
+        *k -= 1;
+    }
+    let m = up * n.transform.affine();
+    match &mut n.body {
+        NodeBody::Children(kids) => kids.iter_mut().find_map(|c| nth_mut(c, m, kind, k)),
+        NodeBody::Polygon(_) => None,
+    }
+}
+
+/// Where a hierarchy polygon's centre is in the world.
+fn part_center(up: &DAffine2, n: &NodeIn) -> DVec2 {
+    let NodeBody::Polygon(p) = &n.body else {
+        return up.transform_point2(n.transform.translate.0);
+    };
+    (*up * n.transform.affine()).transform_point2(centroid(&p.points()))
+}
+
+/// A group's lever: its origin (the joint it turns about) and the tip of its
+/// own y axis, `len` away in the world. Dragging the tip turns the group.
+fn lever(up: &DAffine2, n: &NodeIn, len: f64) -> (DVec2, DVec2) {
+    let m = *up * n.transform.affine();
+    let pivot = m.translation;
+    (pivot, pivot + (m.matrix2 * DVec2::Y).normalize_or_zero() * len)
+}
+
+/// The world length of a group's lever, for a scene of this size.
+fn lever_len(world: &Aabb) -> f64 {
+    ray_handle_len(world) * 0.6
+}
+
+impl Editable for AabbScene {
+    fn elements(&self, world: &Aabb, out: &mut Vec<(Handle, DVec2)>) {
+        match &self.tree {
+            Tree::Shapes { shapes, .. } => {
+                for (i, s) in shapes.0.iter().enumerate() {
+                    out.push((Handle::Shape(i), shape_center(s)));
+                }
+            }
+            Tree::Hierarchy(root) => {
+                for (i, (up, n)) in nodes_of(root, is_part).into_iter().enumerate() {
+                    out.push((Handle::Part(i), part_center(&up, n)));
+                }
+                for (i, (up, n)) in nodes_of(root, is_group).into_iter().enumerate() {
+                    out.push((Handle::Turn(i), lever(&up, n, lever_len(world)).1));
+                }
+            }
+        }
+    }
+
+    fn singles(&self, world: &Aabb) -> Vec<(Handle, DVec2)> {
+        ray_handles(&self.ray, world)
+    }
+
+    fn names(&self, h: Handle) -> Vec<&str> {
+        match (&self.tree, h) {
+            (Tree::Shapes { shapes, .. }, Handle::Shape(_)) => shapes.0.iter().map(|s| s.name.0.as_str()).collect(),
+            (Tree::Hierarchy(root), Handle::Part(_)) => nodes_of(root, is_part)
+                .into_iter()
+                .map(|(_, n)| n.name.0.as_str())
+                .collect(),
+            (Tree::Hierarchy(root), Handle::Turn(_)) => nodes_of(root, is_group)
+                .into_iter()
+                .map(|(_, n)| n.name.0.as_str())
+                .collect(),
+            _ => Vec::new(),
+        }
+    }
+
+    fn drag(&mut self, h: Handle, to: DVec2) {
+        match (h, &mut self.tree) {
+            (Handle::Shape(i), Tree::Shapes { shapes, .. }) => {
+                if let Some(s) = shapes.make_mut().get_mut(i) {
+                    let d = to - shape_center(s);
+                    s.transform.translate = P2(s.transform.translate.0 + d);
+                }
+            }
+            (Handle::Part(i), Tree::Hierarchy(root)) => {
+                if let Some((up, n)) = nth_mut(root, DAffine2::IDENTITY, is_part, &mut { i }) {
+                    // The move, in the parent's frame, where the part's
+                    // translation lives.
+                    let d = up.matrix2.inverse() * (to - part_center(&up, n));
+                    if d.is_finite() {
+                        n.transform.translate = P2(n.transform.translate.0 + d);
+                    }
+                }
+            }
+            (Handle::Turn(i), Tree::Hierarchy(root)) => {
+                if let Some((up, n)) = nth_mut(root, DAffine2::IDENTITY, is_group, &mut { i }) {
+                    // The angle, in the parent's frame, at which the group's
+                    // own y axis points at the pointer.
+                    let (pivot, _) = lever(&up, n, 0.0);
+                    let v = up.matrix2.inverse() * (to - pivot);
+                    let y_at = if n.transform.scale.0.y < 0.0 { -90.0 } else { 90.0 };
+                    if v.is_finite() && v != DVec2::ZERO {
+                        let deg = v.y.atan2(v.x).to_degrees() - y_at;
+                        n.transform.rotate_deg = (deg + 540.0) % 360.0 - 180.0;
+                    }
+                }
+            }
+            _ => drag_ray(&mut self.ray, h, to),
+        }
+    }
+
+    fn check_move(&self, h: Handle) -> Option<Result<(), String>> {
+        match (h, &self.tree) {
+            (Handle::RayOrigin | Handle::RayDir, _) => Some(reread("ray", &self.ray)),
+            (Handle::Shape(i), Tree::Shapes { shapes, .. }) => Some(match shapes.0.get(i) {
+                Some(s) => reread(&format!("shapes[{i}]"), s),
+                None => Err("no such shape".into()),
+            }),
+            // A hierarchy's parts move together: the whole lesson is checked.
+            _ => None,
+        }
+    }
+
+    fn add_at(&mut self, at: DVec2, size: f64) -> bool {
+        let Tree::Shapes { shapes, .. } = &mut self.tree else {
+            return false;
+        };
+        let name = fresh_name("N", |n| shapes.0.iter().any(|x| x.name.0 == n));
+        let h = (size * 0.03).max(1e-3);
+        let sq = [(-h, -h), (h, -h), (h, h), (-h, h)].map(|(x, y)| P2(DVec2::new(x, y)));
+        let mut s: ShapeIn = serde_json::from_value(serde_json::json!({
+            "name": name,
+            "polygon": sq.iter().map(|p| [p.0.x, p.0.y]).collect::<Vec<_>>(),
+        }))
+        .expect("a square is a valid shape");
+        s.transform.translate = P2(at);
+        shapes.make_mut().push(s);
+        true
+    }
+
+    fn delete(&mut self, h: Handle) -> bool {
+        match (h, &mut self.tree) {
+            (Handle::Shape(i), Tree::Shapes { shapes, .. }) if i < shapes.0.len() => {
+                shapes.make_mut().remove(i);
+                true
+            }
+            _ => false,
+        }
+    }
+
+    fn element_at(&self, at: DVec2, tol: f64) -> Option<Handle> {
+        let Tree::Shapes { shapes, .. } = &self.tree else {
+            return None;
+        };
+        nearest(
+            shapes.0.iter().enumerate().map(|(i, s)| {
+                let m = s.transform.affine();
+                let poly: Vec<DVec2> = s.polygon.points().iter().map(|&q| m.transform_point2(q)).collect();
+                let edge = (0..poly.len())
+                    .map(|k| Segment::new(poly[k], poly[(k + 1) % poly.len()]).distance(at))
+                    .fold(f64::INFINITY, f64::min);
+                (i, if polygon_contains(&poly, at) { 0.0 } else { edge })
+            }),
+            tol,
+        )
+        .map(Handle::Shape)
+    }
+
+    fn pivot(&self, h: Handle) -> Option<DVec2> {
+        let (Tree::Hierarchy(root), Handle::Turn(i)) = (&self.tree, h) else {
+            return None;
+        };
+        let (up, n) = *nodes_of(root, is_group).get(i)?;
+        Some(lever(&up, n, 0.0).0)
+    }
+
+    fn options(&mut self, ui: &mut egui::Ui) -> bool {
+        let mut changed = false;
+        ui.horizontal(|ui| {
+            ui.label("Boxes");
+            changed |= ui
+                .selectable_value(&mut self.boxes, BoxMethod::Refit, "method 1")
+                .changed();
+            changed |= ui
+                .selectable_value(&mut self.boxes, BoxMethod::TransformBox, "method 2")
+                .changed();
+        });
+        if let Tree::Shapes { build, .. } = &mut self.tree {
+            ui.horizontal(|ui| {
+                ui.label("Split");
+                changed |= ui
+                    .selectable_value(&mut build.split, SplitAxis::Alternate, "alternate")
+                    .changed();
+                changed |= ui
+                    .selectable_value(&mut build.split, SplitAxis::LongestAxis, "longest axis")
+                    .changed();
+            });
+        }
+        changed
+    }
+}
