@@ -21,6 +21,7 @@ fn style(width: u32, height: u32) -> Style {
         hot: None,
         pin: None,
         split: Default::default(),
+        min_scale: 0.0,
     }
 }
 

@@ -63,6 +63,7 @@ pub fn lesson(data: &[u8]) -> Fate {
         hot: None,
         pin: None,
         split: Default::default(),
+        min_scale: 0.0,
     };
     for k in [0, f.len() - 1] {
         f.seek(k);

@@ -403,6 +403,7 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
         hot: None,
         pin: None,
         split: Default::default(),
+        min_scale: 0.0,
     };
     let bar = if job.progress {
         crate::progress::frames_bar(wanted.len())
@@ -504,6 +505,7 @@ pub fn contact_sheet(lesson: &Lesson, outcome: &Outcome, wanted: &[usize], theme
         hot: None,
         pin: None,
         split: Default::default(),
+        min_scale: 0.0,
     };
     let mut sheet = crate::render::DisplayList::new(w, h, th_.background);
     sheet.push(Item::Text(Text {

@@ -494,7 +494,8 @@ fn the_panels_resize_by_dragging_their_gaps() {
     let mut h = harness();
     let before = h.state().split;
     let (list, origin) = h.state().last_frame().unwrap().clone();
-    let (lay, s) = treestep::render::layout::Layout::with_split(list.width, list.height, before);
+    let (lay, s) =
+        treestep::render::layout::Layout::with_split(list.width, list.height, before, treestep::app::CANVAS_MIN_SCALE);
     let gap = origin + egui::vec2((lay.scene.max.x + 6.0) * s, lay.scene.center().y * s);
     drag(&mut h, gap, gap + egui::vec2(-120.0, 0.0));
     let after = h.state().split;
@@ -635,6 +636,83 @@ fn the_timeline_is_never_under_the_side_panel() {
             }
         }
     }
+}
+
+/// At every window size from 800×500 to 1920×1080, no canvas text is under
+/// 11 px, on every shipped lesson: a window too small for that scrolls the
+/// canvas, and the canvas never reaches under the side panel.
+#[test]
+fn canvas_text_is_never_under_eleven_pixels() {
+    use treestep::render::display::Item;
+    let sizes = [
+        (800.0, 500.0),
+        (1024.0, 640.0),
+        (1100.0, 900.0),
+        (1280.0, 720.0),
+        (1920.0, 1080.0),
+    ];
+    for (w, hgt) in sizes {
+        let mut h = Harness::builder()
+            .with_size(egui::vec2(w, hgt))
+            .build_eframe(|_cc| TreestepApp::new(None));
+        for (name, _) in treestep::lessons::BUILTIN {
+            h.state_mut()
+                .command(treestep::app::state::Command::OpenBuiltin(name.to_string()));
+            h.run();
+            for cmd in [
+                treestep::app::state::Command::Seek(30),
+                treestep::app::state::Command::Last,
+            ] {
+                h.state_mut().command(cmd);
+                h.run();
+                let (list, _) = h.state().last_frame().expect("a frame was drawn");
+                let smallest = list
+                    .items
+                    .iter()
+                    .filter_map(|it| match it {
+                        Item::Text(t) => Some(t.size),
+                        _ => None,
+                    })
+                    .fold(f32::MAX, f32::min);
+                assert!(
+                    smallest >= treestep::app::MIN_CANVAS_TEXT - 1e-3,
+                    "{w}x{hgt} {name}: text of {smallest} px: {:?}",
+                    list.items
+                        .iter()
+                        .filter_map(|it| match it {
+                            Item::Text(t) if t.size < 11.0 => Some((&t.text, t.size)),
+                            _ => None,
+                        })
+                        .take(5)
+                        .collect::<Vec<_>>()
+                );
+            }
+        }
+    }
+}
+
+/// A small window can give the side panel's room to the canvas: at
+/// 1024×640 the canvas then needs no scrolling sideways.
+#[test]
+fn hiding_the_controls_gives_the_canvas_the_window() {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1024.0, 640.0))
+        .build_eframe(|_cc| TreestepApp::new(None));
+    h.run();
+    let width = |h: &Harness<'_, TreestepApp>| h.state().last_frame().unwrap().0.width;
+    let before = width(&h);
+    assert!(h.query_by_label("treestep").is_some());
+    h.get_by_label("Hide controls").click();
+    h.run();
+    h.run();
+    assert!(h.query_by_label("treestep").is_none(), "the side panel is gone");
+    let wide = width(&h);
+    assert!(wide > before, "{before} -> {wide}");
+    assert!(wide <= 1024, "the canvas fits the window: {wide}");
+    h.get_by_label("Show controls").click();
+    h.run();
+    h.run();
+    assert!(h.query_by_label("treestep").is_some());
 }
 
 /// Typing a path and clicking Save in the same frame (a quick click after

@@ -16,6 +16,7 @@ fn style() -> Style {
         hot: None,
         pin: None,
         split: Default::default(),
+        min_scale: 0.0,
     }
 }
 

@@ -31,6 +31,7 @@ fn style(w: u32, h: u32, theme: ThemeName) -> Style {
         hot: None,
         pin: None,
         split: Default::default(),
+        min_scale: 0.0,
     }
 }
 
@@ -60,15 +61,45 @@ fn check_texts(list: &DisplayList, what: &str) {
     }
 }
 
+/// The smallest text of a frame.
+fn smallest_text(list: &DisplayList) -> f32 {
+    list.items
+        .iter()
+        .filter_map(|it| match it {
+            Item::Text(t) => Some(t.size),
+            _ => None,
+        })
+        .fold(f32::MAX, f32::min)
+}
+
+/// No two texts overlap, at the slides' size and at the smallest the app's
+/// canvas lays out (a small window, its text kept at 11 px); and no text is
+/// smaller than the layout's `SMALLEST_TEXT`.
 #[test]
 fn no_label_overlaps_in_any_frame_of_any_lesson() {
+    use treestep::render::layout::{Layout, MIN_LOGICAL, SMALLEST_TEXT};
+    let k = treestep::app::CANVAS_MIN_SCALE;
+    let small = Layout::canvas_size(1, 1, k);
+    assert_eq!(
+        small,
+        ((MIN_LOGICAL.0 * k).ceil() as u32, (MIN_LOGICAL.1 * k).ceil() as u32)
+    );
     for (name, l, o) in shipped() {
         let mut f = Frames::new(&l, &o);
         for i in 0..f.len() {
             f.seek(i);
-            check_texts(
-                &f.draw(&style(1280, 720, ThemeName::Light)),
-                &format!("{name} frame {}", i + 1),
+            let list = f.draw(&style(1280, 720, ThemeName::Light));
+            check_texts(&list, &format!("{name} frame {}", i + 1));
+            assert!(smallest_text(&list) >= SMALLEST_TEXT, "{name} frame {}", i + 1);
+            let mut st = style(small.0, small.1, ThemeName::Light);
+            st.min_scale = k;
+            let list = f.draw(&st);
+            check_texts(&list, &format!("{name} frame {} at {small:?}", i + 1));
+            assert!(
+                smallest_text(&list) >= treestep::app::MIN_CANVAS_TEXT - 1e-3,
+                "{name} frame {} at {small:?}: {} px",
+                i + 1,
+                smallest_text(&list)
             );
         }
     }

@@ -16,6 +16,7 @@ fn style(width: u32, height: u32) -> Style {
         theme: ThemeName::Light.theme(),
         hot: None,
         split: Default::default(),
+        min_scale: 0.0,
         pin: None,
     }
 }

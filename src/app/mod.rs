@@ -9,6 +9,7 @@ pub mod state;
 
 use crate::export::{self, Format};
 use crate::render::display::{DisplayList, Pt};
+use crate::render::layout::{Layout, SMALLEST_TEXT};
 use crate::render::{skia, svg, Style, ThemeName};
 use edit::{Handle, Tool};
 use eframe::egui::{self, Pos2, Sense};
@@ -19,6 +20,10 @@ use std::sync::{Arc, Mutex};
 
 /// How close (in points) the pointer must be to grab a handle.
 const GRAB: f32 = 10.0;
+/// The smallest text on the canvas, in points: a small window scrolls the
+/// canvas rather than draw text any smaller.
+pub const MIN_CANVAS_TEXT: f32 = 11.0;
+pub const CANVAS_MIN_SCALE: f32 = MIN_CANVAS_TEXT / SMALLEST_TEXT;
 
 /// A whole-lesson export running in the background.
 struct ExportRun {
@@ -65,6 +70,8 @@ pub struct TreestepApp {
     file_note: Option<String>,
     /// Where the canvas's panels divide; drag the gaps to change it.
     pub split: crate::render::Split,
+    /// The side panel is shown; a small window can hide it for the canvas.
+    pub show_controls: bool,
     resizing: Option<Divider>,
     frame_log: bool,
 }
@@ -103,6 +110,7 @@ impl TreestepApp {
             status: None,
             file_note: None,
             split: Default::default(),
+            show_controls: true,
             resizing: None,
             frame_log: std::env::var_os("TREESTEP_FRAME_LOG").is_some(),
         }
@@ -186,6 +194,19 @@ impl TreestepApp {
             ui.label(format!("{} steps/s", s.player().speed()));
             if ui.button("+").on_hover_text("Faster (+)").clicked() {
                 cmds.push(Command::Faster);
+            }
+            ui.separator();
+            let panel = if self.show_controls {
+                "Hide controls"
+            } else {
+                "Show controls"
+            };
+            if ui
+                .button(panel)
+                .on_hover_text("The side panel: lessons, files, edits, export")
+                .clicked()
+            {
+                self.show_controls = !self.show_controls;
             }
             ui.separator();
             let (build, query) = s.frames().phase_lengths();
@@ -469,6 +490,7 @@ impl TreestepApp {
             hot: None,
             split: Default::default(),
             pin: None,
+            min_scale: 0.0,
         });
         let bytes = match format {
             Format::Png => skia::encode_png(&skia::render(&list)),
@@ -519,10 +541,29 @@ impl TreestepApp {
         self.export = Some(ExportRun { done, total, result });
     }
 
-    /// The scene canvas: draw the frame, and handle hover, drags and clicks.
+    /// The canvas: at the size of the space it has, or, in a window too small
+    /// for its text to stay readable, larger and scrolled.
     fn canvas(&mut self, ui: &mut egui::Ui) {
         let size = ui.available_size();
-        let (w, h) = (size.x.max(320.0), size.y.max(180.0));
+        let (w, h) = (size.x.max(1.0).round() as u32, size.y.max(1.0).round() as u32);
+        let need = Layout::canvas_size(w, h, CANVAS_MIN_SCALE);
+        if need == (w, h) {
+            self.canvas_at(ui, need);
+        } else {
+            egui::ScrollArea::both()
+                .auto_shrink(false)
+                .scroll_source(egui::scroll_area::ScrollSource {
+                    drag: egui::scroll_area::DragScroll::Never,
+                    ..Default::default()
+                })
+                .show(ui, |ui| self.canvas_at(ui, need));
+        }
+    }
+
+    /// The scene canvas at `w × h`: draw the frame, and handle hover, drags
+    /// and clicks.
+    fn canvas_at(&mut self, ui: &mut egui::Ui, (w, h): (u32, u32)) {
+        let (w, h) = (w as f32, h as f32);
         let (resp, painter) = ui.allocate_painter(egui::vec2(w, h), Sense::click_and_drag());
         let origin = resp.rect.min;
         let theme = self.theme(ui.ctx());
@@ -541,6 +582,7 @@ impl TreestepApp {
                 Some(Gesture::Dragging(w)) => Some(w),
                 _ => None,
             },
+            min_scale: CANVAS_MIN_SCALE,
         };
         let list = self.session.frames().draw(&style);
         crate::render::egui::paint(&painter, &list, origin);
@@ -605,7 +647,7 @@ impl TreestepApp {
             }
         }
         // The gaps between panels: drag them to resize.
-        let (lay, sc) = crate::render::layout::Layout::with_split(style.width, style.height, self.split);
+        let (lay, sc) = Layout::with_split(style.width, style.height, self.split, style.min_scale);
         let gap_x = (lay.scene.max.x + 6.0) * sc;
         let gap_y = (lay.tree.max.y + 6.0) * sc;
         let tree_x = (lay.tree.min.x * sc, lay.tree.max.x * sc);
@@ -772,6 +814,7 @@ impl eframe::App for TreestepApp {
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         eframe::set_value(storage, "split", &self.split);
         eframe::set_value(storage, "dark", &self.dark);
+        eframe::set_value(storage, "show_controls", &self.show_controls);
         self.session.save_now();
     }
 
@@ -800,12 +843,14 @@ impl TreestepApp {
         if let Some(t) = self.session.player().until_next() {
             ctx.request_repaint_after(std::time::Duration::from_secs_f64(t.max(0.005)));
         }
-        egui::Panel::right("controls")
-            .resizable(true)
-            .default_size(250.0)
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
-            });
+        if self.show_controls {
+            egui::Panel::right("controls")
+                .resizable(true)
+                .default_size(250.0)
+                .show(ui, |ui| {
+                    egui::ScrollArea::vertical().show(ui, |ui| self.side_panel(ui));
+                });
+        }
         egui::Panel::bottom("playback").show(ui, |ui| {
             if let Some(e) = self.session.error() {
                 ui.colored_label(egui::Color32::from_rgb(0xD5, 0x5E, 0x00), format!("Error: {e}"));
@@ -849,6 +894,7 @@ pub fn run(lesson: Option<&str>, budget: crate::run::Budget) -> Result<(), Strin
             if let Some(st) = cc.storage {
                 app.split = eframe::get_value(st, "split").unwrap_or_default();
                 app.dark = eframe::get_value(st, "dark").unwrap_or_default();
+                app.show_controls = eframe::get_value(st, "show_controls").unwrap_or(true);
             }
             if let Some((name, l, o)) = opened {
                 app.session = Session::from_run(name, l, o);

@@ -24,6 +24,10 @@ pub struct Style {
     /// the app pins the view while a handle is dragged, so that the scene
     /// cannot move under the pointer as its bounds change.
     pub pin: Option<Aabb>,
+    /// The least scale from the layout's logical pixels to the frame's: the
+    /// app's canvas keeps its text at least this large (see
+    /// [`super::layout::Layout::canvas_size`]); 0 for slides, which scale to fit.
+    pub min_scale: f32,
 }
 
 /// The panel divisions, as fractions: the scene's share of the width, and
@@ -143,7 +147,7 @@ impl Frames {
 
     /// Draws the frame shown now.
     pub fn draw(&self, style: &Style) -> DisplayList {
-        let (lay, s) = Layout::with_split(style.width, style.height, style.split);
+        let (lay, s) = Layout::with_split(style.width, style.height, style.split, style.min_scale);
         let mut c = Canvas::new(lay.width.ceil() as u32, lay.height.ceil() as u32, &style.theme);
         c.hot = style.hot;
         c.pin = style.pin;

@@ -9,10 +9,19 @@ use super::text;
 
 /// The logical size that the layout is designed at.
 pub const BASE: (f32, f32) = (1280.0, 720.0);
+/// The smallest logical size the panels are laid out at, when a view keeps
+/// its text from shrinking (`Style::min_scale`): below it, the view scrolls.
+pub const MIN_LOGICAL: (f32, f32) = (940.0, 540.0);
+/// The smallest text a frame draws, in logical pixels (tree labels, counts
+/// under folded subtrees). `tests/frames.rs` checks every frame of every
+/// shipped lesson against it.
+pub const SMALLEST_TEXT: f32 = 10.5;
 
 const M: f32 = 14.0;
 const GAP: f32 = 12.0;
 const TITLE: f32 = 13.0;
+/// The least width of the tree and pseudo-code column.
+const RIGHT_MIN: f32 = 420.0;
 
 /// The panels of a frame, in logical pixels.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,23 +41,33 @@ impl Layout {
     /// The layout for a frame of `w × h` pixels, and the scale from logical
     /// pixels to real ones.
     pub fn new(w: u32, h: u32) -> (Layout, f32) {
-        Self::with_split(w, h, super::frame::Split::default())
+        Self::with_split(w, h, super::frame::Split::default(), 0.0)
     }
 
-    /// As [`Layout::new`], with the panels divided where `split` says.
-    pub fn with_split(w: u32, h: u32, split: super::frame::Split) -> (Layout, f32) {
+    /// As [`Layout::new`], with the panels divided where `split` says, and
+    /// the scale at least `min_scale` as far as the frame holds
+    /// [`MIN_LOGICAL`]: the frame is then laid out smaller than [`BASE`]
+    /// rather than drawn smaller. (See [`Layout::canvas_size`].)
+    pub fn with_split(w: u32, h: u32, split: super::frame::Split, min_scale: f32) -> (Layout, f32) {
         let split = split.clamped();
-        let s = (w as f32 / BASE.0).min(h as f32 / BASE.1);
+        let (wf, hf) = (w as f32, h as f32);
+        let fit = (wf / BASE.0).min(hf / BASE.1);
+        let room = (wf / MIN_LOGICAL.0).min(hf / MIN_LOGICAL.1);
+        let s = fit.max(min_scale.min(room));
         let (lw, lh) = (w as f32 / s, h as f32 / s);
         let header = Rect::new(M, M, lw - 2.0 * M, 30.0);
         let caption = Rect::new(M, lh - M - 62.0, lw - 2.0 * M, 62.0);
         let top = header.max.y + 8.0;
         let bottom = caption.min.y - GAP;
         let body_h = bottom - top;
-        let scene_w = (lw * split.scene).round();
+        // A narrow frame keeps room for the pseudo-code beside the tree.
+        let mid_w = 150.0;
+        let scene_w = (lw * split.scene)
+            .round()
+            .min(lw - 2.0 * M - 2.0 * GAP - mid_w - RIGHT_MIN)
+            .max(RIGHT_MIN * 0.5);
         let scene = Rect::new(M, top, scene_w, body_h);
         let mid_x = scene.max.x + GAP;
-        let mid_w = 150.0;
         let stack_h = (body_h * 0.5).round();
         let stack = Rect::new(mid_x, top, mid_w, stack_h - GAP / 2.0);
         let output = Rect::new(mid_x, top + stack_h + GAP / 2.0, mid_w, body_h - stack_h - GAP / 2.0);
@@ -71,6 +90,16 @@ impl Layout {
             },
             s,
         )
+    }
+}
+
+impl Layout {
+    /// The size a view of `w × h` must draw its frame at so that its scale
+    /// is at least `min_scale`: `w × h` itself when that holds, larger (and
+    /// scrolled) when the view is smaller than [`MIN_LOGICAL`] at that scale.
+    pub fn canvas_size(w: u32, h: u32, min_scale: f32) -> (u32, u32) {
+        let need = |n: u32, logical: f32| n.max((logical * min_scale).ceil() as u32);
+        (need(w, MIN_LOGICAL.0), need(h, MIN_LOGICAL.1))
     }
 }
 
@@ -371,7 +400,7 @@ pub fn code(c: &mut Canvas, r: Rect, title: &str, lines: &[&str], current: Optio
         .map(|l| text::width(Font::Mono, 1.0, l))
         .fold(0.0, f32::max);
     if widest * size > inner.width() - 18.0 {
-        size = ((inner.width() - 18.0) / widest).max(8.0);
+        size = ((inner.width() - 18.0) / widest).max(SMALLEST_TEXT);
     }
     let row = (text::line_height(Font::Mono, size) + 3.0).min(inner.height() / lines.len().max(1) as f32);
     for (i, l) in lines.iter().enumerate() {

@@ -252,7 +252,17 @@ fn draw_strip(
         Order::BackToFront => "What the eye sees: the screen, painted back to front (clockwise, left to right)",
         Order::FrontToBack => "What the eye sees: the screen, filled front to back (clockwise, left to right)",
     };
-    let t = text::ellipsize(Font::Sans, 12.0, title, r.width());
+    // Room on the right for the share painted over, at its widest.
+    let tally = match order {
+        Order::BackToFront => "painted over: 100%",
+        Order::FrontToBack => "already covered: 100%",
+    };
+    let t = text::ellipsize(
+        Font::Sans,
+        12.0,
+        title,
+        r.width() - text::width(Font::Sans, 12.0, tally) - 12.0,
+    );
     c.text(r.min, &t, 12.0, Anchor::TopLeft, Font::Sans, th.muted);
     let bar = Rect::from_min_max(Pt::new(r.min.x, r.min.y + 18.0), Pt::new(r.max.x, r.max.y - 12.0));
     c.rect(bar, Some(th.background), Some(Stroke::new(th.panel_edge, 1.0)));
