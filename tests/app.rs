@@ -715,6 +715,24 @@ fn hiding_the_controls_gives_the_canvas_the_window() {
     assert!(h.query_by_label("treestep").is_some());
 }
 
+/// An arrow in a lesson's own text (a title, a name) draws in the window as
+/// in the slides: Ubuntu Light lacks it, and Hack stands in.
+#[test]
+fn the_window_has_the_slides_fallback_glyphs() {
+    let mut h = harness();
+    h.run();
+    h.run();
+    let font = egui::FontId::proportional(14.0);
+    let has = |h: &Harness<'_, TreestepApp>, s: &str| h.ctx.fonts_mut(|f| f.has_glyphs(&font, s));
+    assert!(has(&h, "A → B ⇒ C"), "the window draws a box for an arrow");
+    for ch in "→⇒←".chars() {
+        assert!(treestep::render::text::has_glyph(
+            treestep::render::display::Font::Sans,
+            ch
+        ));
+    }
+}
+
 /// Typing a path and clicking Save in the same frame (a quick click after
 /// the last key) keeps every letter: egui drops the field's focus before it
 /// reads that frame's typing.

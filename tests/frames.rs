@@ -341,6 +341,42 @@ fn fifty_segments_stay_readable() {
     );
 }
 
+/// A tree too crowded to label every node is thinned: the labels that fit
+/// are drawn and none overlaps, and every node drawn is a hover target,
+/// whose full name the app shows in a tooltip.
+#[test]
+fn a_crowded_tree_thins_its_labels_and_every_node_can_be_hovered() {
+    let l = lesson::parse(&random_bsp(300, 9), "crowd.json").unwrap();
+    let o = run::run(&l);
+    let mut f = Frames::new(&l, &o);
+    f.seek(f.len() - 1);
+    let list = f.draw(&style(1280, 720, ThemeName::Light));
+    check_texts(&list, "300 segments");
+    let (lay, _) = treestep::render::layout::Layout::new(1280, 720);
+    let inside = |r: &treestep::render::display::Rect| lay.tree.encloses(r);
+    let nodes: Vec<u32> = list
+        .targets
+        .iter()
+        .filter(|(r, _)| inside(r))
+        .map(|&(_, c)| c)
+        .collect();
+    let labels = list
+        .items
+        .iter()
+        .filter(|it| matches!(it, Item::Text(t) if inside(&text::text_box(t)) && t.pos.y > lay.tree.min.y + 24.0))
+        .count();
+    assert!(nodes.len() > 50, "{} nodes drawn", nodes.len());
+    assert!(
+        labels < nodes.len(),
+        "{labels} labels for {} nodes: nothing thinned",
+        nodes.len()
+    );
+    assert!(labels > 5, "only {labels} labels");
+    for c in nodes {
+        assert!(!f.item_name(c).is_empty(), "node {c} has no name to show");
+    }
+}
+
 /// In a crowded view the splitting lines are faint solid hairlines, and those
 /// under 3 px are left out: thousands of dotted lines are a haze over the
 /// fragments (and a dot each for the app to draw). A sparse view keeps them

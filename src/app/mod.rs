@@ -59,6 +59,8 @@ pub struct TreestepApp {
     pub dark: Option<bool>,
     /// The choice the whole window was last set to (panels and bars too).
     window_theme: Option<Option<bool>>,
+    /// The fallback fonts are set (on the first frame).
+    fonts_set: bool,
     pub path: String,
     pub export_dir: String,
     gesture: Option<Gesture>,
@@ -101,6 +103,7 @@ impl TreestepApp {
             session,
             dark: None,
             window_theme: None,
+            fonts_set: false,
             path: String::new(),
             export_dir: "treestep-export".into(),
             gesture: None,
@@ -826,6 +829,10 @@ impl eframe::App for TreestepApp {
 impl TreestepApp {
     fn ui_inner(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
         let ctx = ctx.clone();
+        if !self.fonts_set {
+            ctx.set_fonts(fonts());
+            self.fonts_set = true;
+        }
         if self.window_theme != Some(self.dark) {
             ctx.set_theme(match self.dark {
                 None => egui::ThemePreference::System,
@@ -859,6 +866,16 @@ impl TreestepApp {
         });
         egui::CentralPanel::default().show(ui, |ui| self.canvas(ui));
     }
+}
+
+/// egui's fonts, with Hack after Ubuntu Light for the characters Ubuntu
+/// Light lacks (arrows): the same fallback as the slides (`render::text`).
+pub fn fonts() -> egui::FontDefinitions {
+    let mut f = egui::FontDefinitions::default();
+    if let Some(sans) = f.families.get_mut(&egui::FontFamily::Proportional) {
+        sans.insert(1.min(sans.len()), "Hack".to_owned());
+    }
+    f
 }
 
 /// Opens the window. Fails with a message (not a panic) when there is no

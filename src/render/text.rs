@@ -7,34 +7,87 @@ use ab_glyph::{Font as _, FontRef, GlyphId, PxScale, ScaleFont};
 use std::sync::OnceLock;
 
 struct Fonts {
-    sans: FontRef<'static>,
-    mono: FontRef<'static>,
+    /// Each family's fonts: the first that has a character's glyph draws it.
+    /// Hack has the arrows Ubuntu Light lacks, and Ubuntu Light what Hack
+    /// lacks; the app's fonts fall back the same way (`app::fonts`).
+    sans: [FontRef<'static>; 2],
+    mono: [FontRef<'static>; 2],
 }
 
 fn fonts() -> &'static Fonts {
     static FONTS: OnceLock<Fonts> = OnceLock::new();
-    FONTS.get_or_init(|| Fonts {
-        sans: FontRef::try_from_slice(epaint_default_fonts::UBUNTU_LIGHT).expect("embedded Ubuntu Light parses"),
-        mono: FontRef::try_from_slice(epaint_default_fonts::HACK_REGULAR).expect("embedded Hack parses"),
+    FONTS.get_or_init(|| {
+        use epaint_default_fonts::{HACK_REGULAR, UBUNTU_LIGHT};
+        let f = |bytes: &'static [u8]| FontRef::try_from_slice(bytes).expect("an embedded font parses");
+        Fonts {
+            sans: [f(UBUNTU_LIGHT), f(HACK_REGULAR)],
+            mono: [f(HACK_REGULAR), f(UBUNTU_LIGHT)],
+        }
     })
 }
 
-fn font(f: Font) -> &'static FontRef<'static> {
+/// A family's fonts, its own first.
+fn chain(f: Font) -> &'static [FontRef<'static>] {
     match f {
         Font::Sans => &fonts().sans,
         Font::Mono => &fonts().mono,
     }
 }
 
+/// The family's own font: its metrics set the line.
+fn font(f: Font) -> &'static FontRef<'static> {
+    &chain(f)[0]
+}
+
+/// The font that draws `ch`, and its glyph: the first in the family's chain
+/// that has one (the family's own "missing" box if none has).
+fn pick(f: Font, ch: char) -> (&'static FontRef<'static>, GlyphId) {
+    chain(f)
+        .iter()
+        .map(|fr| (fr, fr.glyph_id(ch)))
+        .find(|(_, g)| g.0 != 0)
+        .unwrap_or_else(|| (font(f), GlyphId(0)))
+}
+
 /// ab_glyph scales by the font's height (ascent − descent); this gives the
 /// scale for an em size, as CSS and SVG mean it.
-fn scale(f: Font, size: f32) -> PxScale {
-    let fr = font(f);
+fn scale_of(fr: &FontRef<'static>, size: f32) -> PxScale {
     let em = fr.units_per_em().unwrap_or(1000.0);
     PxScale::from(size * fr.height_unscaled() / em)
 }
 
-/// The line height: ascent − descent.
+fn scale(f: Font, size: f32) -> PxScale {
+    scale_of(font(f), size)
+}
+
+/// Each character's glyph, its font and scale, and its x, starting at `x0`,
+/// with kerning between neighbours of the same font; and where the text
+/// ends.
+fn place(
+    f: Font,
+    size: f32,
+    s: &str,
+    x0: f32,
+    mut each: impl FnMut(&'static FontRef<'static>, PxScale, GlyphId, f32),
+) -> f32 {
+    let mut x = x0;
+    let mut prev: Option<(*const FontRef<'static>, GlyphId)> = None;
+    for ch in s.chars() {
+        let (fr, g) = pick(f, ch);
+        let sc = scale_of(fr, size);
+        let sf = fr.as_scaled(sc);
+        if let Some((pf, pg)) = prev {
+            if std::ptr::eq(pf, fr) {
+                x += sf.kern(pg, g);
+            }
+        }
+        each(fr, sc, g, x);
+        x += sf.h_advance(g);
+        prev = Some((fr, g));
+    }
+    x
+}
+
 /// `n` things, in words: "1 pixel", "4 pixels". `one` is the singular; the
 /// plural adds an s, as every count the captions make does.
 pub fn count(n: usize, one: &str) -> String {
@@ -45,6 +98,7 @@ pub fn count(n: usize, one: &str) -> String {
     }
 }
 
+/// The line height: ascent − descent.
 pub fn line_height(f: Font, size: f32) -> f32 {
     let sf = font(f).as_scaled(scale(f, size));
     sf.ascent() - sf.descent()
@@ -52,18 +106,7 @@ pub fn line_height(f: Font, size: f32) -> f32 {
 
 /// The advance width of a line of text.
 pub fn width(f: Font, size: f32, s: &str) -> f32 {
-    let sf = font(f).as_scaled(scale(f, size));
-    let mut w = 0.0;
-    let mut prev: Option<GlyphId> = None;
-    for ch in s.chars() {
-        let g = sf.glyph_id(ch);
-        if let Some(p) = prev {
-            w += sf.kern(p, g);
-        }
-        w += sf.h_advance(g);
-        prev = Some(g);
-    }
-    w
+    place(f, size, s, 0.0, |_, _, _, _| {})
 }
 
 /// The box a text item covers: its advance width by its line height.
@@ -82,27 +125,16 @@ pub fn measure(f: Font, size: f32, s: &str) -> Pt {
 
 /// Calls `put(x, y, coverage)` for every pixel the text's glyphs cover.
 pub fn rasterize(t: &Text, mut put: impl FnMut(i32, i32, f32)) {
-    let fr = font(t.font);
-    let sc = scale(t.font, t.size);
-    let sf = fr.as_scaled(sc);
     let bx = text_box(t);
-    let baseline = bx.min.y + sf.ascent();
-    let mut x = bx.min.x;
-    let mut prev: Option<GlyphId> = None;
-    for ch in t.text.chars() {
-        let g = sf.glyph_id(ch);
-        if let Some(p) = prev {
-            x += sf.kern(p, g);
-        }
+    let baseline = bx.min.y + font(t.font).as_scaled(scale(t.font, t.size)).ascent();
+    place(t.font, t.size, &t.text, bx.min.x, |fr, sc, g, x| {
         let glyph = g.with_scale_and_position(sc, ab_glyph::point(x, baseline));
         if let Some(og) = fr.outline_glyph(glyph) {
             let b = og.px_bounds();
             let (ox, oy) = (b.min.x as i32, b.min.y as i32);
             og.draw(|gx, gy, c| put(ox + gx as i32, oy + gy as i32, c));
         }
-        x += sf.h_advance(g);
-        prev = Some(g);
-    }
+    });
 }
 
 /// Splits `s` into lines no wider than `max` (a word longer than a line
@@ -149,7 +181,40 @@ pub fn ascent(f: Font, size: f32) -> f32 {
     font(f).as_scaled(scale(f, size)).ascent()
 }
 
-/// Whether the font has a glyph for `ch` (else it would draw a box).
+/// Whether the family (its own font or a fallback) has a glyph for `ch`
+/// (else it would draw a box).
 pub fn has_glyph(f: Font, ch: char) -> bool {
-    ch == ' ' || font(f).glyph_id(ch).0 != 0
+    ch == ' ' || pick(f, ch).1 .0 != 0
+}
+
+#[cfg(test)]
+mod fallback_tests {
+    use super::*;
+    use crate::render::display::{Anchor, Rgba};
+
+    /// The arrows Ubuntu Light lacks come from Hack, as in the app: they
+    /// draw, and take room.
+    #[test]
+    fn arrows_and_ticks_come_from_a_fallback_font() {
+        for f in [Font::Sans, Font::Mono] {
+            for ch in "→←⇒↦".chars() {
+                assert!(has_glyph(f, ch), "{ch} has no glyph in {f:?}");
+            }
+            assert!(width(f, 14.0, "a→b") > width(f, 14.0, "ab") + 4.0);
+            let t = Text {
+                pos: Pt::new(0.0, 0.0),
+                text: "→".into(),
+                size: 20.0,
+                anchor: Anchor::TopLeft,
+                font: f,
+                color: Rgba::rgb(0, 0, 0),
+            };
+            let mut ink = 0.0;
+            rasterize(&t, |_, _, c| ink += c);
+            assert!(ink > 10.0, "{f:?}: the arrow drew {ink} pixels of ink");
+        }
+        assert_eq!(font(Font::Sans).glyph_id('→').0, 0, "Ubuntu Light has → after all");
+        // A character no font has is still reported missing.
+        assert!(!has_glyph(Font::Sans, '\u{10FFFD}'));
+    }
 }
