@@ -93,7 +93,22 @@ fn no_label_overlaps_in_any_frame_of_any_lesson() {
             assert!(smallest_text(&list) >= SMALLEST_TEXT, "{name} frame {}", i + 1);
             let mut st = style(small.0, small.1, ThemeName::Light);
             st.min_scale = k;
-            let list = f.draw(&st);
+            let small_list = f.draw(&st);
+            // The pseudo-code is never cut short, at either size.
+            for l in [&list, &small_list] {
+                for it in &l.items {
+                    if let Item::Text(t) = it {
+                        let mono = t.font == treestep::render::display::Font::Mono;
+                        assert!(
+                            !(mono && t.text.ends_with('…')),
+                            "{name} frame {}: {:?} cut",
+                            i + 1,
+                            t.text
+                        );
+                    }
+                }
+            }
+            let list = small_list;
             check_texts(&list, &format!("{name} frame {} at {small:?}", i + 1));
             assert!(
                 smallest_text(&list) >= treestep::app::MIN_CANVAS_TEXT - 1e-3,

@@ -421,7 +421,9 @@ pub fn code(c: &mut Canvas, r: Rect, title: &str, lines: &[&str], current: Optio
                 None,
             );
         }
-        let l = text::ellipsize(Font::Mono, size, l, inner.width() - 18.0);
+        // (Half a pixel of slack: the widest line fits exactly, give or take
+        // rounding, at the size worked out for it.)
+        let l = text::ellipsize(Font::Mono, size, l, inner.width() - 17.5);
         if !l.trim().is_empty() {
             c.text(
                 Pt::new(inner.min.x + 16.0, y + row / 2.0),
