@@ -80,7 +80,18 @@ impl BspTree {
         T: Tracer<BspStep>,
     {
         let mut tree = BspTree::default();
-        for (i, (name, seg)) in segments.into_iter().enumerate() {
+        let segments = segments.into_iter();
+        // Cuts add pieces: random segments end with about three fragments
+        // each, and a node per fragment. Room for that up front saves the
+        // arenas regrowing (and copying) several times over; past a few
+        // hundred thousand, doubling costs less than room never used.
+        let n = segments.size_hint().0;
+        let room = (3 * n).min(n + 300_000);
+        tree.frags.reserve(room);
+        tree.nodes.reserve(room);
+        tree.node_frags.reserve(room);
+        tree.node_lines.reserve(room);
+        for (i, (name, seg)) in segments.enumerate() {
             tree.frags.push(Fragment {
                 name,
                 seg,

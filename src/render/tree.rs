@@ -58,7 +58,7 @@ pub struct Shape {
     /// Nodes and leaves under the root on each level.
     count: Vec<usize>,
     leaves: Vec<usize>,
-    by_code: std::collections::HashMap<u32, usize>,
+    by_code: crate::trace::ItemMap<usize>,
 }
 
 impl Shape {
@@ -91,7 +91,10 @@ impl Shape {
                 size[p] += size[i];
             }
         }
-        let by_code = nodes.iter().enumerate().map(|(i, n)| (n.code, i)).collect();
+        let mut by_code = crate::trace::ItemMap::default();
+        for (i, nd) in nodes.iter().enumerate() {
+            by_code.insert(nd.code, i);
+        }
         Shape {
             by_code,
             nodes,
