@@ -602,3 +602,31 @@ fn a_hovered_node_is_highlighted_in_the_tree_and_the_stack() {
 fn theme_current() -> treestep::render::display::Rgba {
     ThemeName::Light.theme().current
 }
+
+/// bsp-construction's root has a segment on its own line (E, on A's line):
+/// the caption counts it apart from those that go to the sides.
+#[test]
+fn the_root_caption_counts_what_lies_on_its_line() {
+    let (_, l, o) = shipped().into_iter().find(|(n, _, _)| n == "bsp-construction").unwrap();
+    let run = o.get::<treestep::run::BspRun>().unwrap();
+    let root = run.tree.root.expect("a root");
+    let on = run.tree.node_frags(root).len() - 1;
+    assert!(on >= 1, "the lesson has a segment on the root's line");
+    let mut f = Frames::new(&l, &o);
+    let caption = (1..f.len())
+        .map(|i| {
+            f.seek(i);
+            f.caption()
+        })
+        .find(|c| c.contains("becomes the root"))
+        .expect("a root caption");
+    let treestep::lesson::Scene::Bsp(b) = &l.scene else {
+        panic!("a BSP lesson")
+    };
+    let sides = b.segments.0.len() - 1 - on;
+    assert!(
+        caption.contains(&format!("the other {sides} segments go to its sides"))
+            && caption.contains(&format!("the {on} on its line stay")),
+        "{caption}"
+    );
+}

@@ -51,11 +51,23 @@ pub fn caption(run: &BspRun, cx: &StepCtx<BspRun>) -> String {
                 },
                 n(p)
             ),
-            _ => format!(
-                "{} becomes the root: its line splits the plane, and the other {} go to its sides.",
-                n(node),
-                text::count(count.saturating_sub(1) as usize, "segment")
-            ),
+            _ => {
+                // Segments on the root's own line stay with it.
+                let on = node_of(tree, node).map_or(1, |id| tree.node_frags(id).len()).max(1) - 1;
+                let sides = (count as usize).saturating_sub(on + 1);
+                let stay = match on {
+                    0 => String::new(),
+                    1 => ", and the 1 on its line stays with it".to_string(),
+                    k => format!(", and the {k} on its line stay with it"),
+                };
+                let go = if sides == 1 { "goes" } else { "go" };
+                let joint = if on == 0 { ", and the" } else { ". The" };
+                format!(
+                    "{} becomes the root: its line splits the plane{joint} other {} {go} to its sides{stay}.",
+                    n(node),
+                    text::count(sides, "segment"),
+                )
+            }
         },
         BspStep::Classify { node, frag, class, .. } => match class {
             Class::Front => format!(
