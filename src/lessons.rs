@@ -1,12 +1,14 @@
 //! The lessons shipped with treestep, embedded in the binary.
 
-/// The lesson `treestep` opens when none is given.
-pub const DEFAULT: &str = "bsp-painter";
+/// The lesson `treestep` opens when none is given: the slides' visibility
+/// traversal, child one on the eye's side ("a forward-to-backward
+/// traversal"). `bsp-painter` is its companion, back to front.
+pub const DEFAULT: &str = "bsp-front-to-back";
 
 /// Every shipped lesson: its name (the file stem in `lessons/`) and its JSON.
 pub const BUILTIN: &[(&str, &str)] = &[
-    ("bsp-painter", include_str!("../lessons/bsp-painter.json")),
     ("bsp-front-to-back", include_str!("../lessons/bsp-front-to-back.json")),
+    ("bsp-painter", include_str!("../lessons/bsp-painter.json")),
     ("bsp-construction", include_str!("../lessons/bsp-construction.json")),
     ("bsp-random", include_str!("../lessons/bsp-random.json")),
     ("bsp-least-splits", include_str!("../lessons/bsp-least-splits.json")),

@@ -27,7 +27,7 @@ enum Command {
     /// Print a lesson's recorded steps and result as one JSON object.
     Trace {
         /// A lesson file, or the name of a shipped lesson (see `treestep
-        /// lessons`). Default: the built-in bsp-painter lesson.
+        /// lessons`). Default: the built-in bsp-front-to-back lesson.
         lesson: Option<String>,
     },
     /// Validate lesson files, reporting every problem.

@@ -69,7 +69,7 @@ fn drag(h: &mut Harness<'static, TreestepApp>, from: egui::Pos2, to: egui::Pos2)
 fn opens_on_the_default_lesson() {
     let h = harness();
     assert_eq!(h.state().session.source(), treestep::lessons::DEFAULT);
-    h.get_by_label("BSP painter's order from an eye");
+    h.get_by_label("BSP visibility traversal: nearest first");
     h.get_by_label("Play");
     assert_eq!(h.state().session.player().frame(), 0);
 }
@@ -326,7 +326,11 @@ fn a_bad_file_shows_its_error_and_keeps_the_scene() {
         .expect("an error is shown");
     assert!(err.contains("bad.json:"), "{err}");
     h.get_by_label_contains("bad.json:");
-    assert_eq!(h.state().session.source(), "bsp-painter", "the lesson is kept");
+    assert_eq!(
+        h.state().session.source(),
+        treestep::lessons::DEFAULT,
+        "the lesson is kept"
+    );
 }
 
 #[test]

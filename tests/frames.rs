@@ -625,7 +625,9 @@ fn the_root_caption_counts_what_lies_on_its_line() {
     };
     let sides = b.segments.0.len() - 1 - on;
     assert!(
-        caption.to_lowercase().contains(&format!("the other {sides} segments go to its sides"))
+        caption
+            .to_lowercase()
+            .contains(&format!("the other {sides} segments go to its sides"))
             && caption.contains(&format!("the {on} on its line stay")),
         "{caption}"
     );
