@@ -9,6 +9,12 @@ use crate::geom::{orient, Aabb, DVec2, Segment};
 /// (`sign` = 1: the front, left side; -1: the back).
 pub fn clip(poly: &[DVec2], a: DVec2, b: DVec2, sign: f64) -> Vec<DVec2> {
     let mut out = Vec::with_capacity(poly.len() + 1);
+    clip_into(poly, a, b, sign, &mut out);
+    out
+}
+
+/// [`clip`], appending to `out`.
+fn clip_into(poly: &[DVec2], a: DVec2, b: DVec2, sign: f64, out: &mut Vec<DVec2>) {
     for i in 0..poly.len() {
         let p = poly[i];
         let q = poly[(i + 1) % poly.len()];
@@ -22,7 +28,36 @@ pub fn clip(poly: &[DVec2], a: DVec2, b: DVec2, sign: f64) -> Vec<DVec2> {
             out.push(p + (q - p) * t);
         }
     }
-    out
+}
+
+/// The region each node owns, clipped to the view: every polygon in one
+/// buffer, for a tree of thousands of nodes.
+#[derive(Clone, Debug, Default)]
+pub struct Regions {
+    pts: Vec<DVec2>,
+    /// Each node's polygon: where it starts in `pts`, and its length.
+    span: Vec<(u32, u32)>,
+}
+
+impl Regions {
+    /// Node `i`'s region (empty for a node outside the tree).
+    pub fn get(&self, i: usize) -> &[DVec2] {
+        let (s, n) = self.span[i];
+        &self.pts[s as usize..(s + n) as usize]
+    }
+
+    pub fn len(&self) -> usize {
+        self.span.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.span.is_empty()
+    }
+
+    /// Every node's region, in node order.
+    pub fn iter(&self) -> impl Iterator<Item = &[DVec2]> + '_ {
+        (0..self.span.len()).map(|i| self.get(i))
+    }
 }
 
 /// The part of the infinite line through `s` inside a convex CCW polygon.
@@ -48,21 +83,32 @@ pub fn line_in(poly: &[DVec2], s: &Segment) -> Option<(DVec2, DVec2)> {
 }
 
 /// The region each node owns: the world box cut by its ancestors' lines.
-pub fn regions(tree: &BspTree, world: &Aabb) -> Vec<Vec<DVec2>> {
-    let mut out = vec![Vec::new(); tree.nodes.len()];
+pub fn regions(tree: &BspTree, world: &Aabb) -> Regions {
+    let mut out = Regions {
+        pts: Vec::with_capacity(tree.nodes.len() * 5),
+        span: vec![(0, 0); tree.nodes.len()],
+    };
     let Some(root) = tree.root else { return out };
-    let c = world.corners();
-    let mut stack = vec![(root, vec![c[0], c[1], c[2], c[3]])];
-    while let Some((id, poly)) = stack.pop() {
+    out.pts.extend(world.corners());
+    out.span[root.0 as usize] = (0, 4);
+    // Each node's polygon is clipped from its parent's, which is already in
+    // `pts`: a node's own range is copied out to clip it into its children.
+    let mut stack = vec![root];
+    let mut poly = Vec::new();
+    while let Some(id) = stack.pop() {
+        let (s, n) = out.span[id.0 as usize];
+        poly.clear();
+        poly.extend_from_slice(&out.pts[s as usize..(s + n) as usize]);
         let line = tree.line(id);
-        let n = tree.node(id);
-        if let Some(f) = n.front {
-            stack.push((f, clip(&poly, line.a, line.b, 1.0)));
+        let node = tree.node(id);
+        for (child, sign) in [(node.front, 1.0), (node.back, -1.0)] {
+            if let Some(c) = child {
+                let start = out.pts.len();
+                clip_into(&poly, line.a, line.b, sign, &mut out.pts);
+                out.span[c.0 as usize] = (start as u32, (out.pts.len() - start) as u32);
+                stack.push(c);
+            }
         }
-        if let Some(b) = n.back {
-            stack.push((b, clip(&poly, line.a, line.b, -1.0)));
-        }
-        out[id.0 as usize] = poly;
     }
     out
 }

@@ -8,7 +8,7 @@ use crate::geom::{Aabb, DVec2, Segment};
 use std::sync::{Arc, Mutex};
 
 /// Each node's region, as a convex polygon.
-type Regions = Arc<Vec<Vec<DVec2>>>;
+type Regions = Arc<super::geometry::Regions>;
 
 #[derive(Default)]
 pub struct BspMemo {

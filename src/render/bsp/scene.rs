@@ -78,7 +78,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
     });
     let sp = |p: DVec2| view.to_screen(p);
     if let Some(id) = step_node {
-        let poly = &regions[id.0 as usize];
+        let poly = regions.get(id.0 as usize);
         let line = tree.line(id);
         let front = clip(poly, line.a, line.b, 1.0);
         let back = clip(poly, line.a, line.b, -1.0);
