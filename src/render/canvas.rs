@@ -299,3 +299,69 @@ impl View {
         Rect::from_min_max(Pt::new(a.x, c.y), Pt::new(c.x, a.y))
     }
 }
+
+/// A screen area in square patches, each holding the rank of the most
+/// telling mark in it (0: none). Marks too many or too small to draw one by
+/// one (a dense point cloud, fragments under a pixel) are drawn as one
+/// rectangle per run of like patches along a row: a few hundred
+/// rectangles, not hundreds of thousands of shapes.
+pub struct Patches {
+    area: Rect,
+    size: f32,
+    cols: usize,
+    rows: usize,
+    rank: Vec<u8>,
+}
+
+impl Patches {
+    pub fn new(area: Rect, size: f32) -> Patches {
+        let cols = (area.width() / size).ceil().max(1.0) as usize;
+        let rows = (area.height() / size).ceil().max(1.0) as usize;
+        Patches {
+            area,
+            size,
+            cols,
+            rows,
+            rank: vec![0; cols * rows],
+        }
+    }
+
+    /// Marks the patch under `p` (screen coordinates) with `rank`, if that
+    /// outranks what it holds.
+    pub fn mark(&mut self, p: Pt, rank: u8) {
+        let q = p - self.area.min;
+        if !(q.x >= 0.0 && q.y >= 0.0) {
+            return;
+        }
+        let (x, y) = ((q.x / self.size) as usize, (q.y / self.size) as usize);
+        if x < self.cols && y < self.rows {
+            let cell = &mut self.rank[y * self.cols + x];
+            *cell = (*cell).max(rank);
+        }
+    }
+
+    /// Marks every patch the segment from `a` to `b` passes through.
+    pub fn mark_line(&mut self, a: Pt, b: Pt, rank: u8) {
+        let steps = ((b - a).length() / (self.size * 0.5)).ceil().clamp(1.0, 4096.0) as usize;
+        for k in 0..=steps {
+            self.mark(a + (b - a) * (k as f32 / steps as f32), rank);
+        }
+    }
+
+    /// Draws each run of like, marked patches in the colour of its rank.
+    pub fn draw(&self, c: &mut Canvas, color: impl Fn(u8) -> Rgba) {
+        for (y, row) in self.rank.chunks(self.cols).enumerate() {
+            let mut x = 0;
+            while x < self.cols {
+                let rank = row[x];
+                let run = row[x..].iter().take_while(|&&r| r == rank).count();
+                if rank != 0 {
+                    let min = self.area.min + Pt::new(x as f32 * self.size, y as f32 * self.size);
+                    let size = Pt::new(run as f32 * self.size, self.size);
+                    c.rect(Rect::from_min_max(min, min + size), Some(color(rank)), None);
+                }
+                x += run;
+            }
+        }
+    }
+}

@@ -1,7 +1,7 @@
 //! The scene panel of a BSP frame: regions, splitting lines, fragments, the
 //! eye, and the eye's screen strip.
 
-use super::super::canvas::{Canvas, Marker};
+use super::super::canvas::{Canvas, Marker, Patches};
 use super::super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
 use super::super::layout::{self, Layout};
 use super::super::source::{Phase, StepCtx};
@@ -135,6 +135,9 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
     });
     let placed = |f: FragId| tree.frag(f).node.is_some_and(node_made) && tree.frag(f).pieces.is_none();
     let mut labels: Vec<FragId> = Vec::with_capacity(live.len());
+    // In a crowded view, fragments under two pixels long are dots: they go
+    // into one patch grid (painted over the unpainted), drawn as runs.
+    let mut dots = (crowd > 1.0).then(|| Patches::new(view_r, 1.0));
     for &f in &live {
         let fr = tree.frag(f);
         let (a, bb) = (sp(fr.seg.a), sp(fr.seg.b));
@@ -142,6 +145,11 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
         let is_cur = cur_frag == Some(f) || hot == Some(f.0);
         if is_cur {
             c.line(a, bb, Stroke::new(th.current.alpha(110), 9.0));
+        }
+        if let Some(d) = dots.as_mut().filter(|_| !is_cur && (bb - a).length() < 2.0) {
+            d.mark_line(a, bb, if num.is_some() { 2 } else { 1 });
+            labels.push(f);
+            continue;
         }
         let st = if num.is_some() {
             Stroke::new(th.done, 3.6 * thin)
@@ -164,6 +172,9 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
             f.0,
         ));
         labels.push(f);
+    }
+    if let Some(d) = &dots {
+        d.draw(c, |rank| if rank == 2 { th.done } else { th.ink });
     }
     if let Some(at) = cut_at {
         c.marker(Marker::Dot, sp(at), 4.0, th.current);

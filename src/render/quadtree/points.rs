@@ -1,7 +1,7 @@
 //! Frames of a point quadtree lesson: the cells, the points, the query, and
 //! the stack or the priority queue.
 
-use super::super::canvas::{Canvas, Marker, View};
+use super::super::canvas::{Canvas, Marker, Patches, View};
 use super::super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
 use super::super::layout::{self, fmt_num, Entry, Layout};
 use super::super::source::{Phase, StepCtx};
@@ -467,20 +467,10 @@ fn draw_dense(c: &mut Canvas, tree: &PointQuadtree, view: &View, cx: &StepCtx<Po
     const PATCH: f32 = 3.0;
     let th = c.theme.clone();
     let area = view.screen;
-    let cols = (area.width() / PATCH).ceil().max(1.0) as usize;
-    let rows = (area.height() / PATCH).ceil().max(1.0) as usize;
-    // 0 empty, 1 untested, 2 missed, 3 found.
-    let mut patch = vec![0u8; cols * rows];
+    // 1 untested, 2 missed, 3 found.
+    let mut patch = Patches::new(area, PATCH);
     let nearest = cx.query_facts.nearest();
     for (i, &p) in tree.points.iter().enumerate() {
-        let q = view.to_screen(p) - area.min;
-        if q.x < 0.0 || q.y < 0.0 {
-            continue;
-        }
-        let (x, y) = ((q.x / PATCH) as usize, (q.y / PATCH) as usize);
-        if x >= cols || y >= rows {
-            continue;
-        }
         let code = i as u32 | POINT_ITEM;
         let rank = if cx.query_facts.is_found(i as u32) || nearest == Some(i as u32) {
             3
@@ -489,29 +479,13 @@ fn draw_dense(c: &mut Canvas, tree: &PointQuadtree, view: &View, cx: &StepCtx<Po
         } else {
             1
         };
-        let cell = &mut patch[y * cols + x];
-        *cell = (*cell).max(rank);
+        patch.mark(view.to_screen(p), rank);
     }
-    // One rectangle per run of like patches along a row: a dense cloud is
-    // a few hundred rectangles, not tens of thousands.
-    for (y, row) in patch.chunks(cols).enumerate() {
-        let mut x = 0;
-        while x < cols {
-            let rank = row[x];
-            let run = row[x..].iter().take_while(|&&r| r == rank).count();
-            if rank != 0 {
-                let col = match rank {
-                    3 => th.done,
-                    2 => th.miss,
-                    _ => th.muted,
-                };
-                let min = area.min + Pt::new(x as f32 * PATCH, y as f32 * PATCH);
-                let size = Pt::new(run as f32 * PATCH, PATCH);
-                c.rect(Rect::from_min_max(min, min + size), Some(col), None);
-            }
-            x += run;
-        }
-    }
+    patch.draw(c, |rank| match rank {
+        3 => th.done,
+        2 => th.miss,
+        _ => th.muted,
+    });
     if let Some(i) = current
         .filter(|&c| c & POINT_ITEM != 0)
         .map(|c| (c & !POINT_ITEM) as usize)
