@@ -427,6 +427,26 @@ fn a_crowded_scene_draws_its_splitting_lines_as_hairlines() {
     );
 }
 
+/// A scene far denser than the screen draws its sub-pixel fragments as runs
+/// of dots, not one line each, so a frame's size follows the screen rather
+/// than the fragment count.
+#[test]
+fn a_scene_denser_than_the_screen_draws_dots_not_lines() {
+    let l = lesson::parse(&random_bsp(6000, 4), "dense.json").unwrap();
+    let o = run::run(&l);
+    let tree = &o.get::<treestep::run::BspRun>().expect("a BSP run").tree;
+    let frags = tree.final_fragments().count();
+    let mut f = Frames::new(&l, &o);
+    f.seek(f.len() - 1);
+    let list = f.draw(&style(640, 360, ThemeName::Light));
+    let lines = list.items.iter().filter(|it| matches!(it, Item::Line { .. })).count();
+    let rects = list.items.iter().filter(|it| matches!(it, Item::Rect { .. })).count();
+    assert!(frags > 20_000, "{frags} fragments");
+    assert!(lines < frags / 2, "{lines} lines for {frags} fragments");
+    assert!(rects > 0, "no dots drawn");
+    check_texts(&list, "dense");
+}
+
 /// A tree of lattice segments (zero-length ones dropped) and an eye off the
 /// lattice, so that it is never on a line.
 fn scene(raw: &[(i32, i32, i32, i32)], ex: i32, ey: i32) -> (BspTree, DVec2) {
