@@ -104,19 +104,40 @@ impl Layout {
 }
 
 /// A panel's background and title; returns the area left for its content.
+/// A title too long for the panel's width wraps (up to three lines), and
+/// the content starts below it.
 pub fn panel(c: &mut Canvas, r: Rect, title: &str) -> Rect {
     let th = c.theme.clone();
     c.rect(r, Some(th.panel), Some(Stroke::new(th.panel_edge, 1.0)));
-    let t = text::ellipsize(Font::Sans, TITLE, title, r.width() - 16.0);
-    c.text(
-        r.min + Pt::new(8.0, 6.0),
-        &t,
-        TITLE,
-        Anchor::TopLeft,
-        Font::Sans,
-        th.muted,
-    );
-    Rect::from_min_max(r.min + Pt::new(8.0, 26.0), r.max - Pt::new(8.0, 8.0))
+    let room = r.width() - 16.0;
+    let mut lines = if text::width(Font::Sans, TITLE, title) <= room {
+        vec![title.to_string()]
+    } else {
+        text::wrap(Font::Sans, TITLE, title, room)
+    };
+    const MAX_LINES: usize = 3;
+    if lines.len() > MAX_LINES {
+        lines.truncate(MAX_LINES);
+        lines[MAX_LINES - 1] = text::ellipsize(Font::Sans, TITLE, &(lines[MAX_LINES - 1].clone() + " …"), room);
+    }
+    let lh = text::line_height(Font::Sans, TITLE);
+    for (i, l) in lines.iter().enumerate() {
+        // A single word wider than the panel is still cut to fit.
+        let l = text::ellipsize(Font::Sans, TITLE, l, room);
+        c.text(
+            r.min + Pt::new(8.0, 6.0 + i as f32 * lh),
+            &l,
+            TITLE,
+            Anchor::TopLeft,
+            Font::Sans,
+            th.muted,
+        );
+    }
+    let extra = (lines.len().max(1) - 1) as f32 * lh;
+    Rect::from_min_max(
+        r.min + Pt::new(8.0, 26.0 + extra),
+        Pt::new(r.max.x - 8.0, (r.max.y - 8.0).max(r.min.y + 26.0 + extra)),
+    )
 }
 
 /// The header: lesson title on the left, the step counter on the right.
