@@ -471,3 +471,37 @@ pub fn fmt_num(x: f64) -> String {
         s.to_string()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::display::Item;
+    use crate::render::ThemeName;
+
+    /// A title too long for its panel wraps: every word is drawn, none is
+    /// cut, and the content starts below the last line.
+    #[test]
+    fn a_long_panel_title_wraps_and_pushes_the_content_down() {
+        let theme = ThemeName::Light.theme();
+        let title = "Sides of the splitter's line, in the order found";
+        for width in [150.0, 400.0] {
+            let mut c = Canvas::new(800, 400, &theme);
+            let inner = panel(&mut c, Rect::new(10.0, 10.0, width, 300.0), title);
+            let texts: Vec<(String, f32)> = c
+                .finish()
+                .items
+                .iter()
+                .filter_map(|it| match it {
+                    Item::Text(t) => Some((t.text.clone(), t.pos.y)),
+                    _ => None,
+                })
+                .collect();
+            let words: Vec<&str> = texts.iter().flat_map(|(t, _)| t.split_whitespace()).collect();
+            assert_eq!(words.join(" "), title, "at {width}");
+            assert!(texts.iter().all(|(t, _)| !t.contains('…')));
+            let last = texts.iter().map(|(_, y)| *y).fold(f32::MIN, f32::max);
+            assert!(inner.min.y >= last + text::line_height(Font::Sans, TITLE), "at {width}");
+            assert_eq!(texts.len() > 1, width < 300.0, "at {width}: {texts:?}");
+        }
+    }
+}
