@@ -174,6 +174,16 @@ pub fn caption(c: &mut Canvas, r: Rect, s: &str) {
         size = 14.5;
         lines = text::wrap(Font::Sans, size, s, inner.width());
     }
+    // A long caption (a lesson's intro) steps down in size until it fits
+    // whole, rather than end in "…".
+    let fits = |size: f32, n: usize| n as f32 * text::line_height(Font::Sans, size) <= inner.height() + 0.5;
+    for smaller in [13.0, 12.0, SMALLEST_TEXT] {
+        if fits(size, lines.len()) {
+            break;
+        }
+        size = smaller;
+        lines = text::wrap(Font::Sans, size, s, inner.width());
+    }
     let lh = text::line_height(Font::Sans, size);
     let max = ((inner.height() / lh).floor() as usize).max(1);
     if lines.len() > max {

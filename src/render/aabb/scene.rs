@@ -19,11 +19,31 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     let (tree, ray) = (&run.tree, &run.ray);
     let brute = run.scene.search == Search::BruteForce;
     let inner = layout::panel(c, lay.scene, "Scene (world frame)");
-    let counter_r = Rect::from_min_max(inner.min, Pt::new(inner.max.x, inner.min.y + 18.0));
+    // Counters against brute force: on one line, or wrapped in a narrow view.
+    let (boxes, shapes) = cx.query_facts.counts();
+    let counter = if brute {
+        format!("the ray tracer loop: {shapes} of {} objects tested", tree.shapes.len())
+    } else {
+        format!(
+            "box tests {boxes} · shape tests {shapes} · brute force: {} · {}",
+            text::count(tree.shapes.len(), "shape test"),
+            match tree.method() {
+                BoxMethod::Refit => "method (1)",
+                BoxMethod::TransformBox => "method (2)",
+            }
+        )
+    };
+    let counter_lines = if text::width(Font::Sans, 13.0, &counter) <= inner.width() {
+        vec![counter]
+    } else {
+        text::wrap(Font::Sans, 13.0, &counter, inner.width())
+    };
+    let counter_h = 18.0 * counter_lines.len().max(1) as f32;
+    let counter_r = Rect::from_min_max(inner.min, Pt::new(inner.max.x, inner.min.y + counter_h));
     // A side column: the legend, and the current node's own frame.
     let side_w = if brute { 0.0 } else { 176.0 };
     let view_r = Rect::from_min_max(
-        Pt::new(inner.min.x, inner.min.y + 22.0),
+        Pt::new(inner.min.x, inner.min.y + counter_h + 4.0),
         Pt::new(inner.max.x - side_w - if brute { 0.0 } else { 10.0 }, inner.max.y),
     );
     let side_r = Rect::from_min_max(Pt::new(view_r.max.x + 10.0, view_r.min.y), inner.max);
@@ -170,22 +190,17 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
         c.label(&spots, tree.name(*node), 13.0, col, &view_r);
     }
 
-    // Counters against brute force.
-    let (boxes, shapes) = cx.query_facts.counts();
-    let counter = if brute {
-        format!("the ray tracer loop: {shapes} of {} objects tested", tree.shapes.len())
-    } else {
-        format!(
-            "box tests {boxes} · shape tests {shapes} · brute force: {} · {}",
-            text::count(tree.shapes.len(), "shape test"),
-            match tree.method() {
-                BoxMethod::Refit => "method (1)",
-                BoxMethod::TransformBox => "method (2)",
-            }
-        )
-    };
-    let counter = super::super::text::ellipsize(Font::Sans, 13.0, &counter, counter_r.width());
-    c.text(counter_r.min, &counter, 13.0, Anchor::TopLeft, Font::Sans, th.text);
+    // Counters against brute force, drawn above the view.
+    for (i, l) in counter_lines.iter().enumerate() {
+        c.text(
+            counter_r.min + Pt::new(0.0, i as f32 * 18.0),
+            l,
+            13.0,
+            Anchor::TopLeft,
+            Font::Sans,
+            th.text,
+        );
+    }
 
     // The ray in the current node's own frame.
     if !brute {
