@@ -105,6 +105,78 @@ pub fn parse_frames(s: &str, count: usize) -> Result<Vec<usize>, String> {
     Ok(out)
 }
 
+/// Which frames to export, each given or not: by number (`--frames 1-20,31`),
+/// by what their step does (`--steps pop,emit`, as the trace names ops), and
+/// by phase (`--phase build` or `query`). A frame must meet every one given.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Choice<'a> {
+    pub frames: Option<&'a str>,
+    pub steps: Option<&'a str>,
+    pub phase: Option<&'a str>,
+}
+
+/// The 0-based frames of `f` that `choice` keeps, in order; `None` when it
+/// asks for no choice (every frame).
+pub fn choose_frames(f: &crate::render::Frames, choice: &Choice) -> Result<Option<Vec<usize>>, String> {
+    if choice.frames.is_none() && choice.steps.is_none() && choice.phase.is_none() {
+        return Ok(None);
+    }
+    let count = f.len();
+    let numbered = choice.frames.map(|s| parse_frames(s, count)).transpose()?;
+    let ops = f.ops();
+    let steps: Option<Vec<&str>> = match choice.steps {
+        None => None,
+        Some(s) => {
+            let wanted: Vec<&str> = s.split(',').map(str::trim).filter(|x| !x.is_empty()).collect();
+            if wanted.is_empty() {
+                return Err("--steps names no step; give ops such as pop,emit".into());
+            }
+            if let Some(bad) = wanted.iter().find(|w| !ops.contains(w)) {
+                return Err(format!(
+                    "`{bad}` in --steps is not a step of this lesson's kind; its steps are {}",
+                    ops.join(", ")
+                ));
+            }
+            Some(wanted)
+        }
+    };
+    let (build, _) = f.phase_lengths();
+    // Some(true): the build's frames; Some(false): the query's.
+    let in_build = match choice.phase {
+        None => None,
+        Some("build") => Some(true),
+        Some("query") => Some(false),
+        Some(p) => return Err(format!("--phase is build or query, not `{p}`")),
+    };
+    let phase_ok = |i: usize| match in_build {
+        None => true,
+        Some(true) => (1..=build).contains(&i),
+        Some(false) => i > build,
+    };
+    let keep = |i: usize| {
+        phase_ok(i)
+            && steps
+                .as_ref()
+                .is_none_or(|w| f.op_at(i).is_some_and(|op| w.contains(&op)))
+    };
+    let chosen: Vec<usize> = match numbered {
+        Some(n) => n.into_iter().filter(|&i| keep(i)).collect(),
+        None => (0..count).filter(|&i| keep(i)).collect(),
+    };
+    if chosen.is_empty() {
+        let given: Vec<String> = [
+            ("frames", choice.frames),
+            ("steps", choice.steps),
+            ("phase", choice.phase),
+        ]
+        .iter()
+        .filter_map(|(k, v)| v.map(|v| format!("--{k} {v}")))
+        .collect();
+        return Err(format!("no frame of this lesson meets {}", given.join(" and ")));
+    }
+    Ok(Some(chosen))
+}
+
 /// What to export.
 #[derive(Clone, Debug)]
 pub struct Job {

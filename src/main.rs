@@ -64,6 +64,12 @@ struct ExportArgs {
     /// Which frames, numbered from 1 as the files are: 1-20,31.
     #[arg(long)]
     frames: Option<String>,
+    /// Only the frames of these steps, as the trace names them: pop,emit.
+    #[arg(long)]
+    steps: Option<String>,
+    /// Only the frames of the build or of the query.
+    #[arg(long, value_parser = ["build", "query"])]
+    phase: Option<String>,
     /// The most frames one export may write.
     #[arg(long, default_value_t = export::DEFAULT_MAX_FRAMES)]
     max_frames: usize,
@@ -175,13 +181,12 @@ fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {
         Ok(x) => x,
         Err(e) => return fail(e),
     };
-    let count = Frames::new(&l, &outcome).len();
-    let frames = match args
-        .frames
-        .as_deref()
-        .map(|f| export::parse_frames(f, count))
-        .transpose()
-    {
+    let choice = export::Choice {
+        frames: args.frames.as_deref(),
+        steps: args.steps.as_deref(),
+        phase: args.phase.as_deref(),
+    };
+    let frames = match export::choose_frames(&Frames::new(&l, &outcome), &choice) {
         Ok(f) => f,
         Err(e) => return fail(e),
     };

@@ -121,6 +121,16 @@ fn bad_requests_are_refused_with_exit_2_and_nothing_written() {
     refused(&["bsp-painter", "--out", o, "--format", "gif"], "gif");
     refused(&["bsp-painter", "--out", o, "--theme", "neon"], "neon");
     refused(&["no-such-lesson.json", "--out", o], "no-such-lesson.json");
+    refused(
+        &["bsp-painter", "--out", o, "--steps", "popp"],
+        "its steps are candidate, split",
+    );
+    refused(&["bsp-painter", "--out", o, "--steps", ","], "names no step");
+    refused(&["bsp-painter", "--out", o, "--phase", "both"], "both");
+    refused(
+        &["bsp-painter", "--out", o, "--steps", "pop", "--phase", "build"],
+        "no frame of this lesson meets --steps pop and --phase build",
+    );
     assert!(files(&d).is_empty(), "nothing is written: {:?}", files(&d));
     // A folder that cannot be created: under a file.
     std::fs::write(d.join("file"), "x").unwrap();
@@ -278,4 +288,63 @@ fn a_folder_named_like_a_lesson_is_not_the_lesson() {
         assert!(err.contains("of the shipped lesson grid-ray-walk"), "{err}");
     }
     assert!(d.join("grid-ray-walk/index.json").is_file());
+}
+
+/// `--steps` and `--phase` keep the frames whose step the trace names so,
+/// worked out here from the trace JSON itself; with `--frames` too, only
+/// those of its numbers.
+#[test]
+fn frames_are_chosen_by_their_step_and_phase() {
+    for lesson in ["bsp-painter", "aabb-tree-ray", "quadtree-nearest", "grid-ray-walk"] {
+        let trace = bin().args(["trace", lesson]).output().unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&trace.stdout).unwrap();
+        let ops: Vec<String> = v["steps"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["op"].as_str().unwrap().to_string())
+            .collect();
+        let l = treestep::lesson::parse(treestep::lessons::builtin(lesson).unwrap(), lesson).unwrap();
+        let o = treestep::run::run(&l);
+        let f = treestep::render::Frames::new(&l, &o);
+        let (build, _) = f.phase_lengths();
+        // Frame i (0-based; frame 0 is the intro) shows step i - 1 of the
+        // trace, build steps first; its file is numbered i + 1.
+        let want = |keep: &dyn Fn(usize, &str) -> bool| -> Vec<String> {
+            ops.iter()
+                .enumerate()
+                .filter(|(k, op)| keep(k + 1, op))
+                .map(|(k, _)| format!("frame-{:04}.png", k + 2))
+                .collect()
+        };
+        let cases: Vec<(Vec<&str>, Vec<String>)> = vec![
+            (vec!["--steps", "pop"], want(&|_, op| op == "pop")),
+            (vec!["--steps", "pop,push"], want(&|_, op| op == "pop" || op == "push")),
+            (vec!["--phase", "query"], want(&|i, _| i > build)),
+            (vec!["--phase", "build"], want(&|i, _| i <= build)),
+            // Files 1-40 are frames 0-39.
+            (
+                vec!["--steps", "pop", "--frames", "1-40"],
+                want(&|i, op| op == "pop" && i < 40),
+            ),
+        ];
+        for (args, mut expected) in cases {
+            if expected.is_empty() {
+                continue;
+            }
+            let d = tmp(&format!("choose-{lesson}"));
+            let out = d.join("out");
+            let mut all = vec![lesson, "--out", out.to_str().unwrap()];
+            all.extend(&args);
+            let o = export(&all);
+            assert!(
+                o.status.success(),
+                "{lesson} {args:?}: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+            let got: Vec<String> = files(&out).into_iter().filter(|n| n.starts_with("frame-")).collect();
+            expected.sort();
+            assert_eq!(got, expected, "{lesson} {args:?}");
+        }
+    }
 }

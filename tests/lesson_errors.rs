@@ -303,8 +303,8 @@ fn the_cli_traces_and_checks_good_lessons() {
     let (code, out, _) = treestep(&["trace"]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(v["kind"], "bsp", "the default lesson is the BSP painter");
-    let (code, from_file, _) = treestep(&["trace", "lessons/bsp-painter.json"]);
+    assert_eq!(v["kind"], "bsp", "the default lesson is the BSP visibility traversal");
+    let (code, from_file, _) = treestep(&["trace", "lessons/bsp-front-to-back.json"]);
     assert_eq!(code, 0);
     assert_eq!(out, from_file, "the built-in lesson is the shipped file");
     let (code, _, err) = treestep(&["trace", "--bogus"]);

@@ -280,3 +280,31 @@ fn a_lesson_that_chooses_a_pruning_traces_and_captions_each_skip() {
         assert_eq!(again, pruned);
     }
 }
+
+/// Each frame's op is the one the trace JSON gives its step, in every
+/// shipped lesson, and is one of the ops its kind lists. The frames show the
+/// trace's build steps first and its query steps last (a lesson may leave
+/// its build out of the frames, as the ray tracer loop does).
+#[test]
+fn every_frames_op_is_its_steps_op_in_the_trace() {
+    for (name, json) in treestep::lessons::BUILTIN {
+        let l = treestep::lesson::parse(json, name).unwrap();
+        let o = treestep::run::run(&l);
+        let v: serde_json::Value = serde_json::from_str(&treestep::run::trace_text(&l, &o)).unwrap();
+        let ops: Vec<&str> = v["steps"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["op"].as_str().unwrap())
+            .collect();
+        let f = treestep::render::Frames::new(&l, &o);
+        let (b, q) = f.phase_lengths();
+        assert_eq!(f.len(), b + q + 1, "{name}");
+        assert!(b + q <= ops.len(), "{name}");
+        assert_eq!(f.op_at(0), None, "{name}: the intro has no step");
+        let shown: Vec<&str> = (1..f.len()).map(|i| f.op_at(i).expect("a step")).collect();
+        let traced: Vec<&str> = ops[..b].iter().chain(&ops[ops.len() - q..]).copied().collect();
+        assert_eq!(shown, traced, "{name}");
+        assert!(shown.iter().all(|op| f.ops().contains(op)), "{name}");
+    }
+}

@@ -143,6 +143,32 @@ impl AabbStep {
 }
 
 impl TraceStep for AabbStep {
+    const OPS: &'static [&'static str] = &[
+        "split",
+        "fit",
+        "push",
+        "pop",
+        "test_box",
+        "transform",
+        "test_shape",
+        "closest",
+        "cull",
+    ];
+
+    fn op(&self) -> &'static str {
+        match self {
+            AabbStep::Split { .. } => "split",
+            AabbStep::Fit { .. } => "fit",
+            AabbStep::Push { .. } => "push",
+            AabbStep::Pop { .. } => "pop",
+            AabbStep::TestBox { .. } => "test_box",
+            AabbStep::Transform { .. } => "transform",
+            AabbStep::TestShape { .. } => "test_shape",
+            AabbStep::Closest { .. } => "closest",
+            AabbStep::Cull { .. } => "cull",
+        }
+    }
+
     fn item(&self) -> Option<u32> {
         Some(match *self {
             AabbStep::Split { node, .. }

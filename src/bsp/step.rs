@@ -143,6 +143,32 @@ impl BspStep {
 
 /// Replay items are fragment ids: a node is its splitter.
 impl TraceStep for BspStep {
+    const OPS: &'static [&'static str] = &[
+        "candidate",
+        "split",
+        "classify",
+        "cut",
+        "empty",
+        "side",
+        "push",
+        "pop",
+        "emit",
+    ];
+
+    fn op(&self) -> &'static str {
+        match self {
+            BspStep::Candidate { .. } => "candidate",
+            BspStep::Split { .. } => "split",
+            BspStep::Classify { .. } => "classify",
+            BspStep::Cut { .. } => "cut",
+            BspStep::Empty { .. } => "empty",
+            BspStep::Side { .. } => "side",
+            BspStep::Push { .. } => "push",
+            BspStep::Pop { .. } => "pop",
+            BspStep::Emit { .. } => "emit",
+        }
+    }
+
     fn item(&self) -> Option<u32> {
         Some(match *self {
             BspStep::Candidate { frag, .. } | BspStep::Classify { frag, .. } | BspStep::Cut { frag, .. } => frag.0,

@@ -58,6 +58,15 @@ impl GridStep {
 
 /// Replay items are cells, numbered `j · 65536 + i`.
 impl TraceStep for GridStep {
+    const OPS: &'static [&'static str] = &["visit", "exit"];
+
+    fn op(&self) -> &'static str {
+        match self {
+            GridStep::Visit { .. } => "visit",
+            GridStep::Exit { .. } => "exit",
+        }
+    }
+
     fn item(&self) -> Option<u32> {
         match self {
             GridStep::Visit { cell, .. } => Some(cell[1] * 65536 + cell[0]),

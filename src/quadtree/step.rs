@@ -134,6 +134,36 @@ impl QuadStep {
 }
 
 impl TraceStep for QuadStep {
+    const OPS: &'static [&'static str] = &[
+        "split",
+        "leaf",
+        "push",
+        "pop",
+        "test_cell",
+        "test_point",
+        "descend",
+        "enqueue",
+        "dequeue",
+        "seed",
+        "skip",
+    ];
+
+    fn op(&self) -> &'static str {
+        match self {
+            QuadStep::Split { .. } => "split",
+            QuadStep::Leaf { .. } => "leaf",
+            QuadStep::Push { .. } => "push",
+            QuadStep::Pop { .. } => "pop",
+            QuadStep::TestCell { .. } => "test_cell",
+            QuadStep::TestPoint { .. } => "test_point",
+            QuadStep::Descend { .. } => "descend",
+            QuadStep::Enqueue { .. } => "enqueue",
+            QuadStep::Dequeue { .. } => "dequeue",
+            QuadStep::Seed { .. } => "seed",
+            QuadStep::Skip { .. } => "skip",
+        }
+    }
+
     fn item(&self) -> Option<u32> {
         Some(match *self {
             QuadStep::Split { node, .. }
@@ -212,6 +242,18 @@ impl RegionStep {
 }
 
 impl TraceStep for RegionStep {
+    const OPS: &'static [&'static str] = &["push", "pop", "count", "split", "leaf"];
+
+    fn op(&self) -> &'static str {
+        match self {
+            RegionStep::Push { .. } => "push",
+            RegionStep::Pop { .. } => "pop",
+            RegionStep::Count { .. } => "count",
+            RegionStep::Split { .. } => "split",
+            RegionStep::Leaf { .. } => "leaf",
+        }
+    }
+
     fn item(&self) -> Option<u32> {
         Some(match *self {
             RegionStep::Push { node }

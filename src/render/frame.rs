@@ -94,6 +94,17 @@ impl Frames {
         self.source.phase_lengths()
     }
 
+    /// The op of frame `f`'s step, as the trace names it (none for frame 0,
+    /// the intro).
+    pub fn op_at(&self, f: usize) -> Option<&'static str> {
+        self.source.op_at(f)
+    }
+
+    /// Every op this lesson's kind of step can be.
+    pub fn ops(&self) -> &'static [&'static str] {
+        self.source.ops()
+    }
+
     /// The step predict mode asks about: the next pop or dequeue (or visit),
     /// as (its frame, its item).
     pub fn next_event(&self) -> Option<(usize, u32)> {

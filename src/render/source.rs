@@ -50,6 +50,10 @@ pub trait FrameSource {
     fn phase(&self) -> Phase;
     /// The number of build steps and of query steps that the frames show.
     fn phase_lengths(&self) -> (usize, usize);
+    /// The op of frame `f`'s step (none for the intro, frame 0).
+    fn op_at(&self, f: usize) -> Option<&'static str>;
+    /// Every op this structure's steps can be.
+    fn ops(&self) -> &'static [&'static str];
     /// The replay item the current step concerns, if any (a node, a
     /// fragment, a point or a cell).
     fn current_item(&self) -> Option<u32>;
@@ -258,6 +262,14 @@ impl<R: Drawn> FrameSource for Phased<R> {
 
     fn phase_lengths(&self) -> (usize, usize) {
         (self.run.build().len(), self.run.query().len())
+    }
+
+    fn op_at(&self, f: usize) -> Option<&'static str> {
+        self.step_at(f).1.map(TraceStep::op)
+    }
+
+    fn ops(&self) -> &'static [&'static str] {
+        R::Step::OPS
     }
 
     fn current_item(&self) -> Option<u32> {

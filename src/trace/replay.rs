@@ -53,6 +53,10 @@ pub enum Mark {
 
 /// A recorded step, as the replay sees it.
 pub trait TraceStep {
+    /// Every op a step of this kind can be, as the trace JSON names them.
+    const OPS: &'static [&'static str];
+    /// The step's op, as the trace JSON's `"op"` names it.
+    fn op(&self) -> &'static str;
     /// The node (or other item) the step concerns, which becomes current.
     fn item(&self) -> Option<u32>;
     /// What the step does to the frame.
@@ -381,6 +385,10 @@ mod tests {
 
     struct S(Option<u32>, Effect);
     impl TraceStep for S {
+        const OPS: &'static [&'static str] = &["step"];
+        fn op(&self) -> &'static str {
+            "step"
+        }
         fn item(&self) -> Option<u32> {
             self.0
         }
