@@ -116,9 +116,10 @@ fn paint_and_tessellate(ctx: &egui::Context, list: &treestep::render::DisplayLis
         screen_rect: Some(egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1600.0, 900.0))),
         ..Default::default()
     };
-    let out = ctx.run_ui(input, |ui| {
+    let mut out = ctx.run_ui(input, |ui| {
         treestep::render::egui::paint(ui.painter(), list, egui::Pos2::ZERO);
     });
+    out.textures_delta.clear();
     ctx.tessellate(out.shapes, out.pixels_per_point).len()
 }
 

@@ -23,6 +23,8 @@ const GRAB: f32 = 10.0;
 /// The smallest text on the canvas, in points: a small window scrolls the
 /// canvas rather than draw text any smaller.
 pub const MIN_CANVAS_TEXT: f32 = 11.0;
+/// The canvas's least scale from the layout's logical pixels
+/// ([`crate::render::Style::min_scale`]): its smallest text at 11 points.
 pub const CANVAS_MIN_SCALE: f32 = MIN_CANVAS_TEXT / SMALLEST_TEXT;
 
 /// A whole-lesson export running in the background.

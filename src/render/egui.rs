@@ -28,7 +28,9 @@ impl Batch {
         }
     }
 
-    /// Vertices across the line at `p`, each `(offset along the normal, color)`.
+    /// The segment from `a` to `b` as a strip of quads: `cross` is the row
+    /// of vertices across it at each end, each (offset along the normal,
+    /// colour).
     fn strip(&mut self, a: Pos2, b: Pos2, cross: &[(f32, Color32)]) {
         let d = b - a;
         let len = d.length();
@@ -331,7 +333,10 @@ mod tests {
             screen_rect: Some(egui::Rect::from_min_size(Pos2::ZERO, egui::vec2(200.0, 100.0))),
             ..Default::default()
         };
-        let out = ctx.run_ui(input, |ui| paint(ui.painter(), list, Pos2::ZERO));
+        let mut out = ctx.run_ui(input, |ui| paint(ui.painter(), list, Pos2::ZERO));
+        // The font atlas it made is not uploaded anywhere here; say so, or
+        // a debug build's epaint objects to the dropped delta.
+        out.textures_delta.clear();
         out.shapes.into_iter().map(|c| c.shape).collect()
     }
 
