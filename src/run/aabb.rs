@@ -1,7 +1,7 @@
 //! An AABB lesson's run: the tree (by median split or from a transform
 //! hierarchy), and a ray cast through it or against every object.
 
-use super::{bx, pt, Outcome, Runs, TraceFields, TraceWriter};
+use super::{bx, pt, rerun_from, Outcome, Runs, TraceFields, TraceWriter};
 use crate::aabb::{
     AabbStep, AabbTree, BoxMethod, ChildOrder, NodeId, RayHit, RayOptions, RayStats, SceneNode, ShapeDesc,
 };
@@ -121,11 +121,7 @@ impl Runs for AabbScene {
     }
 
     fn rerun(&self, prev: &Outcome, limit: usize) -> Result<Outcome, Overflow> {
-        match prev.get::<AabbRun>() {
-            Some(p) => rerun(p, self, limit),
-            None => run(self, limit),
-        }
-        .map(Outcome::new)
+        rerun_from(prev, |p| rerun(p, self, limit), || run(self, limit))
     }
 }
 

@@ -1,7 +1,7 @@
 //! A BSP lesson's run: the tree built from the segments, and the painter's
 //! order from the eye.
 
-use super::{pt, Budget, Outcome, Runs, TooBig, TraceFields, TraceWriter};
+use super::{pt, rerun_from, Budget, Outcome, Runs, TooBig, TraceFields, TraceWriter};
 use crate::bsp::{BspStep, BspTree, FragId, NodeId};
 use crate::geom::Segment;
 use crate::lesson::BspScene;
@@ -99,11 +99,7 @@ impl Runs for BspScene {
     }
 
     fn rerun(&self, prev: &Outcome, limit: usize) -> Result<Outcome, Overflow> {
-        match prev.get::<BspRun>() {
-            Some(p) => rerun(p, self, limit),
-            None => run(self, limit),
-        }
-        .map(Outcome::new)
+        rerun_from(prev, |p| rerun(p, self, limit), || run(self, limit))
     }
 }
 

@@ -135,6 +135,20 @@ pub(crate) trait Runs {
     }
 }
 
+/// `rerun` from `prev` when it is a run of the same structure (a `R`),
+/// else a fresh `run`: the body of each structure's [`Runs::rerun`].
+fn rerun_from<R: Ran>(
+    prev: &Outcome,
+    rerun: impl FnOnce(&R) -> Result<R, Overflow>,
+    run: impl FnOnce() -> Result<R, Overflow>,
+) -> Result<Outcome, Overflow> {
+    match prev.get::<R>() {
+        Some(p) => rerun(p),
+        None => run(),
+    }
+    .map(Outcome::new)
+}
+
 fn too_big(size: (&'static str, String), o: Overflow) -> TooBig {
     let (field, size) = size;
     TooBig {

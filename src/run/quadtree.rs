@@ -1,7 +1,7 @@
 //! A quadtree lesson runs one of its two scenes: points (`points.rs`) or an
 //! image (`image.rs`).
 
-use super::{image, points, Outcome, PointsRun, Runs};
+use super::{image, points, rerun_from, Outcome, Runs};
 use crate::lesson::QuadtreeScene;
 use crate::trace::Overflow;
 
@@ -21,9 +21,9 @@ impl Runs for QuadtreeScene {
     }
 
     fn rerun(&self, prev: &Outcome, limit: usize) -> Result<Outcome, Overflow> {
-        match (self, prev.get::<PointsRun>()) {
-            (QuadtreeScene::Points(s), Some(p)) => points::rerun(p, s, limit).map(Outcome::new),
-            _ => self.run(limit),
+        match self {
+            QuadtreeScene::Points(s) => rerun_from(prev, |p| points::rerun(p, s, limit), || points::run(s, limit)),
+            QuadtreeScene::Image(_) => self.run(limit),
         }
     }
 }

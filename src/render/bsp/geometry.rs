@@ -46,14 +46,6 @@ impl Regions {
         &self.pts[s as usize..(s + n) as usize]
     }
 
-    pub fn len(&self) -> usize {
-        self.span.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.span.is_empty()
-    }
-
     /// Every node's region, in node order.
     pub fn iter(&self) -> impl Iterator<Item = &[DVec2]> + '_ {
         (0..self.span.len()).map(|i| self.get(i))
