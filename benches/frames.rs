@@ -127,6 +127,8 @@ fn paint_and_tessellate(ctx: &egui::Context, list: &treestep::render::DisplayLis
 /// validated, the scene rebuilt and re-traced, the frame drawn, and the
 /// canvas painted and tessellated by egui at 1600×900.
 fn app_edit(c: &mut Criterion) {
+    // As the app's window does at its start.
+    treestep::app::keep_freed_memory();
     let mut g = c.benchmark_group("app_edit");
     g.sample_size(10);
     type Case = (&'static str, treestep::lesson::Lesson, Handle, fn(f64) -> DVec2);

@@ -146,12 +146,16 @@ fn every_character_drawn_has_a_glyph() {
 
 #[test]
 fn frames_do_not_depend_on_the_path_taken_to_them() {
-    // Seeking backwards, forwards and jumping give the same picture.
-    for (_, l, o) in shipped().into_iter().take(6) {
+    // Seeking backwards, forwards and jumping give the same picture. `a`
+    // passes the end of the build before it goes to the end of the query;
+    // `b` jumps straight to each frame, which in a query that does not read
+    // the build's state leaves the build unreplayed.
+    for (_, l, o) in shipped() {
         let st = style(640, 360, ThemeName::Light);
         let mut a = Frames::new(&l, &o);
         let mut b = Frames::new(&l, &o);
         let n = a.len();
+        a.seek(a.phase_lengths().0);
         a.seek(n - 1);
         for i in (0..n).rev().step_by(7) {
             a.seek(i);
@@ -393,7 +397,7 @@ fn a_crowded_tree_thins_its_labels_and_every_node_can_be_hovered() {
 }
 
 /// In a crowded view the splitting lines are faint solid hairlines, and those
-/// under 3 px are left out: thousands of dotted lines are a haze over the
+/// under 8 px are left out: thousands of dotted lines are a haze over the
 /// fragments (and a dot each for the app to draw). A sparse view keeps them
 /// dotted, as the slides draw them.
 #[test]
@@ -406,18 +410,34 @@ fn a_crowded_scene_draws_its_splitting_lines_as_hairlines() {
         let mut f = Frames::new(&l, &o);
         f.seek(f.len() - 1);
         let list = f.draw(&style(1280, 720, ThemeName::Light));
+        // Splitting lines are 1 px wide, in the muted colour or its tint,
+        // in the scene's view (not the strip below it).
+        let th = ThemeName::Light.theme();
+        let muted = [th.muted, th.tint(th.muted, 0.45)];
+        let view = list.scene.as_ref().expect("a scene view").area;
+        let inside = |p: &treestep::render::display::Pt| {
+            (view.min.x..=view.max.x).contains(&p.x) && (view.min.y..=view.max.y).contains(&p.y)
+        };
         let lines: Vec<(f32, Dash)> = list
             .items
             .iter()
             .filter_map(|it| match it {
-                Item::Line { a, b, stroke } if stroke.width == 1.0 => Some(((*b - *a).length(), stroke.dash)),
+                Item::Line { a, b, stroke }
+                    if stroke.width == 1.0 && muted.contains(&stroke.color) && inside(a) && inside(b) =>
+                {
+                    Some(((*b - *a).length(), stroke.dash))
+                }
                 _ => None,
             })
             .collect();
         (nodes, lines)
     };
     let (nodes, lines) = splitting(3000);
-    assert!(lines.iter().all(|&(len, dash)| dash == Dash::Solid && len >= 3.0));
+    let bad: Vec<_> = lines
+        .iter()
+        .filter(|&&(len, dash)| dash != Dash::Solid || len < 8.0)
+        .collect();
+    assert!(bad.is_empty(), "{bad:?}");
     assert!(lines.len() < nodes, "{} lines for {nodes} nodes", lines.len());
     let (nodes, lines) = splitting(30);
     let dotted = lines.iter().filter(|l| l.1 == Dash::Dotted).count();

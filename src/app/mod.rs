@@ -872,6 +872,25 @@ impl TreestepApp {
 
 /// egui's fonts, with Hack after Ubuntu Light for the characters Ubuntu
 /// Light lacks (arrows): the same fallback as the slides (`render::text`).
+/// Keeps memory the program frees for its next allocations. A drag re-runs
+/// the lesson at every move: each run frees the last run's steps and arenas
+/// (megabytes at thousands of segments) and allocates as much again. glibc
+/// gives freed memory at the top of its heap back to the system past a
+/// threshold of a few megabytes, so every move faulted the same pages in
+/// afresh: half the page faults of a drag at 5,000 segments, about 2 ms a
+/// move. Up to 256 MB is kept instead.
+pub fn keep_freed_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only sets allocator parameters; it is called before
+    // the window's threads start.
+    unsafe {
+        // Setting any parameter fixes the mmap threshold, which glibc would
+        // otherwise raise itself: fix it at glibc's own ceiling.
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, 256 << 20);
+    }
+}
+
 pub fn fonts() -> egui::FontDefinitions {
     let mut f = egui::FontDefinitions::default();
     if let Some(sans) = f.families.get_mut(&egui::FontFamily::Proportional) {
@@ -885,6 +904,7 @@ pub fn fonts() -> egui::FontDefinitions {
 /// With `lesson`, the window opens on it (a file or a shipped lesson's
 /// name); without, on the last session or the default lesson.
 pub fn run(lesson: Option<&str>, budget: crate::run::Budget) -> Result<(), String> {
+    keep_freed_memory();
     let opened = match lesson {
         Some(name) => {
             let (l, o) = crate::lessons::open(Some(name), budget)?;

@@ -98,6 +98,11 @@ pub trait Drawn: Send + Sync + Sized + 'static {
     fn tree_shape(&self) -> Shape {
         Shape::default()
     }
+    /// Whether the query's frames read the build's replay state (its marks,
+    /// output and facts) rather than only the finished tree. When not, a
+    /// jump into the query leaves the build's replay where it is: a re-run
+    /// lands on the query's frame without replaying the whole build.
+    const QUERY_READS_BUILD: bool = true;
     /// Keeps what of `old`, the memo of a run with the same tree, still holds.
     fn adopt_memo(_mine: &mut Self::Memo, _old: Self::Memo) {}
     /// What predict mode asks before a step with this effect.
@@ -154,6 +159,9 @@ fn is_pop(e: Effect) -> bool {
 /// A build and a query trace of a run, replayed in sequence.
 pub struct Phased<R: Drawn> {
     run: Arc<R>,
+    /// The frame shown. In the query, the build's replay is at its end,
+    /// unless the query's frames do not read it ([`Drawn::QUERY_READS_BUILD`]).
+    at: usize,
     build: Replay<R::Step, R::Facts>,
     query: Replay<R::Step, R::Facts>,
     /// Predict mode's events, (frame, item), in frame order.
@@ -168,6 +176,7 @@ impl<R: Drawn> Phased<R> {
     pub fn new(run: Arc<R>) -> Self {
         Phased {
             run,
+            at: 0,
             build: Replay::new(),
             query: Replay::new(),
             events: OnceLock::new(),
@@ -226,7 +235,7 @@ impl<R: Drawn> Phased<R> {
             query: self.query.state(),
             build_facts: self.build.facts(),
             query_facts: self.query.facts(),
-            built: self.build.frame() == b,
+            built: f >= b,
             has_build: b > 0,
             shape: self.shape.get_or_init(|| Arc::new(self.run.tree_shape())),
             memo: &self.memo,
@@ -240,20 +249,26 @@ impl<R: Drawn> FrameSource for Phased<R> {
     }
 
     fn frame(&self) -> usize {
-        self.build.frame() + self.query.frame()
+        self.at
     }
 
     fn seek(&mut self, f: usize) {
         let f = f.min(self.len() - 1);
         let b = self.run.build().len();
         // Leave the query before moving the build, and the other way round.
+        let build_to = if f > b && !R::QUERY_READS_BUILD {
+            self.build.frame()
+        } else {
+            f.min(b)
+        };
         if f < self.frame() {
             self.query.seek(self.run.query(), f.saturating_sub(b));
-            self.build.seek(self.run.build(), f.min(b));
+            self.build.seek(self.run.build(), build_to);
         } else {
-            self.build.seek(self.run.build(), f.min(b));
+            self.build.seek(self.run.build(), build_to);
             self.query.seek(self.run.query(), f.saturating_sub(b));
         }
+        self.at = f;
     }
 
     fn phase(&self) -> Phase {

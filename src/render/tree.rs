@@ -16,9 +16,11 @@ pub enum EdgeKind {
     Back,
 }
 
-#[derive(Clone, Debug, PartialEq)]
+/// A node of the diagram. Its children are in the [`Shape`], all nodes'
+/// in one array: a tree of 14,000 nodes is drawn anew at every move of a
+/// drag, and one small allocation per node was most of the cost.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TreeNode {
-    pub children: Vec<usize>,
     /// The edge from the parent.
     pub edge: EdgeKind,
     /// The replay item this node stands for (for hover targets).
@@ -48,6 +50,9 @@ const MIN_LEVEL: f32 = 14.0;
 #[derive(Clone, Debug, Default)]
 pub struct Shape {
     pub nodes: Vec<TreeNode>,
+    /// Node `i`'s children are `kids[first[i]..first[i + 1]]`.
+    kids: Vec<usize>,
+    first: Vec<u32>,
     pub root: Option<usize>,
     /// In-order layout (BSP: front left, back right), else leaves side by side.
     pub binary: bool,
@@ -62,8 +67,21 @@ pub struct Shape {
 }
 
 impl Shape {
-    pub fn new(nodes: Vec<TreeNode>, root: Option<usize>, binary: bool) -> Shape {
+    /// The diagram of `nodes`, node `i` having the children `children(i)`.
+    pub fn new<K: IntoIterator<Item = usize>>(
+        nodes: Vec<TreeNode>,
+        children: impl Fn(usize) -> K,
+        root: Option<usize>,
+        binary: bool,
+    ) -> Shape {
         let n = nodes.len();
+        let (mut kids, mut first) = (Vec::with_capacity(n), Vec::with_capacity(n + 1));
+        for i in 0..n {
+            first.push(kids.len() as u32);
+            kids.extend(children(i).into_iter().filter(|&k| k < n));
+        }
+        first.push(kids.len() as u32);
+        let kids_of = |i: usize| &kids[first[i] as usize..first[i + 1] as usize];
         let (mut parent, mut depth, mut size) = (vec![None; n], vec![0u32; n], vec![1u32; n]);
         let (mut count, mut leaves) = (Vec::new(), Vec::new());
         // Preorder, iterative so that deep trees cannot overflow the stack.
@@ -77,10 +95,10 @@ impl Shape {
                 leaves.resize(d + 1, 0);
             }
             count[d] += 1;
-            if nodes[i].children.is_empty() {
+            if kids_of(i).is_empty() {
                 leaves[d] += 1;
             }
-            for &k in &nodes[i].children {
+            for &k in kids_of(i) {
                 parent[k] = Some(i);
                 depth[k] = depth[i] + 1;
                 stack.push(k);
@@ -98,6 +116,8 @@ impl Shape {
         Shape {
             by_code,
             nodes,
+            kids,
+            first,
             root,
             binary,
             parent,
@@ -126,6 +146,11 @@ impl Shape {
         (0..max).rev().find(|&c| fits(c)).unwrap_or(0) as u32
     }
 
+    /// Node `i`'s children, in order.
+    pub fn children(&self, i: usize) -> &[usize] {
+        &self.kids[self.first[i] as usize..self.first[i + 1] as usize]
+    }
+
     /// The node whose replay code is `code`.
     pub fn index_of(&self, code: u32) -> Option<usize> {
         self.by_code.get(&code).copied()
@@ -144,18 +169,19 @@ impl Shape {
 }
 
 /// Positions in slots (x) and levels (y).
-pub fn layout(nodes: &[TreeNode], root: Option<usize>, binary: bool) -> Vec<(f32, u32)> {
-    layout_to(nodes, root, binary, u32::MAX)
+pub fn layout(shape: &Shape) -> Vec<(f32, u32)> {
+    layout_to(shape, u32::MAX)
 }
 
 /// As [`layout`], with the nodes at depth `cut` laid out as leaves: what
 /// lies below them is folded. Nodes below the cut keep position (0, 0).
-fn layout_to(nodes: &[TreeNode], root: Option<usize>, binary: bool, cut: u32) -> Vec<(f32, u32)> {
+fn layout_to(shape: &Shape, cut: u32) -> Vec<(f32, u32)> {
+    let (nodes, root, binary) = (&shape.nodes, shape.root, shape.binary);
     let kids_of = |n: usize, d: u32| -> &[usize] {
         if d >= cut {
             &[]
         } else {
-            &nodes[n].children
+            shape.children(n)
         }
     };
     let mut pos = vec![(0.0f32, 0u32); nodes.len()];
@@ -225,7 +251,7 @@ pub fn draw(
     label: &dyn Fn(usize) -> String,
 ) {
     let th = c.theme.clone();
-    let (nodes, binary, depth) = (&shape.nodes, shape.binary, &shape.depth);
+    let (nodes, depth) = (&shape.nodes, &shape.depth);
     let Some(r) = shape.root else {
         c.text(
             area.min,
@@ -238,14 +264,14 @@ pub fn draw(
         return;
     };
     let cut = shape.fold_depth(area.width(), area.height());
-    let pos = layout_to(nodes, Some(r), binary, cut);
+    let pos = layout_to(shape, cut);
     // The nodes drawn: the root and every node down to the cut, in preorder.
     let mut shown = Vec::new();
     let mut stack = vec![r];
     while let Some(n) = stack.pop() {
         shown.push(n);
         if depth[n] < cut {
-            stack.extend(nodes[n].children.iter().rev().copied());
+            stack.extend(shape.children(n).iter().rev().copied());
         }
     }
     // In node order, as they are drawn.
@@ -265,16 +291,16 @@ pub fn draw(
     let mut folded: Vec<(usize, usize)> = Vec::new();
     let mut looks = looks;
     for (i, l) in looks.iter_mut() {
-        if depth[*i] == cut && l.visible && !nodes[*i].children.is_empty() {
+        if depth[*i] == cut && l.visible && !shape.children(*i).is_empty() {
             let n = if all_visible {
                 shape.size[*i] as usize - 1
             } else {
                 let mut n = 0;
-                let mut st: Vec<usize> = nodes[*i].children.clone();
+                let mut st: Vec<usize> = shape.children(*i).to_vec();
                 while let Some(k) = st.pop() {
                     if look(k).visible {
                         n += 1;
-                        st.extend(nodes[k].children.iter().copied());
+                        st.extend(shape.children(k).iter().copied());
                     }
                 }
                 n
@@ -307,7 +333,7 @@ pub fn draw(
         if !l.visible || depth[i] >= cut {
             continue;
         }
-        for &k in &nodes[i].children {
+        for &k in shape.children(i) {
             if !visible(k) {
                 continue;
             }

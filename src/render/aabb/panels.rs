@@ -47,12 +47,12 @@ pub(super) const BUILD: &[&str] = &[
 pub(super) fn tree_shape(tree: &AabbTree) -> tree::Shape {
     let nodes: Vec<TreeNode> = (0..tree.nodes.len())
         .map(|i| TreeNode {
-            children: tree.children(NodeId(i as u32)).iter().map(|k| k.0 as usize).collect(),
             edge: EdgeKind::Plain,
             code: i as u32,
         })
         .collect();
-    tree::Shape::new(nodes, tree.root.map(|r| r.0 as usize), false)
+    let children = |i: usize| tree.children(NodeId(i as u32)).iter().map(|k| k.0 as usize);
+    tree::Shape::new(nodes, children, tree.root.map(|r| r.0 as usize), false)
 }
 
 #[allow(clippy::too_many_arguments)]

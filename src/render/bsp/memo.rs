@@ -31,7 +31,7 @@ impl BspMemo {
     }
 
     /// Runs `f` on the strip of `columns` columns with `painted` painted. The
-    /// columns sweep what the finished tree's fragments show the eye.
+    /// columns sweep what the segments show the eye.
     pub fn with_strip<T>(
         &self,
         tree: &BspTree,
@@ -43,8 +43,15 @@ impl BspMemo {
         let mut m = self.strip.lock().unwrap_or_else(|e| e.into_inner());
         let fresh = !matches!(&*m, Some((n, s)) if *n == columns && s.eye == eye);
         if fresh {
-            let finals: Vec<Segment> = tree.final_fragments().map(|f| tree.frag(f).seg).collect();
-            let angles = strip_angles(&finals, eye, columns);
+            // The final fragments see what the input segments they were cut
+            // from see, and there are fewer inputs.
+            let inputs: Vec<Segment> = tree
+                .frags
+                .iter()
+                .filter(|f| f.parent.is_none())
+                .map(|f| f.seg)
+                .collect();
+            let angles = strip_angles(&inputs, eye, columns);
             match &mut *m {
                 Some((n, s)) => {
                     *n = columns;

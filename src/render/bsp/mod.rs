@@ -158,6 +158,9 @@ impl Drawn for BspRun {
     type Step = BspStep;
     type Facts = BspFacts;
     type Memo = BspMemo;
+    /// The query's frames draw the finished tree: its fragments, regions
+    /// and diagram, none of the build's marks.
+    const QUERY_READS_BUILD: bool = false;
 
     fn question(&self, e: crate::trace::Effect) -> &'static str {
         match e {

@@ -43,22 +43,22 @@ pub(super) fn tree_shape(tree: &BspTree) -> tree::Shape {
         .enumerate()
         .map(|(i, n)| {
             let id = NodeId(i as u32);
-            let mut children = Vec::new();
-            children.extend(n.front.map(|f| f.0 as usize));
-            children.extend(n.back.map(|b| b.0 as usize));
             let edge = match n.parent {
                 Some(p) if tree.node(p).front == Some(id) => EdgeKind::Front,
                 Some(_) => EdgeKind::Back,
                 None => EdgeKind::Plain,
             };
             TreeNode {
-                children,
                 edge,
                 code: tree.splitter(id).0,
             }
         })
         .collect();
-    tree::Shape::new(nodes, tree.root.map(|r| r.0 as usize), true)
+    let children = |i: usize| {
+        let n = &tree.nodes[i];
+        n.front.into_iter().chain(n.back).map(|k| k.0 as usize)
+    };
+    tree::Shape::new(nodes, children, tree.root.map(|r| r.0 as usize), true)
 }
 
 pub(super) fn draw_tree(

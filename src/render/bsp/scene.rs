@@ -90,9 +90,9 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
     let crowd = live.len() as f32 / (view_r.width() * view_r.height() / 400.0).max(1.0);
     let thin = (1.0 / crowd.max(1.0).sqrt()).max(0.4);
     // Splitting lines, clipped to the region each node owns. In a crowded
-    // view they are faint solid hairlines, and those too short to see are
-    // left out: thousands of dotted lines would be a grey haze over the
-    // fragments, and cost a dot each.
+    // view they are faint solid hairlines, and those shorter than a
+    // fragment's few pixels are left out: thousands of dotted lines would be
+    // a grey haze over the fragments, and cost a dot each.
     let split_line = if crowd > 1.0 {
         Stroke::new(th.tint(th.muted, 0.45), 1.0)
     } else {
@@ -108,7 +108,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
             let current = step_node == Some(id);
             if current {
                 c.line(p, q, Stroke::new(th.current, 1.6).dashed(Dash::Dashed));
-            } else if crowd <= 1.0 || (q - p).length() >= 3.0 {
+            } else if crowd <= 1.0 || (q - p).length() >= 8.0 {
                 c.line(p, q, split_line);
             }
         }
@@ -135,12 +135,65 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
     });
     let placed = |f: FragId| tree.frag(f).node.is_some_and(node_made) && tree.frag(f).pieces.is_none();
     let mut labels: Vec<FragId> = Vec::with_capacity(live.len());
+    // How a fragment is drawn: painted, placed in a node, or neither.
+    let look = |f: FragId| -> u8 {
+        if painted_at(f).is_some() {
+            1
+        } else if placed(f) && cx.phase != Phase::Query {
+            2
+        } else {
+            3
+        }
+    };
+    let stroke = |look: u8| match look {
+        1 => Stroke::new(th.done, 3.6 * thin),
+        2 => Stroke::new(th.ink, 3.0 * thin),
+        _ => Stroke::new(th.ink, 2.0 * thin),
+    };
+    // In a crowded view (no ticks), an input segment whose pieces all look
+    // alike is one line: its pieces cover it end to end. Per input
+    // segment, the look its pieces share (0: none seen yet, MIXED: differ).
+    const MIXED: u8 = u8::MAX;
+    let mut whole: Vec<u8> = Vec::new();
+    if crowd > 1.0 {
+        whole.resize(b.segments.0.len(), 0);
+        for &f in &live {
+            let (s, l) = (tree.frag(f).source as usize, look(f));
+            if let Some(w) = whole.get_mut(s) {
+                *w = if cur_frag == Some(f) || hot == Some(f.0) || (*w != 0 && *w != l) {
+                    MIXED
+                } else {
+                    l
+                };
+            }
+        }
+    }
+    let is_whole = |f: FragId| whole.get(tree.frag(f).source as usize).is_some_and(|&w| w != MIXED);
     // In a crowded view, fragments under two pixels long are dots: they go
     // into one patch grid (painted over the unpainted), drawn as runs.
     let mut dots = (crowd > 1.0).then(|| Patches::new(view_r, 1.0));
+    for (s, &w) in whole.iter().enumerate() {
+        if w == 0 || w == MIXED {
+            continue;
+        }
+        let seg = &b.segments.0[s];
+        let (a, bb) = (sp(seg.a.0), sp(seg.b.0));
+        match dots.as_mut().filter(|_| (bb - a).length() < 2.0) {
+            Some(d) => d.mark_line(a, bb, if w == 1 { 2 } else { 1 }),
+            None => c.line(a, bb, stroke(w)),
+        }
+    }
     for &f in &live {
         let fr = tree.frag(f);
         let (a, bb) = (sp(fr.seg.a), sp(fr.seg.b));
+        if is_whole(f) {
+            c.list.targets.push((
+                Rect::from_min_max(a.min(bb) - Pt::splat(4.0), a.max(bb) + Pt::splat(4.0)),
+                f.0,
+            ));
+            labels.push(f);
+            continue;
+        }
         let num = painted_at(f);
         let is_cur = cur_frag == Some(f) || hot == Some(f.0);
         if is_cur {
@@ -151,13 +204,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
             labels.push(f);
             continue;
         }
-        let st = if num.is_some() {
-            Stroke::new(th.done, 3.6 * thin)
-        } else if placed(f) && cx.phase != Phase::Query {
-            Stroke::new(th.ink, 3.0 * thin)
-        } else {
-            Stroke::new(th.ink, 2.0 * thin)
-        };
+        let st = stroke(look(f));
         c.line(a, bb, st);
         // Front is the left of a to b: a short tick on that side, where the
         // segment is long enough on screen and the scene not too crowded.

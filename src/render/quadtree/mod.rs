@@ -145,20 +145,16 @@ fn short(depth: u8, path: u32) -> String {
     }
 }
 
-/// The diagram's nodes for a quadtree: each node's four children.
-fn quad_nodes(count: usize, node: impl Fn(NodeId) -> Option<[NodeId; 4]>) -> Vec<TreeNode> {
-    (0..count)
-        .map(|i| {
-            let kids = node(NodeId(i as u32));
-            TreeNode {
-                children: kids
-                    .map(|k| k.iter().map(|c| c.0 as usize).collect())
-                    .unwrap_or_default(),
-                edge: EdgeKind::Plain,
-                code: i as u32,
-            }
+/// The diagram of a quadtree of `count` nodes: each node's four children.
+fn quad_shape(count: usize, node: impl Fn(NodeId) -> Option<[NodeId; 4]>) -> Shape {
+    let nodes = (0..count)
+        .map(|i| TreeNode {
+            edge: EdgeKind::Plain,
+            code: i as u32,
         })
-        .collect()
+        .collect();
+    let children = |i: usize| node(NodeId(i as u32)).into_iter().flatten().map(|k| k.0 as usize);
+    Shape::new(nodes, children, Some(0), false)
 }
 
 impl Drawn for PointsRun {
@@ -195,11 +191,7 @@ impl Drawn for PointsRun {
     }
 
     fn tree_shape(&self) -> Shape {
-        Shape::new(
-            quad_nodes(self.tree.nodes.len(), |id| self.tree.node(id).children()),
-            Some(0),
-            false,
-        )
+        quad_shape(self.tree.nodes.len(), |id| self.tree.node(id).children())
     }
 }
 
@@ -237,10 +229,6 @@ impl Drawn for ImageRun {
     }
 
     fn tree_shape(&self) -> Shape {
-        Shape::new(
-            quad_nodes(self.tree.nodes.len(), |id| self.tree.node(id).children()),
-            Some(0),
-            false,
-        )
+        quad_shape(self.tree.nodes.len(), |id| self.tree.node(id).children())
     }
 }
