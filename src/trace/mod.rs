@@ -76,11 +76,13 @@ impl<S> Recorder<S> {
         Self::default()
     }
 
-    /// A recorder that keeps at most `limit` steps, with room for `n` (an
-    /// earlier run's count, say).
+    /// A recorder that keeps at most `limit` steps, with room for about `n`
+    /// (an earlier run's count, say). An edit changes the count a little
+    /// either way: an eighth more room spares a run one step longer than the
+    /// last from regrowing, and copying, all of its steps.
     pub fn limited(limit: usize, n: usize) -> Self {
         Recorder {
-            steps: Vec::with_capacity(n.min(limit)),
+            steps: Vec::with_capacity(n.saturating_add(n / 8).min(limit)),
             limit,
             spent: 0,
             over: false,
