@@ -3,6 +3,8 @@
 //! eye across a splitter changes the painter's order, a segment can be added
 //! and undone, and a bad file shows its error without losing anything.
 
+mod common;
+
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 use treestep::app::state::Command;
@@ -303,8 +305,7 @@ fn undo_before_a_held_end_moves_removes_the_segment_and_the_drag() {
 
 #[test]
 fn a_bad_file_shows_its_error_and_keeps_the_scene() {
-    let dir = std::env::temp_dir().join(format!("treestep-app-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::Scratch::new("app");
     let bad = dir.join("bad.json");
     std::fs::write(
         &bad,
@@ -448,8 +449,7 @@ fn jumping_to_the_traversal_skips_the_build() {
 
 #[test]
 fn edits_are_autosaved_and_come_back() {
-    let dir = std::env::temp_dir().join(format!("treestep-autosave-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = common::Scratch::new("autosave");
     let path = dir.join("autosave.json");
     let mut app = TreestepApp::new(Some(path.clone()));
     app.session.apply(Command::OpenBuiltin("quadtree-range".into()));
@@ -475,12 +475,12 @@ fn without_a_display_the_app_points_to_export() {
     // Bare `treestep` and `treestep open` say the same, with the same code.
     let mut said = Vec::new();
     for args in [&[][..], &["open", "bsp-painter"][..]] {
-        let home = std::env::temp_dir().join(format!("treestep-nodisplay-{}", std::process::id()));
+        let home = common::Scratch::new("nodisplay");
         let out = std::process::Command::new(env!("CARGO_BIN_EXE_treestep"))
             .args(args)
             .env_remove("DISPLAY")
             .env_remove("WAYLAND_DISPLAY")
-            .env("XDG_DATA_HOME", &home)
+            .env("XDG_DATA_HOME", &*home)
             .output()
             .unwrap();
         assert_eq!(out.status.code(), Some(2), "{args:?}");
@@ -537,7 +537,8 @@ fn the_lesson_list_does_not_shift_with_a_long_title() {
 #[test]
 fn undoing_an_open_brings_back_its_source() {
     use treestep::app::state::Session;
-    let path = std::env::temp_dir().join(format!("treestep-undo-open-{}.json", std::process::id()));
+    let dir = common::Scratch::new("undo-open");
+    let path = dir.join("autosave.json");
     let l = treestep::lesson::parse(treestep::lessons::builtin("bsp-painter").unwrap(), "bsp-painter").unwrap();
     let o = treestep::run::run(&l);
     let mut s = Session::from_run("bsp-painter".into(), l, o);
@@ -557,7 +558,6 @@ fn undoing_an_open_brings_back_its_source() {
     s.apply(Command::Redo);
     assert_eq!(s.source(), "grid-ray-walk");
     assert_eq!(Session::restore_from(&path).unwrap().source(), "grid-ray-walk");
-    let _ = std::fs::remove_file(&path);
 }
 
 /// The Delete tool takes the element under the click, anywhere on it: here
@@ -742,8 +742,7 @@ fn the_window_has_the_slides_fallback_glyphs() {
 /// reads that frame's typing.
 #[test]
 fn save_keeps_a_path_typed_just_before_the_click() {
-    let dir = std::env::temp_dir().join(format!("treestep-app-save-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::Scratch::new("app-save");
     let path = dir.join("my-lesson.json");
     let text = path.to_str().unwrap();
     let (head, tail) = text.split_at(text.len() - 4);
@@ -770,7 +769,6 @@ fn save_keeps_a_path_typed_just_before_the_click() {
     h.run();
     assert_eq!(h.state().path, text);
     assert!(path.exists(), "saved under the whole path");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The intro, which the caption box cuts short for a long one, is shown

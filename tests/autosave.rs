@@ -1,6 +1,8 @@
 //! The autosave is never torn: a kill while it is written leaves the old
 //! save or the new one, whole.
 
+mod common;
+
 use std::process::Command;
 use std::time::Duration;
 use treestep::app::state::write_atomic;
@@ -24,8 +26,7 @@ fn autosave_writer_child() {
 
 #[test]
 fn a_kill_while_saving_leaves_a_whole_save() {
-    let dir = std::env::temp_dir().join(format!("treestep-autosave-kill-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::Scratch::new("autosave-kill");
     let path = dir.join("autosave.json");
     write_atomic(&path, &save(0)).unwrap();
     let mut rng = treestep::rng::SplitMix64::new(3);
@@ -47,5 +48,4 @@ fn a_kill_while_saving_leaves_a_whole_save() {
         newer += (i > 0) as u32;
     }
     assert!(newer > 8, "the kills came too early to test anything: {newer} of 16");
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -3,6 +3,8 @@
 //! field to change, before the work grows; the app keeps its scene. Also the
 //! command line's handling of a closed pipe and of a path that is no file.
 
+mod common;
+
 use std::process::{Command, Stdio};
 use treestep::app::state::{Command as Cmd, Session};
 use treestep::geom::DVec2;
@@ -12,12 +14,8 @@ fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_treestep"))
 }
 
-fn write(name: &str, json: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("treestep-budget-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, json).unwrap();
-    p
+fn write(name: &str, json: &str) -> common::ScratchFile {
+    common::Scratch::file("budget", name, json)
 }
 
 /// `n` horizontal segments, one above the other: each node's list holds all
@@ -129,7 +127,8 @@ fn the_command_line_refuses_with_one_line_and_max_steps_raises_the_limit() {
 
 #[test]
 fn an_export_over_its_frames_is_refused_before_writing() {
-    let dir = std::env::temp_dir().join(format!("treestep-budget-export-{}", std::process::id()));
+    let scratch = common::Scratch::new("budget-export");
+    let dir = scratch.join("out");
     let out = bin()
         .args(["export", "quadtree-image", "--max-frames", "50", "--out"])
         .arg(&dir)
@@ -155,7 +154,6 @@ fn an_export_over_its_frames_is_refused_before_writing() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// An edit that would go over the budget shows the message and keeps the
@@ -200,18 +198,15 @@ fn a_closed_pipe_ends_quietly() {
 #[cfg(unix)]
 #[test]
 fn a_path_that_is_no_regular_file_is_refused_at_once() {
-    let dir = std::env::temp_dir().join(format!("treestep-fifo-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::Scratch::new("fifo");
     let fifo = dir.join("lesson.json");
-    let _ = std::fs::remove_file(&fifo);
     assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
-    for path in [fifo.as_path(), dir.as_path(), std::path::Path::new("/dev/zero")] {
+    for path in [fifo.as_path(), &dir, std::path::Path::new("/dev/zero")] {
         let out = bin().arg("check").arg(path).output().unwrap();
         assert_eq!(out.status.code(), Some(2), "{}", path.display());
         let err = String::from_utf8(out.stderr).unwrap();
         assert!(err.contains("cannot read the lesson"), "{err}");
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A trace that takes over a second shows a spinner on a terminal (here a
@@ -247,7 +242,8 @@ fn a_slow_trace_shows_progress_only_on_a_terminal() {
 fn an_export_that_cannot_fit_on_the_disk_is_refused_before_writing() {
     // About 1.1 million frames at 7680x4320: at least 4 TB.
     let p = write("huge.json", &parallel(1500));
-    let dir = std::env::temp_dir().join(format!("treestep-budget-disk-{}", std::process::id()));
+    let scratch = common::Scratch::new("budget-disk");
+    let dir = scratch.join("out");
     let out = bin()
         .args(["export", "--size", "7680x4320", "--max-frames", "2000000", "--out"])
         .arg(&dir)

@@ -2,6 +2,8 @@
 //! line:column; legal edge cases load. Checked through the library and through
 //! the `treestep` binary (exit code 2, one line on stderr, no panic).
 
+mod common;
+
 use std::process::Command;
 use treestep::lesson::{parse, LessonError};
 
@@ -262,12 +264,8 @@ fn treestep(args: &[&str]) -> (i32, String, String) {
     )
 }
 
-fn temp_lesson(name: &str, text: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("treestep-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
+fn temp_lesson(name: &str, text: &str) -> common::ScratchFile {
+    common::Scratch::file("lesson", name, text)
 }
 
 #[test]
@@ -405,12 +403,14 @@ fn every_message_is_one_readable_line_with_its_place() {
 
 #[test]
 fn text_that_is_not_utf8_is_refused_with_its_place() {
-    let p = std::env::temp_dir().join(format!("treestep-not-utf8-{}.json", std::process::id()));
-    std::fs::write(&p, b"{\"title\": \"t\",\n  \"kind\": \"bsp\xff\"}").unwrap();
+    let p = common::Scratch::file(
+        "not-utf8",
+        "lesson.json",
+        b"{\"title\": \"t\",\n  \"kind\": \"bsp\xff\"}",
+    );
     let e = treestep::lesson::load(&p).unwrap_err();
     assert_eq!(e.position, Some((2, 15)), "{e}");
     assert!(e.message.contains("UTF-8"), "{e}");
-    let _ = std::fs::remove_file(&p);
 }
 
 /// A control character in the title or the intro has no glyph on a slide

@@ -1,4 +1,7 @@
-//! Shared by the property tests.
+//! Shared by the tests: seeded proptest configurations, and scratch
+//! folders that a test removes when it ends.
+
+#![allow(dead_code)]
 
 use proptest::test_runner::{Config, RngSeed};
 
@@ -10,5 +13,83 @@ pub fn seeded(seed: u64, cases: u32) -> Config {
         rng_seed: RngSeed::Fixed(seed),
         failure_persistence: None,
         ..Config::default()
+    }
+}
+
+/// A folder of one test's own under the system's temporary folder, removed
+/// when the test ends. A failing test keeps it, for a look at what it wrote.
+pub struct Scratch(std::path::PathBuf);
+
+impl Scratch {
+    /// A new, empty folder: `treestep-{name}-{process}-{n}`.
+    pub fn new(name: &str) -> Scratch {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        static N: AtomicUsize = AtomicUsize::new(0);
+        let n = N.fetch_add(1, Ordering::Relaxed);
+        let dir = std::env::temp_dir().join(format!("treestep-{name}-{}-{n}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Scratch(dir)
+    }
+
+    /// A new folder holding one file, `file`, with `text` in it; the
+    /// guard's path is the file's.
+    pub fn file(name: &str, file: &str, text: impl AsRef<[u8]>) -> ScratchFile {
+        let dir = Scratch::new(name);
+        let path = dir.join(file);
+        std::fs::write(&path, text).unwrap();
+        ScratchFile { path, _dir: dir }
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
+impl std::ops::Deref for Scratch {
+    type Target = std::path::Path;
+    fn deref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl AsRef<std::path::Path> for Scratch {
+    fn as_ref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl AsRef<std::ffi::OsStr> for Scratch {
+    fn as_ref(&self) -> &std::ffi::OsStr {
+        self.0.as_os_str()
+    }
+}
+
+/// A file in a [`Scratch`] folder of its own, removed with it.
+pub struct ScratchFile {
+    path: std::path::PathBuf,
+    _dir: Scratch,
+}
+
+impl std::ops::Deref for ScratchFile {
+    type Target = std::path::Path;
+    fn deref(&self) -> &std::path::Path {
+        &self.path
+    }
+}
+
+impl AsRef<std::path::Path> for ScratchFile {
+    fn as_ref(&self) -> &std::path::Path {
+        &self.path
+    }
+}
+
+impl AsRef<std::ffi::OsStr> for ScratchFile {
+    fn as_ref(&self) -> &std::ffi::OsStr {
+        self.path.as_os_str()
     }
 }
