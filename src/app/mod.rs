@@ -536,7 +536,13 @@ impl TreestepApp {
         let ctx2 = ctx.clone();
         std::thread::spawn(move || {
             let r = export::export(&lesson, &outcome, &job)
-                .map(|s| format!("wrote {} frames to {}", s.frames, s.dir.display()))
+                .map(|s| {
+                    format!(
+                        "wrote {} to {}",
+                        crate::render::text::count(s.frames, "frame"),
+                        s.dir.display()
+                    )
+                })
                 .map_err(|e| e.to_string());
             if let Ok(mut slot) = r2.lock() {
                 *slot = Some(r);

@@ -152,10 +152,11 @@ pub fn caption(run: &AabbRun, cx: &StepCtx<AabbRun>) -> String {
             None => format!(" Done: the ray hits nothing; {tests}."),
         });
         if !brute {
-            s.push_str(&format!(
-                " The loop over every object would make {}.",
-                tree.shapes.len()
-            ));
+            let all = tree.shapes.len();
+            s.push_str(&format!(" The loop over every object would make {all}."));
+            if boxes + shapes > all {
+                s.push_str(" Here the tree did more work: on a handful of objects, testing the boxes costs more than it saves.");
+            }
         }
     }
     s
