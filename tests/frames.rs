@@ -672,3 +672,34 @@ fn the_root_caption_counts_what_lies_on_its_line() {
         "{caption}"
     );
 }
+
+/// A lesson whose tree is given (`root`) fits its boxes and builds nothing:
+/// its build frames show the fitting pseudo-code, and a lesson built by
+/// median split shows the sort-and-split one.
+#[test]
+fn a_given_tree_shows_how_it_is_fitted_not_built() {
+    let st = style(1280, 720, ThemeName::Light);
+    for (name, want, not) in [
+        ("aabb-hierarchy-slop", "FitSubTree(node)", "Sort (or QuickSelect)"),
+        ("aabb-median-split", "Sort (or QuickSelect) on axis", "FitSubTree"),
+    ] {
+        let (_, l, o) = shipped().into_iter().find(|(n, _, _)| n == name).unwrap();
+        let mut f = Frames::new(&l, &o);
+        let build = f.phase_lengths().0;
+        assert!(build > 0, "{name} has a build");
+        for k in 1..=build {
+            f.seek(k);
+            let texts: Vec<String> = f
+                .draw(&st)
+                .items
+                .iter()
+                .filter_map(|it| match it {
+                    Item::Text(t) => Some(t.text.clone()),
+                    _ => None,
+                })
+                .collect();
+            assert!(texts.iter().any(|t| t.contains(want)), "{name} frame {}: no {want:?}", k + 1);
+            assert!(!texts.iter().any(|t| t.contains(not)), "{name} frame {}: {not:?}", k + 1);
+        }
+    }
+}

@@ -31,6 +31,19 @@ pub(super) const RAY_TRACER_LOOP: &[&str] = &[
     "  shade at t_hit",
 ];
 
+/// A tree given as a scene hierarchy is not built, only fitted: each node's
+/// box, leaves first, in its own frame.
+pub(super) const FIT_GIVEN: &[&str] = &[
+    "FitSubTree(node)   // the hierarchy is given",
+    "  if node is a leaf: fit its geometry's box",
+    "  else:",
+    "    Foreach child in node.children",
+    "      FitSubTree(child)",
+    "    fit the box around the children",
+    "    (1) min/max of the transformed points",
+    "    (2) transform the box: adds slop",
+];
+
 pub(super) const BUILD: &[&str] = &[
     "Build(shapes, axis)",
     "  if one shape: a leaf; fit its box",
@@ -152,7 +165,19 @@ pub(super) fn draw_lists(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepC
             matches!(cx.step, Some(AabbStep::Fit { .. })),
         );
     }
-    let (code, title, line) = if !query_side {
+    let (code, title, line) = if !query_side && matches!(run.scene.tree, crate::lesson::Tree::Hierarchy(_)) {
+        let line = cx.step.map(|s| match s {
+            AabbStep::Fit { node, .. } if tree.node(*node).shape.is_some() => 1,
+            _ => {
+                if tree.method() == BoxMethod::Refit {
+                    6
+                } else {
+                    7
+                }
+            }
+        });
+        (FIT_GIVEN, "Pseudo-code: fitting the given tree", line)
+    } else if !query_side {
         let line = cx.step.map(|s| match s {
             AabbStep::Split { .. } => 2,
             AabbStep::Fit { node, .. } if tree.node(*node).shape.is_some() => 1,
