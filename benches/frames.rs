@@ -22,6 +22,8 @@ fn style(width: u32, height: u32) -> Style {
         pin: None,
         split: Default::default(),
         min_scale: 0.0,
+        preset: Default::default(),
+        panels: None,
     }
 }
 

@@ -64,6 +64,8 @@ pub fn lesson(data: &[u8]) -> Fate {
         pin: None,
         split: Default::default(),
         min_scale: 0.0,
+        preset: Default::default(),
+        panels: None,
     };
     for k in [0, f.len() - 1] {
         f.seek(k);

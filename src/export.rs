@@ -6,7 +6,7 @@
 
 use crate::lesson::Lesson;
 use crate::render::display::{Anchor, Font, Item, Pt, Rect, Text};
-use crate::render::{skia, svg, Frames, Style, ThemeName};
+use crate::render::{skia, svg, Frames, Panels, Preset, Style, ThemeName};
 use crate::run::Outcome;
 use serde_json::json;
 use std::fmt;
@@ -184,6 +184,10 @@ pub struct Job {
     pub format: Format,
     pub size: (u32, u32),
     pub theme: ThemeName,
+    /// For a screen or a lecture hall.
+    pub preset: Preset,
+    /// The panels to draw; `None` for the preset's own.
+    pub panels: Option<Panels>,
     /// 0-based frames; `None` for all.
     pub frames: Option<Vec<usize>>,
     /// Show a progress bar on stderr (it hides itself off a terminal).
@@ -476,6 +480,8 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
         pin: None,
         split: Default::default(),
         min_scale: 0.0,
+        preset: job.preset,
+        panels: job.panels,
     };
     let bar = if job.progress {
         crate::progress::frames_bar(wanted.len())
@@ -543,6 +549,7 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
         "title": lesson.title,
         "size": [job.size.0, job.size.1],
         "theme": job.theme.name(),
+        "preset": job.preset.name(),
         "format": job.format.ext(),
         "contact_sheet": "contact-sheet.png",
         "frames": entries,
@@ -578,6 +585,8 @@ pub fn contact_sheet(lesson: &Lesson, outcome: &Outcome, wanted: &[usize], theme
         pin: None,
         split: Default::default(),
         min_scale: 0.0,
+        preset: Default::default(),
+        panels: None,
     };
     let mut sheet = crate::render::DisplayList::new(w, h, th_.background);
     sheet.push(Item::Text(Text {

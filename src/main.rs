@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use treestep::export::{self, Format, Job};
 use treestep::lesson;
 use treestep::render::{Frames, ThemeName};
-use treestep::{lessons, progress, run};
+use treestep::{lessons, progress, render, run};
 
 /// treestep: BSP trees, AABB trees, quadtrees and uniform grids, step by step.
 #[derive(Parser)]
@@ -61,6 +61,15 @@ struct ExportArgs {
     /// light (for slides), dark or print.
     #[arg(long, default_value = "light", value_parser = ["light", "dark", "print"])]
     theme: String,
+    /// screen: every panel, for a screen or a handout. projector: for a
+    /// lecture hall: text at least 24 px at 1280x720, and only the scene,
+    /// the caption and the panel that matters in each phase.
+    #[arg(long, default_value = "screen", value_parser = ["screen", "projector"])]
+    preset: String,
+    /// The panels to draw, in either preset: scene,tree,stack,output,code,caption
+    /// (the scene is always drawn).
+    #[arg(long, value_parser = render::Panels::parse)]
+    panels: Option<render::Panels>,
     /// Which frames, numbered from 1 as the files are: 1-20,31.
     #[arg(long)]
     frames: Option<String>,
@@ -196,6 +205,12 @@ fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {
         format: Format::parse(&args.format).expect("clap checks the format"),
         size: args.size,
         theme: ThemeName::parse(&args.theme).expect("clap checks the theme"),
+        preset: if args.preset == "projector" {
+            render::Preset::Projector
+        } else {
+            render::Preset::Screen
+        },
+        panels: args.panels,
         frames,
         progress: true,
         source: arg.to_string(),

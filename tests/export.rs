@@ -347,3 +347,37 @@ fn frames_are_chosen_by_their_step_and_phase() {
         }
     }
 }
+
+/// `--preset projector` and `--panels` reach the frames; a panel that does
+/// not exist is refused with the list of those that do.
+#[test]
+fn the_projector_preset_and_chosen_panels_export() {
+    let d = tmp("projector");
+    let out = d.join("out");
+    let o = export(&[
+        "bsp-painter",
+        "--out",
+        out.to_str().unwrap(),
+        "--preset",
+        "projector",
+        "--format",
+        "svg",
+        "--frames",
+        "40",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = std::fs::read_to_string(out.join("frame-0040.svg")).unwrap();
+    assert!(
+        svg.contains("Stack (top first)") && !svg.contains("Pseudo-code"),
+        "the stack, not the code"
+    );
+    let index: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("index.json")).unwrap()).unwrap();
+    assert_eq!(index["preset"], "projector");
+    let o = export(&["bsp-painter", "--out", out.to_str().unwrap(), "--panels", "scene,queue"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("\"queue\"") && err.contains("scene, tree, stack, output, code, caption"),
+        "{err}"
+    );
+}

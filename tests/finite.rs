@@ -17,6 +17,8 @@ fn style() -> Style {
         pin: None,
         split: Default::default(),
         min_scale: 0.0,
+        preset: Default::default(),
+        panels: None,
     }
 }
 

@@ -9,7 +9,9 @@ use treestep::bsp::{BspTree, Order, SplitRule};
 use treestep::geom::{DVec2, Ray, Segment};
 use treestep::lesson::{self, Lesson};
 use treestep::render::display::{DisplayList, Item};
-use treestep::render::{skia, strip_angles, strip_columns, strip_owners, svg, text, Frames, Strip, Style, ThemeName};
+use treestep::render::{
+    skia, strip_angles, strip_columns, strip_owners, svg, text, Frames, Panels, Preset, Strip, Style, ThemeName,
+};
 use treestep::run::{self, Outcome};
 
 fn shipped() -> Vec<(String, Lesson, Outcome)> {
@@ -32,6 +34,8 @@ fn style(w: u32, h: u32, theme: ThemeName) -> Style {
         pin: None,
         split: Default::default(),
         min_scale: 0.0,
+        preset: Default::default(),
+        panels: None,
     }
 }
 
@@ -188,17 +192,29 @@ fn golden_frames() {
     for (name, l, o) in shipped() {
         let mut f = Frames::new(&l, &o);
         let n = f.len();
-        let mut picks = vec![(n / 2, ThemeName::Light), (n - 1, ThemeName::Dark)];
+        let mut picks = vec![
+            (n / 2, ThemeName::Light, Preset::Screen),
+            (n - 1, ThemeName::Dark, Preset::Screen),
+        ];
         // One lesson per structure also in the print theme (greys, line
-        // styles and markers only).
+        // styles and markers only), and for the projector.
         if PRINT_GOLDENS.contains(&name.as_str()) {
-            picks.push((n / 4, ThemeName::Print));
+            picks.push((n / 4, ThemeName::Print, Preset::Screen));
+            picks.push((n / 2, ThemeName::Light, Preset::Projector));
         }
-        for (i, theme) in picks {
+        for (i, theme, preset) in picks {
             f.seek(i);
-            let pm = skia::render(&f.draw(&style(480, 270, theme)));
+            let st = Style {
+                preset,
+                ..style(480, 270, theme)
+            };
+            let pm = skia::render(&f.draw(&st));
             let png = skia::encode_png_with(&pm, png::Compression::High);
-            let file = golden_dir().join(format!("{name}-{:04}-{}.png", i + 1, theme.name()));
+            let tag = match preset {
+                Preset::Screen => String::new(),
+                p => format!("-{}", p.name()),
+            };
+            let file = golden_dir().join(format!("{name}-{:04}-{}{tag}.png", i + 1, theme.name()));
             if update {
                 std::fs::write(&file, &png).unwrap();
                 continue;
@@ -372,7 +388,8 @@ fn a_crowded_tree_thins_its_labels_and_every_node_can_be_hovered() {
     let list = f.draw(&style(1280, 720, ThemeName::Light));
     check_texts(&list, "300 segments");
     let (lay, _) = treestep::render::layout::Layout::new(1280, 720);
-    let inside = |r: &treestep::render::display::Rect| lay.tree.encloses(r);
+    let tree_r = lay.tree.expect("a screen frame has every panel");
+    let inside = |r: &treestep::render::display::Rect| tree_r.encloses(r);
     let nodes: Vec<u32> = list
         .targets
         .iter()
@@ -382,7 +399,7 @@ fn a_crowded_tree_thins_its_labels_and_every_node_can_be_hovered() {
     let labels = list
         .items
         .iter()
-        .filter(|it| matches!(it, Item::Text(t) if inside(&text::text_box(t)) && t.pos.y > lay.tree.min.y + 24.0))
+        .filter(|it| matches!(it, Item::Text(t) if inside(&text::text_box(t)) && t.pos.y > tree_r.min.y + 24.0))
         .count();
     assert!(nodes.len() > 50, "{} nodes drawn", nodes.len());
     assert!(
@@ -603,7 +620,8 @@ fn a_hovered_node_is_highlighted_in_the_tree_and_the_stack() {
         f.seek(i);
         let list = f.draw(&style(1280, 720, ThemeName::Light));
         let (lay, _) = treestep::render::layout::Layout::new(1280, 720);
-        let second_row = treestep::render::display::Pt::new(lay.stack.center().x, lay.stack.min.y + 62.0);
+        let stack = lay.stack.expect("a screen frame has every panel");
+        let second_row = treestep::render::display::Pt::new(stack.center().x, stack.min.y + 62.0);
         if let Some(code) = list.target_at(second_row) {
             found = Some((i, code));
             break;
@@ -698,8 +716,106 @@ fn a_given_tree_shows_how_it_is_fitted_not_built() {
                     _ => None,
                 })
                 .collect();
-            assert!(texts.iter().any(|t| t.contains(want)), "{name} frame {}: no {want:?}", k + 1);
-            assert!(!texts.iter().any(|t| t.contains(not)), "{name} frame {}: {not:?}", k + 1);
+            assert!(
+                texts.iter().any(|t| t.contains(want)),
+                "{name} frame {}: no {want:?}",
+                k + 1
+            );
+            assert!(
+                !texts.iter().any(|t| t.contains(not)),
+                "{name} frame {}: {not:?}",
+                k + 1
+            );
         }
     }
+}
+
+fn projector() -> Style {
+    Style {
+        preset: Preset::Projector,
+        ..style(1280, 720, ThemeName::Light)
+    }
+}
+
+/// The projector preset at 1280×720, in every shipped lesson (every third
+/// frame, and the last): every text is at least 24 px and the title at
+/// least 32, every line at least 2.5 px, text is drawn heavier than the
+/// light face, and the SVG says the same from outside.
+#[test]
+fn projector_frames_read_from_the_back_of_a_hall() {
+    for (name, l, o) in shipped() {
+        let mut f = Frames::new(&l, &o);
+        let n = f.len();
+        for k in (0..n).step_by(3).chain([n - 1]) {
+            f.seek(k);
+            let list = f.draw(&projector());
+            assert!(list.heavy, "{name} frame {}", k + 1);
+            // (A title too long for the projector's header is still cut
+            // short: the "nothing truncated" is not done yet.)
+            let title = list.items.iter().find_map(|it| match it {
+                Item::Text(t) if l.title.starts_with(t.text.trim_end_matches('…').trim_end()) => Some(t.size),
+                _ => None,
+            });
+            assert!(title.is_some_and(|s| s >= 32.0), "{name}: title at {title:?} px");
+            for it in &list.items {
+                let stroke = match it {
+                    Item::Text(t) => {
+                        assert!(t.size >= 24.0, "{name} frame {}: {:?} at {} px", k + 1, t.text, t.size);
+                        None
+                    }
+                    Item::Line { stroke, .. } | Item::Arrow { stroke, .. } | Item::Polyline { stroke, .. } => {
+                        Some(*stroke)
+                    }
+                    Item::Polygon { stroke, .. } | Item::Rect { stroke, .. } | Item::Circle { stroke, .. } => *stroke,
+                };
+                if let Some(st) = stroke {
+                    assert!(st.width >= 2.5, "{name} frame {}: a line {} px wide", k + 1, st.width);
+                }
+            }
+            if k % 30 == 0 {
+                let doc = svg::render(&list);
+                let xml = roxmltree::Document::parse(&doc).unwrap();
+                for t in xml.descendants().filter(|d| d.has_tag_name("text")) {
+                    let size: f32 = t.attribute("font-size").unwrap().parse().unwrap();
+                    assert!(size >= 24.0, "{name} frame {}: SVG text at {size}", k + 1);
+                    assert_ne!(t.attribute("font-weight"), Some("300"), "{name}: light text in the SVG");
+                }
+            }
+        }
+    }
+}
+
+/// The projector keeps the scene, the caption and the panel of the phase:
+/// the tree while a BSP tree is built, the stack while it is traversed;
+/// `panels` chooses by hand, in either preset.
+#[test]
+fn the_projector_keeps_the_panel_that_matters() {
+    let (_, l, o) = shipped().into_iter().find(|(n, _, _)| n == "bsp-painter").unwrap();
+    let mut f = Frames::new(&l, &o);
+    let texts = |f: &Frames, st: &Style| -> Vec<String> {
+        f.draw(st)
+            .items
+            .iter()
+            .filter_map(|it| match it {
+                Item::Text(t) => Some(t.text.clone()),
+                _ => None,
+            })
+            .collect()
+    };
+    let has = |t: &[String], s: &str| t.iter().any(|x| x.starts_with(s));
+    f.seek(3);
+    let build = texts(&f, &projector());
+    assert!(has(&build, "BSP tree") && !has(&build, "Stack") && !has(&build, "Pseudo-code"));
+    f.seek(f.len() - 5);
+    let query = texts(&f, &projector());
+    assert!(has(&query, "Stack") && !has(&query, "BSP tree") && !has(&query, "Pseudo-code"));
+    assert!(has(&query, "Scene"));
+    let chosen = Style {
+        panels: Some(Panels::parse("scene,code").unwrap()),
+        ..style(1280, 720, ThemeName::Light)
+    };
+    let both = texts(&f, &chosen);
+    assert!(has(&both, "Pseudo-code") && !has(&both, "Stack") && !has(&both, "BSP tree"));
+    let screen = texts(&f, &style(1280, 720, ThemeName::Light));
+    assert!(has(&screen, "Pseudo-code") && has(&screen, "Stack") && has(&screen, "BSP tree"));
 }

@@ -17,6 +17,8 @@ fn style(width: u32, height: u32) -> Style {
         hot: None,
         split: Default::default(),
         min_scale: 0.0,
+        preset: Default::default(),
+        panels: None,
         pin: None,
     }
 }

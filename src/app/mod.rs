@@ -496,6 +496,8 @@ impl TreestepApp {
             split: Default::default(),
             pin: None,
             min_scale: 0.0,
+            preset: Default::default(),
+            panels: None,
         });
         let bytes = match format {
             Format::Png => skia::encode_png(&skia::render(&list)),
@@ -526,6 +528,8 @@ impl TreestepApp {
             format: Format::Png,
             size: (1280, 720),
             theme: self.theme(ctx),
+            preset: Default::default(),
+            panels: None,
             frames: None,
             progress: false,
             source: self.session.source().to_string(),
@@ -594,6 +598,8 @@ impl TreestepApp {
                 _ => None,
             },
             min_scale: CANVAS_MIN_SCALE,
+            preset: Default::default(),
+            panels: None,
         };
         let list = self.session.frames().draw(&style);
         crate::render::egui::paint(&painter, &list, origin);
@@ -658,12 +664,15 @@ impl TreestepApp {
             }
         }
         // The gaps between panels: drag them to resize.
+        // (The window shows every panel, so the three are there.)
         let (lay, sc) = Layout::with_split(style.width, style.height, self.split, style.min_scale);
-        let gap_x = (lay.scene.max.x + 6.0) * sc;
-        let gap_y = (lay.tree.max.y + 6.0) * sc;
-        let tree_x = (lay.tree.min.x * sc, lay.tree.max.x * sc);
+        let none = crate::render::display::Rect::new(0.0, 0.0, 0.0, 0.0);
+        let (scene, tree, code) = (lay.scene, lay.tree.unwrap_or(none), lay.code.unwrap_or(none));
+        let gap_x = (scene.max.x + 6.0) * sc;
+        let gap_y = (tree.max.y + 6.0) * sc;
+        let tree_x = (tree.min.x * sc, tree.max.x * sc);
         let on_divider = |p: Pt| -> Option<Divider> {
-            if (p.x - gap_x).abs() <= 5.0 && p.y > lay.scene.min.y * sc && p.y < lay.scene.max.y * sc {
+            if (p.x - gap_x).abs() <= 5.0 && p.y > scene.min.y * sc && p.y < scene.max.y * sc {
                 Some(Divider::Scene)
             } else if (p.y - gap_y).abs() <= 5.0 && p.x > tree_x.0 && p.x < tree_x.1 {
                 Some(Divider::Tree)
@@ -685,8 +694,8 @@ impl TreestepApp {
                 match d {
                     Divider::Scene => self.split.scene = p.x / sc / lay.width,
                     Divider::Tree => {
-                        let top = lay.tree.min.y;
-                        let body = lay.code.max.y - top;
+                        let top = tree.min.y;
+                        let body = code.max.y - top;
                         self.split.tree = (p.y / sc - top) / body;
                     }
                 }

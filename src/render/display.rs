@@ -215,6 +215,8 @@ pub struct DisplayList {
     /// How the scene's world maps to this list's pixels, for views that let
     /// the user point at the scene.
     pub scene: Option<SceneMap>,
+    /// Text drawn heavier than the font's light weight (the projector).
+    pub heavy: bool,
 }
 
 /// `screen = offset + (x, -y) · scale`, inside `area`.
@@ -250,6 +252,7 @@ impl DisplayList {
             items: Vec::new(),
             targets: Vec::new(),
             scene: None,
+            heavy: false,
         }
     }
 
@@ -264,6 +267,33 @@ impl DisplayList {
 
     /// Every coordinate, width and text size multiplied by `s`, into a list of
     /// `width × height` pixels.
+    /// Every text at least `min` pixels (a few labels, such as a grid
+    /// cell's visit number, are drawn smaller than the smallest text).
+    pub fn enlarge_text(&mut self, min: f32) {
+        for it in &mut self.items {
+            if let Item::Text(t) = it {
+                t.size = t.size.max(min);
+            }
+        }
+    }
+
+    /// Every stroke at least `min` wide.
+    pub fn thicken(&mut self, min: f32) {
+        if min <= 0.0 {
+            return;
+        }
+        let th = |st: &mut Stroke| st.width = st.width.max(min);
+        for it in &mut self.items {
+            match it {
+                Item::Line { stroke, .. } | Item::Arrow { stroke, .. } | Item::Polyline { stroke, .. } => th(stroke),
+                Item::Polygon { stroke, .. } | Item::Rect { stroke, .. } | Item::Circle { stroke, .. } => {
+                    stroke.iter_mut().for_each(th)
+                }
+                Item::Text(_) => {}
+            }
+        }
+    }
+
     pub fn scaled(mut self, s: f32, width: u32, height: u32) -> Self {
         let sp = |p: &mut Pt| *p *= s;
         let ss = |st: &mut Stroke| st.width *= s;

@@ -4,6 +4,7 @@
 use super::canvas::Canvas;
 use super::display::DisplayList;
 use super::layout::{self, Layout};
+use super::preset::{Panel, Panels, Preset};
 use super::source::{FrameSource, Phase};
 use super::theme::Theme;
 use crate::geom::Aabb;
@@ -28,6 +29,12 @@ pub struct Style {
     /// app's canvas keeps its text at least this large (see
     /// [`super::layout::Layout::canvas_size`]); 0 for slides, which scale to fit.
     pub min_scale: f32,
+    /// For a screen or a lecture hall.
+    pub preset: Preset,
+    /// The panels to draw; `None` for the preset's own choice (every panel
+    /// on a screen; on a projector the scene, the caption and the panel
+    /// that matters in the frame's phase).
+    pub panels: Option<Panels>,
 }
 
 /// The panel divisions, as fractions: the scene's share of the width, and
@@ -157,12 +164,28 @@ impl Frames {
     }
 
     /// Draws the frame shown now.
+    /// The panels frame `self.frame()` shows in `style`.
+    pub fn panels(&self, style: &Style) -> Panels {
+        style.panels.unwrap_or_else(|| match style.preset {
+            Preset::Screen => Panels::ALL,
+            Preset::Projector => Panels::of(&[Panel::Scene, Panel::Caption, self.source.main_panel()]),
+        })
+    }
+
     pub fn draw(&self, style: &Style) -> DisplayList {
-        let (lay, s) = Layout::with_split(style.width, style.height, style.split, style.min_scale);
+        let caption = self.caption();
+        let (lay, s) = Layout::for_frame(
+            style.width,
+            style.height,
+            style.split,
+            style.min_scale,
+            style.preset,
+            self.panels(style),
+            &caption,
+        );
         let mut c = Canvas::new(lay.width.ceil() as u32, lay.height.ceil() as u32, &style.theme);
         c.hot = style.hot;
         c.pin = style.pin;
-        let caption = self.caption();
         let phase = match self.phase() {
             Phase::Intro => "the scene",
             Phase::Build => "build",
@@ -170,8 +193,16 @@ impl Frames {
         };
         let counter = format!("{} · frame {} of {}", phase, self.frame() + 1, self.len());
         layout::header(&mut c, lay.header, &self.title, &counter);
-        layout::caption(&mut c, lay.caption, &caption);
+        if let Some(r) = lay.caption {
+            layout::caption(&mut c, r, &caption);
+        }
         self.source.draw(&mut c, &lay, style.hot);
-        c.finish().scaled(s, style.width, style.height)
+        let mut list = c.finish().scaled(s, style.width, style.height);
+        list.thicken(style.preset.min_line() * s);
+        if style.preset == Preset::Projector {
+            list.enlarge_text(layout::SMALLEST_TEXT * s);
+        }
+        list.heavy = style.preset.heavy_text();
+        list
     }
 }

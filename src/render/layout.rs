@@ -5,6 +5,7 @@
 
 use super::canvas::Canvas;
 use super::display::{Anchor, Font, Pt, Rect, Stroke};
+use super::preset::{Panel, Panels, Preset};
 use super::text;
 
 /// The logical size that the layout is designed at.
@@ -23,18 +24,20 @@ const TITLE: f32 = 13.0;
 /// The least width of the tree and pseudo-code column.
 const RIGHT_MIN: f32 = 420.0;
 
-/// The panels of a frame, in logical pixels.
+/// The panels of a frame, in logical pixels. A panel the frame leaves out
+/// (see [`Panels`]) is `None`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Layout {
     pub width: f32,
     pub height: f32,
     pub header: Rect,
+    /// The scene is always drawn.
     pub scene: Rect,
-    pub stack: Rect,
-    pub output: Rect,
-    pub tree: Rect,
-    pub code: Rect,
-    pub caption: Rect,
+    pub stack: Option<Rect>,
+    pub output: Option<Rect>,
+    pub tree: Option<Rect>,
+    pub code: Option<Rect>,
+    pub caption: Option<Rect>,
 }
 
 impl Layout {
@@ -49,47 +52,147 @@ impl Layout {
     /// [`MIN_LOGICAL`]: the frame is then laid out smaller than [`BASE`]
     /// rather than drawn smaller. (See [`Layout::canvas_size`].)
     pub fn with_split(w: u32, h: u32, split: super::frame::Split, min_scale: f32) -> (Layout, f32) {
+        Self::for_frame(w, h, split, min_scale, Preset::Screen, Panels::ALL, "")
+    }
+
+    /// As [`Layout::with_split`], for `preset`, with only `panels`. The
+    /// projector's scale comes from [`Preset::scale`]; its smaller logical
+    /// frame has room for the few panels it keeps, and its caption box is
+    /// as tall as `caption` needs.
+    pub fn for_frame(
+        w: u32,
+        h: u32,
+        split: super::frame::Split,
+        min_scale: f32,
+        preset: Preset,
+        panels: Panels,
+        caption: &str,
+    ) -> (Layout, f32) {
         let split = split.clamped();
         let (wf, hf) = (w as f32, h as f32);
         let fit = (wf / BASE.0).min(hf / BASE.1);
         let room = (wf / MIN_LOGICAL.0).min(hf / MIN_LOGICAL.1);
-        let s = fit.max(min_scale.min(room));
+        let s = preset.scale(w, h).unwrap_or_else(|| fit.max(min_scale.min(room)));
         let (lw, lh) = (w as f32 / s, h as f32 / s);
         let header = Rect::new(M, M, lw - 2.0 * M, 30.0);
-        let caption = Rect::new(M, lh - M - 62.0, lw - 2.0 * M, 62.0);
+        let caption_h = match preset {
+            Preset::Screen => 62.0,
+            // As tall as the caption needs at its full size, up to three
+            // lines (a longer one steps down in size): the scene keeps the
+            // rest of a small logical frame.
+            Preset::Projector => {
+                let lines = text::wrap(Font::Sans, 18.0, caption, lw - 2.0 * M - 20.0)
+                    .len()
+                    .clamp(1, 3);
+                20.0 + lines as f32 * text::line_height(Font::Sans, 18.0)
+            }
+        };
+        let caption = panels
+            .has(Panel::Caption)
+            .then(|| Rect::new(M, lh - M - caption_h, lw - 2.0 * M, caption_h));
         let top = header.max.y + 8.0;
-        let bottom = caption.min.y - GAP;
+        let bottom = caption.map_or(lh - M, |c| c.min.y - GAP);
         let body_h = bottom - top;
-        // A narrow frame keeps room for the pseudo-code beside the tree.
-        let mid_w = 150.0;
-        let scene_w = (lw * split.scene)
-            .round()
-            .min(lw - 2.0 * M - 2.0 * GAP - mid_w - RIGHT_MIN)
-            .max(RIGHT_MIN * 0.5);
-        let scene = Rect::new(M, top, scene_w, body_h);
-        let mid_x = scene.max.x + GAP;
-        let stack_h = (body_h * 0.5).round();
-        let stack = Rect::new(mid_x, top, mid_w, stack_h - GAP / 2.0);
-        let output = Rect::new(mid_x, top + stack_h + GAP / 2.0, mid_w, body_h - stack_h - GAP / 2.0);
-        let right_x = mid_x + mid_w + GAP;
-        let right_w = lw - M - right_x;
-        let tree_h = (body_h * split.tree).round();
-        let tree = Rect::new(right_x, top, right_w, tree_h - GAP / 2.0);
-        let code = Rect::new(right_x, top + tree_h + GAP / 2.0, right_w, body_h - tree_h - GAP / 2.0);
-        (
-            Layout {
-                width: lw,
-                height: lh,
-                header,
-                scene,
-                stack,
-                output,
-                tree,
-                code,
-                caption,
-            },
-            s,
-        )
+        let mut lay = Layout {
+            width: lw,
+            height: lh,
+            header,
+            scene: Rect::new(0.0, 0.0, 0.0, 0.0),
+            stack: None,
+            output: None,
+            tree: None,
+            code: None,
+            caption,
+        };
+        if preset == Preset::Screen && panels == Panels::ALL {
+            // A narrow frame keeps room for the pseudo-code beside the tree.
+            let mid_w = 150.0;
+            let scene_w = (lw * split.scene)
+                .round()
+                .min(lw - 2.0 * M - 2.0 * GAP - mid_w - RIGHT_MIN)
+                .max(RIGHT_MIN * 0.5);
+            let scene = Rect::new(M, top, scene_w, body_h);
+            let mid_x = scene.max.x + GAP;
+            let stack_h = (body_h * 0.5).round();
+            lay.scene = scene;
+            lay.stack = Some(Rect::new(mid_x, top, mid_w, stack_h - GAP / 2.0));
+            lay.output = Some(Rect::new(
+                mid_x,
+                top + stack_h + GAP / 2.0,
+                mid_w,
+                body_h - stack_h - GAP / 2.0,
+            ));
+            let right_x = mid_x + mid_w + GAP;
+            let right_w = lw - M - right_x;
+            let tree_h = (body_h * split.tree).round();
+            lay.tree = Some(Rect::new(right_x, top, right_w, tree_h - GAP / 2.0));
+            lay.code = Some(Rect::new(
+                right_x,
+                top + tree_h + GAP / 2.0,
+                right_w,
+                body_h - tree_h - GAP / 2.0,
+            ));
+            return (lay, s);
+        }
+        // Columns: the scene, the stack over the output, the tree over the
+        // pseudo-code; each only if it holds a chosen panel.
+        let mid: Vec<Panel> = [Panel::Stack, Panel::Output]
+            .into_iter()
+            .filter(|&p| panels.has(p))
+            .collect();
+        let right: Vec<Panel> = [Panel::Tree, Panel::Code]
+            .into_iter()
+            .filter(|&p| panels.has(p))
+            .collect();
+        let scene = true;
+        let cols = scene as usize + !mid.is_empty() as usize + !right.is_empty() as usize;
+        let avail = lw - 2.0 * M - GAP * (cols as f32 - 1.0);
+        let others = avail
+            - if scene {
+                (avail * if cols == 2 { 0.66 } else { split.scene }).round()
+            } else {
+                0.0
+            };
+        let (mid_w, right_w) = match (mid.is_empty(), right.is_empty()) {
+            (false, false) => ((others * 0.3).round(), others - (others * 0.3).round()),
+            (false, true) => (others, 0.0),
+            (true, false) => (0.0, others),
+            (true, true) => (0.0, 0.0),
+        };
+        let mut x = M;
+        if scene {
+            let w = avail - others;
+            lay.scene = Rect::new(x, top, w, body_h);
+            x += w + GAP;
+        }
+        for (column, w, share) in [(&mid, mid_w, 0.5), (&right, right_w, split.tree)] {
+            match column.as_slice() {
+                [] => continue,
+                [one] => lay.set(*one, Rect::new(x, top, w, body_h)),
+                [upper, lower, ..] => {
+                    let h = (body_h * share).round();
+                    lay.set(*upper, Rect::new(x, top, w, h - GAP / 2.0));
+                    lay.set(*lower, Rect::new(x, top + h + GAP / 2.0, w, body_h - h - GAP / 2.0));
+                }
+            }
+            x += w + GAP;
+        }
+        (lay, s)
+    }
+
+    fn set(&mut self, p: Panel, r: Rect) {
+        let slot = match p {
+            Panel::Scene => {
+                self.scene = r;
+                return;
+            }
+            Panel::Tree => &mut self.tree,
+            Panel::Stack => &mut self.stack,
+            Panel::Output => &mut self.output,
+            Panel::Code => &mut self.code,
+            Panel::Caption => &mut self.caption,
+        };
+        *slot = Some(r);
     }
 }
 
@@ -152,11 +255,18 @@ pub fn header(c: &mut Canvas, r: Rect, title: &str, counter: &str) {
         Font::Sans,
         th.muted,
     );
-    let t = text::ellipsize(Font::Sans, 20.0, title, r.width() - cw - 24.0);
+    // A long title steps down in size (to 14, 32 px on a projector) before
+    // it is shortened.
+    let room = r.width() - cw - 24.0;
+    let size = [20.0, 17.0, 14.0]
+        .into_iter()
+        .find(|&s| text::width(Font::Sans, s, title) <= room)
+        .unwrap_or(14.0);
+    let t = text::ellipsize(Font::Sans, size, title, room);
     c.text(
         Pt::new(r.min.x, r.center().y),
         &t,
-        20.0,
+        size,
         Anchor::CenterLeft,
         Font::Sans,
         th.text,
@@ -216,7 +326,14 @@ pub struct Entry {
 
 /// A stack kept bottom first, drawn top first with each item named by
 /// `name`; only the entries that fit are named.
-pub fn stack_of(c: &mut Canvas, r: Rect, title: &str, top_word: &str, stack: &[u32], name: impl Fn(u32) -> String) {
+pub fn stack_of(
+    c: &mut Canvas,
+    r: Option<Rect>,
+    title: &str,
+    top_word: &str,
+    stack: &[u32],
+    name: impl Fn(u32) -> String,
+) {
     let entries = stack.iter().rev().map(|&code| Entry {
         name: name(code),
         key: None,
@@ -227,7 +344,7 @@ pub fn stack_of(c: &mut Canvas, r: Rect, title: &str, top_word: &str, stack: &[u
 
 /// The depth-first stack (top first, the top marked) or the priority queue
 /// (nearest first, the next marked).
-pub fn stack(c: &mut Canvas, r: Rect, title: &str, top_word: &str, entries_top_first: &[Entry]) {
+pub fn stack(c: &mut Canvas, r: Option<Rect>, title: &str, top_word: &str, entries_top_first: &[Entry]) {
     stack_lazy(
         c,
         r,
@@ -242,13 +359,14 @@ pub fn stack(c: &mut Canvas, r: Rect, title: &str, top_word: &str, entries_top_f
 /// are ever made, however deep the stack.
 pub fn stack_lazy(
     c: &mut Canvas,
-    r: Rect,
+    r: Option<Rect>,
     title: &str,
     top_word: &str,
     n: usize,
     entries_top_first: impl IntoIterator<Item = Entry>,
 ) {
     let th = c.theme.clone();
+    let Some(r) = r else { return };
     let inner = panel(c, r, title);
     let row = 24.0;
     let fits = ((inner.height() / row).floor() as usize).max(1);
@@ -322,13 +440,13 @@ pub fn stack_lazy(
 
 /// The output so far, numbered from 1, in columns; the newest is bold-framed.
 /// If it does not fit, the earliest are summarised.
-pub fn output(c: &mut Canvas, r: Rect, title: &str, items: &[String], newest: bool) {
+pub fn output(c: &mut Canvas, r: Option<Rect>, title: &str, items: &[String], newest: bool) {
     output_coded(c, r, title, items, &[], newest)
 }
 
 /// As [`output`], with each item's replay code (aligned with `items`), so
 /// that a hovered item is highlighted and can be pointed at.
-pub fn output_coded(c: &mut Canvas, r: Rect, title: &str, items: &[String], codes: &[u32], newest: bool) {
+pub fn output_coded(c: &mut Canvas, r: Option<Rect>, title: &str, items: &[String], codes: &[u32], newest: bool) {
     output_lazy(
         c,
         r,
@@ -345,7 +463,7 @@ pub fn output_coded(c: &mut Canvas, r: Rect, title: &str, items: &[String], code
 #[allow(clippy::too_many_arguments)]
 pub fn output_lazy(
     c: &mut Canvas,
-    r: Rect,
+    r: Option<Rect>,
     title: &str,
     n: usize,
     item: &dyn Fn(usize) -> String,
@@ -353,6 +471,7 @@ pub fn output_lazy(
     newest: bool,
 ) {
     let th = c.theme.clone();
+    let Some(r) = r else { return };
     let inner = panel(c, r, title);
     let row = 19.0;
     let rows = ((inner.height() / row).floor() as usize).max(1);
@@ -422,8 +541,9 @@ pub fn output_lazy(
 }
 
 /// Pseudo-code, with the line the step runs highlighted and pointed at.
-pub fn code(c: &mut Canvas, r: Rect, title: &str, lines: &[&str], current: Option<usize>) {
+pub fn code(c: &mut Canvas, r: Option<Rect>, title: &str, lines: &[&str], current: Option<usize>) {
     let th = c.theme.clone();
+    let Some(r) = r else { return };
     let inner = panel(c, r, title);
     let mut size = 13.0;
     let widest = lines

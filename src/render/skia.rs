@@ -52,12 +52,12 @@ pub fn render(list: &DisplayList) -> Pixmap {
     let bg = list.background;
     pm.fill(Color::from_rgba8(bg.0, bg.1, bg.2, bg.3));
     for it in &list.items {
-        draw_item(&mut pm, it);
+        draw_item(&mut pm, it, list.heavy);
     }
     pm
 }
 
-fn draw_item(pm: &mut Pixmap, it: &Item) {
+fn draw_item(pm: &mut Pixmap, it: &Item, heavy: bool) {
     match it {
         Item::Line { a, b, stroke } => {
             if let Some(p) = poly_path(&[*a, *b], false) {
@@ -117,7 +117,7 @@ fn draw_item(pm: &mut Pixmap, it: &Item) {
                 fill_path(pm, &p, stroke.color);
             }
         }
-        Item::Text(t) => draw_text(pm, t),
+        Item::Text(t) => draw_text(pm, t, heavy),
     }
 }
 
@@ -130,12 +130,12 @@ pub fn arrow_head(a: Pt, b: Pt, head: f32) -> (Pt, Pt, Pt, Pt) {
     (b, base + n * len * 0.45, base - n * len * 0.45, base + d * 0.5)
 }
 
-fn draw_text(pm: &mut Pixmap, t: &super::display::Text) {
+fn draw_text(pm: &mut Pixmap, t: &super::display::Text, heavy: bool) {
     let (w, h) = (pm.width() as i32, pm.height() as i32);
     let data = pm.data_mut();
     let c = t.color;
     let alpha = c.3 as f32 / 255.0;
-    text::rasterize(t, |x, y, cov| {
+    text::rasterize(t, heavy, |x, y, cov| {
         if x < 0 || y < 0 || x >= w || y >= h {
             return;
         }

@@ -8,6 +8,7 @@
 
 use super::canvas::Canvas;
 use super::layout::Layout;
+use super::preset::Panel;
 use super::tree::Shape;
 use crate::run::{Ran, TraceFields, TraceWriter};
 use crate::trace::{Effect, Facts, FrameState, Replay, TraceStep};
@@ -63,6 +64,9 @@ pub trait FrameSource {
     fn next_event(&self) -> Option<(usize, u32)>;
     /// The last such step before this frame.
     fn prev_event(&self) -> Option<(usize, u32)>;
+    /// The panel that matters most in the frame shown now: what the
+    /// projector preset keeps beside the scene and the caption.
+    fn main_panel(&self) -> Panel;
     /// The caption of a frame after the first (frame 0 shows the intro).
     fn caption(&self) -> String;
     /// What predict mode asks about the next event, if there is one.
@@ -105,6 +109,21 @@ pub trait Drawn: Send + Sync + Sized + 'static {
     const QUERY_READS_BUILD: bool = true;
     /// Keeps what of `old`, the memo of a run with the same tree, still holds.
     fn adopt_memo(_mine: &mut Self::Memo, _old: Self::Memo) {}
+    /// The panel that matters most in a phase (the intro shows the one of
+    /// the phase that follows it): by default the tree of a build and the
+    /// stack (or queue) of a query.
+    fn main_panel(&self, phase: Phase) -> Panel {
+        match phase {
+            Phase::Query => Panel::Stack,
+            Phase::Build | Phase::Intro => {
+                if self.build().is_empty() {
+                    Panel::Stack
+                } else {
+                    Panel::Tree
+                }
+            }
+        }
+    }
     /// What predict mode asks before a step with this effect.
     fn question(&self, e: Effect) -> &'static str {
         match e {
@@ -303,6 +322,10 @@ impl<R: Drawn> FrameSource for Phased<R> {
         let events = self.events();
         let i = events.partition_point(|&(at, _)| at < f);
         i.checked_sub(1).map(|i| events[i])
+    }
+
+    fn main_panel(&self) -> Panel {
+        self.run.main_panel(self.step_at(self.frame()).0)
     }
 
     fn caption(&self) -> String {

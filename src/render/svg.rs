@@ -172,9 +172,10 @@ pub fn render(list: &DisplayList) -> String {
                     Anchor::TopCenter | Anchor::Center => (b.center().x, "middle"),
                     Anchor::TopRight | Anchor::CenterRight => (b.max.x, "end"),
                 };
-                let family = match t.font {
-                    Font::Sans => "Ubuntu, 'Ubuntu Light', 'DejaVu Sans', sans-serif\" font-weight=\"300",
-                    Font::Mono => "Hack, 'DejaVu Sans Mono', monospace",
+                let family = match (t.font, list.heavy) {
+                    (Font::Sans, false) => "Ubuntu, 'Ubuntu Light', 'DejaVu Sans', sans-serif\" font-weight=\"300",
+                    (Font::Sans, true) => "Ubuntu, 'DejaVu Sans', sans-serif\" font-weight=\"500",
+                    (Font::Mono, _) => "Hack, 'DejaVu Sans Mono', monospace",
                 };
                 let _ = writeln!(
                     o,

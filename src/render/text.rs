@@ -124,15 +124,57 @@ pub fn measure(f: Font, size: f32, s: &str) -> Pt {
 }
 
 /// Calls `put(x, y, coverage)` for every pixel the text's glyphs cover.
-pub fn rasterize(t: &Text, mut put: impl FnMut(i32, i32, f32)) {
+///
+/// `heavy` draws the light sans face heavier, as FreeType's synthetic emboldening
+/// does: each glyph's coverage is widened to the right by a twenty-fifth of
+/// the size (about a pixel at 24 px), which reads as a regular weight.
+pub fn rasterize(t: &Text, heavy: bool, mut put: impl FnMut(i32, i32, f32)) {
     let bx = text_box(t);
     let baseline = bx.min.y + font(t.font).as_scaled(scale(t.font, t.size)).ascent();
+    // Hack, the mono face, is regular already.
+    let smear = if heavy && t.font == Font::Sans {
+        t.size / 25.0
+    } else {
+        0.0
+    };
+    let (whole, part) = (smear.floor() as usize, smear.fract());
+    let mut buf: Vec<f32> = Vec::new();
     place(t.font, t.size, &t.text, bx.min.x, |fr, sc, g, x| {
         let glyph = g.with_scale_and_position(sc, ab_glyph::point(x, baseline));
         if let Some(og) = fr.outline_glyph(glyph) {
             let b = og.px_bounds();
             let (ox, oy) = (b.min.x as i32, b.min.y as i32);
-            og.draw(|gx, gy, c| put(ox + gx as i32, oy + gy as i32, c));
+            if smear == 0.0 {
+                og.draw(|gx, gy, c| put(ox + gx as i32, oy + gy as i32, c));
+                return;
+            }
+            let (gw, gh) = (b.width().ceil() as usize + 1, b.height().ceil() as usize + 1);
+            let out_w = gw + whole + 1;
+            buf.clear();
+            buf.resize(gw * gh, 0.0);
+            og.draw(|gx, gy, c| {
+                if let Some(v) = buf.get_mut(gy as usize * gw + gx as usize) {
+                    *v = c;
+                }
+            });
+            for y in 0..gh {
+                let row = &buf[y * gw..(y + 1) * gw];
+                let at = |x: isize| {
+                    if x >= 0 && (x as usize) < gw {
+                        row[x as usize]
+                    } else {
+                        0.0
+                    }
+                };
+                for xo in 0..out_w {
+                    let x = xo as isize;
+                    let mut c = (0..=whole).map(|s| at(x - s as isize)).fold(0.0, f32::max);
+                    c = c.max(part * at(x - whole as isize - 1));
+                    if c > 0.0 {
+                        put(ox + xo as i32, oy + y as i32, c);
+                    }
+                }
+            }
         }
     });
 }
@@ -210,7 +252,7 @@ mod fallback_tests {
                 color: Rgba::rgb(0, 0, 0),
             };
             let mut ink = 0.0;
-            rasterize(&t, |_, _, c| ink += c);
+            rasterize(&t, false, |_, _, c| ink += c);
             assert!(ink > 10.0, "{f:?}: the arrow drew {ink} pixels of ink");
         }
         assert_eq!(font(Font::Sans).glyph_id('→').0, 0, "Ubuntu Light has → after all");

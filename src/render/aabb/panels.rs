@@ -85,7 +85,8 @@ pub(super) fn draw_tree(
     } else {
         "AABB tree   (a transform at every node)"
     };
-    let area = layout::panel(c, lay.tree, title);
+    let Some(tree_r) = lay.tree else { return };
+    let area = layout::panel(c, tree_r, title);
     let closest = cx.query.output.last().copied();
     let look = |i: usize| {
         let code = i as u32;

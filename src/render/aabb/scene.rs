@@ -293,8 +293,13 @@ fn legend(c: &mut Canvas, r: &Rect) {
         ),
         (Stroke::new(th.done, 1.0), Some(Marker::Diamond), "closest hit so far"),
     ];
+    // A panel too short for every row (a projector's) keeps those that fit.
+    let fits = |y: f32| y + 8.0 <= r.max.y;
     for (i, (st, m, s)) in rows.iter().enumerate() {
         let y = r.min.y + 8.0 + i as f32 * 22.0;
+        if !fits(y) {
+            return;
+        }
         let a = Pt::new(r.min.x, y);
         c.line(a, a + Pt::new(26.0, 0.0), *st);
         if let Some(m) = m {
@@ -303,6 +308,9 @@ fn legend(c: &mut Canvas, r: &Rect) {
         c.text(a + Pt::new(34.0, 0.0), s, 12.0, Anchor::CenterLeft, Font::Sans, th.text);
     }
     let y = r.min.y + 8.0 + 5.0 * 22.0;
+    if !fits(y) {
+        return;
+    }
     let sw = Rect::new(r.min.x, y - 7.0, 26.0, 14.0);
     c.rect(sw, Some(th.tint(th.current, 0.16)), None);
     c.text(

@@ -71,7 +71,8 @@ pub(super) fn draw_tree(
     hot: Option<u32>,
 ) {
     let th = c.theme.clone();
-    let area = layout::panel(c, lay.tree, "BSP tree   (front edges solid, back edges dashed)");
+    let Some(tree_r) = lay.tree else { return };
+    let area = layout::panel(c, tree_r, "BSP tree   (front edges solid, back edges dashed)");
     let pending = cx.query;
     let saved_at = cx.query.output_places();
     let look = |i: usize| {

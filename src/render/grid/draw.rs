@@ -152,44 +152,46 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &GridRun, cx: &StepCtx<GridRun>, 
     }
 
     // The table of visits, where a tree would be.
-    let area = layout::panel(c, lay.tree, "Cells visited, with the ray's t inside each");
-    let row = 19.0;
-    let rows = ((area.height() / row) as usize).saturating_sub(1).max(1);
-    let cols_x = [0.0, 60.0, 150.0, 240.0, 320.0];
-    for (x, h) in cols_x.iter().zip(["#", "cell", "t enter", "t leave", "via"]) {
-        c.text(
-            area.min + Pt::new(*x, 0.0),
-            h,
-            12.0,
-            Anchor::TopLeft,
-            Font::Sans,
-            th.muted,
-        );
-    }
-    let skip = visits.len().saturating_sub(rows);
-    for (r, (k, &(cell, t0, t1, how))) in visits.iter().enumerate().skip(skip).enumerate() {
-        let y = area.min.y + row * (r as f32 + 1.0);
-        let how = match how {
-            Stepped::Start => "start",
-            Stepped::X => "x",
-            Stepped::Y => "y",
-            Stepped::Corner => "corner",
-        };
-        let cells = [
-            format!("{}", k + 1),
-            format!("({}, {})", cell[0], cell[1]),
-            fmt_num(t0),
-            fmt_num(t1),
-            how.to_string(),
-        ];
-        let col = if cur == Some(cell) && k + 1 == visits.len() {
-            th.current
-        } else {
-            th.text
-        };
-        for (x, s) in cols_x.iter().zip(cells.iter()) {
-            if area.min.x + x + 40.0 <= area.max.x {
-                c.text(Pt::new(area.min.x + x, y), s, 12.5, Anchor::TopLeft, Font::Mono, col);
+    if let Some(tree_r) = lay.tree {
+        let area = layout::panel(c, tree_r, "Cells visited, with the ray's t inside each");
+        let row = 19.0;
+        let rows = ((area.height() / row) as usize).saturating_sub(1).max(1);
+        let cols_x = [0.0, 60.0, 150.0, 240.0, 320.0];
+        for (x, h) in cols_x.iter().zip(["#", "cell", "t enter", "t leave", "via"]) {
+            c.text(
+                area.min + Pt::new(*x, 0.0),
+                h,
+                12.0,
+                Anchor::TopLeft,
+                Font::Sans,
+                th.muted,
+            );
+        }
+        let skip = visits.len().saturating_sub(rows);
+        for (r, (k, &(cell, t0, t1, how))) in visits.iter().enumerate().skip(skip).enumerate() {
+            let y = area.min.y + row * (r as f32 + 1.0);
+            let how = match how {
+                Stepped::Start => "start",
+                Stepped::X => "x",
+                Stepped::Y => "y",
+                Stepped::Corner => "corner",
+            };
+            let cells = [
+                format!("{}", k + 1),
+                format!("({}, {})", cell[0], cell[1]),
+                fmt_num(t0),
+                fmt_num(t1),
+                how.to_string(),
+            ];
+            let col = if cur == Some(cell) && k + 1 == visits.len() {
+                th.current
+            } else {
+                th.text
+            };
+            for (x, s) in cols_x.iter().zip(cells.iter()) {
+                if area.min.x + x + 40.0 <= area.max.x {
+                    c.text(Pt::new(area.min.x + x, y), s, 12.5, Anchor::TopLeft, Font::Mono, col);
+                }
             }
         }
     }

@@ -5,7 +5,7 @@ mod draw;
 
 use super::canvas::Canvas;
 use super::layout::Layout;
-use super::source::{Drawn, StepCtx};
+use super::source::{Drawn, Phase, StepCtx};
 use crate::grid::{GridStep, Stepped};
 use crate::run::GridRun;
 use crate::trace::Facts;
@@ -49,6 +49,11 @@ impl Drawn for GridRun {
     type Step = GridStep;
     type Facts = GridFacts;
     type Memo = ();
+
+    /// The table of cells visited, in the tree's place: the walk itself.
+    fn main_panel(&self, _: Phase) -> crate::render::preset::Panel {
+        crate::render::preset::Panel::Tree
+    }
 
     fn question(&self, _: crate::trace::Effect) -> &'static str {
         "Which cell does the ray enter next?"

@@ -107,7 +107,9 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
     c.rect(outline, None, Some(Stroke::new(th.muted, 1.0)));
 
     // Tree: only squares visited so far.
-    let area = layout::panel(c, lay.tree, "Region quadtree   (children NW, NE, SW, SE)");
+    let area = lay
+        .tree
+        .map(|r| layout::panel(c, r, "Region quadtree   (children NW, NE, SW, SE)"));
     let label = |i: usize| {
         let n = tree.node(NodeId(i as u32));
         short(n.depth, n.path)
@@ -148,7 +150,9 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
         current: step_item.map(|c| c as usize),
         hot: hot.map(|c| c as usize),
     };
-    tree::draw(c, area, cx.shape, cx.built, focus, &look, &label);
+    if let Some(area) = area {
+        tree::draw(c, area, cx.shape, cx.built, focus, &look, &label);
+    }
     layout::stack_of(c, lay.stack, "Stack (top first)", "top", &cx.build.stack, |code| {
         tree.node(NodeId(code)).name()
     });

@@ -314,7 +314,9 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
     }
 
     // Tree.
-    let area = layout::panel(c, lay.tree, "Quadtree   (children NW, NE, SW, SE)");
+    let area = lay
+        .tree
+        .map(|r| layout::panel(c, r, "Quadtree   (children NW, NE, SW, SE)"));
     let label = |i: usize| {
         let n = tree.node(NodeId(i as u32));
         short(n.depth, n.path)
@@ -352,7 +354,9 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
         current: step_item.filter(|&c| c & POINT_ITEM == 0).map(|c| c as usize),
         hot: hot.filter(|&c| c & POINT_ITEM == 0).map(|c| c as usize),
     };
-    tree::draw(c, area, cx.shape, cx.built, focus, &look, &label);
+    if let Some(area) = area {
+        tree::draw(c, area, cx.shape, cx.built, focus, &look, &label);
+    }
 
     // Stack or queue, output, code.
     let query_side = cx.phase == Phase::Query;
