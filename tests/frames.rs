@@ -124,6 +124,32 @@ fn no_label_overlaps_in_any_frame_of_any_lesson() {
     }
 }
 
+/// No text of any frame of any shipped lesson is cut short with "…", in
+/// either preset, and no two texts of a projector frame overlap. (The SVG
+/// check from outside is in `projector_frames_read_from_the_back_of_a_hall`.)
+#[test]
+fn nothing_is_truncated_in_either_preset() {
+    for (name, l, o) in shipped() {
+        let mut f = Frames::new(&l, &o);
+        for i in 0..f.len() {
+            f.seek(i);
+            for (preset, list) in [
+                ("screen", f.draw(&style(1280, 720, ThemeName::Light))),
+                ("projector", f.draw(&projector())),
+            ] {
+                for it in &list.items {
+                    if let Item::Text(t) = it {
+                        assert!(!t.text.contains('…'), "{name} frame {} ({preset}): {:?}", i + 1, t.text);
+                    }
+                }
+                if preset == "projector" {
+                    check_texts(&list, &format!("{name} frame {} (projector)", i + 1));
+                }
+            }
+        }
+    }
+}
+
 /// Every caption, label, panel title and line of pseudo-code of every frame
 /// of every shipped lesson: a character the font lacks is drawn as a box.
 #[test]
@@ -750,10 +776,9 @@ fn projector_frames_read_from_the_back_of_a_hall() {
             f.seek(k);
             let list = f.draw(&projector());
             assert!(list.heavy, "{name} frame {}", k + 1);
-            // (A title too long for the projector's header is still cut
-            // short: the "nothing truncated" is not done yet.)
+            // The title, on one line or the first of two.
             let title = list.items.iter().find_map(|it| match it {
-                Item::Text(t) if l.title.starts_with(t.text.trim_end_matches('…').trim_end()) => Some(t.size),
+                Item::Text(t) if !t.text.is_empty() && l.title.starts_with(&t.text) => Some(t.size),
                 _ => None,
             });
             assert!(title.is_some_and(|s| s >= 32.0), "{name}: title at {title:?} px");
@@ -778,6 +803,12 @@ fn projector_frames_read_from_the_back_of_a_hall() {
                 for t in xml.descendants().filter(|d| d.has_tag_name("text")) {
                     let size: f32 = t.attribute("font-size").unwrap().parse().unwrap();
                     assert!(size >= 24.0, "{name} frame {}: SVG text at {size}", k + 1);
+                    assert!(
+                        !t.text().unwrap_or("").contains('…'),
+                        "{name} frame {}: {:?}",
+                        k + 1,
+                        t.text()
+                    );
                     assert_ne!(t.attribute("font-weight"), Some("300"), "{name}: light text in the SVG");
                 }
             }

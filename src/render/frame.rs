@@ -174,6 +174,17 @@ impl Frames {
 
     pub fn draw(&self, style: &Style) -> DisplayList {
         let caption = self.caption();
+        let phase = match self.phase() {
+            Phase::Intro => "the scene",
+            Phase::Build => "build",
+            Phase::Query => "query",
+        };
+        let counter = format!("{} · frame {} of {}", phase, self.frame() + 1, self.len());
+        let texts = layout::FrameTexts {
+            title: &self.title,
+            counter: &counter,
+            caption: &caption,
+        };
         let (lay, s) = Layout::for_frame(
             style.width,
             style.height,
@@ -181,17 +192,11 @@ impl Frames {
             style.min_scale,
             style.preset,
             self.panels(style),
-            &caption,
+            &texts,
         );
         let mut c = Canvas::new(lay.width.ceil() as u32, lay.height.ceil() as u32, &style.theme);
         c.hot = style.hot;
         c.pin = style.pin;
-        let phase = match self.phase() {
-            Phase::Intro => "the scene",
-            Phase::Build => "build",
-            Phase::Query => "query",
-        };
-        let counter = format!("{} · frame {} of {}", phase, self.frame() + 1, self.len());
         layout::header(&mut c, lay.header, &self.title, &counter);
         if let Some(r) = lay.caption {
             layout::caption(&mut c, r, &caption);

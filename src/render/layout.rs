@@ -52,13 +52,22 @@ impl Layout {
     /// [`MIN_LOGICAL`]: the frame is then laid out smaller than [`BASE`]
     /// rather than drawn smaller. (See [`Layout::canvas_size`].)
     pub fn with_split(w: u32, h: u32, split: super::frame::Split, min_scale: f32) -> (Layout, f32) {
-        Self::for_frame(w, h, split, min_scale, Preset::Screen, Panels::ALL, "")
+        Self::for_frame(
+            w,
+            h,
+            split,
+            min_scale,
+            Preset::Screen,
+            Panels::ALL,
+            &FrameTexts::default(),
+        )
     }
 
     /// As [`Layout::with_split`], for `preset`, with only `panels`. The
     /// projector's scale comes from [`Preset::scale`]; its smaller logical
     /// frame has room for the few panels it keeps, and its caption box is
-    /// as tall as `caption` needs.
+    /// as tall as the caption needs. A title too long for one line gets a
+    /// header of two.
     pub fn for_frame(
         w: u32,
         h: u32,
@@ -66,25 +75,31 @@ impl Layout {
         min_scale: f32,
         preset: Preset,
         panels: Panels,
-        caption: &str,
+        texts: &FrameTexts,
     ) -> (Layout, f32) {
+        let caption = texts.caption;
         let split = split.clamped();
         let (wf, hf) = (w as f32, h as f32);
         let fit = (wf / BASE.0).min(hf / BASE.1);
         let room = (wf / MIN_LOGICAL.0).min(hf / MIN_LOGICAL.1);
         let s = preset.scale(w, h).unwrap_or_else(|| fit.max(min_scale.min(room)));
         let (lw, lh) = (w as f32 / s, h as f32 / s);
-        let header = Rect::new(M, M, lw - 2.0 * M, 30.0);
+        let header_w = lw - 2.0 * M;
+        let header_h = match title_lines(header_w, texts.title, texts.counter) {
+            (_, 1) => 30.0,
+            (size, n) => 8.0 + n as f32 * text::line_height(Font::Sans, size),
+        };
+        let header = Rect::new(M, M, header_w, header_h);
         let caption_h = match preset {
             Preset::Screen => 62.0,
             // As tall as the caption needs at its full size, up to three
             // lines (a longer one steps down in size): the scene keeps the
             // rest of a small logical frame.
+            // A long one (an intro) may take up to 40% of the frame, where
+            // it steps down in size to fit.
             Preset::Projector => {
-                let lines = text::wrap(Font::Sans, 18.0, caption, lw - 2.0 * M - 20.0)
-                    .len()
-                    .clamp(1, 3);
-                20.0 + lines as f32 * text::line_height(Font::Sans, 18.0)
+                let lines = text::wrap(Font::Sans, 18.0, caption, lw - 2.0 * M - 20.0).len().max(1);
+                (20.0 + lines as f32 * text::line_height(Font::Sans, 18.0)).min(lh * 0.4)
             }
         };
         let caption = panels
@@ -243,34 +258,68 @@ pub fn panel(c: &mut Canvas, r: Rect, title: &str) -> Rect {
     )
 }
 
+/// The texts around a frame's panels, which the layout makes room for.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FrameTexts<'a> {
+    pub title: &'a str,
+    pub counter: &'a str,
+    pub caption: &'a str,
+}
+
+/// The size of a header's title and its lines: one line, stepping down from
+/// 20 to 14 (32 px on a projector); else two lines at 17.
+fn title_lines(width: f32, title: &str, counter: &str) -> (f32, usize) {
+    let room = width - text::width(Font::Sans, 15.0, counter) - 24.0;
+    match [20.0, 17.0, 14.0]
+        .into_iter()
+        .find(|&s| text::width(Font::Sans, s, title) <= room)
+    {
+        Some(size) => (size, 1),
+        None => (17.0, text::wrap(Font::Sans, 17.0, title, room).len().clamp(1, 2)),
+    }
+}
+
 /// The header: lesson title on the left, the step counter on the right.
 pub fn header(c: &mut Canvas, r: Rect, title: &str, counter: &str) {
     let th = c.theme.clone();
     let cw = text::width(Font::Sans, 15.0, counter);
     c.text(
-        Pt::new(r.max.x, r.center().y),
+        Pt::new(r.max.x, r.min.y + 15.0),
         counter,
         15.0,
         Anchor::CenterRight,
         Font::Sans,
         th.muted,
     );
-    // A long title steps down in size (to 14, 32 px on a projector) before
-    // it is shortened.
     let room = r.width() - cw - 24.0;
-    let size = [20.0, 17.0, 14.0]
-        .into_iter()
-        .find(|&s| text::width(Font::Sans, s, title) <= room)
-        .unwrap_or(14.0);
-    let t = text::ellipsize(Font::Sans, size, title, room);
-    c.text(
-        Pt::new(r.min.x, r.center().y),
-        &t,
-        size,
-        Anchor::CenterLeft,
-        Font::Sans,
-        th.text,
-    );
+    let (size, n) = title_lines(r.width(), title, counter);
+    let lines = if n == 1 {
+        vec![title.to_string()]
+    } else {
+        text::wrap(Font::Sans, size, title, room)
+    };
+    let lh = text::line_height(Font::Sans, size);
+    let y0 = if n == 1 {
+        r.min.y + 15.0 - lh / 2.0
+    } else {
+        r.min.y + 4.0
+    };
+    for (i, l) in lines.iter().take(2).enumerate() {
+        // Shortened only past two lines.
+        let l = if i == 1 && lines.len() > 2 {
+            text::ellipsize(Font::Sans, size, &format!("{l} {}", lines[2..].join(" ")), room)
+        } else {
+            text::ellipsize(Font::Sans, size, l, room)
+        };
+        c.text(
+            Pt::new(r.min.x, y0 + i as f32 * lh),
+            &l,
+            size,
+            Anchor::TopLeft,
+            Font::Sans,
+            th.text,
+        );
+    }
 }
 
 /// The caption: the step narrated in plain words, on up to two lines (three,
@@ -312,6 +361,17 @@ pub fn caption(c: &mut Canvas, r: Rect, s: &str) {
             th.text,
         );
     }
+}
+
+/// `s` at `size`, or smaller (down to [`SMALLEST_TEXT`]) if that is what
+/// fits in `room`; shortened with "…" only if even that does not.
+fn fitted(s: &str, size: f32, room: f32) -> (String, f32) {
+    let size = [size, 13.0, 12.0, 11.0, SMALLEST_TEXT]
+        .into_iter()
+        .filter(|&k| k <= size)
+        .find(|&k| text::width(Font::Sans, k, s) <= room)
+        .unwrap_or(SMALLEST_TEXT);
+    (text::ellipsize(Font::Sans, size, s, room), size)
 }
 
 /// One entry of the stack or queue column.
@@ -415,11 +475,11 @@ pub fn stack_lazy(
         } else {
             0.0
         };
-        let name = text::ellipsize(Font::Sans, 14.0, &e.name, b.width() - 12.0 - key_w - tag_w);
+        let (name, size) = fitted(&e.name, 14.0, b.width() - 12.0 - key_w - tag_w);
         c.text(
             Pt::new(b.min.x + 6.0, b.center().y),
             &name,
-            14.0,
+            size,
             Anchor::CenterLeft,
             Font::Sans,
             th.text,
@@ -429,7 +489,7 @@ pub fn stack_lazy(
         let y = inner.min.y + shown as f32 * row + 2.0;
         c.text(
             Pt::new(inner.min.x + 4.0, y),
-            &format!("… {} more below", n - shown),
+            &format!("({} more below)", n - shown),
             12.0,
             Anchor::TopLeft,
             Font::Sans,
@@ -496,7 +556,7 @@ pub fn output_lazy(
     let col_w = inner.width() / cols as f32;
     let mut slot = 0;
     if skip > 0 {
-        let s = text::ellipsize(Font::Sans, 12.0, &format!("… 1–{skip} above"), col_w - 4.0);
+        let s = text::ellipsize(Font::Sans, 12.0, &format!("(1–{skip} above)"), col_w - 4.0);
         c.text(inner.min, &s, 12.0, Anchor::TopLeft, Font::Sans, th.muted);
         slot = 1;
     }
@@ -513,11 +573,11 @@ pub fn output_lazy(
             Font::Mono,
             th.muted,
         );
-        let name = text::ellipsize(Font::Sans, 14.0, s, col_w - 34.0);
+        let (name, size) = fitted(s, 14.0, col_w - 34.0);
         let tr = c.text(
             Pt::new(nr.max.x + 6.0, p.y - 1.0),
             &name,
-            14.0,
+            size,
             Anchor::TopLeft,
             Font::Sans,
             th.text,

@@ -204,8 +204,20 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
 
     // The ray in the current node's own frame.
     if !brute {
-        legend(c, &side_r);
-        if let Some(id) = step_node.filter(|&id| !tree.is_identity(id) && cx.phase == Phase::Query) {
+        // (Not in a column too short to hold it: a projector's.)
+        let inset = step_node
+            .filter(|&id| !tree.is_identity(id) && cx.phase == Phase::Query)
+            .filter(|_| side_r.height() >= inset_height(&side_r) + 20.0);
+        // The legend keeps above the inset.
+        let legend_r = match inset {
+            Some(_) => Rect::from_min_max(
+                side_r.min,
+                Pt::new(side_r.max.x, side_r.max.y - inset_height(&side_r) - 6.0),
+            ),
+            None => side_r,
+        };
+        legend(c, &legend_r);
+        if let Some(id) = inset {
             draw_local(c, &side_r, tree, ray, id);
         }
     }
@@ -323,11 +335,16 @@ fn legend(c: &mut Canvas, r: &Rect) {
     );
 }
 
+/// The height of the inset in the side column `side`.
+fn inset_height(side: &Rect) -> f32 {
+    (side.width() * 0.9).min(side.height() - 150.0).max(60.0)
+}
+
 /// An inset: the node's frame, its BB, what it holds, and ixfRay.
 fn draw_local(c: &mut Canvas, side: &Rect, tree: &AabbTree, ray: &Ray, id: NodeId) {
     let th = c.theme.clone();
     let w = side.width();
-    let h = (w * 0.9).min(side.height() - 150.0).max(60.0);
+    let h = inset_height(side);
     let r = Rect::new(side.min.x, side.max.y - h, w, h);
     c.rect(r, Some(th.panel), Some(Stroke::new(th.current, 1.4)));
     let title = format!("ixfRay in {}'s frame", tree.name(id));

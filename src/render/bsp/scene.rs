@@ -24,8 +24,16 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
         lay.scene,
         "Scene   (a tick marks each segment's front side: left, going from a to b)",
     );
-    let strip_h = 58.0;
-    let view_r = Rect::from_min_max(inner.min, Pt::new(inner.max.x, inner.max.y - strip_h - 8.0));
+    // A panel too short for both (a projector's intro, under a long
+    // caption) keeps the view and leaves the strip out.
+    let strip_h = if inner.height() >= 58.0 + 8.0 + 60.0 { 58.0 } else { 0.0 };
+    let view_r = Rect::from_min_max(
+        inner.min,
+        Pt::new(
+            inner.max.x,
+            inner.max.y - if strip_h > 0.0 { strip_h + 8.0 } else { 0.0 },
+        ),
+    );
     let strip_r = Rect::from_min_max(Pt::new(inner.min.x, inner.max.y - strip_h), inner.max);
     let mut world = Aabb::from_points(tree.frags.iter().flat_map(|f| [f.seg.a, f.seg.b]));
     world = world.grown(eye);
@@ -289,7 +297,9 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
         );
     }
 
-    draw_strip(c, strip_r, tree, cx.memo, b.order, eye, &painted, cur_frag);
+    if strip_h > 0.0 {
+        draw_strip(c, strip_r, tree, cx.memo, b.order, eye, &painted, cur_frag);
+    }
     draw_tree(c, lay, tree, cx, &node_made, step_node, hot);
     draw_lists(c, lay, run, cx);
 }
@@ -306,21 +316,32 @@ fn draw_strip(
     cur: Option<FragId>,
 ) {
     let th = c.theme.clone();
-    let title = match order {
-        Order::BackToFront => "What the eye sees: the screen, painted back to front (clockwise, left to right)",
-        Order::FrontToBack => "What the eye sees: the screen, filled front to back (clockwise, left to right)",
+    // The longest wording that fits beside the tally.
+    let titles: &[&str] = match order {
+        Order::BackToFront => &[
+            "What the eye sees: the screen, painted back to front (clockwise, left to right)",
+            "What the eye sees: the screen, painted back to front",
+            "What the eye sees, back to front",
+            "The eye's screen",
+        ],
+        Order::FrontToBack => &[
+            "What the eye sees: the screen, filled front to back (clockwise, left to right)",
+            "What the eye sees: the screen, filled front to back",
+            "What the eye sees, front to back",
+            "The eye's screen",
+        ],
     };
     // Room on the right for the share painted over, at its widest.
     let tally = match order {
         Order::BackToFront => "painted over: 100%",
         Order::FrontToBack => "already covered: 100%",
     };
-    let t = text::ellipsize(
-        Font::Sans,
-        12.0,
-        title,
-        r.width() - text::width(Font::Sans, 12.0, tally) - 12.0,
-    );
+    let room = r.width() - text::width(Font::Sans, 12.0, tally) - 12.0;
+    let title = titles
+        .iter()
+        .find(|t| text::width(Font::Sans, 12.0, t) <= room)
+        .unwrap_or(&titles[titles.len() - 1]);
+    let t = text::ellipsize(Font::Sans, 12.0, title, room);
     c.text(r.min, &t, 12.0, Anchor::TopLeft, Font::Sans, th.muted);
     let bar = Rect::from_min_max(Pt::new(r.min.x, r.min.y + 18.0), Pt::new(r.max.x, r.max.y - 12.0));
     c.rect(bar, Some(th.background), Some(Stroke::new(th.panel_edge, 1.0)));

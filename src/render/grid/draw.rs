@@ -157,7 +157,13 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &GridRun, cx: &StepCtx<GridRun>, 
         let row = 19.0;
         let rows = ((area.height() / row) as usize).saturating_sub(1).max(1);
         let cols_x = [0.0, 60.0, 150.0, 240.0, 320.0];
-        for (x, h) in cols_x.iter().zip(["#", "cell", "t enter", "t leave", "via"]) {
+        // The columns that fit the panel, header and cells alike.
+        let fits = |x: f32, s: &str, size: f32, font: Font| area.min.x + x + text::width(font, size, s) <= area.max.x;
+        let heads = ["#", "cell", "t enter", "t leave", "via"];
+        for (x, h) in cols_x.iter().zip(heads) {
+            if !fits(*x, h, 12.0, Font::Sans) {
+                continue;
+            }
             c.text(
                 area.min + Pt::new(*x, 0.0),
                 h,
@@ -188,8 +194,8 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &GridRun, cx: &StepCtx<GridRun>, 
             } else {
                 th.text
             };
-            for (x, s) in cols_x.iter().zip(cells.iter()) {
-                if area.min.x + x + 40.0 <= area.max.x {
+            for ((x, s), h) in cols_x.iter().zip(cells.iter()).zip(heads) {
+                if fits(*x, h, 12.0, Font::Sans) && fits(*x, s, 12.5, Font::Mono) {
                     c.text(Pt::new(area.min.x + x, y), s, 12.5, Anchor::TopLeft, Font::Mono, col);
                 }
             }
