@@ -850,3 +850,61 @@ fn the_projector_keeps_the_panel_that_matters() {
     let screen = texts(&f, &style(1280, 720, ThemeName::Light));
     assert!(has(&screen, "Pseudo-code") && has(&screen, "Stack") && has(&screen, "BSP tree"));
 }
+
+/// WCAG's contrast ratio of two colours.
+fn contrast(a: treestep::render::display::Rgba, b: treestep::render::display::Rgba) -> f64 {
+    let lum = |c: treestep::render::display::Rgba| {
+        let f = |v: u8| {
+            let v = v as f64 / 255.0;
+            if v <= 0.03928 {
+                v / 12.92
+            } else {
+                ((v + 0.055) / 1.055).powf(2.4)
+            }
+        };
+        0.2126 * f(c.0) + 0.7152 * f(c.1) + 0.0722 * f(c.2)
+    };
+    let (x, y) = (lum(a), lum(b));
+    (x.max(y) + 0.05) / (x.min(y) + 0.05)
+}
+
+/// Every line a frame draws (outlines, segments, boxes, rays, rings) has at
+/// least 3:1 contrast (WCAG's threshold for graphics) against the panels
+/// and the background, in every theme. Panel edges are frames, not marks,
+/// and a stroke in the background's own colour is a knock-out gap.
+#[test]
+fn every_mark_has_three_to_one_contrast() {
+    for theme in ThemeName::ALL {
+        let th = theme.theme();
+        for (name, l, o) in shipped() {
+            let mut f = Frames::new(&l, &o);
+            let n = f.len();
+            for k in (0..n).step_by(5).chain([n - 1]) {
+                f.seek(k);
+                for it in f.draw(&style(1280, 720, theme)).items {
+                    let stroke = match it {
+                        Item::Line { stroke, .. } | Item::Arrow { stroke, .. } | Item::Polyline { stroke, .. } => {
+                            Some(stroke)
+                        }
+                        Item::Polygon { stroke, .. } | Item::Rect { stroke, .. } | Item::Circle { stroke, .. } => {
+                            stroke
+                        }
+                        Item::Text(_) => None,
+                    };
+                    let Some(st) = stroke else { continue };
+                    if st.color == th.panel_edge || st.color == th.background || st.color.3 < 255 {
+                        continue;
+                    }
+                    let worst = contrast(st.color, th.panel).min(contrast(st.color, th.background));
+                    assert!(
+                        worst >= 3.0,
+                        "{name} frame {} ({}): a line in {:?} at {worst:.2}:1",
+                        k + 1,
+                        theme.name(),
+                        st.color
+                    );
+                }
+            }
+        }
+    }
+}

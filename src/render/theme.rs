@@ -99,7 +99,9 @@ impl Theme {
             hit: BLUISH_GREEN,
             miss: VERMILLION,
             active: BLUE,
-            current: REDDISH_PURPLE,
+            // Okabe–Ito's reddish purple a shade darker: 3.4:1 on the panels
+            // (the palette's own is 2.8:1).
+            current: Rgba::rgb(0xC0, 0x6A, 0x9C),
             done: BLACK,
             ray: VERMILLION,
             code_highlight: Rgba::rgb(0xFB, 0xF1, 0xB0),

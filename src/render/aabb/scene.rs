@@ -116,12 +116,13 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
             if (hi - lo).max_element() < MIN_BOX && mark == Mark::Untested && step_node != Some(id) {
                 continue;
             }
-            let depth_col = th.cycle[n.depth as usize % th.cycle.len()];
+            // Untested boxes are the legend's dotted ink, thinner with
+            // depth: never the hit or miss colours, nor a pale hue.
             let w = (2.2 - 0.35 * n.depth as f32).max(0.9);
             let st = match mark {
                 Mark::Hit => Stroke::new(th.hit, w + 0.8),
                 Mark::Miss => Stroke::new(th.miss, w + 0.8).dashed(Dash::Dashed),
-                _ => Stroke::new(depth_col, w).dashed(Dash::Dotted),
+                _ => Stroke::new(th.ink, w).dashed(Dash::Dotted),
             };
             c.polyline(q, true, st);
         }
