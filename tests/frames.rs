@@ -908,3 +908,38 @@ fn every_mark_has_three_to_one_contrast() {
         }
     }
 }
+
+/// A box the ray enters beyond the closest hit is drawn as skipped (long
+/// grey dashes, a ring in the tree), not as missed, and the legend says so;
+/// the inset of the ray in a node's frame appears only once the ray has been
+/// put there, never for a box the ray misses.
+#[test]
+fn boxes_past_the_closest_hit_are_skipped_not_missed() {
+    use treestep::render::display::Dash;
+    let th = ThemeName::Light.theme();
+    for (name, frame, skipped) in [("aabb-tree-ray", 78, true), ("aabb-median-split", 46, false)] {
+        let (_, l, o) = shipped().into_iter().find(|(n, _, _)| n == name).unwrap();
+        let mut f = Frames::new(&l, &o);
+        f.seek(frame - 1);
+        let list = f.draw(&style(1280, 720, ThemeName::Light));
+        let long = list.items.iter().any(
+            |it| matches!(it, Item::Polyline { stroke, .. } if stroke.dash == Dash::Long && stroke.color == th.muted),
+        );
+        assert_eq!(long, skipped, "{name} frame {frame}: a box drawn as skipped");
+        let texts: Vec<&str> = list
+            .items
+            .iter()
+            .filter_map(|it| match it {
+                Item::Text(t) => Some(t.text.as_str()),
+                _ => None,
+            })
+            .collect();
+        assert!(texts.contains(&"past the closest hit"), "{name}: the legend");
+        if !skipped {
+            assert!(
+                !texts.iter().any(|t| t.starts_with("ixfRay in")),
+                "{name} frame {frame}: an inset for a miss"
+            );
+        }
+    }
+}

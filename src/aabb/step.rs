@@ -189,10 +189,21 @@ impl TraceStep for AabbStep {
             AabbStep::Fit { node, .. } => Effect::Emit(node.0),
             AabbStep::Push { node } => Effect::Push(node.0),
             AabbStep::Pop { node } => Effect::Pop(node.0),
-            AabbStep::TestBox { node, hit, .. } => Effect::Mark(node.0, if hit { Mark::Hit } else { Mark::Miss }),
+            AabbStep::TestBox { node, hit, culled, .. } => Effect::Mark(
+                node.0,
+                match (hit, culled) {
+                    (true, _) => Mark::Hit,
+                    (false, true) => Mark::Skipped,
+                    (false, false) => Mark::Miss,
+                },
+            ),
             AabbStep::TestShape { node, t } => Effect::Mark(node.0, if t.is_some() { Mark::Hit } else { Mark::Miss }),
             AabbStep::Closest { node, .. } => Effect::Emit(node.0),
-            AabbStep::Cull { node, .. } => Effect::Mark(node.0, Mark::Miss),
+            // A box the ray enters beyond the closest hit is skipped, not
+            // missed: the ray crosses it.
+            AabbStep::Cull { node, t0, .. } => {
+                Effect::Mark(node.0, if t0.is_nan() { Mark::Miss } else { Mark::Skipped })
+            }
         }
     }
 }

@@ -31,6 +31,8 @@ pub enum Dash {
     Solid,
     Dashed,
     Dotted,
+    /// Long dashes with short gaps.
+    Long,
 }
 
 impl Dash {
@@ -41,6 +43,7 @@ impl Dash {
             Dash::Solid => None,
             Dash::Dashed => Some([5.0 * w, 3.5 * w]),
             Dash::Dotted => Some([1.2 * w, 2.2 * w]),
+            Dash::Long => Some([10.0 * w, 3.0 * w]),
         }
     }
 }

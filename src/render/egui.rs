@@ -90,7 +90,7 @@ fn stroked(out: &mut Vec<Shape>, pts: &[Pos2], s: &Stroke) {
     match s.dash.pattern(s.width) {
         None if pts.len() == 2 => out.push(Shape::line_segment([pts[0], pts[1]], st)),
         None => out.push(Shape::line(pts.to_vec(), st)),
-        Some([on, off]) if s.dash == Dash::Dashed => out.extend(Shape::dashed_line(pts, st, on, off)),
+        Some([on, off]) if s.dash != Dash::Dotted => out.extend(Shape::dashed_line(pts, st, on, off)),
         Some([on, off]) => out.extend(Shape::dotted_line(pts, st.color, on + off, s.width * 0.5)),
     }
 }

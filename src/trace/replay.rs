@@ -49,6 +49,9 @@ pub enum Mark {
     Miss,
     /// Looked at without a pass/fail outcome (a side test, a visited cell).
     Visited,
+    /// Passed over although the test would pass: it lies beyond the answer
+    /// found so far (an AABB box the ray enters beyond the closest hit).
+    Skipped,
 }
 
 /// A recorded step, as the replay sees it.

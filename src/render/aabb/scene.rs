@@ -122,6 +122,9 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
             let st = match mark {
                 Mark::Hit => Stroke::new(th.hit, w + 0.8),
                 Mark::Miss => Stroke::new(th.miss, w + 0.8).dashed(Dash::Dashed),
+                // Long dashes of the muted grey: the ray crosses the box,
+                // beyond the closest hit.
+                Mark::Skipped => Stroke::new(th.muted, w + 0.8).dashed(Dash::Long),
                 _ => Stroke::new(th.ink, w).dashed(Dash::Dotted),
             };
             c.polyline(q, true, st);
@@ -206,8 +209,20 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     // The ray in the current node's own frame.
     if !brute {
         // (Not in a column too short to hold it: a projector's.)
+        // The ray in the node's frame, once the step has put it there: the
+        // transform, the BB test and the shape test that follow it.
+        let in_frame = matches!(
+            cx.step,
+            Some(AabbStep::Transform { .. })
+                | Some(AabbStep::TestBox {
+                    frame: crate::aabb::BoxFrame::Bb,
+                    ..
+                })
+                | Some(AabbStep::TestShape { .. })
+                | Some(AabbStep::Closest { .. })
+        );
         let inset = step_node
-            .filter(|&id| !tree.is_identity(id) && cx.phase == Phase::Query)
+            .filter(|&id| in_frame && !tree.is_identity(id) && cx.phase == Phase::Query)
             .filter(|_| side_r.height() >= inset_height(&side_r) + 20.0);
         // The legend keeps above the inset.
         let legend_r = match inset {
@@ -291,12 +306,17 @@ fn clamp_to(a: Pt, b: Pt, r: &Rect) -> Pt {
 /// What the box styles mean.
 fn legend(c: &mut Canvas, r: &Rect) {
     let th = c.theme.clone();
-    let rows: [(Stroke, Option<Marker>, &str); 5] = [
+    let rows: [(Stroke, Option<Marker>, &str); 6] = [
         (Stroke::new(th.hit, 2.4), Some(Marker::Dot), "the ray hits the box"),
         (
             Stroke::new(th.miss, 2.4).dashed(Dash::Dashed),
             Some(Marker::Cross),
             "misses: skip inside",
+        ),
+        (
+            Stroke::new(th.muted, 2.4).dashed(Dash::Long),
+            Some(Marker::Ring),
+            "past the closest hit",
         ),
         (Stroke::new(th.ink, 1.4).dashed(Dash::Dotted), None, "not tested yet"),
         (
@@ -320,7 +340,7 @@ fn legend(c: &mut Canvas, r: &Rect) {
         }
         c.text(a + Pt::new(34.0, 0.0), s, 12.0, Anchor::CenterLeft, Font::Sans, th.text);
     }
-    let y = r.min.y + 8.0 + 5.0 * 22.0;
+    let y = r.min.y + 8.0 + rows.len() as f32 * 22.0;
     if !fits(y) {
         return;
     }
@@ -338,7 +358,7 @@ fn legend(c: &mut Canvas, r: &Rect) {
 
 /// The height of the inset in the side column `side`.
 fn inset_height(side: &Rect) -> f32 {
-    (side.width() * 0.9).min(side.height() - 150.0).max(60.0)
+    (side.width() * 0.9).min(side.height() - 172.0).max(60.0)
 }
 
 /// An inset: the node's frame, its BB, what it holds, and ixfRay.
