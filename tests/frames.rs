@@ -943,3 +943,56 @@ fn boxes_past_the_closest_hit_are_skipped_not_missed() {
         }
     }
 }
+
+/// The ray tracer loop: every shape it tested and missed is drawn as missed
+/// (dashed, hollow), every hit is marked with its t, and the closest is the
+/// diamond. Counted against the trace itself.
+#[test]
+fn the_ray_tracer_loop_marks_every_test() {
+    use treestep::render::display::Dash;
+    let th = ThemeName::Light.theme();
+    let (_, l, o) = shipped()
+        .into_iter()
+        .find(|(n, _, _)| n == "aabb-ray-tracer-loop")
+        .unwrap();
+    let run = o.get::<treestep::run::AabbRun>().expect("an AABB run");
+    let (mut hits, mut misses) = (Vec::new(), 0);
+    for s in &run.query {
+        if let treestep::aabb::AabbStep::TestShape { t, .. } = s {
+            match t {
+                Some(t) => hits.push(*t),
+                None => misses += 1,
+            }
+        }
+    }
+    assert!(hits.len() >= 2 && misses > 0, "{hits:?} {misses}");
+    let mut f = Frames::new(&l, &o);
+    f.seek(f.len() - 1);
+    let list = f.draw(&style(1280, 720, ThemeName::Light));
+    let dashed = list
+        .items
+        .iter()
+        .filter(
+            |it| matches!(it, Item::Polygon { stroke: Some(s), .. } if s.dash == Dash::Dashed && s.color == th.miss),
+        )
+        .count();
+    // The last shape tested is the current one, drawn as such.
+    assert_eq!(dashed, misses - 1, "missed shapes drawn as missed");
+    let texts: Vec<&str> = list
+        .items
+        .iter()
+        .filter_map(|it| match it {
+            Item::Text(t) => Some(t.text.as_str()),
+            _ => None,
+        })
+        .collect();
+    let closest = hits.iter().copied().fold(f64::INFINITY, f64::min);
+    for t in hits {
+        let want = if t == closest {
+            format!("closest, t = {}", treestep::render::layout::fmt_num(t))
+        } else {
+            format!("t = {}", treestep::render::layout::fmt_num(t))
+        };
+        assert!(texts.contains(&want.as_str()), "no {want:?}");
+    }
+}

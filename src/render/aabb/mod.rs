@@ -22,6 +22,7 @@ pub struct AabbFacts {
     box_tests: usize,
     shape_tests: usize,
     closest: Vec<(NodeId, f64)>,
+    hits: Vec<(NodeId, f64)>,
     fits: Vec<(NodeId, f64)>,
 }
 
@@ -29,6 +30,7 @@ pub enum AabbUndo {
     Nothing,
     BoxTest,
     ShapeTest,
+    ShapeHit,
     Closest,
     Fit,
 }
@@ -42,6 +44,11 @@ impl AabbFacts {
     /// Each closest hit so far, with its t, oldest first.
     pub fn closest(&self) -> &[(NodeId, f64)] {
         &self.closest
+    }
+
+    /// Every shape the ray has hit so far, with its t, in order.
+    pub fn hits(&self) -> &[(NodeId, f64)] {
+        &self.hits
     }
 
     /// Each node fitted so far, with method (2)'s slop over method (1).
@@ -59,9 +66,15 @@ impl Facts<AabbStep> for AabbFacts {
                 self.box_tests += 1;
                 AabbUndo::BoxTest
             }
-            AabbStep::TestShape { .. } => {
+            AabbStep::TestShape { node, t } => {
                 self.shape_tests += 1;
-                AabbUndo::ShapeTest
+                match t {
+                    Some(t) => {
+                        self.hits.push((node, t));
+                        AabbUndo::ShapeHit
+                    }
+                    None => AabbUndo::ShapeTest,
+                }
             }
             AabbStep::Closest { node, t } => {
                 self.closest.push((node, t));
@@ -84,6 +97,10 @@ impl Facts<AabbStep> for AabbFacts {
             AabbUndo::Nothing => {}
             AabbUndo::BoxTest => self.box_tests -= 1,
             AabbUndo::ShapeTest => self.shape_tests -= 1,
+            AabbUndo::ShapeHit => {
+                self.shape_tests -= 1;
+                self.hits.pop();
+            }
             AabbUndo::Closest => {
                 self.closest.pop();
             }

@@ -79,13 +79,24 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     for (node, poly) in shapes_world {
         let pts: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
         let is_cur = step_node == Some(*node) || hot == Some(node.0);
+        // A shape tested and missed is hollow and dashed, one hit is green;
+        // one not tested yet keeps its grey.
+        let tested = cx.query.mark(node.0);
         let fill = if closest == Some(*node) {
             th.tint(th.hit, 0.6)
+        } else if tested == Mark::Hit {
+            th.tint(th.hit, 0.25)
+        } else if tested == Mark::Miss && cx.phase == Phase::Query {
+            th.tint(th.ink, 0.05)
         } else {
             th.tint(th.ink, 0.18)
         };
         let st = if is_cur {
             Stroke::new(th.current, 2.6)
+        } else if tested == Mark::Hit {
+            Stroke::new(th.hit, 2.0)
+        } else if tested == Mark::Miss && cx.phase == Phase::Query {
+            Stroke::new(th.miss, 1.4).dashed(Dash::Dashed)
         } else {
             Stroke::new(th.ink, 1.4)
         };
@@ -147,7 +158,23 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
         let b = sp(ray.at(t1.min(far_t)));
         c.line(a, clamp_to(a, b, &view_r), Stroke::new(th.hit, 5.0));
     }
+    // Every hit so far, with its t; the closest is the diamond below.
     let closest_t = cx.query_facts.closest().last().map(|c| c.1);
+    for &(_, t) in cx.query_facts.hits() {
+        if Some(t) == closest_t {
+            continue;
+        }
+        let p = sp(ray.at(t));
+        c.marker(Marker::Dot, p, 4.0, th.hit);
+        c.reserve(Rect::from_min_max(p - Pt::splat(5.0), p + Pt::splat(5.0)));
+        c.label(
+            &Canvas::spots_around(p, 9.0),
+            &format!("t = {}", fmt_num(t)),
+            12.0,
+            th.text,
+            &view_r,
+        );
+    }
     if let Some(t) = closest_t {
         let p = sp(ray.at(t));
         c.marker(Marker::Diamond, p, 5.5, th.done);
