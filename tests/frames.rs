@@ -996,3 +996,55 @@ fn the_ray_tracer_loop_marks_every_test() {
         assert!(texts.contains(&want.as_str()), "no {want:?}");
     }
 }
+
+/// The scene draws the eye's field of view as a fan whose two edges are the
+/// strip's ends: its left end, then clockwise to its right end.
+#[test]
+fn the_eye_fan_matches_the_strip() {
+    let th = ThemeName::Light.theme();
+    for name in ["bsp-painter", "bsp-front-to-back"] {
+        let (_, l, o) = shipped().into_iter().find(|(n, _, _)| n == name).unwrap();
+        let treestep::lesson::Scene::Bsp(b) = &l.scene else {
+            panic!("{name} is a BSP lesson")
+        };
+        let segs: Vec<Segment> = b.segments.0.iter().map(|s| Segment::new(s.a.0, s.b.0)).collect();
+        let angles = strip_angles(&segs, b.eye.0, 720);
+        let mut f = Frames::new(&l, &o);
+        f.seek(f.len() - 1);
+        let list = f.draw(&style(1280, 720, ThemeName::Light));
+        let e = list.scene.as_ref().unwrap().to_screen(b.eye.0);
+        let edges: Vec<f64> = list
+            .items
+            .iter()
+            .filter_map(|it| match it {
+                Item::Line { a, b, stroke }
+                    if stroke.color == th.ray
+                        && stroke.dash != treestep::render::display::Dash::Solid
+                        && a.distance(e) < 0.01 =>
+                {
+                    Some(((a.y - b.y) as f64).atan2((b.x - a.x) as f64))
+                }
+                _ => None,
+            })
+            .collect();
+        assert_eq!(edges.len(), 2, "{name}: the fan's two edges");
+        let same = |x: f64, y: f64| {
+            (x - y)
+                .rem_euclid(std::f64::consts::TAU)
+                .min((y - x).rem_euclid(std::f64::consts::TAU))
+                < 0.02
+        };
+        assert!(
+            same(edges[0], angles[0]),
+            "{name}: left end {} against {}",
+            edges[0],
+            angles[0]
+        );
+        assert!(
+            same(edges[1], angles[719]),
+            "{name}: right end {} against {}",
+            edges[1],
+            angles[719]
+        );
+    }
+}

@@ -219,6 +219,14 @@ impl Strip {
         self.log.clear();
     }
 
+    /// The directions the strip sweeps, as angles (radians, counter-
+    /// clockwise from +x): its right end, and the left end's angle beyond
+    /// it. The left of the strip looks along `right + span`, clockwise to
+    /// its right end.
+    pub fn fan(&self) -> (f64, f64) {
+        (self.start, self.span)
+    }
+
     /// The fragments painted so far, in order.
     pub fn painted(&self) -> &[FragId] {
         &self.painted

@@ -247,6 +247,26 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
             mid.max(tip) + Pt::splat(3.0),
         ));
     }
+    // The eye's field of view, as the strip below sweeps it: a fan from its
+    // left end clockwise to its right end (none when it sees all round).
+    if strip_h > 0.0 {
+        let cols = (strip_r.width().max(1.0)) as usize;
+        let (right, span) = cx.memo.with_strip(tree, eye, cols, &painted, |s| s.fan());
+        if span < std::f64::consts::TAU - 1e-9 {
+            let e = sp(eye);
+            let reach = (view_r.width() + view_r.height()) as f64;
+            let edge = |a: f64| {
+                let far = e + Pt::new(a.cos() as f32, -a.sin() as f32) * reach as f32;
+                clip_to(e, far, &view_r)
+            };
+            let (l, r) = (edge(right + span), edge(right));
+            let st = Stroke::new(th.ray, 1.4).dashed(Dash::Dashed);
+            c.line(e, l, st);
+            c.line(e, r, st);
+            c.label(&Canvas::spots_around(l, 6.0), "strip's left end", 12.0, th.ray, &view_r);
+            c.label(&Canvas::spots_around(r, 6.0), "right end", 12.0, th.ray, &view_r);
+        }
+    }
     // The eye.
     let e = sp(eye);
     c.circle(e, 8.0, Some(th.background), Some(Stroke::new(th.ray, 2.0)));
@@ -419,4 +439,19 @@ fn draw_strip_columns(
             th.muted,
         );
     }
+}
+
+/// The part of the segment from `a` (inside `r`) towards `b` that lies in
+/// `r`: where it leaves `r`, or `b`.
+fn clip_to(a: Pt, b: Pt, r: &Rect) -> Pt {
+    let d = b - a;
+    let mut t = 1.0f32;
+    for (p, lo, hi, dp) in [(a.x, r.min.x, r.max.x, d.x), (a.y, r.min.y, r.max.y, d.y)] {
+        if dp > 0.0 {
+            t = t.min((hi - p) / dp);
+        } else if dp < 0.0 {
+            t = t.min((lo - p) / dp);
+        }
+    }
+    a + d * t.clamp(0.0, 1.0)
 }
