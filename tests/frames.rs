@@ -1048,3 +1048,43 @@ fn the_eye_fan_matches_the_strip() {
         );
     }
 }
+
+/// Each least-splits candidate frame draws the candidate's line and a cross
+/// where it would cut each other segment of its list: as many crosses as
+/// the step counts, and the count beside it.
+#[test]
+fn least_splits_candidates_draw_their_cuts() {
+    let th = ThemeName::Light.theme();
+    let (_, l, o) = shipped().into_iter().find(|(n, _, _)| n == "bsp-least-splits").unwrap();
+    let run = o.get::<treestep::run::BspRun>().expect("a BSP run");
+    let mut f = Frames::new(&l, &o);
+    let mut seen = 0;
+    for (i, s) in run.build.iter().enumerate() {
+        let treestep::bsp::BspStep::Candidate { splits, .. } = *s else {
+            continue;
+        };
+        f.seek(i + 1);
+        let list = f.draw(&style(1280, 720, ThemeName::Light));
+        // A cross is two solid strokes in the miss colour (the eye's fan is
+        // dashed, in the ray's, which is the same hue).
+        let strokes = list
+            .items
+            .iter()
+            .filter(|it| {
+                matches!(it, Item::Line { stroke, .. }
+                    if stroke.color == th.miss && stroke.dash == treestep::render::display::Dash::Solid)
+            })
+            .count();
+        assert_eq!(strokes, 2 * splits as usize, "frame {}: {splits} cuts", i + 2);
+        let label = format!("would cut {splits}");
+        assert!(
+            list.items
+                .iter()
+                .any(|it| matches!(it, Item::Text(t) if t.text == label)),
+            "frame {}: {label:?}",
+            i + 2
+        );
+        seen += 1;
+    }
+    assert!(seen > 20, "{seen} candidate frames");
+}

@@ -231,6 +231,56 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
     if let Some(d) = &dots {
         d.draw(c, |rank| if rank == 2 { th.done } else { th.ink });
     }
+    // A least-splits candidate: its line across the region its list fills,
+    // and a cross where it would cut each other segment of that list.
+    if let Some(&BspStep::Candidate { frag: cand, splits }) = cx.step.filter(|_| !built) {
+        // The open slot a point falls in: down the nodes made so far by
+        // its side of each line, to a child not made yet.
+        let slot_of = |p: DVec2| -> Option<(NodeId, bool)> {
+            let mut at = tree.root.filter(|&r| node_made(r))?;
+            loop {
+                let l = tree.line(at);
+                let front = crate::geom::orient(l.a, l.b, p) >= 0.0;
+                let n = tree.node(at);
+                match (if front { n.front } else { n.back }).filter(|&k| node_made(k)) {
+                    Some(k) => at = k,
+                    None => return Some((at, front)),
+                }
+            }
+        };
+        let mid = |f: FragId| (tree.frag(f).seg.a + tree.frag(f).seg.b) * 0.5;
+        let slot = slot_of(mid(cand));
+        let region: Vec<DVec2> = match (slot, tree.root) {
+            (Some((n, front)), _) => {
+                let l = tree.line(n);
+                clip(regions.get(n.0 as usize), l.a, l.b, if front { 1.0 } else { -1.0 })
+            }
+            (None, Some(r)) => regions.get(r.0 as usize).to_vec(),
+            (None, None) => Vec::new(),
+        };
+        let line = tree.frag(cand).line;
+        if let Some((p, q)) = line_in(&region, &line) {
+            c.line(sp(p), sp(q), Stroke::new(th.current, 1.6).dashed(Dash::Dashed));
+        }
+        for &f in live
+            .iter()
+            .filter(|&&f| f != cand && !placed(f) && slot_of(mid(f)) == slot)
+        {
+            let seg = tree.frag(f).seg;
+            let (class, da, db) = crate::bsp::classify(&line, &seg);
+            if class == crate::bsp::Class::Spanning {
+                c.marker(Marker::Cross, sp(seg.at(da / (da - db))), 5.0, th.miss);
+            }
+        }
+        let m = sp(mid(cand));
+        c.label(
+            &Canvas::spots_around(m, 8.0),
+            &format!("would cut {splits}"),
+            12.0,
+            th.current,
+            &view_r,
+        );
+    }
     if let Some(at) = cut_at {
         c.marker(Marker::Dot, sp(at), 4.0, th.current);
     }
