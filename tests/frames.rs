@@ -1088,3 +1088,28 @@ fn least_splits_candidates_draw_their_cuts() {
     }
     assert!(seen > 20, "{seen} candidate frames");
 }
+
+/// The BSP tree's node states during the traversal are named in a legend
+/// on the frame, each drawn as the tree draws it.
+#[test]
+fn the_bsp_tree_has_a_legend_of_its_node_states() {
+    let (_, l, o) = shipped().into_iter().find(|(n, _, _)| n == "bsp-painter").unwrap();
+    let mut f = Frames::new(&l, &o);
+    f.seek(59);
+    let list = f.draw(&style(1280, 720, ThemeName::Light));
+    for word in ["saved", "on the stack", "side tested", "not reached yet"] {
+        assert!(
+            list.items
+                .iter()
+                .any(|it| matches!(it, Item::Text(t) if t.text == word)),
+            "no {word:?}"
+        );
+    }
+    // Not during the build, where the nodes have no such states.
+    f.seek(3);
+    let list = f.draw(&style(1280, 720, ThemeName::Light));
+    assert!(!list
+        .items
+        .iter()
+        .any(|it| matches!(it, Item::Text(t) if t.text == "on the stack")));
+}

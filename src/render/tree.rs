@@ -406,3 +406,44 @@ pub fn draw(
         c.label(&[(p, Anchor::TopCenter)], &format!("+{n}"), 10.5, th.muted, &area);
     }
 }
+
+/// A legend of node looks along the bottom of `area`, in rows that fit its
+/// width; returns the area left above it for the tree.
+pub fn legend(c: &mut Canvas, area: Rect, entries: &[(Look, &str)]) -> Rect {
+    let size = 12.0;
+    let row = 20.0;
+    // Lay the entries out in rows first, to know the height.
+    let mut rows: Vec<Vec<(f32, usize)>> = vec![Vec::new()];
+    let mut x = 0.0;
+    for (i, (_, s)) in entries.iter().enumerate() {
+        let w = 18.0 + super::text::width(super::display::Font::Sans, size, s) + 14.0;
+        if x > 0.0 && x + w > area.width() {
+            rows.push(Vec::new());
+            x = 0.0;
+        }
+        rows.last_mut().expect("a row").push((x, i));
+        x += w;
+    }
+    let top = area.max.y - rows.len() as f32 * row;
+    let th = c.theme.clone();
+    for (r, items) in rows.iter().enumerate() {
+        let y = top + r as f32 * row + row / 2.0;
+        for &(x, i) in items {
+            let (lk, s) = &entries[i];
+            let p = Pt::new(area.min.x + x + 7.0, y);
+            c.circle(p, 6.0, Some(lk.fill), Some(lk.ring));
+            if let Some((m, col)) = lk.marker {
+                c.marker(m, p, 2.7, col);
+            }
+            c.text(
+                Pt::new(p.x + 11.0, y),
+                s,
+                size,
+                Anchor::CenterLeft,
+                super::display::Font::Sans,
+                th.muted,
+            );
+        }
+    }
+    Rect::from_min_max(area.min, Pt::new(area.max.x, top - 4.0))
+}

@@ -72,7 +72,47 @@ pub(super) fn draw_tree(
 ) {
     let th = c.theme.clone();
     let Some(tree_r) = lay.tree else { return };
-    let area = layout::panel(c, tree_r, "BSP tree   (front edges solid, back edges dashed)");
+    let mut area = layout::panel(c, tree_r, "BSP tree   (front edges solid, back edges dashed)");
+    // The node states of the traversal, in a legend under the tree.
+    if cx.query_side() {
+        let plain = Look {
+            visible: true,
+            fill: th.background,
+            ring: Stroke::new(th.ink, 1.4),
+            marker: None,
+            current: false,
+            hot: false,
+        };
+        let entries = [
+            (
+                Look {
+                    fill: th.tint(th.hit, 0.55),
+                    ring: Stroke::new(th.done, 1.8),
+                    marker: Some((Marker::Dot, th.done)),
+                    ..plain
+                },
+                "saved",
+            ),
+            (
+                Look {
+                    fill: th.tint(th.active, 0.35),
+                    ring: Stroke::new(th.active, 2.4),
+                    ..plain
+                },
+                "on the stack",
+            ),
+            (
+                Look {
+                    fill: th.panel,
+                    ring: Stroke::new(th.ink, 1.4).dashed(Dash::Dotted),
+                    ..plain
+                },
+                "side tested",
+            ),
+            (plain, "not reached yet"),
+        ];
+        area = tree::legend(c, area, &entries);
+    }
     let pending = cx.query;
     let saved_at = cx.query.output_places();
     let look = |i: usize| {
