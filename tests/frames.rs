@@ -1090,14 +1090,24 @@ fn least_splits_candidates_draw_their_cuts() {
 }
 
 /// The BSP tree's node states during the traversal are named in a legend
-/// on the frame, each drawn as the tree draws it.
+/// on the frame, each drawn as the tree draws it, and so are the eye
+/// strip's marks.
 #[test]
 fn the_bsp_tree_has_a_legend_of_its_node_states() {
     let (_, l, o) = shipped().into_iter().find(|(n, _, _)| n == "bsp-painter").unwrap();
     let mut f = Frames::new(&l, &o);
     f.seek(59);
     let list = f.draw(&style(1280, 720, ThemeName::Light));
-    for word in ["saved", "on the stack", "side tested", "not reached yet"] {
+    for word in [
+        "saved",
+        "on the stack",
+        "side tested",
+        "not reached yet",
+        // The eye strip's marks.
+        "the segment a column shows",
+        "the step's segment",
+        "painted over: more than once",
+    ] {
         assert!(
             list.items
                 .iter()

@@ -26,7 +26,14 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
     );
     // A panel too short for both (a projector's intro, under a long
     // caption) keeps the view and leaves the strip out.
-    let strip_h = if inner.height() >= 58.0 + 8.0 + 60.0 { 58.0 } else { 0.0 };
+    // (With a legend row under the strip where there is room for both.)
+    let strip_h = if inner.height() >= STRIP + STRIP_LEGEND + 8.0 + 120.0 {
+        STRIP + STRIP_LEGEND
+    } else if inner.height() >= STRIP + 8.0 + 60.0 {
+        STRIP
+    } else {
+        0.0
+    };
     let view_r = Rect::from_min_max(
         inner.min,
         Pt::new(
@@ -413,8 +420,16 @@ fn draw_strip(
         .unwrap_or(&titles[titles.len() - 1]);
     let t = text::ellipsize(Font::Sans, 12.0, title, room);
     c.text(r.min, &t, 12.0, Anchor::TopLeft, Font::Sans, th.muted);
-    let bar = Rect::from_min_max(Pt::new(r.min.x, r.min.y + 18.0), Pt::new(r.max.x, r.max.y - 12.0));
+    // The legend takes a row of its own, partly in the panel's margin: the
+    // bar gives up 10 px of its 28 to it.
+    let legend = r.height() >= STRIP + STRIP_LEGEND;
+    let bottom = r.max.y - 12.0 - if legend { STRIP_LEGEND + 10.0 } else { 0.0 };
+    let bar = Rect::from_min_max(Pt::new(r.min.x, r.min.y + 18.0), Pt::new(r.max.x, bottom));
     c.rect(bar, Some(th.background), Some(Stroke::new(th.panel_edge, 1.0)));
+    if legend {
+        let row = Rect::from_min_max(Pt::new(r.min.x, r.max.y - 10.0), Pt::new(r.max.x, r.max.y + 4.0));
+        strip_legend(c, row, order);
+    }
     let cols = bar.width().max(1.0) as usize;
     if painted.is_empty() {
         return;
@@ -423,6 +438,47 @@ fn draw_strip(
     memo.with_strip(tree, eye, cols, painted, |strip| {
         draw_strip_columns(c, r, bar, tree, &strip.columns, later_wins, cur)
     });
+}
+
+/// The strip's height, and its legend row's.
+const STRIP: f32 = 58.0;
+const STRIP_LEGEND: f32 = 4.0;
+
+/// What the strip's marks mean, on one row: as many entries as fit.
+fn strip_legend(c: &mut Canvas, r: Rect, order: Order) {
+    let th = c.theme.clone();
+    let over = match order {
+        Order::BackToFront => "painted over: more than once",
+        Order::FrontToBack => "already covered: reached again",
+    };
+    let y = r.center().y;
+    let mut x = r.min.x;
+    for (i, s) in ["the segment a column shows", "the step's segment", over]
+        .iter()
+        .enumerate()
+    {
+        let w = 22.0 + text::width(Font::Sans, 11.0, s) + 14.0;
+        if x + w > r.max.x {
+            break;
+        }
+        let sw = Rect::new(x, y - 5.0, 16.0, 10.0);
+        match i {
+            0 => c.rect(
+                sw,
+                Some(th.tint(th.cycle[0], 0.8)),
+                Some(Stroke::new(th.background, 1.0)),
+            ),
+            1 => c.rect(sw, Some(th.tint(th.cycle[1], 0.8)), Some(Stroke::new(th.current, 2.5))),
+            _ => {
+                for k in 0..4 {
+                    let tx = x + 3.0 + k as f32 * 3.5;
+                    c.line(Pt::new(tx, y - 2.5), Pt::new(tx, y + 2.5), Stroke::new(th.muted, 1.0));
+                }
+            }
+        }
+        c.text(Pt::new(x + 22.0, y), s, 11.0, Anchor::CenterLeft, Font::Sans, th.muted);
+        x += w;
+    }
 }
 
 fn draw_strip_columns(
