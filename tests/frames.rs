@@ -66,6 +66,17 @@ fn check_texts(list: &DisplayList, what: &str) {
 }
 
 /// The smallest text of a frame.
+/// The texts of a frame, in the order drawn.
+fn texts_of(list: &DisplayList) -> Vec<&str> {
+    list.items
+        .iter()
+        .filter_map(|it| match it {
+            Item::Text(t) => Some(t.text.as_str()),
+            _ => None,
+        })
+        .collect()
+}
+
 fn smallest_text(list: &DisplayList) -> f32 {
     list.items
         .iter()
@@ -300,14 +311,7 @@ fn svg_frames_parse_and_keep_their_text() {
                 .filter(|n| n.has_tag_name("text"))
                 .map(|n| n.text().unwrap_or("").to_string())
                 .collect();
-            let want: Vec<String> = list
-                .items
-                .iter()
-                .filter_map(|it| match it {
-                    Item::Text(t) => Some(t.text.clone()),
-                    _ => None,
-                })
-                .collect();
+            let want: Vec<String> = texts_of(&list).into_iter().map(String::from).collect();
             assert_eq!(texts, want, "{name}: every text item is a <text> element");
             let shapes = root.descendants().filter(|n| n.is_element()).count();
             assert!(
@@ -733,15 +737,8 @@ fn a_given_tree_shows_how_it_is_fitted_not_built() {
         assert!(build > 0, "{name} has a build");
         for k in 1..=build {
             f.seek(k);
-            let texts: Vec<String> = f
-                .draw(&st)
-                .items
-                .iter()
-                .filter_map(|it| match it {
-                    Item::Text(t) => Some(t.text.clone()),
-                    _ => None,
-                })
-                .collect();
+            let list = f.draw(&st);
+            let texts = texts_of(&list);
             assert!(
                 texts.iter().any(|t| t.contains(want)),
                 "{name} frame {}: no {want:?}",
@@ -823,16 +820,8 @@ fn projector_frames_read_from_the_back_of_a_hall() {
 fn the_projector_keeps_the_panel_that_matters() {
     let (_, l, o) = shipped().into_iter().find(|(n, _, _)| n == "bsp-painter").unwrap();
     let mut f = Frames::new(&l, &o);
-    let texts = |f: &Frames, st: &Style| -> Vec<String> {
-        f.draw(st)
-            .items
-            .iter()
-            .filter_map(|it| match it {
-                Item::Text(t) => Some(t.text.clone()),
-                _ => None,
-            })
-            .collect()
-    };
+    let texts =
+        |f: &Frames, st: &Style| -> Vec<String> { texts_of(&f.draw(st)).into_iter().map(String::from).collect() };
     let has = |t: &[String], s: &str| t.iter().any(|x| x.starts_with(s));
     f.seek(3);
     let build = texts(&f, &projector());
@@ -926,14 +915,7 @@ fn boxes_past_the_closest_hit_are_skipped_not_missed() {
             |it| matches!(it, Item::Polyline { stroke, .. } if stroke.dash == Dash::Long && stroke.color == th.muted),
         );
         assert_eq!(long, skipped, "{name} frame {frame}: a box drawn as skipped");
-        let texts: Vec<&str> = list
-            .items
-            .iter()
-            .filter_map(|it| match it {
-                Item::Text(t) => Some(t.text.as_str()),
-                _ => None,
-            })
-            .collect();
+        let texts = texts_of(&list);
         assert!(texts.contains(&"past the closest hit"), "{name}: the legend");
         if !skipped {
             assert!(
@@ -978,14 +960,7 @@ fn the_ray_tracer_loop_marks_every_test() {
         .count();
     // The last shape tested is the current one, drawn as such.
     assert_eq!(dashed, misses - 1, "missed shapes drawn as missed");
-    let texts: Vec<&str> = list
-        .items
-        .iter()
-        .filter_map(|it| match it {
-            Item::Text(t) => Some(t.text.as_str()),
-            _ => None,
-        })
-        .collect();
+    let texts = texts_of(&list);
     let closest = hits.iter().copied().fold(f64::INFINITY, f64::min);
     for t in hits {
         let want = if t == closest {

@@ -365,3 +365,18 @@ impl Patches {
         }
     }
 }
+
+/// Where the segment from `a` (inside `r`) towards `b` leaves `r`, or `b`
+/// if it does not: a ray drawn to the edge of its view.
+pub fn clamp_to(a: Pt, b: Pt, r: &Rect) -> Pt {
+    let mut t: f32 = 1.0;
+    let d = b - a;
+    for (dv, lo, hi, av) in [(d.x, r.min.x, r.max.x, a.x), (d.y, r.min.y, r.max.y, a.y)] {
+        if dv > 0.0 {
+            t = t.min((hi - av) / dv);
+        } else if dv < 0.0 {
+            t = t.min((lo - av) / dv);
+        }
+    }
+    a + d * t.clamp(0.0, 1.0)
+}

@@ -159,27 +159,23 @@ impl Layout {
             .into_iter()
             .filter(|&p| panels.has(p))
             .collect();
-        let scene = true;
-        let cols = scene as usize + !mid.is_empty() as usize + !right.is_empty() as usize;
+        // The scene always has a column of its own; the others share the
+        // rest, the stack's column narrower than the tree's.
+        let cols = 1 + !mid.is_empty() as usize + !right.is_empty() as usize;
         let avail = lw - 2.0 * M - GAP * (cols as f32 - 1.0);
-        let others = avail
-            - if scene {
-                (avail * if cols == 2 { 0.66 } else { split.scene }).round()
-            } else {
-                0.0
-            };
+        let scene_w = match cols {
+            1 => (avail * split.scene).round(),
+            2 => (avail * 0.66).round(),
+            _ => (avail * split.scene).round(),
+        };
+        let others = avail - scene_w;
         let (mid_w, right_w) = match (mid.is_empty(), right.is_empty()) {
             (false, false) => ((others * 0.3).round(), others - (others * 0.3).round()),
             (false, true) => (others, 0.0),
-            (true, false) => (0.0, others),
-            (true, true) => (0.0, 0.0),
+            (true, _) => (0.0, others),
         };
-        let mut x = M;
-        if scene {
-            let w = avail - others;
-            lay.scene = Rect::new(x, top, w, body_h);
-            x += w + GAP;
-        }
+        lay.scene = Rect::new(M, top, scene_w, body_h);
+        let mut x = M + scene_w + GAP;
         for (column, w, share) in [(&mid, mid_w, 0.5), (&right, right_w, split.tree)] {
             match column.as_slice() {
                 [] => continue,

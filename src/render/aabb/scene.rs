@@ -1,7 +1,7 @@
 //! The scene panel of an AABB frame: the shapes, every node's box by depth,
 //! the ray, and the current node's own frame.
 
-use super::super::canvas::{Canvas, Marker, View};
+use super::super::canvas::{clamp_to, Canvas, Marker, View};
 use super::super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
 use super::super::layout::{self, fmt_num, Layout};
 use super::super::source::{Phase, StepCtx};
@@ -314,20 +314,6 @@ impl Geometry {
         }
         Geometry { shapes, boxes, world }
     }
-}
-
-/// Cuts a screen segment at the rectangle's edge (from a point inside it).
-fn clamp_to(a: Pt, b: Pt, r: &Rect) -> Pt {
-    let mut t: f32 = 1.0;
-    let d = b - a;
-    for (dv, lo, hi, av) in [(d.x, r.min.x, r.max.x, a.x), (d.y, r.min.y, r.max.y, a.y)] {
-        if dv > 0.0 {
-            t = t.min((hi - av) / dv);
-        } else if dv < 0.0 {
-            t = t.min((lo - av) / dv);
-        }
-    }
-    a + d * t.clamp(0.0, 1.0)
 }
 
 /// What the box styles mean.

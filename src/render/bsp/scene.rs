@@ -1,7 +1,7 @@
 //! The scene panel of a BSP frame: regions, splitting lines, fragments, the
 //! eye, and the eye's screen strip.
 
-use super::super::canvas::{Canvas, Marker, Patches};
+use super::super::canvas::{clamp_to, Canvas, Marker, Patches};
 use super::super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
 use super::super::layout::{self, Layout};
 use super::super::source::{Phase, StepCtx};
@@ -314,7 +314,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
             let reach = (view_r.width() + view_r.height()) as f64;
             let edge = |a: f64| {
                 let far = e + Pt::new(a.cos() as f32, -a.sin() as f32) * reach as f32;
-                clip_to(e, far, &view_r)
+                clamp_to(e, far, &view_r)
             };
             let (l, r) = (edge(right + span), edge(right));
             let st = Stroke::new(th.ray, 1.4).dashed(Dash::Dashed);
@@ -545,19 +545,4 @@ fn draw_strip_columns(
             th.muted,
         );
     }
-}
-
-/// The part of the segment from `a` (inside `r`) towards `b` that lies in
-/// `r`: where it leaves `r`, or `b`.
-fn clip_to(a: Pt, b: Pt, r: &Rect) -> Pt {
-    let d = b - a;
-    let mut t = 1.0f32;
-    for (p, lo, hi, dp) in [(a.x, r.min.x, r.max.x, d.x), (a.y, r.min.y, r.max.y, d.y)] {
-        if dp > 0.0 {
-            t = t.min((hi - p) / dp);
-        } else if dp < 0.0 {
-            t = t.min((lo - p) / dp);
-        }
-    }
-    a + d * t.clamp(0.0, 1.0)
 }
