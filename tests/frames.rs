@@ -1098,3 +1098,20 @@ fn the_bsp_tree_has_a_legend_of_its_node_states() {
         .iter()
         .any(|it| matches!(it, Item::Text(t) if t.text == "on the stack")));
 }
+
+/// A frame whose panels are the scene alone gives the scene the width.
+#[test]
+fn a_scene_alone_takes_the_frame_width() {
+    use treestep::render::layout::{FrameTexts, Layout};
+    let (lay, _) = Layout::for_frame(
+        1280,
+        720,
+        Default::default(),
+        0.0,
+        Preset::Screen,
+        Panels::parse("scene,caption").unwrap(),
+        &FrameTexts::default(),
+    );
+    assert!(lay.scene.width() > 1200.0, "{:?}", lay.scene);
+    assert!(lay.stack.is_none() && lay.tree.is_none() && lay.code.is_none() && lay.output.is_none());
+}

@@ -164,7 +164,7 @@ impl Layout {
         let cols = 1 + !mid.is_empty() as usize + !right.is_empty() as usize;
         let avail = lw - 2.0 * M - GAP * (cols as f32 - 1.0);
         let scene_w = match cols {
-            1 => (avail * split.scene).round(),
+            1 => avail,
             2 => (avail * 0.66).round(),
             _ => (avail * split.scene).round(),
         };
