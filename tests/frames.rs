@@ -429,7 +429,11 @@ fn a_crowded_tree_thins_its_labels_and_every_node_can_be_hovered() {
     let labels = list
         .items
         .iter()
-        .filter(|it| matches!(it, Item::Text(t) if inside(&text::text_box(t)) && t.pos.y > tree_r.min.y + 24.0))
+        .filter(|it| {
+            // Node names, not the legend's words or the folded counts.
+            matches!(it, Item::Text(t) if inside(&text::text_box(t)) && t.pos.y > tree_r.min.y + 24.0
+                && t.color != ThemeName::Light.theme().muted)
+        })
         .count();
     assert!(nodes.len() > 50, "{} nodes drawn", nodes.len());
     assert!(
@@ -1114,4 +1118,206 @@ fn a_scene_alone_takes_the_frame_width() {
     );
     assert!(lay.scene.width() > 1200.0, "{:?}", lay.scene);
     assert!(lay.stack.is_none() && lay.tree.is_none() && lay.code.is_none() && lay.output.is_none());
+}
+
+/// The median splits worked out here by sorting centroids: for each split
+/// in preorder, its axis (0 for x), its median and its two halves' shapes.
+fn median_splits(cents: &[DVec2]) -> Vec<(usize, f64, Vec<usize>, Vec<usize>)> {
+    fn go(idx: Vec<usize>, depth: usize, cents: &[DVec2], out: &mut Vec<(usize, f64, Vec<usize>, Vec<usize>)>) {
+        if idx.len() < 2 {
+            return;
+        }
+        let a = depth % 2;
+        let mut idx = idx;
+        idx.sort_by(|&i, &j| cents[i][a].total_cmp(&cents[j][a]).then(i.cmp(&j)));
+        let hi = idx.split_off(idx.len() / 2);
+        out.push((a, cents[hi[0]][a], idx.clone(), hi.clone()));
+        go(idx, depth + 1, cents, out);
+        go(hi, depth + 1, cents, out);
+    }
+    let mut out = Vec::new();
+    go((0..cents.len()).collect(), 0, cents, &mut out);
+    out
+}
+
+/// Each median-split frame draws the split its caption names: the median
+/// line where the centroids' median lies (sorted here, independently of the
+/// build's quickselect), each half's shapes in its own fill, and a tree
+/// panel that has grown by the split's two children. On the shipped
+/// lessons and on seeded random scenes.
+#[test]
+fn median_split_frames_draw_the_split() {
+    use treestep::lesson::{Scene, Tree};
+    let th = ThemeName::Light.theme();
+    let (lower, upper) = (th.tint(th.front, 0.55), th.tint(th.back, 0.55));
+    let mut lessons: Vec<(String, Lesson)> = shipped()
+        .into_iter()
+        .filter(|(n, _, _)| n == "aabb-median-split" || n == "aabb-tree-ray")
+        .map(|(n, l, _)| (n, l))
+        .collect();
+    let mut rng = treestep::rng::SplitMix64::new(7);
+    let mut range = |lo: f64, hi: f64| lo + (hi - lo) * rng.unit();
+    for k in 0..3 {
+        let shapes: Vec<String> = (0..9 + 5 * k)
+            .map(|i| {
+                let (x, y, s) = (range(0.0, 30.0), range(0.0, 20.0), range(0.3, 1.5));
+                format!(
+                    r#"{{"name": "S{i}", "polygon": [[-1, -1], [1, -1], [0, 1]], "transform": {{"translate": [{x}, {y}], "rotate_deg": {}, "scale": [{s}, {s}]}}}}"#,
+                    range(0.0, 90.0)
+                )
+            })
+            .collect();
+        let json = format!(
+            r#"{{"title": "t", "kind": "aabb", "shapes": [{}], "build": {{"split": "alternate"}}, "ray": {{"origin": [0, 0], "dir": [1, 0.5]}}}}"#,
+            shapes.join(",")
+        );
+        lessons.push((format!("random {k}"), lesson::parse(&json, "random.json").unwrap()));
+    }
+    for (name, l) in lessons {
+        let Scene::Aabb(a) = &l.scene else { panic!("{name}") };
+        let Tree::Shapes { shapes, .. } = &a.tree else {
+            panic!("{name}")
+        };
+        let cents: Vec<DVec2> = shapes
+            .0
+            .iter()
+            .map(|s| {
+                let xf = s.transform.affine();
+                let pts: Vec<DVec2> = s.polygon.points().iter().map(|&p| xf.transform_point2(p)).collect();
+                let lo = pts.iter().fold(DVec2::splat(f64::INFINITY), |a, &p| a.min(p));
+                let hi = pts.iter().fold(DVec2::splat(f64::NEG_INFINITY), |a, &p| a.max(p));
+                (lo + hi) / 2.0
+            })
+            .collect();
+        let want = median_splits(&cents);
+        let o = run::run(&l);
+        let mut f = Frames::new(&l, &o);
+        let split_frames: Vec<usize> = (0..f.len()).filter(|&k| f.op_at(k) == Some("split")).collect();
+        assert_eq!(split_frames.len(), want.len(), "{name}: one frame per split");
+        for (k, (&fr, (axis, at, lo, hi))) in split_frames.iter().zip(&want).enumerate() {
+            f.seek(fr);
+            let list = f.draw(&style(1280, 720, ThemeName::Light));
+            let map = list.scene.as_ref().unwrap();
+            let on_axis = |p: treestep::render::display::Pt| if *axis == 0 { p.x } else { p.y };
+            let s = map.to_screen(if *axis == 0 {
+                DVec2::new(*at, 0.0)
+            } else {
+                DVec2::new(0.0, *at)
+            });
+            let lines = list
+                .items
+                .iter()
+                .filter(|it| {
+                    matches!(it, Item::Line { a, b, stroke } if stroke.color == th.current && stroke.width >= 2.5
+                        && (on_axis(*a) - on_axis(s)).abs() < 0.5 && (on_axis(*b) - on_axis(s)).abs() < 0.5)
+                })
+                .count();
+            assert_eq!(lines, 1, "{name} split {k}: the median line at {at}");
+            let fills = |c| {
+                list.items
+                    .iter()
+                    .filter(|it| matches!(it, Item::Polygon { fill, .. } if *fill == c))
+                    .count()
+            };
+            assert_eq!(
+                (fills(lower), fills(upper)),
+                (lo.len(), hi.len()),
+                "{name} split {k}: the halves"
+            );
+            let texts = texts_of(&list);
+            for row in ["the median line", "lower half: left child", "upper half: right child"] {
+                assert!(texts.contains(&row), "{name} split {k}: legend {row:?}");
+            }
+            // The tree: the root and two children per split so far, each a
+            // hover target beside the scene's shapes.
+            let tree_nodes = list.targets.len() - shapes.0.len();
+            assert_eq!(tree_nodes, 1 + 2 * (k + 1), "{name} split {k}: the tree's nodes");
+        }
+    }
+}
+
+/// The area of a closed screen polygon (the shoelace formula).
+fn shoelace(p: &[treestep::render::display::Pt]) -> f64 {
+    let n = p.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (p[i], p[(i + 1) % n]);
+            a.x as f64 * b.y as f64 - b.x as f64 * a.y as f64
+        })
+        .sum::<f64>()
+        .abs()
+        / 2.0
+}
+
+/// Each fit frame draws the node's xfBB by both methods at once: method
+/// (1) tight and solid, method (2) in long dashes, the slop between them
+/// shaded where there is any, and both areas labelled. The drawn areas are
+/// in the ratio of the trace's `refit_area` and `transformed_area`.
+#[test]
+fn fitting_draws_both_methods_boxes_and_the_slop() {
+    use treestep::render::display::Dash;
+    let th = ThemeName::Light.theme();
+    let slop_fill = th.tint(th.back, 0.5);
+    for name in ["aabb-hierarchy-slop", "aabb-median-split"] {
+        let (_, l, o) = shipped().into_iter().find(|(n, _, _)| n == name).unwrap();
+        let mut json = Vec::new();
+        run::write_trace(&l, &o, &mut json).unwrap();
+        let trace: serde_json::Value = serde_json::from_slice(&json).unwrap();
+        let fits: Vec<(f64, f64)> = trace["steps"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|s| s["op"] == "fit")
+            .map(|s| {
+                (
+                    s["refit_area"].as_f64().unwrap(),
+                    s["transformed_area"].as_f64().unwrap(),
+                )
+            })
+            .collect();
+        let mut f = Frames::new(&l, &o);
+        let frames: Vec<usize> = (0..f.len()).filter(|&k| f.op_at(k) == Some("fit")).collect();
+        assert_eq!(frames.len(), fits.len(), "{name}");
+        let mut slopped = 0;
+        for (&fr, &(a1, a2)) in frames.iter().zip(&fits) {
+            f.seek(fr);
+            let list = f.draw(&style(1280, 720, ThemeName::Light));
+            let poly = |want: &dyn Fn(&treestep::render::display::Stroke) -> bool| {
+                list.items
+                    .iter()
+                    .filter_map(|it| match it {
+                        Item::Polyline { points, stroke, .. } if want(stroke) => Some(shoelace(points)),
+                        _ => None,
+                    })
+                    .collect::<Vec<f64>>()
+            };
+            let m1 = poly(&|s| s.color == th.current && s.width == 2.4 && s.dash == Dash::Solid);
+            let m2 = poly(&|s| s.color == th.text && s.dash == Dash::Long);
+            assert_eq!((m1.len(), m2.len()), (1, 1), "{name} frame {}: both boxes", fr + 1);
+            let (want, got) = (a2 / a1, m2[0] / m1[0]);
+            assert!(
+                (want - got).abs() <= 0.02 * want,
+                "{name} frame {}: areas in the ratio {want}, drawn {got}",
+                fr + 1
+            );
+            let shaded = list
+                .items
+                .iter()
+                .any(|it| matches!(it, Item::Polygon { fill, .. } if *fill == slop_fill));
+            let slop = a2 - a1 > 1e-9 * a2;
+            assert_eq!(shaded, slop, "{name} frame {}: the slop shaded", fr + 1);
+            slopped += slop as usize;
+            let texts = texts_of(&list);
+            let labelled = if slop {
+                texts.iter().any(|t| t.starts_with("(1) area")) && texts.iter().any(|t| t.starts_with("(2) area"))
+            } else {
+                texts.iter().any(|t| t.starts_with("(1) = (2): area"))
+            };
+            assert!(labelled, "{name} frame {}: the areas labelled", fr + 1);
+            assert!(texts.contains(&"slop of (2)"), "{name} frame {}: the legend", fr + 1);
+        }
+        if name == "aabb-hierarchy-slop" {
+            assert!(slopped >= 2, "{name}: the lesson shows slop");
+        }
+    }
 }

@@ -280,7 +280,8 @@ pub fn draw(
     let slots = shown.iter().map(|&i| pos[i].0).fold(0.0, f32::max) + 1.0;
     let levels = shown.iter().map(|&i| pos[i].1).max().unwrap_or(0) + 1;
     let dx = (area.width() / slots).min(56.0);
-    let dy = (area.height() / levels as f32).min(58.0);
+    // (The last row keeps room under it for two staggered rows of labels.)
+    let dy = ((area.height() - 30.0).max(area.height() * 0.75) / levels as f32).min(58.0);
     let rad = (dx.min(dy) * 0.32).clamp(2.5, 10.0);
     let x0 = area.center().x - dx * slots / 2.0 + dx / 2.0;
     let y0 = area.min.y + dy / 2.0;
@@ -396,6 +397,12 @@ pub fn draw(
             (p + Pt::new(d, d * 0.6), Anchor::CenterLeft),
             (p + Pt::new(-d, d * 0.6), Anchor::CenterRight),
             (p + Pt::new(0.0, d), Anchor::TopCenter),
+            (p + Pt::new(d * 0.4, d), Anchor::TopRight),
+            (p + Pt::new(-d * 0.4, d), Anchor::TopLeft),
+            // A second row under packed leaves, for every other label.
+            (p + Pt::new(0.0, d + size * 1.3 + 2.0), Anchor::TopCenter),
+            (p + Pt::new(d * 0.4, d + size * 1.3 + 2.0), Anchor::TopRight),
+            (p + Pt::new(-d * 0.4, d + size * 1.3 + 2.0), Anchor::TopLeft),
         ];
         let col = if l.current { th.current } else { th.text };
         c.label(&spots, &label(i), size, col, &area);

@@ -10,15 +10,16 @@ mod scene;
 use super::canvas::Canvas;
 use super::layout::Layout;
 use super::source::{Drawn, StepCtx};
-use crate::aabb::{AabbStep, BoxMethod, NodeId};
+use crate::aabb::{AabbStep, Axis, BoxMethod, NodeId};
 use crate::run::AabbRun;
 use crate::trace::Facts;
 
-/// What AABB frames need beyond the stack and the output: the tests counted
-/// so far, every closest hit so far, and every box fitted so far with its
-/// slop.
+/// What AABB frames need beyond the stack and the output: the median splits
+/// so far, the tests counted so far, every closest hit so far, and every box
+/// fitted so far with its slop.
 #[derive(Default)]
 pub struct AabbFacts {
+    splits: Vec<(NodeId, Axis, f64)>,
     box_tests: usize,
     shape_tests: usize,
     closest: Vec<(NodeId, f64)>,
@@ -28,6 +29,7 @@ pub struct AabbFacts {
 
 pub enum AabbUndo {
     Nothing,
+    Split,
     BoxTest,
     ShapeTest,
     ShapeHit,
@@ -36,6 +38,11 @@ pub enum AabbUndo {
 }
 
 impl AabbFacts {
+    /// Each group split so far, with its axis and median, in build order.
+    pub fn splits(&self) -> &[(NodeId, Axis, f64)] {
+        &self.splits
+    }
+
     /// Box tests and shape tests so far.
     pub fn counts(&self) -> (usize, usize) {
         (self.box_tests, self.shape_tests)
@@ -62,6 +69,10 @@ impl Facts<AabbStep> for AabbFacts {
 
     fn apply(&mut self, _: usize, step: &AabbStep) -> AabbUndo {
         match *step {
+            AabbStep::Split { node, axis, at, .. } => {
+                self.splits.push((node, axis, at));
+                AabbUndo::Split
+            }
             AabbStep::TestBox { .. } => {
                 self.box_tests += 1;
                 AabbUndo::BoxTest
@@ -95,6 +106,9 @@ impl Facts<AabbStep> for AabbFacts {
     fn undo(&mut self, u: AabbUndo) {
         match u {
             AabbUndo::Nothing => {}
+            AabbUndo::Split => {
+                self.splits.pop();
+            }
             AabbUndo::BoxTest => self.box_tests -= 1,
             AabbUndo::ShapeTest => self.shape_tests -= 1,
             AabbUndo::ShapeHit => {

@@ -86,12 +86,83 @@ pub(super) fn draw_tree(
         "AABB tree   (a transform at every node)"
     };
     let Some(tree_r) = lay.tree else { return };
-    let area = layout::panel(c, tree_r, title);
+    let mut area = layout::panel(c, tree_r, title);
+    // In the build, a node is drawn once a split has made it, dotted until
+    // its box is fitted; the children of the step's split are its halves.
+    // A tree no split makes (a given one, or a lone leaf) is there from
+    // the start.
+    let given = matches!(cx.build_facts.splits(), []) && !matches!(cx.step, Some(AabbStep::Split { .. }));
+    let building = cx.phase == Phase::Build && !cx.built;
+    let made: Vec<bool> = if building && !given {
+        let mut made = vec![false; tree.nodes.len()];
+        for &(node, ..) in cx.build_facts.splits() {
+            made[node.0 as usize] = true;
+            for &k in tree.children(node) {
+                made[k.0 as usize] = true;
+            }
+        }
+        made
+    } else {
+        Vec::new()
+    };
+    let halves: [Option<NodeId>; 2] = match cx.step {
+        Some(&AabbStep::Split { node, .. }) => {
+            let k = tree.children(node);
+            [k.first().copied(), k.get(1).copied()]
+        }
+        _ => [None, None],
+    };
+    let half_fill = [th.tint(th.front, 0.55), th.tint(th.back, 0.55)];
+    let unfitted = (th.panel, Stroke::new(th.ink, 1.4).dashed(Dash::Dotted));
+    if building {
+        let plain = Look {
+            visible: true,
+            fill: th.background,
+            ring: Stroke::new(th.ink, 1.4),
+            marker: None,
+            current: false,
+            hot: false,
+        };
+        let mut entries = vec![
+            (plain, "box fitted"),
+            (
+                Look {
+                    fill: unfitted.0,
+                    ring: unfitted.1,
+                    ..plain
+                },
+                "box not fitted yet",
+            ),
+        ];
+        if halves[0].is_some() {
+            entries.push((
+                Look {
+                    fill: half_fill[0],
+                    ..plain
+                },
+                "lower half",
+            ));
+            entries.push((
+                Look {
+                    fill: half_fill[1],
+                    ..plain
+                },
+                "upper half",
+            ));
+        }
+        area = tree::legend(c, area, &entries);
+    }
     let closest = cx.query.output.last().copied();
     let look = |i: usize| {
         let code = i as u32;
         let q = cx.query;
-        let (fill, ring, marker) = if closest == Some(code) {
+        let id = NodeId(code);
+        let half = halves.iter().position(|&h| h == Some(id));
+        let (fill, ring, marker) = if let Some(h) = half {
+            (half_fill[h], Stroke::new(th.ink, 1.4), None)
+        } else if building && !fitted(id) {
+            (unfitted.0, unfitted.1, None)
+        } else if closest == Some(code) {
             (
                 th.tint(th.hit, 0.6),
                 Stroke::new(th.done, 2.0),
@@ -118,8 +189,9 @@ pub(super) fn draw_tree(
                 _ => (th.background, Stroke::new(th.ink, 1.4), None),
             }
         };
+        let shown = fitted(id) || cx.phase == Phase::Intro || (building && (given || made[i]));
         Look {
-            visible: fitted(NodeId(code)) || cx.phase == Phase::Intro,
+            visible: shown,
             fill,
             ring,
             marker,

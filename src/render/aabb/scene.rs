@@ -2,12 +2,13 @@
 //! the ray, and the current node's own frame.
 
 use super::super::canvas::{clamp_to, Canvas, Marker, View};
-use super::super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
+use super::super::display::{Anchor, Dash, Font, Pt, Rect, Rgba, Stroke};
 use super::super::layout::{self, fmt_num, Layout};
 use super::super::source::{Phase, StepCtx};
 use super::super::text;
+use super::super::theme::Theme;
 use super::panels::{draw_lists, draw_tree};
-use crate::aabb::{AabbStep, AabbTree, BoxMethod, NodeId};
+use crate::aabb::{AabbStep, AabbTree, Axis, BoxMethod, NodeId};
 use crate::geom::{Aabb, DAffine2, DVec2, Ray};
 use crate::lesson::Search;
 use crate::run::AabbRun;
@@ -40,18 +41,44 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     };
     let counter_h = 18.0 * counter_lines.len().max(1) as f32;
     let counter_r = Rect::from_min_max(inner.min, Pt::new(inner.max.x, inner.min.y + counter_h));
-    // A side column: the legend, and the current node's own frame.
-    let side_w = if brute { 0.0 } else { 176.0 };
-    let view_r = Rect::from_min_max(
-        Pt::new(inner.min.x, inner.min.y + counter_h + 4.0),
-        Pt::new(inner.max.x - side_w - if brute { 0.0 } else { 10.0 }, inner.max.y),
-    );
-    let side_r = Rect::from_min_max(Pt::new(view_r.max.x + 10.0, view_r.min.y), inner.max);
-
+    // The legend's rows: what this frame draws.
+    let rows = if brute {
+        Vec::new()
+    } else if cx.query_side() {
+        query_rows(&th)
+    } else if cx.phase == Phase::Intro {
+        Vec::new()
+    } else if cx.build_facts.fits().is_empty() {
+        split_rows(&th)
+    } else {
+        fit_rows(&th)
+    };
     // World geometry, worked out once per tree.
     let geo = cx.memo.get_or_init(|| Arc::new(Geometry::new(tree)));
     let (shapes_world, mut world) = (&geo.shapes, geo.world);
     world = world.grown(ray.origin);
+    // A side column for the legend and the current node's own frame, or,
+    // where that leaves the view at a larger scale (a short, wide panel),
+    // the legend flows under the view.
+    let top = inner.min.y + counter_h + 4.0;
+    let side_w = if brute { 0.0 } else { 186.0 };
+    let beside = Rect::from_min_max(Pt::new(inner.min.x, top), Pt::new(inner.max.x - side_w, inner.max.y));
+    let flow = flow_legend(&rows, inner.width());
+    let flow_h = flow.last().map_or(0.0, |&(_, y)| y + LEGEND_ROW + 4.0);
+    let under = Rect::from_min_max(Pt::new(inner.min.x, top), Pt::new(inner.max.x, inner.max.y - flow_h));
+    let size = world.size().max(DVec2::splat(1e-9));
+    let scale = |r: &Rect| (r.width() as f64 / size.x).min(r.height() as f64 / size.y);
+    let narrow = !brute && under.height() > 40.0 && scale(&under) > 1.15 * scale(&beside);
+    let view_r = if narrow {
+        under
+    } else {
+        Rect::from_min_max(
+            beside.min,
+            Pt::new(beside.max.x - if brute { 0.0 } else { 10.0 }, beside.max.y),
+        )
+    };
+    let side_r = Rect::from_min_max(Pt::new(view_r.max.x + 10.0, view_r.min.y), inner.max);
+
     let view = c.scene_view(world, view_r, 0.05);
     c.list.scene = Some(view.map());
     let sp = |p: DVec2| view.to_screen(p);
@@ -62,18 +89,61 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     let step_node = cx.step.and_then(crate::trace::TraceStep::item).map(NodeId);
 
     // The current node's xfBB, shaded: between it and BB lies the slop.
+    // Fitting a node draws both methods' boxes: (1) tight, (2) with its
+    // slop shaded.
+    let fitting = matches!(cx.step, Some(AabbStep::Fit { .. })) && cx.phase == Phase::Build;
+    let mut area_labels: Vec<(Vec<Pt>, String, Rgba)> = Vec::new();
     if let Some(id) = step_node.filter(|&id| fitted(id) && !brute) {
         let b = tree.boxes(id);
-        if !b.xf_bb.is_empty() {
-            let q: Vec<Pt> = quad(&tree.parent_to_world(id), &b.xf_bb)
-                .iter()
-                .map(|&p| sp(p))
-                .collect();
-            c.polygon(q, th.tint(th.current, 0.16), None);
-            let inner_q: Vec<Pt> = quad(&tree.to_world(id), &b.bb).iter().map(|&p| sp(p)).collect();
+        let to_screen = |m: &DAffine2, b: &Aabb| -> Vec<Pt> { quad(m, b).iter().map(|&p| sp(p)).collect() };
+        let (m1, m2) = (
+            tree.boxes_by(id, BoxMethod::Refit).xf_bb,
+            tree.boxes_by(id, BoxMethod::TransformBox).xf_bb,
+        );
+        if fitting && !m1.is_empty() && !m2.is_empty() {
+            let parent = tree.parent_to_world(id);
+            let (q1, q2) = (to_screen(&parent, &m1), to_screen(&parent, &m2));
+            let same = (m2.area() - m1.area()).abs() <= 1e-9 * m2.area().max(1.0);
+            if !same {
+                c.polygon(q2.clone(), th.tint(th.back, 0.5), None);
+                c.polygon(q1.clone(), th.panel, None);
+            }
+            c.polyline(q2.clone(), true, Stroke::new(th.text, 1.6).dashed(Dash::Long));
+            c.polyline(q1.clone(), true, Stroke::new(th.current, 2.4));
+            let bb_q = to_screen(&tree.to_world(id), &b.bb);
+            c.polyline(bb_q, true, Stroke::new(th.current, 1.4).dashed(Dash::Dashed));
+            if same {
+                area_labels.push((q1, format!("(1) = (2): area {}", fmt_num(m1.area())), th.current));
+            } else {
+                area_labels.push((q1, format!("(1) area {}", fmt_num(m1.area())), th.current));
+                area_labels.push((
+                    q2,
+                    format!(
+                        "(2) area {}, slop {}",
+                        fmt_num(m2.area()),
+                        fmt_num(m2.area() - m1.area())
+                    ),
+                    th.text,
+                ));
+            }
+        } else if !b.xf_bb.is_empty() {
+            c.polygon(
+                to_screen(&tree.parent_to_world(id), &b.xf_bb),
+                th.tint(th.current, 0.16),
+                None,
+            );
+            let inner_q = to_screen(&tree.to_world(id), &b.bb);
             c.polyline(inner_q, true, Stroke::new(th.current, 1.6).dashed(Dash::Dashed));
         }
     }
+    // A median split: the group being split, and which half each of its
+    // shapes goes to.
+    let split_now = match cx.step {
+        Some(&AabbStep::Split { node, axis, at, .. }) if cx.phase == Phase::Build => Some((node, axis, at)),
+        _ => None,
+    };
+    let halves = split_now.map(|(node, ..)| halves(tree, node)).unwrap_or_default();
+    let half_fill = [th.tint(th.front, 0.55), th.tint(th.back, 0.55)];
     // Shapes.
     let closest = cx.query.output.last().map(|&n| NodeId(n));
     for (node, poly) in shapes_world {
@@ -82,7 +152,12 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
         // A shape tested and missed is hollow and dashed, one hit is green;
         // one not tested yet keeps its grey.
         let tested = cx.query.mark(node.0);
-        let fill = if closest == Some(*node) {
+        let half = halves.get(node.0 as usize).copied().unwrap_or(0);
+        let fill = if half > 0 {
+            half_fill[half as usize - 1]
+        } else if split_now.is_some() {
+            th.tint(th.ink, 0.06)
+        } else if closest == Some(*node) {
             th.tint(th.hit, 0.6)
         } else if tested == Mark::Hit {
             th.tint(th.hit, 0.25)
@@ -140,6 +215,24 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
             };
             c.polyline(q, true, st);
         }
+    }
+    // The areas of the two methods' boxes, beside their corners.
+    for (q, label, col) in &area_labels {
+        let (lo, hi) = q.iter().fold((q[0], q[0]), |(a, b), &p| (a.min(p), b.max(p)));
+        let spots = [
+            (Pt::new(lo.x, lo.y - 3.0 - 15.0), Anchor::TopLeft),
+            (Pt::new(hi.x, hi.y + 3.0), Anchor::TopRight),
+            (Pt::new(hi.x + 4.0, lo.y), Anchor::TopLeft),
+            (Pt::new(lo.x - 4.0, hi.y - 15.0), Anchor::TopRight),
+            (Pt::new(hi.x, lo.y - 3.0 - 15.0), Anchor::TopRight),
+            (Pt::new(lo.x, hi.y + 3.0), Anchor::TopLeft),
+        ];
+        c.label(&spots, label, 13.0, *col, &view_r);
+    }
+    // The median splits so far, until the boxes are fitted: the current one
+    // over its group, with the group's centroids.
+    if cx.phase == Phase::Build && cx.build_facts.fits().is_empty() {
+        draw_splits(c, &view, geo, tree, cx.build_facts.splits(), split_now, &view_r);
     }
     // The ray: where it is inside the tested box, and the closest hit.
     let far_t = if ray.max_t.is_finite() {
@@ -250,7 +343,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
         );
         let inset = step_node
             .filter(|&id| in_frame && !tree.is_identity(id) && cx.phase == Phase::Query)
-            .filter(|_| side_r.height() >= inset_height(&side_r) + 20.0);
+            .filter(|_| !narrow && side_r.height() >= inset_height(&side_r) + 20.0);
         // The legend keeps above the inset.
         let legend_r = match inset {
             Some(_) => Rect::from_min_max(
@@ -259,7 +352,14 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
             ),
             None => side_r,
         };
-        legend(c, &legend_r);
+        if narrow {
+            let origin = Pt::new(inner.min.x, view_r.max.y + 4.0);
+            for (&(x, y), (sw, label)) in flow.iter().zip(&rows) {
+                legend_row(c, origin + Pt::new(x, y + LEGEND_ROW / 2.0 - 4.0), sw, label);
+            }
+        } else {
+            legend(c, &legend_r, &rows);
+        }
         if let Some(id) = inset {
             draw_local(c, &side_r, tree, ray, id);
         }
@@ -287,6 +387,11 @@ pub struct Geometry {
     shapes: Vec<(NodeId, Vec<DVec2>)>,
     boxes: Vec<Option<[DVec2; 4]>>,
     world: Aabb,
+    /// Each node's world box of the points it holds: a group's extent.
+    extents: Vec<Aabb>,
+    /// Each shape's centroid, as the median split sorts it: the centre of
+    /// its world box.
+    centroids: Vec<DVec2>,
 }
 
 impl Geometry {
@@ -312,61 +417,262 @@ impl Geometry {
         for q in boxes.iter().flatten() {
             world = world.union(&Aabb::from_points(q.iter().copied()));
         }
-        Geometry { shapes, boxes, world }
+        let centroids: Vec<DVec2> = shapes
+            .iter()
+            .map(|(_, p)| Aabb::from_points(p.iter().copied()).center())
+            .collect();
+        // Nodes are in preorder, so every child comes after its parent.
+        let mut extents = vec![Aabb::EMPTY; tree.nodes.len()];
+        for (node, p) in &shapes {
+            extents[node.0 as usize] = Aabb::from_points(p.iter().copied());
+        }
+        for i in (0..tree.nodes.len()).rev() {
+            if let Some(parent) = tree.node(NodeId(i as u32)).parent {
+                debug_assert!(parent.0 < i as u32);
+                let e = extents[i];
+                extents[parent.0 as usize] = extents[parent.0 as usize].union(&e);
+            }
+        }
+        Geometry {
+            shapes,
+            boxes,
+            world,
+            extents,
+            centroids,
+        }
     }
 }
 
-/// What the box styles mean.
-fn legend(c: &mut Canvas, r: &Rect) {
+/// Which half of `node`'s split each node falls in: 1 under its first
+/// child (the lower half), 2 under its second, 0 outside the group.
+fn halves(tree: &AabbTree, node: NodeId) -> Vec<u8> {
+    let mut half = vec![0u8; tree.nodes.len()];
+    for (k, &child) in tree.children(node).iter().take(2).enumerate() {
+        let mut stack = vec![child];
+        while let Some(n) = stack.pop() {
+            half[n.0 as usize] = k as u8 + 1;
+            stack.extend_from_slice(tree.children(n));
+        }
+    }
+    half
+}
+
+/// The median splits so far: earlier ones faint across their groups, the
+/// current one over its group's box, with the centroids it sorted.
+fn draw_splits(
+    c: &mut Canvas,
+    view: &View,
+    geo: &Geometry,
+    tree: &AabbTree,
+    splits: &[(NodeId, Axis, f64)],
+    now: Option<(NodeId, Axis, f64)>,
+    within: &Rect,
+) {
     let th = c.theme.clone();
-    let rows: [(Stroke, Option<Marker>, &str); 6] = [
-        (Stroke::new(th.hit, 2.4), Some(Marker::Dot), "the ray hits the box"),
+    // The split's line across a group's extent, in screen points.
+    let line = |node: NodeId, axis: Axis, at: f64| {
+        let e = geo.extents[node.0 as usize];
+        let (a, b) = match axis {
+            Axis::X => (DVec2::new(at, e.min.y), DVec2::new(at, e.max.y)),
+            Axis::Y => (DVec2::new(e.min.x, at), DVec2::new(e.max.x, at)),
+        };
+        (view.to_screen(a), view.to_screen(b))
+    };
+    for &(node, axis, at) in splits {
+        if now.is_some_and(|n| n.0 == node) {
+            continue;
+        }
+        let (a, b) = line(node, axis, at);
+        // Lines too short to see in a crowded view are left out.
+        if (b - a).length() >= 3.0 {
+            c.line(a, b, Stroke::new(th.muted, 1.2));
+        }
+    }
+    let Some((node, axis, at)) = now else { return };
+    let group = view.rect(&geo.extents[node.0 as usize]).inset(-6.0);
+    c.rect(group, None, Some(Stroke::new(th.ink, 1.6)));
+    let (a, b) = line(node, axis, at);
+    let out = match axis {
+        Axis::X => Pt::new(0.0, 6.0),
+        Axis::Y => Pt::new(6.0, 0.0),
+    };
+    let (a, b) = if a.y > b.y || a.x > b.x {
+        (a + out, b - out)
+    } else {
+        (a - out, b + out)
+    };
+    c.line(a, b, Stroke::new(th.current, 2.6));
+    // The centroids of the group's shapes: what the median is taken of.
+    let mut stack = vec![node];
+    while let Some(n) = stack.pop() {
+        if let Some(s) = tree.node(n).shape {
+            let p = view.to_screen(geo.centroids[s.0 as usize]);
+            c.marker(Marker::Dot, p, 3.0, th.text);
+            c.reserve(Rect::from_min_max(p - Pt::splat(4.0), p + Pt::splat(4.0)));
+        }
+        stack.extend_from_slice(tree.children(n));
+    }
+    let (lo, hi) = (a.min(b), a.max(b));
+    let top = Pt::new(hi.x, lo.y);
+    let median = format!(
+        "median {} = {}",
+        match axis {
+            Axis::X => "x",
+            Axis::Y => "y",
+        },
+        fmt_num(at)
+    );
+    let spots = [
+        (top + Pt::new(0.0, -4.0 - 14.0), Anchor::TopCenter),
+        (top + Pt::new(6.0, 0.0), Anchor::CenterLeft),
+        (Pt::new(hi.x, hi.y + 4.0), Anchor::TopCenter),
+        (Pt::new(lo.x - 6.0, lo.y), Anchor::CenterRight),
+    ];
+    c.label(&spots, &median, 13.0, th.current, within);
+    let count = geo.leaves_under(tree, node);
+    let name = format!("{}: {}", tree.name(node), text::count(count, "shape"));
+    let corner = [
+        (Pt::new(group.min.x, group.min.y - 2.0 - 14.0), Anchor::TopLeft),
+        (Pt::new(group.min.x + 4.0, group.min.y + 3.0), Anchor::TopLeft),
+        (Pt::new(group.max.x, group.max.y + 2.0), Anchor::TopRight),
+    ];
+    c.label(&corner, &name, 13.0, th.text, within);
+}
+
+impl Geometry {
+    /// How many shapes lie under `node`.
+    fn leaves_under(&self, tree: &AabbTree, node: NodeId) -> usize {
+        let mut stack = vec![node];
+        let mut k = 0;
+        while let Some(n) = stack.pop() {
+            k += tree.node(n).shape.is_some() as usize;
+            stack.extend_from_slice(tree.children(n));
+        }
+        k
+    }
+}
+
+/// A legend row's swatch: a stroke with an optional marker, a fill, or a
+/// marker alone.
+enum Swatch {
+    Line(Stroke, Option<Marker>),
+    Fill(Rgba),
+    Mark(Marker, Rgba),
+}
+
+/// What the query's box styles mean.
+fn query_rows(th: &Theme) -> Vec<(Swatch, &'static str)> {
+    vec![
         (
-            Stroke::new(th.miss, 2.4).dashed(Dash::Dashed),
-            Some(Marker::Cross),
+            Swatch::Line(Stroke::new(th.hit, 2.4), Some(Marker::Dot)),
+            "the ray hits the box",
+        ),
+        (
+            Swatch::Line(Stroke::new(th.miss, 2.4).dashed(Dash::Dashed), Some(Marker::Cross)),
             "misses: skip inside",
         ),
         (
-            Stroke::new(th.muted, 2.4).dashed(Dash::Long),
-            Some(Marker::Ring),
+            Swatch::Line(Stroke::new(th.muted, 2.4).dashed(Dash::Long), Some(Marker::Ring)),
             "past the closest hit",
         ),
-        (Stroke::new(th.ink, 1.4).dashed(Dash::Dotted), None, "not tested yet"),
         (
-            Stroke::new(th.current, 1.6).dashed(Dash::Dashed),
-            None,
+            Swatch::Line(Stroke::new(th.ink, 1.4).dashed(Dash::Dotted), None),
+            "not tested yet",
+        ),
+        (
+            Swatch::Line(Stroke::new(th.current, 1.6).dashed(Dash::Dashed), None),
             "BB, in its own frame",
         ),
-        (Stroke::new(th.done, 1.0), Some(Marker::Diamond), "closest hit so far"),
-    ];
-    // A panel too short for every row (a projector's) keeps those that fit.
-    let fits = |y: f32| y + 8.0 <= r.max.y;
-    for (i, (st, m, s)) in rows.iter().enumerate() {
+        (
+            Swatch::Line(Stroke::new(th.done, 1.0), Some(Marker::Diamond)),
+            "closest hit so far",
+        ),
+        (Swatch::Fill(th.tint(th.current, 0.16)), "xfBB of the step's node"),
+    ]
+}
+
+/// What a median split draws.
+fn split_rows(th: &Theme) -> Vec<(Swatch, &'static str)> {
+    vec![
+        (Swatch::Line(Stroke::new(th.ink, 1.6), None), "the group being split"),
+        (Swatch::Mark(Marker::Dot, th.text), "a shape's centroid"),
+        (Swatch::Line(Stroke::new(th.current, 2.6), None), "the median line"),
+        (Swatch::Fill(th.tint(th.front, 0.55)), "lower half: left child"),
+        (Swatch::Fill(th.tint(th.back, 0.55)), "upper half: right child"),
+        (Swatch::Line(Stroke::new(th.muted, 1.2), None), "an earlier split"),
+    ]
+}
+
+/// What fitting the boxes draws: the step's node's xfBB by both methods.
+fn fit_rows(th: &Theme) -> Vec<(Swatch, &'static str)> {
+    vec![
+        (
+            Swatch::Line(Stroke::new(th.current, 2.4), None),
+            "(1) re-fit the points",
+        ),
+        (
+            Swatch::Line(Stroke::new(th.text, 1.6).dashed(Dash::Long), None),
+            "(2) transform the box",
+        ),
+        (Swatch::Fill(th.tint(th.back, 0.5)), "slop of (2)"),
+        (
+            Swatch::Line(Stroke::new(th.current, 1.4).dashed(Dash::Dashed), None),
+            "BB, in its own frame",
+        ),
+        (
+            Swatch::Line(Stroke::new(th.ink, 1.4).dashed(Dash::Dotted), None),
+            "a box fitted",
+        ),
+    ]
+}
+
+/// A legend row's height where it flows under the view.
+const LEGEND_ROW: f32 = 20.0;
+
+/// The legend: one row per style the frame draws.
+fn legend(c: &mut Canvas, r: &Rect, rows: &[(Swatch, &str)]) {
+    for (i, (sw, s)) in rows.iter().enumerate() {
         let y = r.min.y + 8.0 + i as f32 * 22.0;
-        if !fits(y) {
+        // A panel too short for every row keeps those that fit.
+        if y + 8.0 > r.max.y {
             return;
         }
-        let a = Pt::new(r.min.x, y);
-        c.line(a, a + Pt::new(26.0, 0.0), *st);
-        if let Some(m) = m {
-            c.marker(*m, a + Pt::new(13.0, 0.0), 3.5, st.color);
+        legend_row(c, Pt::new(r.min.x, y), sw, s);
+    }
+}
+
+/// Where each entry of a legend that flows in lines `width` wide goes,
+/// relative to its top left.
+fn flow_legend(rows: &[(Swatch, &str)], width: f32) -> Vec<(f32, f32)> {
+    let (mut x, mut y) = (0.0, 0.0);
+    rows.iter()
+        .map(|(_, s)| {
+            let w = 34.0 + text::width(Font::Sans, 12.0, s) + 14.0;
+            if x > 0.0 && x + w > width {
+                (x, y) = (0.0, y + LEGEND_ROW);
+            }
+            let at = (x, y);
+            x += w;
+            at
+        })
+        .collect()
+}
+
+/// One legend entry: its swatch, and its words after it; `a` is the
+/// swatch's left end, on the row's middle.
+fn legend_row(c: &mut Canvas, a: Pt, sw: &Swatch, s: &str) {
+    let th = c.theme.clone();
+    match *sw {
+        Swatch::Line(st, m) => {
+            c.line(a, a + Pt::new(26.0, 0.0), st);
+            if let Some(m) = m {
+                c.marker(m, a + Pt::new(13.0, 0.0), 3.5, st.color);
+            }
         }
-        c.text(a + Pt::new(34.0, 0.0), s, 12.0, Anchor::CenterLeft, Font::Sans, th.text);
+        Swatch::Fill(f) => c.rect(Rect::new(a.x, a.y - 7.0, 26.0, 14.0), Some(f), None),
+        Swatch::Mark(m, col) => c.marker(m, a + Pt::new(13.0, 0.0), 3.0, col),
     }
-    let y = r.min.y + 8.0 + rows.len() as f32 * 22.0;
-    if !fits(y) {
-        return;
-    }
-    let sw = Rect::new(r.min.x, y - 7.0, 26.0, 14.0);
-    c.rect(sw, Some(th.tint(th.current, 0.16)), None);
-    c.text(
-        Pt::new(r.min.x + 34.0, y),
-        "xfBB of the step's node",
-        12.0,
-        Anchor::CenterLeft,
-        Font::Sans,
-        th.text,
-    );
+    c.text(a + Pt::new(34.0, 0.0), s, 12.0, Anchor::CenterLeft, Font::Sans, th.text);
 }
 
 /// The height of the inset in the side column `side`.
