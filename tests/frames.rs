@@ -1321,3 +1321,109 @@ fn fitting_draws_both_methods_boxes_and_the_slop() {
         }
     }
 }
+
+/// Point quadtree frames, in both presets: every point is labelled or
+/// listed as not labelled (on a screen); no label covers the query rectangle's edges;
+/// a build caption's "holds N points" rings N points; and each state drawn
+/// (a found point, a point outside, a skipped cell) has its legend row.
+#[test]
+fn quadtree_points_are_named_and_their_states_explained() {
+    use treestep::lesson::{QuadtreeScene, QueryIn, Scene};
+    use treestep::render::display::{Dash, Rect};
+    let th = ThemeName::Light.theme();
+    for (name, l, o) in shipped() {
+        let Scene::Quadtree(QuadtreeScene::Points(q)) = &l.scene else {
+            continue;
+        };
+        let points: Vec<(String, ())> = q.points.0.iter().map(|p| (p.name.0.clone(), ())).collect();
+        let mut f = Frames::new(&l, &o);
+        for st in [style(1280, 720, ThemeName::Light), projector()] {
+            for k in 0..f.len() {
+                f.seek(k);
+                let list = f.draw(&st);
+                let at = format!("{name} frame {} ({:?})", k + 1, st.preset);
+                let texts = texts_of(&list);
+                // (A projector's scene is too small to name twenty towns.)
+                for (n, _) in points.iter().filter(|_| st.preset == Preset::Screen) {
+                    assert!(
+                        texts
+                            .iter()
+                            .any(|t| t == n || (t.starts_with("not labelled:") && t.contains(n.as_str()))),
+                        "{at}: {n} neither labelled nor listed"
+                    );
+                }
+                if let QueryIn::Range(r) = q.query {
+                    let map = list.scene.as_ref().unwrap();
+                    let (a, b) = (map.to_screen(r.0.min), map.to_screen(r.0.max));
+                    let rr = Rect::from_min_max(a.min(b), a.max(b));
+                    let edges = [
+                        Rect::from_min_max(
+                            rr.min - 1.0,
+                            treestep::render::display::Pt::new(rr.max.x, rr.min.y) + 1.0,
+                        ),
+                        Rect::from_min_max(
+                            treestep::render::display::Pt::new(rr.min.x, rr.max.y) - 1.0,
+                            rr.max + 1.0,
+                        ),
+                        Rect::from_min_max(
+                            rr.min - 1.0,
+                            treestep::render::display::Pt::new(rr.min.x, rr.max.y) + 1.0,
+                        ),
+                        Rect::from_min_max(
+                            treestep::render::display::Pt::new(rr.max.x, rr.min.y) - 1.0,
+                            rr.max + 1.0,
+                        ),
+                    ];
+                    for it in &list.items {
+                        if let Item::Text(t) = it {
+                            if points.iter().any(|(n, _)| *n == t.text) {
+                                let b = text::text_box(t);
+                                assert!(
+                                    !edges.iter().any(|e| e.overlaps(&b)),
+                                    "{at}: {:?} covers the query rectangle",
+                                    t.text
+                                );
+                            }
+                        }
+                    }
+                }
+                let caption = f.caption();
+                if let Some(n) = caption
+                    .split("holds ")
+                    .nth(1)
+                    .and_then(|r| r.split(' ').next())
+                    .and_then(|n| n.parse::<usize>().ok())
+                {
+                    let rings = list
+                        .items
+                        .iter()
+                        .filter(|it| matches!(it, Item::Circle { fill: None, stroke: Some(s), radius, .. } if s.color == th.current && *radius == 7.0))
+                        .count();
+                    if st.preset == Preset::Screen {
+                        assert_eq!(rings, n, "{at}: {caption:?} rings {rings}");
+                    }
+                }
+                let drawn = |want: &dyn Fn(&Item) -> bool| list.items.iter().any(want);
+                let cross = drawn(
+                    &|it| matches!(it, Item::Line { stroke, .. } if stroke.color == th.miss && stroke.width == 2.2),
+                );
+                let dot = drawn(&|it| matches!(it, Item::Circle { fill: Some(c), .. } if *c == th.done));
+                let skipped = drawn(
+                    &|it| matches!(it, Item::Rect { stroke: Some(s), .. } if s.color == th.miss && s.dash == Dash::Dashed),
+                );
+                for (is, words) in [
+                    (cross, ["outside", "skipped point"]),
+                    (dot, ["found", "the nearest"]),
+                    (skipped, ["no overlap: skip", "skipped"]),
+                ] {
+                    if is {
+                        assert!(
+                            words.iter().any(|w| texts.contains(w)),
+                            "{at}: no legend row for {words:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

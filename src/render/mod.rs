@@ -15,6 +15,7 @@ pub mod egui;
 pub mod frame;
 mod grid;
 pub mod layout;
+pub mod legend;
 pub mod preset;
 mod quadtree;
 pub mod skia;

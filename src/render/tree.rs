@@ -41,7 +41,7 @@ pub struct Look {
 
 /// The narrowest slot and the shortest level a node is drawn in: a tree that
 /// needs less is folded to a depth that fits.
-const MIN_SLOT: f32 = 6.0;
+const MIN_SLOT: f32 = 10.0;
 const MIN_LEVEL: f32 = 14.0;
 
 /// A tree's shape, worked out once per tree rather than once per frame: its
@@ -128,22 +128,45 @@ impl Shape {
         }
     }
 
-    /// The deepest level to draw in a panel `width` × `height`: all of the
-    /// tree if it fits, else the deepest cut whose slots and levels fit.
-    fn fold_depth(&self, width: f32, height: f32) -> u32 {
+    /// The deepest level to draw in a panel `width` × `height` (all of the
+    /// tree if it fits, else the deepest cut whose slots and levels fit),
+    /// and the path from the root to `current` that stays open below it,
+    /// within the slots and levels left.
+    fn fold(&self, width: f32, height: f32, current: Option<usize>) -> (u32, Vec<usize>) {
         let max = self.count.len().saturating_sub(1);
-        let slots = |cut: usize| -> usize {
-            if self.binary {
-                self.count[..=cut].iter().sum()
-            } else {
-                self.count[cut] + self.leaves[..cut].iter().sum::<usize>()
-            }
-        };
-        let fits = |cut: usize| width / slots(cut).max(1) as f32 >= MIN_SLOT && height / (cut + 1) as f32 >= MIN_LEVEL;
-        if self.count.is_empty() || fits(max) {
-            return max as u32;
+        // Slots are leaves: those above the cut, and the nodes at it.
+        let slots = |cut: usize| -> usize { self.count[cut] + self.leaves[..cut].iter().sum::<usize>() };
+        // The path, root first, and the slots it adds below a cut.
+        let mut path = Vec::new();
+        let mut at = current.filter(|&c| c < self.nodes.len());
+        while let Some(i) = at {
+            path.push(i);
+            at = self.parent[i];
         }
-        (0..max).rev().find(|&c| fits(c)).unwrap_or(0) as u32
+        path.reverse();
+        let extra = |cut: usize, path: &[usize]| -> usize {
+            path.iter()
+                .filter(|&&i| self.depth[i] as usize >= cut)
+                .map(|&i| self.children(i).len().saturating_sub(1))
+                .sum()
+        };
+        let levels = |cut: usize, path: &[usize]| {
+            (cut + 1).max(path.len() + usize::from(path.last().is_some_and(|&i| !self.children(i).is_empty())))
+        };
+        let fits = |cut: usize, path: &[usize]| {
+            width / (slots(cut) + extra(cut, path)).max(1) as f32 >= MIN_SLOT
+                && height / levels(cut, path) as f32 >= MIN_LEVEL
+        };
+        if self.count.is_empty() || fits(max, &[]) {
+            return (max as u32, Vec::new());
+        }
+        // The deepest cut that leaves room for the whole path, else the
+        // deepest without it.
+        if let Some(cut) = (0..max).rev().find(|&c| fits(c, &path)) {
+            return (cut as u32, path);
+        }
+        let cut = (0..max).rev().find(|&c| fits(c, &[])).unwrap_or(0);
+        (cut as u32, Vec::new())
     }
 
     /// Node `i`'s children, in order.
@@ -156,9 +179,9 @@ impl Shape {
         self.by_code.get(&code).copied()
     }
 
-    /// The node at depth `cut` that `i` lies under (`i` itself above it).
-    fn folded_into(&self, mut i: usize, cut: u32) -> usize {
-        while self.depth[i] > cut {
+    /// The shown node that `i` lies under (`i` itself if it is shown).
+    fn folded_into(&self, mut i: usize, open: &dyn Fn(usize) -> bool) -> usize {
+        while !is_shown(self, open, i) {
             match self.parent[i] {
                 Some(p) => i = p,
                 None => break,
@@ -168,60 +191,66 @@ impl Shape {
     }
 }
 
-/// Positions in slots (x) and levels (y).
-pub fn layout(shape: &Shape) -> Vec<(f32, u32)> {
-    layout_to(shape, u32::MAX)
+/// Whether node `i` is drawn: the root, or under open nodes all the way.
+fn is_shown(shape: &Shape, open: &dyn Fn(usize) -> bool, mut i: usize) -> bool {
+    while let Some(p) = shape.parent[i] {
+        if !open(p) {
+            return false;
+        }
+        i = p;
+    }
+    true
 }
 
-/// As [`layout`], with the nodes at depth `cut` laid out as leaves: what
-/// lies below them is folded. Nodes below the cut keep position (0, 0).
-fn layout_to(shape: &Shape, cut: u32) -> Vec<(f32, u32)> {
+/// Positions in slots (x) and levels (y).
+pub fn layout(shape: &Shape) -> Vec<(f32, u32)> {
+    layout_to(shape, &|_| true)
+}
+
+/// As [`layout`], with the nodes that are not `open` laid out as leaves:
+/// what lies below them is folded, and keeps position (0, 0).
+fn layout_to(shape: &Shape, open: &dyn Fn(usize) -> bool) -> Vec<(f32, u32)> {
     let (nodes, root, binary) = (&shape.nodes, shape.root, shape.binary);
-    let kids_of = |n: usize, d: u32| -> &[usize] {
-        if d >= cut {
-            &[]
-        } else {
+    let kids_of = |n: usize, _d: u32| -> &[usize] {
+        if open(n) {
             shape.children(n)
+        } else {
+            &[]
         }
     };
     let mut pos = vec![(0.0f32, 0u32); nodes.len()];
     let Some(root) = root else { return pos };
-    // Iterative, so deep trees cannot overflow the stack.
-    if binary {
-        let mut next = 0.0;
-        let mut stack = vec![(root, 0u32, false)];
-        while let Some((n, d, expanded)) = stack.pop() {
-            if expanded {
-                pos[n] = (next, d);
-                next += 1.0;
-                continue;
-            }
-            let kids = kids_of(n, d);
-            for &k in kids.iter().filter(|&&k| nodes[k].edge != EdgeKind::Front).rev() {
-                stack.push((k, d + 1, false));
-            }
-            stack.push((n, d, true));
-            for &k in kids.iter().filter(|&&k| nodes[k].edge == EdgeKind::Front).rev() {
-                stack.push((k, d + 1, false));
-            }
+    // Leaves take a slot each, left to right; a parent sits over the middle
+    // of its children (straight over an only child), so a chain reads as a
+    // chain. In a binary diagram the front child is on the left. Iterative,
+    // so deep trees cannot overflow the stack.
+    let ordered = |n: usize, d: u32| -> Vec<usize> {
+        let kids = kids_of(n, d);
+        if binary {
+            let front = kids.iter().filter(|&&k| nodes[k].edge == EdgeKind::Front);
+            front
+                .chain(kids.iter().filter(|&&k| nodes[k].edge != EdgeKind::Front))
+                .copied()
+                .collect()
+        } else {
+            kids.to_vec()
         }
-    } else {
-        let mut next = 0.0;
-        let mut stack = vec![(root, 0u32, false)];
-        while let Some((n, d, done)) = stack.pop() {
-            let kids = kids_of(n, d);
-            if kids.is_empty() {
-                pos[n] = (next, d);
-                next += 1.0;
-            } else if done {
-                let a = pos[kids[0]].0;
-                let b = pos[*kids.last().unwrap()].0;
-                pos[n] = ((a + b) / 2.0, d);
-            } else {
-                stack.push((n, d, true));
-                for &k in kids.iter().rev() {
-                    stack.push((k, d + 1, false));
-                }
+    };
+    let mut next = 0.0;
+    let mut stack = vec![(root, 0u32, false)];
+    while let Some((n, d, done)) = stack.pop() {
+        let kids = ordered(n, d);
+        if kids.is_empty() {
+            pos[n] = (next, d);
+            next += 1.0;
+        } else if done {
+            let a = pos[kids[0]].0;
+            let b = pos[*kids.last().unwrap()].0;
+            pos[n] = ((a + b) / 2.0, d);
+        } else {
+            stack.push((n, d, true));
+            for &k in kids.iter().rev() {
+                stack.push((k, d + 1, false));
             }
         }
     }
@@ -263,14 +292,19 @@ pub fn draw(
         );
         return;
     };
-    let cut = shape.fold_depth(area.width(), area.height());
-    let pos = layout_to(shape, cut);
-    // The nodes drawn: the root and every node down to the cut, in preorder.
+    // A tree too big for the panel is cut at a depth, and what lies below
+    // is folded, except along the path down to the current node, which
+    // stays open: the student sees where the step is, and the rest in
+    // outline.
+    let (cut, path) = shape.fold(area.width(), area.height(), focus.current);
+    let open = |n: usize| depth[n] < cut || path.contains(&n);
+    let pos = layout_to(shape, &open);
+    // The nodes drawn: the root and every node under an open one, in preorder.
     let mut shown = Vec::new();
     let mut stack = vec![r];
     while let Some(n) = stack.pop() {
         shown.push(n);
-        if depth[n] < cut {
+        if open(n) {
             stack.extend(shape.children(n).iter().rev().copied());
         }
     }
@@ -292,7 +326,7 @@ pub fn draw(
     let mut folded: Vec<(usize, usize)> = Vec::new();
     let mut looks = looks;
     for (i, l) in looks.iter_mut() {
-        if depth[*i] == cut && l.visible && !shape.children(*i).is_empty() {
+        if !open(*i) && l.visible && !shape.children(*i).is_empty() {
             let n = if all_visible {
                 shape.size[*i] as usize - 1
             } else {
@@ -312,10 +346,10 @@ pub fn draw(
         }
     }
     for (f, is_current) in [(focus.current, true), (focus.hot, false)] {
-        let Some(f) = f.filter(|&f| f < nodes.len() && depth[f] > cut) else {
+        let Some(f) = f.filter(|&f| f < nodes.len() && !is_shown(shape, &open, f)) else {
             continue;
         };
-        let at = shape.folded_into(f, cut);
+        let at = shape.folded_into(f, &open);
         if let Ok(k) = looks.binary_search_by_key(&at, |e| e.0) {
             if is_current {
                 looks[k].1.current = true;
@@ -331,7 +365,7 @@ pub fn draw(
     };
 
     for &(i, l) in &looks {
-        if !l.visible || depth[i] >= cut {
+        if !l.visible || !open(i) {
             continue;
         }
         for &k in shape.children(i) {

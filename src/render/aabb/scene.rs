@@ -4,6 +4,7 @@
 use super::super::canvas::{clamp_to, Canvas, Marker, View};
 use super::super::display::{Anchor, Dash, Font, Pt, Rect, Rgba, Stroke};
 use super::super::layout::{self, fmt_num, Layout};
+use super::super::legend::{flow_legend, legend, legend_row, Swatch, LEGEND_ROW};
 use super::super::source::{Phase, StepCtx};
 use super::super::text;
 use super::super::theme::Theme;
@@ -552,14 +553,6 @@ impl Geometry {
     }
 }
 
-/// A legend row's swatch: a stroke with an optional marker, a fill, or a
-/// marker alone.
-enum Swatch {
-    Line(Stroke, Option<Marker>),
-    Fill(Rgba),
-    Mark(Marker, Rgba),
-}
-
 /// What the query's box styles mean.
 fn query_rows(th: &Theme) -> Vec<(Swatch, &'static str)> {
     vec![
@@ -624,55 +617,6 @@ fn fit_rows(th: &Theme) -> Vec<(Swatch, &'static str)> {
             "a box fitted",
         ),
     ]
-}
-
-/// A legend row's height where it flows under the view.
-const LEGEND_ROW: f32 = 20.0;
-
-/// The legend: one row per style the frame draws.
-fn legend(c: &mut Canvas, r: &Rect, rows: &[(Swatch, &str)]) {
-    for (i, (sw, s)) in rows.iter().enumerate() {
-        let y = r.min.y + 8.0 + i as f32 * 22.0;
-        // A panel too short for every row keeps those that fit.
-        if y + 8.0 > r.max.y {
-            return;
-        }
-        legend_row(c, Pt::new(r.min.x, y), sw, s);
-    }
-}
-
-/// Where each entry of a legend that flows in lines `width` wide goes,
-/// relative to its top left.
-fn flow_legend(rows: &[(Swatch, &str)], width: f32) -> Vec<(f32, f32)> {
-    let (mut x, mut y) = (0.0, 0.0);
-    rows.iter()
-        .map(|(_, s)| {
-            let w = 34.0 + text::width(Font::Sans, 12.0, s) + 14.0;
-            if x > 0.0 && x + w > width {
-                (x, y) = (0.0, y + LEGEND_ROW);
-            }
-            let at = (x, y);
-            x += w;
-            at
-        })
-        .collect()
-}
-
-/// One legend entry: its swatch, and its words after it; `a` is the
-/// swatch's left end, on the row's middle.
-fn legend_row(c: &mut Canvas, a: Pt, sw: &Swatch, s: &str) {
-    let th = c.theme.clone();
-    match *sw {
-        Swatch::Line(st, m) => {
-            c.line(a, a + Pt::new(26.0, 0.0), st);
-            if let Some(m) = m {
-                c.marker(m, a + Pt::new(13.0, 0.0), 3.5, st.color);
-            }
-        }
-        Swatch::Fill(f) => c.rect(Rect::new(a.x, a.y - 7.0, 26.0, 14.0), Some(f), None),
-        Swatch::Mark(m, col) => c.marker(m, a + Pt::new(13.0, 0.0), 3.0, col),
-    }
-    c.text(a + Pt::new(34.0, 0.0), s, 12.0, Anchor::CenterLeft, Font::Sans, th.text);
 }
 
 /// The height of the inset in the side column `side`.

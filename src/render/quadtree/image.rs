@@ -4,6 +4,7 @@
 use super::super::canvas::{Canvas, Marker};
 use super::super::display::{Dash, Stroke};
 use super::super::layout::{self, Layout};
+use super::super::legend::{self, Swatch};
 use super::super::source::StepCtx;
 use super::super::text;
 use super::super::tree::{self, Look};
@@ -69,6 +70,24 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
     let th = c.theme.clone();
     let inner = layout::panel(c, lay.scene, "Image");
     let root = tree.world_box(NodeId(0));
+    let rows = vec![
+        (Swatch::Fill(th.tint(th.ink, 0.75)), "a set pixel"),
+        (Swatch::Cell(None, Stroke::new(th.hit, 2.0)), "a leaf: one colour"),
+        (
+            Swatch::Cell(None, Stroke::new(th.active, 1.4).dashed(Dash::Dashed)),
+            "on the stack",
+        ),
+        (Swatch::Cell(None, Stroke::new(th.current, 3.0)), "the step's square"),
+    ];
+    let present = || {
+        vec![
+            true,
+            !cx.build.output.is_empty(),
+            !cx.build.stack.is_empty(),
+            cx.step.is_some(),
+        ]
+    };
+    let inner = legend::place(c, inner, rows, &present, root.size());
     let view = c.scene_view(root, inner, 0.03);
     c.list.scene = Some(view.map());
     let side = tree.side;
@@ -150,7 +169,50 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
         current: step_item.map(|c| c as usize),
         hot: hot.map(|c| c as usize),
     };
-    if let Some(area) = area {
+    if let Some(mut area) = area {
+        let plain = Look {
+            visible: true,
+            fill: th.background,
+            ring: Stroke::new(th.ink, 1.4),
+            marker: None,
+            current: false,
+            hot: false,
+        };
+        let entries = [
+            (
+                Look {
+                    fill: th.tint(th.ink, 0.75),
+                    ring: Stroke::new(th.hit, 2.0),
+                    ..plain
+                },
+                "leaf, set",
+            ),
+            (
+                Look {
+                    ring: Stroke::new(th.hit, 2.0),
+                    ..plain
+                },
+                "leaf, clear",
+            ),
+            (
+                Look {
+                    fill: th.tint(th.active, 0.35),
+                    ring: Stroke::new(th.active, 2.4),
+                    ..plain
+                },
+                "on the stack",
+            ),
+            (
+                Look {
+                    fill: th.panel,
+                    ring: Stroke::new(th.ink, 1.4).dashed(Dash::Dashed),
+                    marker: Some((Marker::Ring, th.ink)),
+                    ..plain
+                },
+                "split",
+            ),
+        ];
+        area = tree::legend(c, area, &entries);
         tree::draw(c, area, cx.shape, cx.built, focus, &look, &label);
     }
     layout::stack_of(c, lay.stack, "Stack (top first)", "top", &cx.build.stack, |code| {

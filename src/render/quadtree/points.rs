@@ -4,7 +4,9 @@
 use super::super::canvas::{Canvas, Marker, Patches, View};
 use super::super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
 use super::super::layout::{self, fmt_num, Entry, Layout};
+use super::super::legend::{self, Swatch};
 use super::super::source::{Phase, StepCtx};
+use super::super::theme::Theme;
 use super::super::tree::{self, Look};
 use super::*;
 use crate::geom::DVec2;
@@ -155,9 +157,6 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
     let p = &run.scene;
     let inner = layout::panel(c, lay.scene, "Scene");
     let root = tree.node(tree.root()).bounds;
-    let view = c.scene_view(root, inner, 0.03);
-    c.list.scene = Some(view.map());
-    let sp = |q: DVec2| view.to_screen(q);
 
     // Which cells exist in this frame: the root and the children of every
     // split so far.
@@ -176,6 +175,40 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
     let opened = cx.query_facts;
     let pending = cx.query;
     let leaves_made = cx.build.output_places();
+    // In the build, the points of the step's cell: what its caption counts.
+    let in_step_cell: Vec<u32> = match cx.step {
+        Some(QuadStep::Split { node, .. } | QuadStep::Leaf { node, .. }) if cx.phase == Phase::Build => {
+            tree.points_in(*node).to_vec()
+        }
+        _ => Vec::new(),
+    };
+    let rows = legend_rows(&th, p.query, cx.phase);
+    let states: Vec<State> = rows.iter().map(|r| r.2).collect();
+    let present = || -> Vec<bool> {
+        let q = cx.query;
+        let cells = || (0..tree.nodes.len()).filter(|&i| exists[i]).map(|i| i as u32);
+        let points = || (0..tree.points.len() as u32).map(|i| (i, q.mark(i | POINT_ITEM)));
+        let found = |i: u32| cx.query_facts.is_found(i) || cx.query_facts.nearest() == Some(i);
+        states
+            .iter()
+            .map(|&st| match st {
+                State::Cell | State::Query | State::Point => true,
+                State::Looked => cells().any(|k| matches!(q.mark(k), Mark::Hit | Mark::Visited) || opened.is_opened(k)),
+                State::Skipped => cells().any(|k| q.mark(k) == Mark::Miss),
+                State::Waiting => cells().any(|k| pending.is_pending(k)),
+                State::Step => step_item.is_some_and(|c| c & POINT_ITEM == 0),
+                State::InStep => !in_step_cell.is_empty(),
+                State::Radius => cx.query_facts.radius().is_some_and(|d| d > 0.0),
+                State::Found => points().any(|(i, _)| found(i)),
+                State::Outside => points().any(|(i, m)| m == Mark::Miss && !found(i)),
+            })
+            .collect()
+    };
+    let rows: Vec<(Swatch, &str)> = rows.into_iter().map(|(sw, s, _)| (sw, s)).collect();
+    let inner = legend::place(c, inner, rows, &present, root.size());
+    let view = c.scene_view(root, inner, 0.03);
+    c.list.scene = Some(view.map());
+    let sp = |q: DVec2| view.to_screen(q);
     // Cells: shaded by the query's marks. Cells too small to see on the
     // screen are left to their parents: outlines under 5 px, fills under 2.
     const MIN_OUTLINE: f32 = 5.0;
@@ -245,6 +278,15 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
             let h = super::super::text::line_height(Font::Sans, 12.0);
             let spots = [(spots[0].0 - Pt::new(0.0, h), spots[0].1), spots[1]];
             c.label(&spots, "query", 12.0, th.ray, &inner);
+            // Point labels keep off the rectangle's edges and corners.
+            for (a, b) in [
+                (rr.min, Pt::new(rr.max.x, rr.min.y)),
+                (Pt::new(rr.min.x, rr.max.y), rr.max),
+                (rr.min, Pt::new(rr.min.x, rr.max.y)),
+                (Pt::new(rr.max.x, rr.min.y), rr.max),
+            ] {
+                c.reserve(Rect::from_min_max(a - Pt::splat(4.0), b + Pt::splat(4.0)));
+            }
             None
         }
         QueryIn::Nearest(q) | QueryIn::Locate(q) => Some(q.0),
@@ -281,6 +323,8 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
             let is_cur = step_item == Some(code) || hot == Some(code);
             if is_cur {
                 c.circle(q, 8.0, None, Some(Stroke::new(th.current, 2.5)));
+            } else if in_step_cell.contains(&(i as u32)) {
+                c.circle(q, 7.0, None, Some(Stroke::new(th.current, 2.0)));
             }
             if cx.query_facts.is_found(i as u32) || nearest == Some(i as u32) {
                 c.marker(Marker::Dot, q, 5.0, th.done);
@@ -302,6 +346,9 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
         c.label(&Canvas::spots_around(s, 10.0), "q", 13.0, th.ray, &inner);
     }
     if tree.points.len() <= 200 {
+        // Beside its point, or a little way off on a leader line where
+        // points crowd; a name that fits nowhere is listed under the view.
+        let mut unplaced = Vec::new();
         for i in order() {
             let q = sp(tree.points[i]);
             let col = if step_item == Some(i as u32 | POINT_ITEM) {
@@ -309,11 +356,50 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
             } else {
                 th.text
             };
-            c.label(&Canvas::spots_around(q, 7.0), &names[i], 12.0, col, &inner);
+            if c.label(&Canvas::spots_around(q, 7.0), &names[i], 12.0, col, &inner)
+                .is_some()
+            {
+                continue;
+            }
+            let far: Vec<(Pt, Anchor)> = [20.0, 32.0].iter().flat_map(|&d| Canvas::spots_around(q, d)).collect();
+            match c.label(&far, &names[i], 12.0, col, &inner) {
+                Some(r) => {
+                    let end = Pt::new(q.x.clamp(r.min.x, r.max.x), q.y.clamp(r.min.y, r.max.y));
+                    let dir = (end - q).normalize_or_zero();
+                    c.line(q + dir * 4.5, end, Stroke::new(th.muted, 1.0));
+                }
+                None => unplaced.push(names[i].as_str()),
+            }
+        }
+        if !unplaced.is_empty() {
+            // On lines across the view, as low as they all fit, or not at all:
+            // half a list would mislead.
+            let s = format!("not labelled: {}", unplaced.join(", "));
+            let lines = super::super::text::wrap(Font::Sans, 12.0, &s, inner.width() - 4.0);
+            let h = super::super::text::line_height(Font::Sans, 12.0) + 3.0;
+            let boxes = |y: f32| -> Vec<Rect> {
+                lines
+                    .iter()
+                    .enumerate()
+                    .map(|(i, l)| {
+                        let m = super::super::text::measure(Font::Sans, 12.0, l);
+                        Rect::new(inner.min.x + 2.0, y + i as f32 * h, m.x, m.y).inset(-1.5)
+                    })
+                    .collect()
+            };
+            let bottom = inner.max.y - h * lines.len() as f32;
+            let fits = |y: f32| boxes(y).iter().all(|b| inner.encloses(b) && c.is_free(b));
+            if let Some(y) = (0..60).map(|k| bottom - k as f32 * 5.0).find(|&y| fits(y)) {
+                for (i, line) in lines.iter().enumerate() {
+                    let at = [(Pt::new(inner.min.x + 2.0, y + i as f32 * h), Anchor::TopLeft)];
+                    c.label(&at, line, 12.0, th.text, &inner);
+                }
+            }
         }
     }
 
     // Tree.
+    let query_side = cx.phase == Phase::Query;
     let area = lay
         .tree
         .map(|r| layout::panel(c, r, "Quadtree   (children NW, NE, SW, SE)"));
@@ -336,6 +422,11 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
                 Some((Marker::Cross, th.miss)),
             ),
             _ if pending.is_pending(code) => (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None),
+            _ if opened.is_opened(code) => (
+                th.tint(th.front, 0.45),
+                Stroke::new(th.hit, 2.0),
+                Some((Marker::Dot, th.hit)),
+            ),
             _ if cx.phase != Phase::Query && leaves_made.contains_key(&code) => {
                 (th.tint(th.ink, 0.2), Stroke::new(th.ink, 1.4), None)
             }
@@ -354,12 +445,66 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
         current: step_item.filter(|&c| c & POINT_ITEM == 0).map(|c| c as usize),
         hot: hot.filter(|&c| c & POINT_ITEM == 0).map(|c| c as usize),
     };
-    if let Some(area) = area {
+    if let Some(mut area) = area {
+        // The node states, in a legend under the tree.
+        let plain = Look {
+            visible: true,
+            fill: th.background,
+            ring: Stroke::new(th.ink, 1.4),
+            marker: None,
+            current: false,
+            hot: false,
+        };
+        let looked = Look {
+            fill: th.tint(th.front, 0.45),
+            ring: Stroke::new(th.hit, 2.0),
+            marker: Some((Marker::Dot, th.hit)),
+            ..plain
+        };
+        let skipped = Look {
+            ring: Stroke::new(th.miss, 2.0).dashed(Dash::Dashed),
+            marker: Some((Marker::Cross, th.miss)),
+            ..plain
+        };
+        let waiting = Look {
+            fill: th.tint(th.active, 0.35),
+            ring: Stroke::new(th.active, 2.4),
+            ..plain
+        };
+        let entries: Vec<(Look, &str)> = match (query_side, p.query) {
+            (false, _) => vec![
+                (
+                    Look {
+                        fill: th.tint(th.ink, 0.2),
+                        ..plain
+                    },
+                    "a leaf",
+                ),
+                (plain, "split, or not reached yet"),
+            ],
+            (true, QueryIn::Range(_)) => vec![
+                (looked, "looked inside"),
+                (skipped, "skipped"),
+                (waiting, "on the stack"),
+                (plain, "not reached"),
+            ],
+            (true, QueryIn::Nearest(_)) => vec![
+                (looked, "opened"),
+                (waiting, "in the queue"),
+                (skipped, "skipped"),
+                (plain, "not reached"),
+            ],
+            (true, QueryIn::Locate(_)) => vec![
+                (looked, "on the way down"),
+                (skipped, "does not hold q"),
+                (plain, "not reached"),
+            ],
+        };
+        area = tree::legend(c, area, &entries);
         tree::draw(c, area, cx.shape, cx.built, focus, &look, &label);
     }
 
     // Stack or queue, output, code.
-    let query_side = cx.phase == Phase::Query;
     if matches!(p.query, QueryIn::Nearest(_)) {
         let mut q = cx.query.queue.clone();
         q.sort_by(|a, b| a.1.total_cmp(&b.1));
@@ -502,5 +647,91 @@ fn draw_dense(c: &mut Canvas, tree: &PointQuadtree, view: &View, cx: &StepCtx<Po
                 i as u32 | POINT_ITEM,
             ));
         }
+    }
+}
+
+/// The states a point quadtree frame can draw, each a legend row.
+#[derive(Clone, Copy)]
+enum State {
+    Cell,
+    Step,
+    InStep,
+    Point,
+    Query,
+    Looked,
+    Skipped,
+    Waiting,
+    Radius,
+    Found,
+    Outside,
+}
+
+/// What a point quadtree frame draws, for its query and phase.
+fn legend_rows(th: &Theme, query: QueryIn, phase: Phase) -> Vec<(Swatch, &'static str, State)> {
+    use State::*;
+    let looked = Swatch::Cell(Some(th.tint(th.front, 0.28)), Stroke::new(th.muted, 1.0));
+    let skipped = Swatch::Cell(
+        Some(th.tint(th.miss, 0.12)),
+        Stroke::new(th.miss, 1.2).dashed(Dash::Dashed),
+    );
+    let waiting = Swatch::Cell(None, Stroke::new(th.active, 2.0).dashed(Dash::Dashed));
+    let step = Swatch::Cell(None, Stroke::new(th.current, 3.0));
+    let point = Swatch::Disc(3.6, Some(th.background), Stroke::new(th.ink, 1.6));
+    let found = Swatch::Mark(Marker::Dot, th.done);
+    let cross = Swatch::Mark(Marker::Cross, th.miss);
+    let q_mark = match query {
+        QueryIn::Range(_) => (
+            Swatch::Cell(None, Stroke::new(th.ray, 3.0)),
+            "the query rectangle",
+            Query,
+        ),
+        _ => (Swatch::Mark(Marker::Diamond, th.ray), "the query point q", Query),
+    };
+    if phase != Phase::Query {
+        return vec![
+            (Swatch::Cell(None, Stroke::new(th.muted, 1.0)), "a cell", Cell),
+            (step, "the step's cell", Step),
+            (
+                Swatch::Disc(6.0, None, Stroke::new(th.current, 2.0)),
+                "a point in it",
+                InStep,
+            ),
+            (point, "a point", Point),
+            q_mark,
+        ];
+    }
+    match query {
+        QueryIn::Range(_) => vec![
+            (looked, "overlaps: look inside", Looked),
+            (skipped, "no overlap: skip", Skipped),
+            (waiting, "on the stack", Waiting),
+            (step, "the step's cell", Step),
+            (found, "found", Found),
+            (cross, "outside", Outside),
+            (point, "not tested", Point),
+            q_mark,
+        ],
+        QueryIn::Nearest(_) => vec![
+            (looked, "opened", Looked),
+            (waiting, "in the queue", Waiting),
+            (skipped, "skipped", Skipped),
+            (step, "the step's cell", Step),
+            (
+                Swatch::Line(Stroke::new(th.ray, 1.4).dashed(Dash::Dashed), None),
+                "search radius",
+                Radius,
+            ),
+            (found, "the nearest", Found),
+            (cross, "skipped point", Outside),
+            (point, "a point", Point),
+            q_mark,
+        ],
+        QueryIn::Locate(_) => vec![
+            (looked, "on the way down", Looked),
+            (skipped, "does not hold q", Skipped),
+            (step, "the step's cell", Step),
+            (point, "a point", Point),
+            q_mark,
+        ],
     }
 }
