@@ -1427,3 +1427,52 @@ fn quadtree_points_are_named_and_their_states_explained() {
         }
     }
 }
+
+/// A tree too big for its panel is folded, but not the path to the current
+/// node: in every frame of the region quadtree the step's node is drawn in
+/// the tree (a hover target of its own); in a 300-segment BSP, whose paths
+/// can be deeper than the panel has levels, it is drawn or its folded
+/// ancestor is ringed. No two nodes' discs overlap.
+#[test]
+fn a_folded_tree_keeps_the_current_node_open() {
+    let crowd = lesson::parse(&random_bsp(300, 9), "crowd.json").unwrap();
+    let image = shipped().into_iter().find(|(n, _, _)| n == "quadtree-image").unwrap().1;
+    for (name, l) in [("quadtree-image", image), ("300 segments", crowd)] {
+        let o = run::run(&l);
+        let mut f = Frames::new(&l, &o);
+        let (lay, _) = treestep::render::layout::Layout::new(1280, 720);
+        let tree_r = lay.tree.unwrap();
+        let step = (f.len() / 150).max(1);
+        for k in (1..f.len()).step_by(step) {
+            f.seek(k);
+            // (A BSP build's steps name segments; its query's, nodes.)
+            let Some(cur) = f.current_item() else { continue };
+            if name != "quadtree-image" && f.phase() != treestep::render::Phase::Query {
+                continue;
+            }
+            let list = f.draw(&style(1280, 720, ThemeName::Light));
+            let nodes: Vec<&(treestep::render::display::Rect, u32)> =
+                list.targets.iter().filter(|(r, _)| tree_r.encloses(r)).collect();
+            // A path deeper than the panel has levels for is folded, and
+            // the folded node that holds the current one is ringed.
+            let ringed = list.items.iter().any(|it| {
+                matches!(it, Item::Circle { center, stroke: Some(s), .. }
+                    if s.color == theme_current() && s.width == 3.0 && tree_r.contains(*center))
+            });
+            assert!(
+                nodes.iter().any(|(_, c)| *c == cur) || (name != "quadtree-image" && ringed),
+                "{name} frame {}: the current node {cur} is folded away",
+                k + 1
+            );
+            for (i, (a, _)) in nodes.iter().enumerate() {
+                for (b, _) in &nodes[i + 1..] {
+                    assert!(
+                        !a.inset(2.5).overlaps(&b.inset(2.5)),
+                        "{name} frame {}: nodes overlap",
+                        k + 1
+                    );
+                }
+            }
+        }
+    }
+}

@@ -157,7 +157,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
             (th.background, Stroke::new(th.ink, 1.4), None)
         };
         Look {
-            visible: b.mark(code) != Mark::Untested || b.is_pending(code) || leaf,
+            visible: b.mark(code) != Mark::Untested || b.is_pending(code) || leaf || step_item == Some(code),
             fill,
             ring,
             marker,
