@@ -493,7 +493,9 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
         .min(wanted.len().max(1));
     let next = AtomicUsize::new(0);
     let failure: Mutex<Option<ExportError>> = Mutex::new(None);
-    let captions: Mutex<Vec<(usize, &str, String)>> = Mutex::new(Vec::new());
+    // Each frame's number, phase, caption and note, for index.json.
+    type Entry<'p> = (usize, &'p str, String, Option<String>);
+    let captions: Mutex<Vec<Entry>> = Mutex::new(Vec::new());
     const CHUNK: usize = 8;
     std::thread::scope(|s| {
         for _ in 0..workers {
@@ -514,7 +516,12 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
                             return;
                         }
                         if let Ok(mut c) = captions.lock() {
-                            c.push((i, frames.phase().name(), frames.caption()));
+                            c.push((
+                                i,
+                                frames.phase().name(),
+                                frames.caption(),
+                                frames.note().map(String::from),
+                            ));
                         }
                         bar.inc(1);
                         if let Some(c) = &job.counter {
@@ -533,13 +540,18 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
     captions.sort();
     let entries: Vec<serde_json::Value> = captions
         .iter()
-        .map(|(i, phase, cap)| {
-            json!({
+        .map(|(i, phase, cap, note)| {
+            let mut e = json!({
                 "frame": i + 1,
                 "file": frame_file(*i, job.format),
                 "phase": phase,
                 "caption": cap,
-            })
+            });
+            // The lecturer's note: the frame's speaker note.
+            if let Some(n) = note {
+                e["note"] = json!(n);
+            }
+            e
         })
         .collect();
     let index = json!({

@@ -60,5 +60,6 @@ pub fn open(
     }
     .map_err(|e| e.to_string())?;
     let outcome = crate::run::try_run(&l, budget).map_err(|e| format!("{file}: {e}"))?;
+    crate::run::place_notes(&l, &outcome, &file).map_err(|e| e.to_string())?;
     Ok((l, outcome))
 }

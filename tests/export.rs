@@ -381,3 +381,36 @@ fn the_projector_preset_and_chosen_panels_export() {
         "{err}"
     );
 }
+
+/// The shipped lesson's notes are each frame's speaker note in index.json,
+/// on the first frame of the step each names, read here from the trace.
+#[test]
+fn lecturers_notes_are_speaker_notes_in_the_index() {
+    let lesson = "bsp-front-to-back";
+    let trace = bin().args(["trace", lesson]).output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&trace.stdout).unwrap();
+    let steps = v["steps"].as_array().unwrap();
+    let l: serde_json::Value = serde_json::from_str(treestep::lessons::builtin(lesson).unwrap()).unwrap();
+    let notes = l["notes"].as_array().unwrap();
+    assert!(notes.len() >= 2, "the lesson carries notes");
+    let dir = tmp("notes");
+    let out = export(&[lesson, "--out", dir.to_str().unwrap(), "--steps", "side,emit,pop"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let index: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("index.json")).unwrap()).unwrap();
+    let frames = index["frames"].as_array().unwrap();
+    for n in notes {
+        let at = n["at"].as_object().unwrap();
+        let k = steps
+            .iter()
+            .position(|s| at.iter().all(|(key, val)| &s[key] == val))
+            .unwrap();
+        let e = frames
+            .iter()
+            .find(|f| f["frame"] == k + 2)
+            .expect("the note's frame is exported");
+        assert_eq!(e["note"], n["text"], "frame {}", k + 2);
+    }
+    let with = frames.iter().filter(|f| f.get("note").is_some()).count();
+    assert_eq!(with, notes.len(), "no other frame has a note");
+}

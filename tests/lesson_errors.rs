@@ -433,3 +433,93 @@ fn control_characters_in_the_title_or_intro_are_refused() {
     )
     .unwrap();
 }
+
+const NOTES_BSP: &str = r#""title": "t", "kind": "bsp", "eye": [6, 1], "segments": [{"name": "A", "a": [2, 5], "b": [8, 5]}, {"name": "B", "a": [1, 8], "b": [4, 8]}]"#;
+
+/// A note's shape is checked as it is read: `at` needs an `op`, and scalar
+/// fields; the text must be there, and short enough to sit under a caption.
+#[test]
+fn a_malformed_note_is_an_error_at_its_field() {
+    expect(
+        &format!(r#"{{{NOTES_BSP}, "notes": [{{"at": {{"node": "A"}}, "text": "x"}}]}}"#),
+        Some("notes[0].at"),
+        "by its `op`",
+    );
+    expect(
+        &format!(r#"{{{NOTES_BSP}, "notes": [{{"at": {{"op": "pop", "node": ["A"]}}, "text": "x"}}]}}"#),
+        Some("notes[0].at"),
+        "`node` must be a string",
+    );
+    expect(
+        &format!(r#"{{{NOTES_BSP}, "notes": [{{"at": {{"op": "pop"}}, "text": "  "}}]}}"#),
+        Some("notes[0].text"),
+        "must not be empty",
+    );
+    let long = "w".repeat(treestep::lesson::MAX_NOTE + 1);
+    expect(
+        &format!(r#"{{{NOTES_BSP}, "notes": [{{"at": {{"op": "pop"}}, "text": "{long}"}}]}}"#),
+        Some("notes[0].text"),
+        "at most",
+    );
+    expect(
+        &format!(r#"{{{NOTES_BSP}, "notes": [{{"at": {{"op": "pop"}}, "text": "x", "frame": 3}}]}}"#),
+        Some("notes[0].frame"),
+        "unknown field `frame`",
+    );
+}
+
+/// A note whose step the run never takes is refused with the note's field
+/// and line:column, through the library and the binary (exit 2); one whose
+/// step is there goes to the first frame of that step, and follows it when
+/// an edit moves it.
+#[test]
+fn a_note_goes_to_its_step_or_is_refused() {
+    use treestep::run;
+    let json = format!(
+        "{{{NOTES_BSP},\n \"notes\": [\n  {{\"at\": {{\"op\": \"pop\", \"node\": \"B\"}}, \"text\": \"B comes out.\"}},\n  {{\"at\": {{\"op\": \"pop\", \"node\": \"Z\"}}, \"text\": \"never\"}}\n ]}}"
+    );
+    let l = parse(&json, "notes.json").unwrap();
+    let o = run::run(&l);
+    let e = run::place_notes(&l, &o, "notes.json").unwrap_err();
+    assert_eq!(e.field.as_deref(), Some("notes[1].at"), "{e}");
+    assert_eq!(e.position, Some((4, 4)), "{e}");
+    assert!(e.message.contains("no `pop` step has node \"Z\""), "{e}");
+    let file = common::Scratch::file("notes", "notes.json", &json);
+    let out = Command::new(env!("CARGO_BIN_EXE_treestep"))
+        .arg("check")
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("notes.json:4:4: field `notes[1].at`"), "{err}");
+    let bad_op = json.replace("\"op\": \"pop\", \"node\": \"Z\"", "\"op\": \"popp\"");
+    let l2 = parse(&bad_op, "notes.json").unwrap();
+    let e = run::place_notes(&l2, &run::run(&l2), "notes.json").unwrap_err();
+    assert!(e.message.contains("no `popp` step; its steps are"), "{e}");
+
+    // The first note alone: on the frame whose step pops B, found here by
+    // reading the trace.
+    let one = json.replace(
+        ",\n  {\"at\": {\"op\": \"pop\", \"node\": \"Z\"}, \"text\": \"never\"}",
+        "",
+    );
+    for eye in ["[6, 1]", "[6, 9]"] {
+        let l = parse(&one.replace("[6, 1]", eye), "notes.json").unwrap();
+        let o = run::run(&l);
+        let trace: serde_json::Value = serde_json::from_str(&run::trace_text(&l, &o)).unwrap();
+        let steps = trace["steps"].as_array().unwrap();
+        let k = steps.iter().position(|s| s["op"] == "pop" && s["node"] == "B").unwrap();
+        let placed = run::place_notes(&l, &o, "notes.json").unwrap();
+        assert_eq!(placed, vec![(k + 1, "B comes out.".to_string())], "eye {eye}");
+        let mut f = treestep::render::Frames::new(&l, &o);
+        f.seek(k + 1);
+        assert_eq!(f.note(), Some("B comes out."));
+        f.seek(k);
+        assert_eq!(f.note(), None);
+        // A lesson written back out keeps its notes.
+        let again = parse(&serde_json::to_string(&l).unwrap(), "again.json").unwrap();
+        assert_eq!(again.notes.len(), 1);
+        assert_eq!(again.notes[0].at, l.notes[0].at);
+    }
+}

@@ -76,6 +76,10 @@ pub(super) struct AabbLesson {
     pub(super) kind: de::IgnoredAny,
     #[serde(default, deserialize_with = "super::values::intro")]
     pub(super) intro: String,
+    /// Read on their own (see `notes.rs`).
+    #[serde(default)]
+    #[allow(dead_code)]
+    pub(super) notes: de::IgnoredAny,
     pub(super) shapes: Option<NamedList<ShapeIn>>,
     pub(super) root: Option<NodeIn>,
     pub(super) build: Option<BuildIn>,

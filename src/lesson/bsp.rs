@@ -22,6 +22,10 @@ pub(super) struct BspLesson {
     pub(super) kind: de::IgnoredAny,
     #[serde(default, deserialize_with = "super::values::intro")]
     pub(super) intro: String,
+    /// Read on their own (see `notes.rs`).
+    #[serde(default)]
+    #[allow(dead_code)]
+    pub(super) notes: de::IgnoredAny,
     pub(super) segments: NamedList<SegmentIn>,
     #[serde(default)]
     pub(super) splitter: SplitterIn,

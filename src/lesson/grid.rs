@@ -41,6 +41,10 @@ pub(super) struct GridLesson {
     pub(super) kind: de::IgnoredAny,
     #[serde(default, deserialize_with = "super::values::intro")]
     pub(super) intro: String,
+    /// Read on their own (see `notes.rs`).
+    #[serde(default)]
+    #[allow(dead_code)]
+    pub(super) notes: de::IgnoredAny,
     pub(super) bounds: Bounds,
     pub(super) cells: Cells,
     pub(super) ray: RayIn,

@@ -185,10 +185,13 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
             (l.title, l.intro, Scene::Grid(scene))
         }
     };
+    let notes = read::<notes::NotesProbe>(text, file)?.notes;
+    let places = notes::positions(text, notes.len());
     let lesson = Lesson {
         title: title.0,
         intro,
         scene,
+        notes: notes.into_iter().zip(places).map(|(n, p)| n.note(p)).collect(),
     };
     // After the typed read, which explains a wrong type better: an array
     // left now is one that serde took for a struct.

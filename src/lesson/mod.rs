@@ -25,6 +25,8 @@ mod quadtree;
 pub use quadtree::*;
 mod grid;
 pub use grid::*;
+mod notes;
+pub use notes::{Note, MAX_NOTE, MAX_NOTES};
 
 /// The largest coordinate magnitude a lesson may use. Far beyond any scene,
 /// and small enough that products of coordinates stay exact enough.
@@ -42,6 +44,9 @@ pub struct Lesson {
     pub intro: String,
     #[serde(flatten)]
     pub scene: Scene,
+    /// The lecturer's notes, each tied to a step.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<Note>,
 }
 
 /// The kind of lesson, with its fields.

@@ -126,6 +126,10 @@ pub(super) struct QuadtreeLesson {
     pub(super) kind: de::IgnoredAny,
     #[serde(default, deserialize_with = "super::values::intro")]
     pub(super) intro: String,
+    /// Read on their own (see `notes.rs`).
+    #[serde(default)]
+    #[allow(dead_code)]
+    pub(super) notes: de::IgnoredAny,
     pub(super) bounds: Option<Bounds>,
     // Read wide, so that any whole number gets the range message.
     pub(super) capacity: Option<u64>,

@@ -330,7 +330,7 @@ pub(super) fn intro<'de, D: Deserializer<'de>>(d: D) -> Result<String, D::Error>
 
 /// Text shown on slides: a control character has no glyph, and no place in
 /// an SVG.
-fn prose(s: &str, what: &str) -> Result<(), String> {
+pub(super) fn prose(s: &str, what: &str) -> Result<(), String> {
     match s.chars().find(|&c| c.is_control() && !matches!(c, '\n' | '\t')) {
         Some(c) => Err(format!("{what} has a control character, U+{:04X}", c as u32)),
         None => Ok(()),

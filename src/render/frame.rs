@@ -70,6 +70,8 @@ pub struct Frames {
     title: String,
     intro: String,
     source: Box<dyn FrameSource>,
+    /// The lecturer's notes by frame, in frame order.
+    notes: Vec<(usize, String)>,
 }
 
 impl Frames {
@@ -78,7 +80,19 @@ impl Frames {
             title: lesson.title.clone(),
             intro: lesson.intro.clone(),
             source: outcome.frames(),
+            // A note an edit has left without its step is not shown (the
+            // command line refuses such a lesson with the reason).
+            notes: crate::run::place_notes(lesson, outcome, "").unwrap_or_default(),
         }
+    }
+
+    /// The lecturer's note on the frame shown now, if any.
+    pub fn note(&self) -> Option<&str> {
+        let f = self.frame();
+        self.notes
+            .binary_search_by_key(&f, |n| n.0)
+            .ok()
+            .map(|k| self.notes[k].1.as_str())
     }
 
     /// The number of frames: one for the scene, then one per step.
@@ -180,10 +194,12 @@ impl Frames {
             Phase::Query => "query",
         };
         let counter = format!("{} · frame {} of {}", phase, self.frame() + 1, self.len());
+        let note = self.note();
         let texts = layout::FrameTexts {
             title: &self.title,
             counter: &counter,
             caption: &caption,
+            note,
         };
         let (lay, s) = Layout::for_frame(
             style.width,
@@ -199,7 +215,7 @@ impl Frames {
         c.pin = style.pin;
         layout::header(&mut c, lay.header, &self.title, &counter);
         if let Some(r) = lay.caption {
-            layout::caption(&mut c, r, &caption);
+            layout::caption(&mut c, r, &caption, note);
         }
         self.source.draw(&mut c, &lay, style.hot);
         let mut list = c.finish().scaled(s, style.width, style.height);

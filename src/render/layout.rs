@@ -90,18 +90,21 @@ impl Layout {
             (size, n) => 8.0 + n as f32 * text::line_height(Font::Sans, size),
         };
         let header = Rect::new(M, M, header_w, header_h);
-        let caption_h = match preset {
-            Preset::Screen => 62.0,
-            // As tall as the caption needs at its full size, up to three
-            // lines (a longer one steps down in size): the scene keeps the
-            // rest of a small logical frame.
-            // A long one (an intro) may take up to 40% of the frame, where
-            // it steps down in size to fit.
-            Preset::Projector => {
-                let lines = text::wrap(Font::Sans, 18.0, caption, lw - 2.0 * M - 20.0).len().max(1);
-                (20.0 + lines as f32 * text::line_height(Font::Sans, 18.0)).min(lh * 0.4)
-            }
-        };
+        // A note takes the lines it needs under the caption.
+        let note_h = texts.note.map_or(0.0, |n| note_room(n, lw - 2.0 * M - 20.0) + 6.0);
+        let caption_h = note_h
+            + match preset {
+                Preset::Screen => 62.0,
+                // As tall as the caption needs at its full size, up to three
+                // lines (a longer one steps down in size): the scene keeps the
+                // rest of a small logical frame.
+                // A long one (an intro) may take up to 40% of the frame, where
+                // it steps down in size to fit.
+                Preset::Projector => {
+                    let lines = text::wrap(Font::Sans, 18.0, caption, lw - 2.0 * M - 20.0).len().max(1);
+                    (20.0 + lines as f32 * text::line_height(Font::Sans, 18.0)).min(lh * 0.4)
+                }
+            };
         let caption = panels
             .has(Panel::Caption)
             .then(|| Rect::new(M, lh - M - caption_h, lw - 2.0 * M, caption_h));
@@ -260,6 +263,8 @@ pub struct FrameTexts<'a> {
     pub title: &'a str,
     pub counter: &'a str,
     pub caption: &'a str,
+    /// The lecturer's note, shown under the caption.
+    pub note: Option<&'a str>,
 }
 
 /// The size of a header's title and its lines: one line, stepping down from
@@ -320,10 +325,48 @@ pub fn header(c: &mut Canvas, r: Rect, title: &str, counter: &str) {
 
 /// The caption: the step narrated in plain words, on up to two lines (three,
 /// smaller, if it is long).
-pub fn caption(c: &mut Canvas, r: Rect, s: &str) {
+pub fn caption(c: &mut Canvas, r: Rect, s: &str, note: Option<&str>) {
     let th = c.theme.clone();
     c.rect(r, Some(th.panel), Some(Stroke::new(th.panel_edge, 1.0)));
-    let inner = r.inset(10.0);
+    let mut inner = r.inset(10.0);
+    // The note along the bottom, in the muted colour, under a rule.
+    if let Some(raw) = note {
+        let n = note_words(raw);
+        let mut size = 14.5;
+        let mut lines = text::wrap(Font::Sans, size, &n, inner.width());
+        let room = note_room(raw, inner.width());
+        for smaller in [13.0, 12.0, SMALLEST_TEXT] {
+            if lines.len() as f32 * text::line_height(Font::Sans, size) <= room {
+                break;
+            }
+            size = smaller;
+            lines = text::wrap(Font::Sans, size, &n, inner.width());
+        }
+        let lh = text::line_height(Font::Sans, size);
+        let max = (((room + 0.5) / lh).floor() as usize).max(1);
+        if lines.len() > max {
+            lines.truncate(max);
+            let last = lines[max - 1].clone() + " …";
+            lines[max - 1] = text::ellipsize(Font::Sans, size, &last, inner.width());
+        }
+        let top = inner.max.y - lines.len() as f32 * lh;
+        c.line(
+            Pt::new(inner.min.x, top - 3.0),
+            Pt::new(inner.max.x, top - 3.0),
+            Stroke::new(th.panel_edge, 1.0),
+        );
+        for (i, l) in lines.iter().enumerate() {
+            c.text(
+                Pt::new(inner.min.x, top + i as f32 * lh),
+                l,
+                size,
+                Anchor::TopLeft,
+                Font::Sans,
+                th.muted,
+            );
+        }
+        inner = Rect::from_min_max(inner.min, Pt::new(inner.max.x, top - 6.0));
+    }
     let (mut size, mut lines) = (18.0, text::wrap(Font::Sans, 18.0, s, inner.width()));
     if lines.len() > 2 {
         size = 14.5;
@@ -340,7 +383,7 @@ pub fn caption(c: &mut Canvas, r: Rect, s: &str) {
         lines = text::wrap(Font::Sans, size, s, inner.width());
     }
     let lh = text::line_height(Font::Sans, size);
-    let max = ((inner.height() / lh).floor() as usize).max(1);
+    let max = (((inner.height() + 0.5) / lh).floor() as usize).max(1);
     if lines.len() > max {
         lines.truncate(max);
         let last = lines[max - 1].clone() + " …";
@@ -357,6 +400,18 @@ pub fn caption(c: &mut Canvas, r: Rect, s: &str) {
             th.text,
         );
     }
+}
+
+/// A note as the caption panel shows it.
+fn note_words(n: &str) -> String {
+    format!("Note: {n}")
+}
+
+/// The height a note takes `width` wide: its lines at 14.5 px, at most
+/// four (a longer note steps down in size to fit them).
+fn note_room(n: &str, width: f32) -> f32 {
+    let lines = text::wrap(Font::Sans, 14.5, &note_words(n), width).len().clamp(1, 4);
+    lines as f32 * text::line_height(Font::Sans, 14.5)
 }
 
 /// `s` at `size`, or smaller (down to [`SMALLEST_TEXT`]) if that is what

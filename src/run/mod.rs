@@ -10,6 +10,7 @@ mod aabb;
 mod bsp;
 mod grid;
 mod image;
+mod notes;
 mod points;
 mod quadtree;
 mod writer;
@@ -18,6 +19,7 @@ pub use aabb::AabbRun;
 pub use bsp::BspRun;
 pub use grid::GridRun;
 pub use image::ImageRun;
+pub use notes::place_notes;
 pub use points::{PointAnswer, PointsRun};
 pub use writer::TraceWriter;
 
