@@ -496,7 +496,11 @@ fn a_note_goes_to_its_step_or_is_refused() {
     let bad_op = json.replace("\"op\": \"pop\", \"node\": \"Z\"", "\"op\": \"popp\"");
     let l2 = parse(&bad_op, "notes.json").unwrap();
     let e = run::place_notes(&l2, &run::run(&l2), "notes.json").unwrap_err();
-    assert!(e.message.contains("no `popp` step; its steps are"), "{e}");
+    assert!(
+        e.message
+            .contains("a bsp lesson has no `popp` step; its steps are candidate, split, "),
+        "{e}"
+    );
 
     // The first note alone: on the frame whose step pops B, found here by
     // reading the trace.

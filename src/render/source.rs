@@ -390,6 +390,10 @@ impl<R: Drawn + TraceFields> Ran for R {
         self.build().len() + self.query().len()
     }
 
+    fn step_json(&self, k: usize) -> Option<serde_json::Value> {
+        TraceFields::step_json(self, k)
+    }
+
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }

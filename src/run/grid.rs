@@ -45,4 +45,8 @@ impl TraceFields for GridRun {
         w.lines("cells", &self.cells)?;
         w.lines("steps", self.steps.iter().map(|s| s.to_json()))
     }
+
+    fn step_json(&self, k: usize) -> Option<serde_json::Value> {
+        self.steps.get(k).map(|s| s.to_json())
+    }
 }

@@ -37,4 +37,8 @@ impl TraceFields for ImageRun {
         )?;
         w.lines("steps", self.steps.iter().map(|s| s.to_json(tree)))
     }
+
+    fn step_json(&self, k: usize) -> Option<serde_json::Value> {
+        self.steps.get(k).map(|s| s.to_json(&self.tree))
+    }
 }

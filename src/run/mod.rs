@@ -34,6 +34,8 @@ use std::sync::Arc;
 /// every step.
 pub trait TraceFields {
     fn write_fields(&self, w: &mut TraceWriter<'_>) -> io::Result<()>;
+    /// The `k`-th entry of the trace's `"steps"`, as it writes it.
+    fn step_json(&self, k: usize) -> Option<serde_json::Value>;
 }
 
 /// What one structure's run offers the rest of treestep. Every run that
@@ -47,6 +49,8 @@ pub trait Ran: Any + Send + Sync {
     fn frames(self: Arc<Self>) -> Box<dyn FrameSource>;
     /// The number of recorded steps.
     fn step_count(&self) -> usize;
+    /// The `k`-th step as the trace writes it.
+    fn step_json(&self, k: usize) -> Option<serde_json::Value>;
     fn as_any(&self) -> &dyn Any;
 }
 
@@ -78,6 +82,11 @@ impl Outcome {
 
     pub fn step_count(&self) -> usize {
         self.0.step_count()
+    }
+
+    /// The `k`-th step as the trace's `"steps"` writes it.
+    pub fn step_json(&self, k: usize) -> Option<serde_json::Value> {
+        self.0.step_json(k)
     }
 }
 

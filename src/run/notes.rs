@@ -1,7 +1,7 @@
 //! Placing a lesson's notes: each goes to the first frame whose step the
 //! trace writes with the note's `op` and every other field of its `at`.
 
-use super::{trace_text, Outcome};
+use super::Outcome;
 use crate::lesson::{Lesson, LessonError};
 use serde_json::Value;
 
@@ -12,26 +12,24 @@ pub fn place_notes(lesson: &Lesson, outcome: &Outcome, file: &str) -> Result<Vec
     if lesson.notes.is_empty() {
         return Ok(Vec::new());
     }
-    let trace: Value = serde_json::from_str(&trace_text(lesson, outcome)).expect("the trace is JSON");
-    let steps = trace["steps"].as_array().map(Vec::as_slice).unwrap_or(&[]);
+    // Frame f shows step f - 1. Only the steps of a note's op are written
+    // out to compare: a lesson of a million steps stays quick to edit.
+    let frames = outcome.frames();
     let same = |a: &Value, b: &Value| match (a.as_f64(), b.as_f64()) {
         (Some(x), Some(y)) => x == y,
         _ => a == b,
     };
     let mut placed: Vec<(usize, String)> = Vec::new();
     for (i, note) in lesson.notes.iter().enumerate() {
-        let hit = steps
-            .iter()
-            .position(|s| note.at.iter().all(|(k, v)| s.get(k).is_some_and(|w| same(v, w))));
-        let Some(k) = hit else {
-            let op = note.at.get("op").and_then(Value::as_str).unwrap_or("");
-            let ops: Vec<&str> = {
-                let mut o: Vec<&str> = steps.iter().filter_map(|s| s["op"].as_str()).collect();
-                o.sort_unstable();
-                o.dedup();
-                o
-            };
-            let message = if ops.contains(&op) {
+        let op = note.at.get("op").and_then(Value::as_str).unwrap_or("");
+        let hit = (1..frames.len()).filter(|&f| frames.op_at(f) == Some(op)).find(|&f| {
+            outcome
+                .step_json(f - 1)
+                .is_some_and(|s| note.at.iter().all(|(key, v)| s.get(key).is_some_and(|w| same(v, w))))
+        });
+        let Some(f) = hit else {
+            let kinds = frames.ops();
+            let message = if kinds.contains(&op) {
                 format!(
                     "no `{op}` step has {}: the trace (`treestep trace`) shows each step's fields",
                     note.at
@@ -42,7 +40,11 @@ pub fn place_notes(lesson: &Lesson, outcome: &Outcome, file: &str) -> Result<Vec
                         .join(" and ")
                 )
             } else {
-                format!("this lesson has no `{op}` step; its steps are {}", ops.join(", "))
+                format!(
+                    "a {} lesson has no `{op}` step; its steps are {}",
+                    lesson.scene.kind(),
+                    kinds.join(", ")
+                )
             };
             return Err(LessonError {
                 file: file.to_string(),
@@ -51,7 +53,7 @@ pub fn place_notes(lesson: &Lesson, outcome: &Outcome, file: &str) -> Result<Vec
                 message,
             });
         };
-        placed.push((k + 1, note.text.clone()));
+        placed.push((f, note.text.clone()));
     }
     placed.sort_by_key(|p| p.0);
     let mut out: Vec<(usize, String)> = Vec::new();

@@ -107,4 +107,9 @@ impl TraceFields for PointsRun {
             self.build.iter().chain(&self.query).map(|s| s.to_json(tree, names)),
         )
     }
+
+    fn step_json(&self, k: usize) -> Option<serde_json::Value> {
+        let mut steps = self.build.iter().chain(&self.query);
+        steps.nth(k).map(|s| s.to_json(&self.tree, &self.names))
+    }
 }
