@@ -814,3 +814,58 @@ fn the_full_name_of_what_is_under_the_pointer_shows_on_hover() {
     h.run();
     assert!(h.query_all_by_label(name.as_str()).count() > 0, "no tooltip {name}");
 }
+
+/// The texts of the frame last drawn on the canvas.
+fn canvas_texts(app: &TreestepApp) -> Vec<(String, f32)> {
+    let (list, _) = app.last_frame().expect("a frame was drawn");
+    list.items
+        .iter()
+        .filter_map(|it| match it {
+            treestep::render::display::Item::Text(t) => Some((t.text.clone(), t.size)),
+            _ => None,
+        })
+        .collect()
+}
+
+/// The View row chooses the canvas's panels and preset, as `--panels` and
+/// `--preset` do for exports: a panel unticked leaves the canvas, and the
+/// projector draws larger text with the panel that matters.
+#[test]
+fn the_view_row_chooses_panels_and_the_projector() {
+    // Tall enough that the side panel's View row is on the screen.
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1400.0, 1300.0))
+        .build_eframe(|_cc| TreestepApp::new(None));
+    h.run();
+    let has_tree = |app: &TreestepApp| canvas_texts(app).iter().any(|(t, _)| t.starts_with("BSP tree"));
+    assert!(has_tree(h.state()), "the screen preset draws the tree");
+    h.get_by_label("tree").click();
+    h.run();
+    h.run();
+    assert!(
+        !has_tree(h.state()),
+        "unticked, the tree is gone: {:?}",
+        h.state().panels
+    );
+    assert!(
+        canvas_texts(h.state())
+            .iter()
+            .any(|(t, _)| t.starts_with("Pseudo-code")),
+        "the code stays"
+    );
+    let smallest = |app: &TreestepApp| canvas_texts(app).iter().map(|t| t.1).fold(f32::MAX, f32::min);
+    let screen = smallest(h.state());
+    h.get_by_label("Projector").click();
+    h.run();
+    h.run();
+    assert!(h.state().panels.is_none(), "a preset brings its own panels");
+    assert!(
+        smallest(h.state()) > 1.8 * screen,
+        "{} against {screen}",
+        smallest(h.state())
+    );
+    h.get_by_label("Screen").click();
+    h.run();
+    h.run();
+    assert!(has_tree(h.state()), "back on the screen preset, every panel");
+}

@@ -76,6 +76,12 @@ pub struct TreestepApp {
     pub split: crate::render::Split,
     /// The side panel is shown; a small window can hide it for the canvas.
     pub show_controls: bool,
+    /// The canvas's look: every panel (screen) or a lecture hall's
+    /// (projector), as `--preset` chooses for exports; frames exported from
+    /// here use it too.
+    pub preset: crate::render::Preset,
+    /// The panels chosen by hand, as `--panels` does, or the preset's.
+    pub panels: Option<crate::render::Panels>,
     resizing: Option<Divider>,
     frame_log: bool,
 }
@@ -116,6 +122,8 @@ impl TreestepApp {
             file_note: None,
             split: Default::default(),
             show_controls: true,
+            preset: Default::default(),
+            panels: None,
             resizing: None,
             frame_log: std::env::var_os("TREESTEP_FRAME_LOG").is_some(),
         }
@@ -429,9 +437,54 @@ impl TreestepApp {
             ui.selectable_value(&mut d, Some(true), "Dark");
             self.dark = d;
         });
+        self.view_ui(ui);
         ui.separator();
         ui.label("Keys");
         ui.small("Space: play or pause\nLeft, Right arrows: step back, forward\nHome, End: first, last frame\n+ and -: faster, slower\nCtrl+Z: undo · Ctrl+Shift+Z: redo");
+    }
+
+    /// The canvas's preset and panels, as `export --preset` and `--panels`
+    /// choose them.
+    fn view_ui(&mut self, ui: &mut egui::Ui) {
+        use crate::render::{Panel, Preset};
+        ui.horizontal(|ui| {
+            ui.label("View");
+            let mut p = self.preset;
+            ui.selectable_value(&mut p, Preset::Screen, "Screen");
+            ui.selectable_value(&mut p, Preset::Projector, "Projector");
+            if p != self.preset {
+                // A new preset brings its own panels.
+                self.preset = p;
+                self.panels = None;
+            }
+        });
+        let shown = self
+            .panels
+            .unwrap_or_else(|| self.session.frames().panels(&self.view_style()));
+        ui.horizontal_wrapped(|ui| {
+            ui.label("Panels");
+            for panel in Panel::ALL.into_iter().filter(|&p| p != Panel::Scene) {
+                let mut on = shown.has(panel);
+                if ui.checkbox(&mut on, panel.name()).changed() {
+                    self.panels = Some(if on { shown.with(panel) } else { shown.without(panel) }.with(Panel::Scene));
+                }
+            }
+        });
+    }
+
+    /// A style with only the view's choices, to ask which panels it shows.
+    fn view_style(&self) -> Style {
+        Style {
+            width: 1280,
+            height: 720,
+            theme: ThemeName::Light.theme(),
+            hot: None,
+            pin: None,
+            split: self.split,
+            min_scale: 0.0,
+            preset: self.preset,
+            panels: self.panels,
+        }
     }
 
     fn options(&mut self, ui: &mut egui::Ui) {
@@ -496,8 +549,8 @@ impl TreestepApp {
             split: Default::default(),
             pin: None,
             min_scale: 0.0,
-            preset: Default::default(),
-            panels: None,
+            preset: self.preset,
+            panels: self.panels,
         });
         let bytes = match format {
             Format::Png => skia::encode_png(&skia::render(&list)),
@@ -528,8 +581,8 @@ impl TreestepApp {
             format: Format::Png,
             size: (1280, 720),
             theme: self.theme(ctx),
-            preset: Default::default(),
-            panels: None,
+            preset: self.preset,
+            panels: self.panels,
             frames: None,
             progress: false,
             source: self.session.source().to_string(),
@@ -598,8 +651,8 @@ impl TreestepApp {
                 _ => None,
             },
             min_scale: CANVAS_MIN_SCALE,
-            preset: Default::default(),
-            panels: None,
+            preset: self.preset,
+            panels: self.panels,
         };
         let list = self.session.frames().draw(&style);
         crate::render::egui::paint(&painter, &list, origin);

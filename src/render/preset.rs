@@ -60,6 +60,10 @@ impl Panels {
         Panels(self.0 | p.bit())
     }
 
+    pub fn without(self, p: Panel) -> Panels {
+        Panels(self.0 & !p.bit())
+    }
+
     /// Reads `--panels`: names from [`Panel::name`], separated by commas.
     pub fn parse(s: &str) -> Result<Panels, String> {
         let mut set = Panels::NONE;
