@@ -367,14 +367,16 @@ pub fn caption(c: &mut Canvas, r: Rect, s: &str, note: Option<&str>) {
         }
         inner = Rect::from_min_max(inner.min, Pt::new(inner.max.x, top - 6.0));
     }
-    let (mut size, mut lines) = (18.0, text::wrap(Font::Sans, 18.0, s, inner.width()));
-    if lines.len() > 2 {
-        size = 14.5;
-        lines = text::wrap(Font::Sans, size, s, inner.width());
-    }
     // A long caption (a lesson's intro) steps down in size until it fits
     // whole, rather than end in "…".
     let fits = |size: f32, n: usize| n as f32 * text::line_height(Font::Sans, size) <= inner.height() + 0.5;
+    let (mut size, mut lines) = (18.0, text::wrap(Font::Sans, 18.0, s, inner.width()));
+    // Three lines or more are smaller, unless the box was made for them (a
+    // projector's).
+    if lines.len() > 2 && !fits(size, lines.len()) {
+        size = 14.5;
+        lines = text::wrap(Font::Sans, size, s, inner.width());
+    }
     for smaller in [13.0, 12.0, SMALLEST_TEXT] {
         if fits(size, lines.len()) {
             break;
