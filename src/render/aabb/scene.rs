@@ -359,6 +359,28 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
                 legend_row(c, origin + Pt::new(x, y + LEGEND_ROW / 2.0 - 4.0), sw, label);
             }
         } else {
+            // A column too short for every row (a projector's) keeps the
+            // rows of what this frame draws.
+            let rows = if 8.0 + rows.len() as f32 * 22.0 > legend_r.height() {
+                let splits = cx.build_facts.splits().len();
+                let marked = |m: Mark| (0..tree.nodes.len() as u32).any(|k| cx.query.mark(k) == m);
+                let slop = step_node.is_some_and(|id| tree.slop(id) > 0.0);
+                let present = |label: &str| match label {
+                    "the ray hits the box" => marked(Mark::Hit),
+                    "misses: skip inside" => marked(Mark::Miss),
+                    "past the closest hit" => marked(Mark::Skipped),
+                    "closest hit so far" => closest_t.is_some(),
+                    "BB, in its own frame" | "xfBB of the step's node" => step_node.is_some(),
+                    "an earlier split" => splits > 1,
+                    "(1) re-fit the points" | "(2) transform the box" => fitting,
+                    "slop of (2)" => fitting && slop,
+                    "a box fitted" => !cx.build_facts.fits().is_empty(),
+                    _ => true,
+                };
+                rows.into_iter().filter(|(_, l)| present(l)).collect()
+            } else {
+                rows
+            };
             legend(c, &legend_r, &rows);
         }
         if let Some(id) = inset {
