@@ -1476,3 +1476,52 @@ fn a_folded_tree_keeps_the_current_node_open() {
         }
     }
 }
+
+/// Every box style an AABB frame draws is in that frame's legend: hit,
+/// missed, skipped past the closest hit, not tested (or fitted), and the
+/// median split's halves, in every frame of every AABB lesson.
+#[test]
+fn every_aabb_box_style_drawn_is_in_the_legend() {
+    use treestep::render::display::Dash;
+    let th = ThemeName::Light.theme();
+    for (name, l, o) in shipped()
+        .into_iter()
+        .filter(|(n, _, _)| n.starts_with("aabb-") && n != "aabb-ray-tracer-loop")
+    {
+        let mut f = Frames::new(&l, &o);
+        for k in 0..f.len() {
+            f.seek(k);
+            let list = f.draw(&style(1280, 720, ThemeName::Light));
+            let texts = texts_of(&list);
+            let map = list.scene.as_ref().unwrap();
+            let in_scene = |p: &treestep::render::display::Pt| map.area.contains(*p);
+            let drawn = |c: treestep::render::display::Rgba, d: Dash| {
+                list.items.iter().any(|it| {
+                    matches!(it, Item::Polyline { points, stroke, .. }
+                        if stroke.color == c && stroke.dash == d && points.iter().all(in_scene))
+                })
+            };
+            let filled = |c: treestep::render::display::Rgba| {
+                list.items.iter().any(
+                    |it| matches!(it, Item::Polygon { fill, points, .. } if *fill == c && points.iter().all(in_scene)),
+                )
+            };
+            for (is, words) in [
+                (drawn(th.hit, Dash::Solid), vec!["the ray hits the box"]),
+                (drawn(th.miss, Dash::Dashed), vec!["misses: skip inside"]),
+                (drawn(th.muted, Dash::Long), vec!["past the closest hit"]),
+                (drawn(th.ink, Dash::Dotted), vec!["not tested yet", "a box fitted"]),
+                (filled(th.tint(th.front, 0.55)), vec!["lower half: left child"]),
+                (filled(th.tint(th.back, 0.5)), vec!["slop of (2)"]),
+            ] {
+                if is {
+                    assert!(
+                        words.iter().any(|w| texts.contains(w)),
+                        "{name} frame {}: drawn but not in the legend: {words:?}",
+                        k + 1
+                    );
+                }
+            }
+        }
+    }
+}
