@@ -63,6 +63,17 @@ pub fn polygon_contains(poly: &[DVec2], p: DVec2) -> bool {
     odd
 }
 
+/// Where a ray is between a box's two lines on one axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Slab {
+    /// From `t0` to `t1`.
+    Between(f64, f64),
+    /// Parallel to the axis, and between the lines: every t.
+    Always,
+    /// Parallel to the axis, and outside: no t, so the ray misses the box.
+    Never,
+}
+
 /// A ray `origin + t·dir` for `0 < t <= max_t`. The reciprocal of the
 /// direction is kept for the slab test.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -134,6 +145,27 @@ impl Ray {
         // Decided once, after both slabs (an interval that is empty after
         // the first stays empty): no branch on the box, hard to predict.
         (t0 <= t1).then_some((t0, t1))
+    }
+
+    /// The slab test axis by axis: for x and for y, where the ray is between
+    /// the box's two lines on that axis, unclipped (never, for an empty box). The box is hit where
+    /// the intervals overlap: `t_in = max` of their starts (and 0), `t_out =
+    /// min` of their ends (and the limit), as [`Ray::hit_box`] decides.
+    pub fn slabs(&self, bx: &Aabb) -> [Slab; 2] {
+        // An empty box (a group with nothing in it) has no slabs to be in.
+        if bx.is_empty() {
+            return [Slab::Never; 2];
+        }
+        [0, 1].map(|axis| {
+            let o = self.origin[axis];
+            let (lo, hi) = (bx.min[axis], bx.max[axis]);
+            if self.dir[axis] == 0.0 {
+                return if o < lo || o > hi { Slab::Never } else { Slab::Always };
+            }
+            let inv = self.inv_dir[axis];
+            let (ta, tb) = ((lo - o) * inv, (hi - o) * inv);
+            Slab::Between(ta.min(tb), ta.max(tb))
+        })
     }
 
     /// Where the ray first crosses segment `s`, for `0 < t <= limit`. A ray
@@ -327,6 +359,38 @@ mod tests {
         let inside = Ray::new(DVec2::new(0.5, 0.5), DVec2::new(1.0, 1.0));
         assert_eq!(inside.hit_box(&bx, f64::INFINITY), Some((0.0, 0.5)));
         assert_eq!(inside.hit_box(&Aabb::EMPTY, f64::INFINITY), None);
+    }
+
+    /// The slab test axis by axis agrees with the slab test at once: the
+    /// overlap of the two intervals, clipped to [0, limit], on seeded
+    /// random rays and boxes, axis-parallel ones among them.
+    #[test]
+    fn slabs_axis_by_axis_overlap_where_the_box_is_hit() {
+        let mut r = crate::rng::SplitMix64::new(5);
+        let mut c = |k: f64| ((r.unit() * 2.0 - 1.0) * k).round() / 2.0;
+        for _ in 0..20_000 {
+            let (a, b) = (DVec2::new(c(8.0), c(8.0)), DVec2::new(c(8.0), c(8.0)));
+            let bx = Aabb::new(a.min(b), a.max(b));
+            let ray = Ray::new(DVec2::new(c(12.0), c(12.0)), DVec2::new(c(3.0), c(3.0)));
+            if ray.dir == DVec2::ZERO {
+                continue;
+            }
+            let limit = if c(1.0) > 0.0 { f64::INFINITY } else { c(20.0).abs() };
+            let (mut t0, mut t1, mut never) = (0.0f64, limit, false);
+            for s in ray.slabs(&bx) {
+                match s {
+                    Slab::Between(a, b) => {
+                        assert!(a <= b);
+                        t0 = t0.max(a);
+                        t1 = t1.min(b);
+                    }
+                    Slab::Always => {}
+                    Slab::Never => never = true,
+                }
+            }
+            let want = (!never && t0 <= t1).then_some((t0, t1));
+            assert_eq!(ray.hit_box(&bx, limit), want, "{ray:?} {bx:?} {limit}");
+        }
     }
 
     #[test]

@@ -208,6 +208,42 @@ proptest! {
         }
     }
 
+    /// Each box test's slab intervals, axis by axis, as the trace writes
+    /// them, give its verdict: hit where they overlap past 0, with t0 the
+    /// later start (tin = max) and t1 no later than the earlier end (tout =
+    /// min, or the closest hit so far); a parallel ray outside a slab
+    /// (`null`) misses. On seeded random hierarchies with transforms.
+    #[test]
+    fn box_tests_slab_intervals_give_their_verdict(
+        mut root in hierarchy(),
+        (o, d, _) in ray(),
+        m in method(),
+    ) {
+        name_and_flatten(&mut root, DAffine2::IDENTITY, &mut 0, &mut Vec::new());
+        let tree = AabbTree::from_hierarchy(&root, m);
+        let r = Ray::new(o, d);
+        let mut rec = Recorder::new();
+        tree.cast_ray_with(&r, &mut RayScratch::default(), &mut rec);
+        for s in rec.finish().unwrap().iter().filter(|s| matches!(s, AabbStep::TestBox { .. })) {
+            let v = s.to_json(&tree, &r);
+            let (x, y) = (&v["x"], &v["y"]);
+            let hit = v["hit"].as_bool().unwrap();
+            if x.is_null() || y.is_null() {
+                prop_assert!(!hit, "{v}");
+                continue;
+            }
+            let end = |a: &serde_json::Value, k: usize, none: f64| a[k].as_f64().unwrap_or(none);
+            let tin = end(x, 0, 0.0).max(end(y, 0, 0.0)).max(0.0);
+            let tout = end(x, 1, f64::INFINITY).min(end(y, 1, f64::INFINITY));
+            if hit {
+                prop_assert_eq!(v["t0"].as_f64().unwrap(), tin, "{}", v);
+                prop_assert!(v["t1"].as_f64().unwrap() <= tout, "{}", v);
+            } else if v.get("beyond_closest").is_none() {
+                prop_assert!(tin > tout, "{}", v);
+            }
+        }
+    }
+
     #[test]
     fn the_query_trace_keeps_stack_order_and_counts_its_tests(
         shapes in prop::collection::vec((polygon(), transform()), 0..40),

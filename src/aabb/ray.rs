@@ -135,6 +135,25 @@ impl Entry {
 }
 
 impl AabbTree {
+    /// The ray as a search tests `node`'s `frame` box: in its parent's frame
+    /// for the xfBB, in its own for the BB. Worked out as the search does,
+    /// one framed node at a time from the root, so the numbers are the same.
+    pub fn ray_for(&self, ray: &Ray, node: NodeId, frame: BoxFrame) -> Ray {
+        let mut path = Vec::new();
+        let mut at = match frame {
+            BoxFrame::XfBb => self.node(node).parent,
+            BoxFrame::Bb => Some(node),
+        };
+        while let Some(n) = at {
+            path.push(n);
+            at = self.node(n).parent;
+        }
+        path.iter()
+            .rev()
+            .filter(|&&n| !self.is_identity(n))
+            .fold(*ray, |r, &n| r.transformed(&self.xf(n).inverse()))
+    }
+
     /// The closest hit of the ray, walking the tree.
     pub fn cast_ray(&self, ray: &Ray) -> (Option<RayHit>, RayStats) {
         self.cast_ray_with(ray, &mut RayScratch::default(), &mut NoTrace)

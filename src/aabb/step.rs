@@ -1,6 +1,7 @@
 //! The steps of an AABB tree's build and ray query.
 
 use super::{AabbTree, NodeId};
+use crate::geom::{Ray, Slab};
 use crate::trace::{Effect, Mark, TraceStep};
 use serde::Serialize;
 use serde_json::{json, Value};
@@ -90,7 +91,9 @@ impl AabbStep {
         matches!(self, AabbStep::Split { .. } | AabbStep::Fit { .. })
     }
 
-    pub fn to_json(&self, tree: &AabbTree) -> Value {
+    /// The step as the trace writes it; `ray` is the lesson's, for the
+    /// slab intervals of a box test.
+    pub fn to_json(&self, tree: &AabbTree, ray: &Ray) -> Value {
         let n = |id: &NodeId| tree.name(*id);
         match self {
             AabbStep::Split {
@@ -119,6 +122,20 @@ impl AabbStep {
                 if *hit {
                     v["t0"] = json!(t0);
                     v["t1"] = json!(t1);
+                }
+                // Where the ray is between the box's lines, axis by axis.
+                let boxes = tree.boxes(*node);
+                let bx = match frame {
+                    BoxFrame::XfBb => boxes.xf_bb,
+                    BoxFrame::Bb => boxes.bb,
+                };
+                let slabs = tree.ray_for(ray, *node, *frame).slabs(&bx);
+                for (axis, s) in ["x", "y"].into_iter().zip(slabs) {
+                    v[axis] = match s {
+                        Slab::Between(a, b) => json!([a, b]),
+                        Slab::Always => json!([null, null]),
+                        Slab::Never => Value::Null,
+                    };
                 }
                 if *culled {
                     v["beyond_closest"] = json!(true);

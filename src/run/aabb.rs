@@ -153,11 +153,14 @@ impl TraceFields for AabbRun {
                 })
             }),
         )?;
-        w.lines("steps", self.build.iter().chain(&self.query).map(|s| s.to_json(tree)))
+        w.lines(
+            "steps",
+            self.build.iter().chain(&self.query).map(|s| s.to_json(tree, &self.ray)),
+        )
     }
 
     fn step_json(&self, k: usize) -> Option<serde_json::Value> {
         let mut steps = self.build.iter().chain(&self.query);
-        steps.nth(k).map(|s| s.to_json(&self.tree))
+        steps.nth(k).map(|s| s.to_json(&self.tree, &self.ray))
     }
 }
