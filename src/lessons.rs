@@ -22,6 +22,7 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../lessons/aabb-hierarchy-slop.json"),
     ),
     ("aabb-median-split", include_str!("../lessons/aabb-median-split.json")),
+    ("aabb-slab-test", include_str!("../lessons/aabb-slab-test.json")),
     ("quadtree-range", include_str!("../lessons/quadtree-range.json")),
     ("quadtree-nearest", include_str!("../lessons/quadtree-nearest.json")),
     ("quadtree-image", include_str!("../lessons/quadtree-image.json")),

@@ -1525,3 +1525,85 @@ fn every_aabb_box_style_drawn_is_in_the_legend() {
         }
     }
 }
+
+/// A slab lesson's box test draws both slabs and, beside the ray, where the
+/// ray is inside each: bars as long as the ray between the t the lesson's
+/// numbers give, worked out here from the boxes and the ray; and tin and
+/// tout, labelled.
+#[test]
+fn the_slab_lesson_draws_both_intervals_of_each_box_test() {
+    use treestep::render::display::Dash;
+    let th = ThemeName::Light.theme();
+    let (_, l, o) = shipped().into_iter().find(|(n, _, _)| n == "aabb-slab-test").unwrap();
+    // The boxes of the lesson (identity transforms, axis-aligned squares)
+    // and its ray, from (0, 0) along (1, 0.5).
+    let boxes = [
+        ("Crate", [3.0, 1.0, 5.0, 3.0]),
+        ("Post", [7.0, 0.0, 9.0, 2.0]),
+        ("Wall", [10.0, 4.5, 12.0, 7.0]),
+    ];
+    let (o_, d) = (DVec2::ZERO, DVec2::new(1.0, 0.5));
+    let mut f = Frames::new(&l, &o);
+    let mut seen = 0;
+    for k in 0..f.len() {
+        if f.op_at(k) != Some("test_box") {
+            continue;
+        }
+        f.seek(k);
+        let caption = f.caption();
+        let Some((_, b)) = boxes
+            .iter()
+            .find(|(n, _)| caption.contains(&format!("{n}.xfBB")) || caption.contains(&format!("so {n} is skipped")))
+        else {
+            continue;
+        };
+        seen += 1;
+        let tx = ((b[0] - o_.x) / d.x, (b[2] - o_.x) / d.x);
+        let ty = ((b[1] - o_.y) / d.y, (b[3] - o_.y) / d.y);
+        let list = f.draw(&style(1280, 720, ThemeName::Light));
+        let map = list.scene.as_ref().unwrap();
+        // A bar that runs out of the view is cut there.
+        let inside = |t: f64| map.area.inset(10.0).contains(map.to_screen(o_ + d * t));
+        let len = |t: (f64, f64)| map.to_screen(o_ + d * t.1).distance(map.to_screen(o_ + d * t.0));
+        let fits = |l: f32, t: (f64, f64)| {
+            if inside(t.0) && inside(t.1) {
+                (l - len(t)).abs() < 0.5
+            } else {
+                l > 10.0 && l <= len(t) + 0.5
+            }
+        };
+        let bars = |want: &dyn Fn(&treestep::render::display::Stroke) -> bool| -> Vec<f32> {
+            list.items
+                .iter()
+                .filter_map(|it| match it {
+                    Item::Line { a, b, stroke } if want(stroke) && stroke.width == 3.0 => Some(a.distance(*b)),
+                    _ => None,
+                })
+                .collect()
+        };
+        let x = bars(&|s| s.color == th.active && s.dash == Dash::Solid);
+        let y = bars(&|s| s.color == th.ink && s.dash == Dash::Dashed);
+        assert!(
+            x.iter().any(|&l| fits(l, tx)),
+            "{caption}: x bar {x:?} against {}",
+            len(tx)
+        );
+        assert!(
+            y.iter().any(|&l| fits(l, ty)),
+            "{caption}: y bar {y:?} against {}",
+            len(ty)
+        );
+        let tin = tx.0.max(ty.0).max(0.0);
+        let texts = texts_of(&list);
+        assert!(
+            texts
+                .iter()
+                .any(|t| t.starts_with("tin = ") && t.ends_with(&format!("{tin}"))),
+            "{caption}: {texts:?}"
+        );
+        for row in ["x slab", "y slab", "t in the x slab", "t in the y slab"] {
+            assert!(texts.contains(&row), "{caption}: legend {row:?}");
+        }
+    }
+    assert_eq!(seen, 3, "a test of each box");
+}

@@ -17,6 +17,10 @@ pub struct AabbScene {
     /// slides' recursion does (the default), or at its push.
     #[serde(skip_serializing_if = "is_default")]
     pub cull: Cull,
+    /// Draw each box test axis by axis: the x slab, the y slab, where the
+    /// ray is in each, and `tin = max`, `tout = min`.
+    #[serde(skip_serializing_if = "is_default")]
+    pub slabs: bool,
 }
 
 pub(super) fn is_default<T: Default + PartialEq>(v: &T) -> bool {
@@ -90,6 +94,8 @@ pub(super) struct AabbLesson {
     pub(super) search: Search,
     #[serde(default)]
     pub(super) cull: Cull,
+    #[serde(default)]
+    pub(super) slabs: bool,
 }
 
 /// A polygon with its transform, for the automatic build. Names starting with

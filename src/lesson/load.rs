@@ -121,6 +121,7 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
                 boxes: l.boxes,
                 search: l.search,
                 cull: l.cull,
+                slabs: l.slabs,
             };
             (l.title, l.intro, Scene::Aabb(scene))
         }

@@ -380,3 +380,56 @@ pub fn clamp_to(a: Pt, b: Pt, r: &Rect) -> Pt {
     }
     a + d * t.clamp(0.0, 1.0)
 }
+
+/// The part of polygon `pts` inside `r` (Sutherland–Hodgman): a band that
+/// runs off the view is drawn only in it.
+pub fn clip_polygon(pts: &[Pt], r: &Rect) -> Vec<Pt> {
+    let mut out = pts.to_vec();
+    // Each edge of r: a point is inside when `f(p) >= 0`.
+    let edges: [&dyn Fn(Pt) -> f32; 4] = [&|p| p.x - r.min.x, &|p| r.max.x - p.x, &|p| p.y - r.min.y, &|p| {
+        r.max.y - p.y
+    }];
+    for f in edges {
+        let input = std::mem::take(&mut out);
+        for (i, &a) in input.iter().enumerate() {
+            let b = input[(i + 1) % input.len()];
+            let (fa, fb) = (f(a), f(b));
+            if fa >= 0.0 {
+                out.push(a);
+            }
+            if (fa >= 0.0) != (fb >= 0.0) {
+                out.push(a + (b - a) * (fa / (fa - fb)));
+            }
+        }
+        if out.is_empty() {
+            break;
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod clip_tests {
+    use super::*;
+
+    /// A band across a rectangle keeps only its part inside, with the
+    /// band's area there (the shoelace formula).
+    #[test]
+    fn a_polygon_is_clipped_to_the_rectangle() {
+        let r = Rect::new(0.0, 0.0, 10.0, 10.0);
+        let band = [
+            Pt::new(3.0, -50.0),
+            Pt::new(5.0, -50.0),
+            Pt::new(5.0, 60.0),
+            Pt::new(3.0, 60.0),
+        ];
+        let c = clip_polygon(&band, &r);
+        let area: f32 = (0..c.len())
+            .map(|i| c[i].perp_dot(c[(i + 1) % c.len()]))
+            .sum::<f32>()
+            .abs()
+            / 2.0;
+        assert!((area - 20.0).abs() < 1e-3, "{area}");
+        assert!(clip_polygon(&band.map(|p| p + Pt::new(40.0, 0.0)), &r).is_empty());
+    }
+}

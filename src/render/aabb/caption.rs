@@ -76,7 +76,9 @@ pub fn caption(run: &AabbRun, cx: &StepCtx<AabbRun>) -> String {
                 BoxFrame::XfBb => ("xfBB", "ray"),
                 BoxFrame::Bb => ("BB", "ixfRay"),
             };
-            if hit {
+            if run.scene.slabs {
+                slab_words(run, node, frame, hit, culled, (t0, t1))
+            } else if hit {
                 format!(
                     "RayHitsBB({ray}, {}.{what}): hit. The ray is inside for t from {} to {}.",
                     n(node),
@@ -166,5 +168,68 @@ fn axis_name(a: Axis) -> &'static str {
     match a {
         Axis::X => "x",
         Axis::Y => "y",
+    }
+}
+
+/// A box test told axis by axis, as the slides put it: "tin = max(tinx,
+/// tiny), tout = min(toutx, touty); the line goes through the box if the
+/// intervals overlap".
+fn slab_words(run: &AabbRun, node: NodeId, frame: BoxFrame, hit: bool, culled: bool, (t0, t1): (f64, f64)) -> String {
+    use crate::geom::Slab;
+    let tree = &run.tree;
+    let boxes = tree.boxes(node);
+    let (bx, what) = match frame {
+        BoxFrame::XfBb => (boxes.xf_bb, "xfBB"),
+        BoxFrame::Bb => (boxes.bb, "BB"),
+    };
+    let name = format!("{}.{what}", tree.name(node));
+    let slabs = tree.ray_for(&run.ray, node, frame).slabs(&bx);
+    let mut parts = Vec::new();
+    for (axis, s) in ["x", "y"].into_iter().zip(slabs) {
+        match s {
+            Slab::Never => {
+                return format!(
+                    "The ray runs parallel to the {axis} axis, outside {name}'s {axis} slab: it is never between the box's two {axis} lines, so it misses the box."
+                )
+            }
+            Slab::Always => parts.push(format!("it is always in the {axis} slab (it runs parallel to it)")),
+            Slab::Between(a, b) => parts.push(format!("{axis} slab: t from {} to {}", fmt_num(a), fmt_num(b))),
+        }
+    }
+    let (ins, outs): (Vec<f64>, Vec<f64>) = slabs
+        .iter()
+        .filter_map(|s| match *s {
+            Slab::Between(a, b) => Some((a, b)),
+            _ => None,
+        })
+        .unzip();
+    let list = |v: &[f64]| v.iter().map(|&t| fmt_num(t)).collect::<Vec<_>>().join(", ");
+    let tin = ins.iter().fold(0.0f64, |m, &t| m.max(t));
+    let tout = outs.iter().fold(f64::INFINITY, |m, &t| m.min(t));
+    let head = format!(
+        "{}. tin = max(0, {}) = {}, tout = min({}) = {}",
+        parts.join("; "),
+        list(&ins),
+        fmt_num(tin),
+        list(&outs),
+        fmt_num(tout)
+    );
+    if hit {
+        format!(
+            "{head}: tin <= tout, the intervals overlap, so the ray goes through {name}, for t from {} to {}.",
+            fmt_num(t0),
+            fmt_num(t1)
+        )
+    } else if culled {
+        format!(
+            "{head}: the ray goes through the box, but only beyond the closest hit so far, so {} is skipped.",
+            tree.name(node)
+        )
+    } else if tout < 0.0 {
+        format!("{head}: tout < 0, the box lies behind where the ray starts, so the ray misses {name}.")
+    } else {
+        format!(
+            "{head}: tin > tout, the intervals do not overlap, so the ray misses {name}, though it crosses both slabs."
+        )
     }
 }

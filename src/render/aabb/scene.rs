@@ -46,7 +46,10 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     let rows = if brute {
         Vec::new()
     } else if cx.query_side() {
-        query_rows(&th)
+        // A slab lesson's own rows first: a short column keeps those.
+        let mut rows = if run.scene.slabs { slab_rows(&th) } else { Vec::new() };
+        rows.extend(query_rows(&th));
+        rows
     } else if cx.phase == Phase::Intro {
         Vec::new()
     } else if cx.build_facts.fits().is_empty() {
@@ -93,6 +96,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     // Fitting a node draws both methods' boxes: (1) tight, (2) with its
     // slop shaded.
     let fitting = matches!(cx.step, Some(AabbStep::Fit { .. })) && cx.phase == Phase::Build;
+    let slab_frame = run.scene.slabs && matches!(cx.step, Some(AabbStep::TestBox { .. }));
     let mut area_labels: Vec<(Vec<Pt>, String, Rgba)> = Vec::new();
     if let Some(id) = step_node.filter(|&id| fitted(id) && !brute) {
         let b = tree.boxes(id);
@@ -127,7 +131,8 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
                     th.text,
                 ));
             }
-        } else if !b.xf_bb.is_empty() {
+        } else if !b.xf_bb.is_empty() && !slab_frame {
+            // (Where the slabs are drawn, they show the box.)
             c.polygon(
                 to_screen(&tree.parent_to_world(id), &b.xf_bb),
                 th.tint(th.current, 0.16),
@@ -234,6 +239,12 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     // over its group, with the group's centroids.
     if cx.phase == Phase::Build && cx.build_facts.fits().is_empty() {
         draw_splits(c, &view, geo, tree, cx.build_facts.splits(), split_now, &view_r);
+    }
+    // A box test axis by axis: the two slabs and where the ray is in each.
+    if run.scene.slabs && cx.phase == Phase::Query {
+        if let Some(&AabbStep::TestBox { node, frame, .. }) = cx.step {
+            draw_slabs(c, &view, tree, ray, node, frame, &view_r);
+        }
     }
     // The ray: where it is inside the tested box, and the closest hit.
     let far_t = if ray.max_t.is_finite() {
@@ -606,6 +617,19 @@ fn query_rows(th: &Theme) -> Vec<(Swatch, &'static str)> {
     ]
 }
 
+/// What a box test axis by axis draws.
+fn slab_rows(th: &Theme) -> Vec<(Swatch, &'static str)> {
+    vec![
+        (Swatch::Fill(th.tint(th.active, 0.16)), "x slab"),
+        (Swatch::Fill(th.tint(th.back, 0.3)), "y slab"),
+        (Swatch::Line(Stroke::new(th.active, 3.0), None), "t in the x slab"),
+        (
+            Swatch::Line(Stroke::new(th.ink, 3.0).dashed(Dash::Dashed), None),
+            "t in the y slab",
+        ),
+    ]
+}
+
 /// What a median split draws.
 fn split_rows(th: &Theme) -> Vec<(Swatch, &'static str)> {
     vec![
@@ -732,4 +756,98 @@ fn clip_seg(a: Pt, b: Pt, r: &Rect) -> (Option<Pt>, Option<Pt>) {
 #[allow(clippy::too_many_arguments)]
 fn quad(m: &DAffine2, b: &Aabb) -> [DVec2; 4] {
     b.corners().map(|p| m.transform_point2(p))
+}
+
+/// The slab test of `node`'s `frame` box, axis by axis: the x slab and the
+/// y slab as bands (in the box's own frame, so slanted under a rotation),
+/// where the ray is inside each as a bar beside it, and tin and tout.
+fn draw_slabs(
+    c: &mut Canvas,
+    view: &View,
+    tree: &AabbTree,
+    ray: &Ray,
+    node: NodeId,
+    frame: crate::aabb::BoxFrame,
+    within: &Rect,
+) {
+    use crate::aabb::BoxFrame;
+    use crate::geom::Slab;
+    let th = c.theme.clone();
+    let boxes = tree.boxes(node);
+    let (bx, m) = match frame {
+        BoxFrame::XfBb => (boxes.xf_bb, tree.parent_to_world(node)),
+        BoxFrame::Bb => (boxes.bb, tree.to_world(node)),
+    };
+    if bx.is_empty() {
+        return;
+    }
+    // The view's world, in the box's frame: how far the bands reach.
+    let inv = m.inverse();
+    let reach = Aabb::from_points(view.world.corners().map(|p| inv.transform_point2(p)));
+    let reach = reach.union(&bx);
+    let pad = DVec2::splat(reach.size().max_element());
+    let reach = Aabb::new(reach.min - pad, reach.max + pad);
+    let band = |b: Aabb, fill: Rgba, c: &mut Canvas| {
+        let q: Vec<Pt> = quad(&m, &b).iter().map(|&p| view.to_screen(p)).collect();
+        let q = super::super::canvas::clip_polygon(&q, within);
+        if q.len() >= 3 {
+            c.polygon(q, fill, None);
+        }
+    };
+    band(
+        Aabb::new(DVec2::new(bx.min.x, reach.min.y), DVec2::new(bx.max.x, reach.max.y)),
+        th.tint(th.active, 0.16),
+        c,
+    );
+    band(
+        Aabb::new(DVec2::new(reach.min.x, bx.min.y), DVec2::new(reach.max.x, bx.max.y)),
+        th.tint(th.back, 0.3),
+        c,
+    );
+    // The bars: the ray's points keep their t under the frame's map.
+    let slabs = tree.ray_for(ray, node, frame).slabs(&bx);
+    let a = view.to_screen(ray.origin);
+    let b = view.to_screen(ray.at(1.0));
+    let side = {
+        let d = (b - a).normalize_or_zero();
+        Pt::new(-d.y, d.x)
+    };
+    let far = (view.world.size().length() * 4.0 / ray.dir.length().max(1e-12)).max(1.0);
+    let bars = [
+        Stroke::new(th.active, 3.0),
+        Stroke::new(th.ink, 3.0).dashed(Dash::Dashed),
+    ];
+    for (k, (s, bar)) in slabs.iter().zip(bars).enumerate() {
+        let (t0, t1) = match *s {
+            Slab::Between(t0, t1) => (t0.max(-far), t1.min(far)),
+            Slab::Always => (0.0, far),
+            Slab::Never => continue,
+        };
+        let off = side * if k == 0 { 7.0 } else { -7.0 };
+        let (p, q) = (view.to_screen(ray.at(t0)) + off, view.to_screen(ray.at(t1)) + off);
+        let (p, q) = clip_seg(p, q, within);
+        if let (Some(p), Some(q)) = (p, q) {
+            c.line(p, q, bar);
+        }
+    }
+    // tin and tout on the ray.
+    let (mut tin, mut tout) = (0.0f64, f64::INFINITY);
+    for s in slabs {
+        if let Slab::Between(a, b) = s {
+            tin = tin.max(a);
+            tout = tout.min(b);
+        }
+    }
+    for (t, name) in [(tin, "tin"), (tout, "tout")] {
+        if !t.is_finite() {
+            continue;
+        }
+        let p = view.to_screen(ray.at(t));
+        if within.contains(p) {
+            c.marker(Marker::Dot, p, 3.5, th.text);
+            c.reserve(Rect::from_min_max(p - Pt::splat(4.0), p + Pt::splat(4.0)));
+            let spots: Vec<(Pt, Anchor)> = [12.0, 24.0].iter().flat_map(|&d| Canvas::spots_around(p, d)).collect();
+            c.label(&spots, &format!("{name} = {}", fmt_num(t)), 12.0, th.text, within);
+        }
+    }
 }
