@@ -869,3 +869,26 @@ fn the_view_row_chooses_panels_and_the_projector() {
     h.run();
     assert!(has_tree(h.state()), "back on the screen preset, every panel");
 }
+
+/// An AABB lesson's options turn the box tests axis by axis on and off: one
+/// undo step, and the lesson says so.
+#[test]
+fn the_slab_view_is_an_option_of_an_aabb_lesson() {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1400.0, 1300.0))
+        .build_eframe(|_cc| TreestepApp::new(None));
+    h.run();
+    h.state_mut().command(Command::OpenBuiltin("aabb-tree-ray".into()));
+    h.run();
+    let slabs = |h: &Harness<TreestepApp>| match &h.state().session.lesson().scene {
+        Scene::Aabb(a) => a.slabs,
+        _ => panic!("an aabb lesson"),
+    };
+    assert!(!slabs(&h));
+    h.get_by_label("Box tests axis by axis (slabs)").click();
+    h.run();
+    assert!(slabs(&h), "ticked");
+    h.state_mut().command(Command::Undo);
+    h.run();
+    assert!(!slabs(&h), "undone");
+}

@@ -243,6 +243,7 @@ impl Editable for AabbScene {
                     .changed();
             });
         }
+        changed |= ui.checkbox(&mut self.slabs, "Box tests axis by axis (slabs)").changed();
         changed
     }
 }
