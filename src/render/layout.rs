@@ -332,23 +332,8 @@ pub fn caption(c: &mut Canvas, r: Rect, s: &str, note: Option<&str>) {
     // The note along the bottom, in the muted colour, under a rule.
     if let Some(raw) = note {
         let n = note_words(raw);
-        let mut size = 14.5;
-        let mut lines = text::wrap(Font::Sans, size, &n, inner.width());
-        let room = note_room(raw, inner.width());
-        for smaller in [13.0, 12.0, SMALLEST_TEXT] {
-            if lines.len() as f32 * text::line_height(Font::Sans, size) <= room {
-                break;
-            }
-            size = smaller;
-            lines = text::wrap(Font::Sans, size, &n, inner.width());
-        }
+        let (size, lines) = wrapped_to_fit(&n, 14.5, inner.width(), note_room(raw, inner.width()));
         let lh = text::line_height(Font::Sans, size);
-        let max = (((room + 0.5) / lh).floor() as usize).max(1);
-        if lines.len() > max {
-            lines.truncate(max);
-            let last = lines[max - 1].clone() + " …";
-            lines[max - 1] = text::ellipsize(Font::Sans, size, &last, inner.width());
-        }
         let top = inner.max.y - lines.len() as f32 * lh;
         c.line(
             Pt::new(inner.min.x, top - 3.0),
@@ -370,27 +355,12 @@ pub fn caption(c: &mut Canvas, r: Rect, s: &str, note: Option<&str>) {
     // A long caption (a lesson's intro) steps down in size until it fits
     // whole, rather than end in "…".
     let fits = |size: f32, n: usize| n as f32 * text::line_height(Font::Sans, size) <= inner.height() + 0.5;
-    let (mut size, mut lines) = (18.0, text::wrap(Font::Sans, 18.0, s, inner.width()));
     // Three lines or more are smaller, unless the box was made for them (a
     // projector's).
-    if lines.len() > 2 && !fits(size, lines.len()) {
-        size = 14.5;
-        lines = text::wrap(Font::Sans, size, s, inner.width());
-    }
-    for smaller in [13.0, 12.0, SMALLEST_TEXT] {
-        if fits(size, lines.len()) {
-            break;
-        }
-        size = smaller;
-        lines = text::wrap(Font::Sans, size, s, inner.width());
-    }
+    let lines = text::wrap(Font::Sans, 18.0, s, inner.width()).len();
+    let size = if lines > 2 && !fits(18.0, lines) { 14.5 } else { 18.0 };
+    let (size, lines) = wrapped_to_fit(s, size, inner.width(), inner.height());
     let lh = text::line_height(Font::Sans, size);
-    let max = (((inner.height() + 0.5) / lh).floor() as usize).max(1);
-    if lines.len() > max {
-        lines.truncate(max);
-        let last = lines[max - 1].clone() + " …";
-        lines[max - 1] = text::ellipsize(Font::Sans, size, &last, inner.width());
-    }
     let y0 = inner.center().y - lh * lines.len() as f32 / 2.0;
     for (i, l) in lines.iter().enumerate() {
         c.text(
@@ -402,6 +372,29 @@ pub fn caption(c: &mut Canvas, r: Rect, s: &str, note: Option<&str>) {
             th.text,
         );
     }
+}
+
+/// `s` wrapped `width` wide at `size`, or smaller (13, 12, then
+/// [`SMALLEST_TEXT`]) until its lines fit in `room` high; shortened with
+/// "…" only if even that does not.
+fn wrapped_to_fit(s: &str, size: f32, width: f32, room: f32) -> (f32, Vec<String>) {
+    let fits = |size: f32, n: usize| n as f32 * text::line_height(Font::Sans, size) <= room + 0.5;
+    let mut size = size;
+    let mut lines = text::wrap(Font::Sans, size, s, width);
+    for smaller in [13.0, 12.0, SMALLEST_TEXT] {
+        if fits(size, lines.len()) {
+            break;
+        }
+        size = smaller;
+        lines = text::wrap(Font::Sans, size, s, width);
+    }
+    let max = (((room + 0.5) / text::line_height(Font::Sans, size)).floor() as usize).max(1);
+    if lines.len() > max {
+        lines.truncate(max);
+        let last = lines[max - 1].clone() + " …";
+        lines[max - 1] = text::ellipsize(Font::Sans, size, &last, width);
+    }
+    (size, lines)
 }
 
 /// A note as the caption panel shows it.

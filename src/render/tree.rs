@@ -39,6 +39,21 @@ pub struct Look {
     pub hot: bool,
 }
 
+impl Look {
+    /// A node drawn plainly: shown, unfilled, ringed in ink; the start of
+    /// every other look, and a legend's "not reached yet".
+    pub fn plain(th: &super::theme::Theme) -> Look {
+        Look {
+            visible: true,
+            fill: th.background,
+            ring: Stroke::new(th.ink, 1.4),
+            marker: None,
+            current: false,
+            hot: false,
+        }
+    }
+}
+
 /// The narrowest slot and the shortest level a node is drawn in: a tree that
 /// needs less is folded to a depth that fits.
 const MIN_SLOT: f32 = 10.0;

@@ -115,14 +115,7 @@ pub(super) fn draw_tree(
     let half_fill = [th.tint(th.front, 0.55), th.tint(th.back, 0.55)];
     let unfitted = (th.panel, Stroke::new(th.ink, 1.4).dashed(Dash::Dotted));
     if building {
-        let plain = Look {
-            visible: true,
-            fill: th.background,
-            ring: Stroke::new(th.ink, 1.4),
-            marker: None,
-            current: false,
-            hot: false,
-        };
+        let plain = Look::plain(&th);
         let mut entries = vec![
             (plain, "box fitted"),
             (

@@ -75,14 +75,7 @@ pub(super) fn draw_tree(
     let mut area = layout::panel(c, tree_r, "BSP tree   (front edges solid, back edges dashed)");
     // The node states of the traversal, in a legend under the tree.
     if cx.query_side() {
-        let plain = Look {
-            visible: true,
-            fill: th.background,
-            ring: Stroke::new(th.ink, 1.4),
-            marker: None,
-            current: false,
-            hot: false,
-        };
+        let plain = Look::plain(&th);
         let entries = [
             (
                 Look {

@@ -170,14 +170,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
         hot: hot.map(|c| c as usize),
     };
     if let Some(mut area) = area {
-        let plain = Look {
-            visible: true,
-            fill: th.background,
-            ring: Stroke::new(th.ink, 1.4),
-            marker: None,
-            current: false,
-            hot: false,
-        };
+        let plain = Look::plain(&th);
         let entries = [
             (
                 Look {

@@ -447,14 +447,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
     };
     if let Some(mut area) = area {
         // The node states, in a legend under the tree.
-        let plain = Look {
-            visible: true,
-            fill: th.background,
-            ring: Stroke::new(th.ink, 1.4),
-            marker: None,
-            current: false,
-            hot: false,
-        };
+        let plain = Look::plain(&th);
         let looked = Look {
             fill: th.tint(th.front, 0.45),
             ring: Stroke::new(th.hit, 2.0),
