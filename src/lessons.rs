@@ -23,6 +23,11 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ),
     ("aabb-median-split", include_str!("../lessons/aabb-median-split.json")),
     ("aabb-slab-test", include_str!("../lessons/aabb-slab-test.json")),
+    (
+        "aabb-build-quickselect",
+        include_str!("../lessons/aabb-build-quickselect.json"),
+    ),
+    ("aabb-build-sort", include_str!("../lessons/aabb-build-sort.json")),
     ("quadtree-range", include_str!("../lessons/quadtree-range.json")),
     ("quadtree-nearest", include_str!("../lessons/quadtree-nearest.json")),
     ("quadtree-image", include_str!("../lessons/quadtree-image.json")),

@@ -5,7 +5,7 @@ mod common;
 
 use proptest::prelude::*;
 use treestep::aabb::{
-    AabbStep, AabbTree, BoxMethod, ChildOrder, Cull, RayOptions, RayScratch, SceneNode, ShapeDesc, SplitAxis,
+    AabbStep, AabbTree, BoxMethod, ChildOrder, Cull, RayOptions, RayScratch, SceneNode, Select, ShapeDesc, SplitAxis,
 };
 use treestep::geom::{trs, DAffine2, DVec2, Ray};
 use treestep::trace::{Recorder, Replay};
@@ -178,6 +178,25 @@ proptest! {
             let (bhit, bstats) = tree.cast_ray_brute(&r, &mut treestep::trace::NoTrace);
             agree(&tree, bhit, brute(o, d, &world, max_t))?;
             prop_assert_eq!(bstats.shape_tests as usize, shapes.len());
+        }
+        // Finding each median by sorting gives the same tree as by
+        // quickselect. Each split's comparisons stay within the bounds of
+        // its way: n log2 n for the sort, and for quickselect about 3n
+        // (O(n), with its fallback to sorting after a run of bad pivots).
+        let mut q_steps = Recorder::new();
+        let mut s_steps = Recorder::new();
+        let by_q = AabbTree::build_median_traced(&descs, rule, Select::Quickselect, m, &mut q_steps);
+        let by_sort = AabbTree::build_median_traced(&descs, rule, Select::Sort, m, &mut s_steps);
+        prop_assert_eq!(&by_q, &tree, "tracing changes nothing");
+        prop_assert_eq!(&by_sort, &tree, "sort and quickselect build the same tree");
+        for (r, sort) in [(q_steps, false), (s_steps, true)] {
+            for s in r.finish().unwrap() {
+                if let AabbStep::Split { left, right, comparisons, .. } = s {
+                    let n = (left + right) as f64;
+                    let bound = if sort { n * n.log2().ceil() } else { 4.0 * n + 2.0 * n * n.log2().ceil() };
+                    prop_assert!(comparisons >= (n as u64) / 2 && comparisons as f64 <= bound, "{} of {} (sort {})", comparisons, n, sort);
+                }
+            }
         }
     }
 

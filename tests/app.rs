@@ -111,7 +111,11 @@ fn no_key_press_is_lost_however_fast_they_come() {
 /// bottom bar too, not only the canvas.
 #[test]
 fn the_light_theme_applies_to_the_whole_window() {
-    let mut h = harness();
+    // Tall enough that the side panel's Theme row is on the screen.
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1400.0, 1300.0))
+        .build_eframe(|_cc| TreestepApp::new(None));
+    h.run();
     h.get_by_label("Light").click();
     h.run();
     assert!(!h.ctx.global_style().visuals.dark_mode);

@@ -3,6 +3,7 @@
 //! axis, repeat for the other").
 
 use super::packed::{prefetch, NONE};
+use super::select::{select_nth, Select};
 use super::{AabbStep, AabbTree, Axis, BoxMethod, Node, NodeFrame, NodeId, Shape, ShapeId};
 use crate::geom::{is_identity, Aabb, DAffine2, DVec2};
 use crate::trace::{NoTrace, Tracer};
@@ -57,6 +58,7 @@ struct Leaf<'a> {
 struct Median<'a> {
     leaves: &'a [Leaf<'a>],
     rule: SplitAxis,
+    select: Select,
     /// Groups named so far.
     groups: u32,
 }
@@ -111,12 +113,15 @@ impl AabbTree {
     /// with their transforms; groups have the identity and are named `#0`,
     /// `#1`, ... in preorder.
     pub fn build_median(shapes: &[ShapeDesc], rule: SplitAxis, method: BoxMethod) -> AabbTree {
-        Self::build_median_traced(shapes, rule, method, &mut NoTrace)
+        Self::build_median_traced(shapes, rule, Select::Quickselect, method, &mut NoTrace)
     }
 
+    /// As [`AabbTree::build_median`], finding each median by `select`, with
+    /// every split and fit traced.
     pub fn build_median_traced<T: Tracer<AabbStep>>(
         shapes: &[ShapeDesc],
         rule: SplitAxis,
+        select: Select,
         method: BoxMethod,
         t: &mut T,
     ) -> AabbTree {
@@ -148,6 +153,7 @@ impl AabbTree {
             let mut m = Median {
                 leaves: &leaves,
                 rule,
+                select,
                 groups: 0,
             };
             tree.root = Some(tree.split(&mut m, &mut centroids, None, 0, t));
@@ -201,17 +207,18 @@ impl AabbTree {
         };
         let a = axis as usize;
         let mid = idx.len() / 2;
-        // Quickselect: the median by (coordinate, input index), a total order,
-        // so the halves do not depend on how the selection shuffles. The
-        // centroids move with their keys, so the selection reads them side by
-        // side in memory.
-        idx.select_nth_unstable_by_key(mid, |c| (c.key[a], c.shape));
+        // The median by (coordinate, input index), a total order, so the
+        // halves do not depend on how the selection shuffles: quickselect and
+        // sort give the same tree. The centroids move with their keys, so the
+        // selection reads them side by side in memory.
+        let comparisons = select_nth(idx, mid, m.select, |p, q| (p.key[a], p.shape) < (q.key[a], q.shape));
         t.step(AabbStep::Split {
             node: id,
             axis,
             at: from_total_order(idx[mid].key[a]),
             left: mid as u32,
             right: (idx.len() - mid) as u32,
+            comparisons,
         });
         // A subtree over k shapes has 2k - 1 nodes, in preorder: the children's
         // ids are known now, and listing them before the subtrees keeps

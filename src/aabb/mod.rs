@@ -19,11 +19,13 @@
 mod build;
 mod packed;
 mod ray;
+mod select;
 mod step;
 mod validate;
 
 pub use build::{SceneNode, ShapeDesc, SplitAxis};
 pub use ray::{ChildOrder, Cull, RayHit, RayOptions, RayScratch, RayStats};
+pub use select::Select;
 pub use step::{AabbStep, Axis, BoxFrame};
 
 use crate::geom::{Aabb, DAffine2, DVec2};

@@ -36,6 +36,8 @@ pub enum AabbStep {
         at: f64,
         left: u32,
         right: u32,
+        /// The comparisons the median took.
+        comparisons: u64,
     },
     /// `node`'s boxes are fitted; the areas of its `xfBB` by both methods.
     Fit {
@@ -102,7 +104,10 @@ impl AabbStep {
                 at,
                 left,
                 right,
-            } => json!({"op": "split", "node": n(node), "axis": axis, "at": at, "left": left, "right": right}),
+                comparisons,
+            } => {
+                json!({"op": "split", "node": n(node), "axis": axis, "at": at, "left": left, "right": right, "comparisons": comparisons})
+            }
             AabbStep::Fit {
                 node,
                 refit_area,

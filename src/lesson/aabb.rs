@@ -70,6 +70,9 @@ pub enum Search {
 pub struct BuildIn {
     #[serde(default)]
     pub split: SplitAxis,
+    /// How each median is found: `quickselect` (the default) or `sort`.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub select: crate::aabb::Select,
 }
 
 #[derive(Deserialize)]

@@ -602,8 +602,17 @@ pub fn output_lazy(
     let col_w = inner.width() / cols as f32;
     let mut slot = 0;
     if skip > 0 {
-        let s = text::ellipsize(Font::Sans, 12.0, &format!("(1–{skip} above)"), col_w - 4.0);
-        c.text(inner.min, &s, 12.0, Anchor::TopLeft, Font::Sans, th.muted);
+        // Smaller in a narrow column, or in fewer words, rather than cut.
+        let (s, size) = [
+            format!("(1–{skip} above)"),
+            format!("({skip} above)"),
+            format!("(+{skip})"),
+        ]
+        .iter()
+        .map(|w| fitted(w, 12.0, col_w - 4.0))
+        .find(|(s, _)| !s.ends_with('…'))
+        .unwrap_or_else(|| fitted(&format!("(+{skip})"), 12.0, col_w - 4.0));
+        c.text(inner.min, &s, size, Anchor::TopLeft, Font::Sans, th.muted);
         slot = 1;
     }
     for k in skip..skip + slots {

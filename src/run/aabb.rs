@@ -39,7 +39,7 @@ fn run(a: &AabbScene, limit: usize) -> Result<AabbRun, Overflow> {
                     xf: s.transform.affine(),
                 })
                 .collect();
-            AabbTree::build_median_traced(&descs, how.split, a.boxes, &mut build)
+            AabbTree::build_median_traced(&descs, how.split, how.select, a.boxes, &mut build)
         }
         Tree::Hierarchy(root) => AabbTree::from_hierarchy_traced(&scene_node(root), a.boxes, &mut build),
     };
@@ -135,6 +135,17 @@ impl TraceFields for AabbRun {
         w.field("box_tests", &self.stats.box_tests)?;
         w.field("shape_tests", &self.stats.shape_tests)?;
         w.field("brute_force_shape_tests", &tree.shapes.len())?;
+        if let crate::lesson::Tree::Shapes { .. } = self.scene.tree {
+            let comparisons: u64 = self
+                .build
+                .iter()
+                .map(|s| match s {
+                    AabbStep::Split { comparisons, .. } => *comparisons,
+                    _ => 0,
+                })
+                .sum();
+            w.field("build_comparisons", &comparisons)?;
+        }
         w.lines(
             "nodes",
             (0..tree.nodes.len() as u32).map(|i| {

@@ -242,6 +242,15 @@ impl Editable for AabbScene {
                     .selectable_value(&mut build.split, SplitAxis::LongestAxis, "longest axis")
                     .changed();
             });
+            ui.horizontal(|ui| {
+                ui.label("Median by");
+                changed |= ui
+                    .selectable_value(&mut build.select, crate::aabb::Select::Quickselect, "QuickSelect")
+                    .changed();
+                changed |= ui
+                    .selectable_value(&mut build.select, crate::aabb::Select::Sort, "sort")
+                    .changed();
+            });
         }
         changed |= ui.checkbox(&mut self.slabs, "Box tests axis by axis (slabs)").changed();
         changed

@@ -22,15 +22,24 @@ pub fn caption(run: &AabbRun, cx: &StepCtx<AabbRun>) -> String {
             at,
             left,
             right,
-        } => format!(
-            "Split {}: QuickSelect the median on {} and split at {} = {}: {} below, {} from it.",
-            n(node),
-            axis_name(axis),
-            axis_name(axis),
-            fmt_num(at),
-            text::count(left as usize, "shape"),
-            right
-        ),
+            comparisons,
+        } => {
+            let how = match build_select(run) {
+                crate::aabb::Select::Quickselect => "QuickSelect the median",
+                crate::aabb::Select::Sort => "Sort the shapes",
+            };
+            let so_far: u64 = cx.build_facts.comparisons();
+            format!(
+                "Split {}: {how} on {} ({}, {so_far} so far) and split at {} = {}: {} below, {} from it.",
+                n(node),
+                axis_name(axis),
+                text::count(comparisons as usize, "comparison"),
+                axis_name(axis),
+                fmt_num(at),
+                text::count(left as usize, "shape"),
+                right
+            )
+        }
         AabbStep::Fit {
             node,
             refit_area,
@@ -144,6 +153,33 @@ pub fn caption(run: &AabbRun, cx: &StepCtx<AabbRun>) -> String {
             )
         }
     };
+    // The build's last step: what finding the medians cost, level by level.
+    let comparisons = cx.build_facts.comparisons();
+    if cx.phase == Phase::Build && cx.built && comparisons > 0 {
+        let mut levels: Vec<u64> = Vec::new();
+        for st in run.build.iter() {
+            if let AabbStep::Split { node, comparisons, .. } = *st {
+                let d = tree.node(node).depth as usize;
+                if levels.len() <= d {
+                    levels.resize(d + 1, 0);
+                }
+                levels[d] += comparisons;
+            }
+        }
+        let list = levels.iter().map(u64::to_string).collect::<Vec<_>>().join(", ");
+        let n = tree.shapes.len();
+        s.push_str(&format!(
+            " In all {comparisons} comparisons; level by level, from the root: {list}."
+        ));
+        s.push_str(&match build_select(run) {
+            crate::aabb::Select::Sort => format!(
+                " Sorting a group of k costs about k log2 k, so a level of {n} shapes costs O(n log n), less as the groups shrink."
+            ),
+            crate::aabb::Select::Quickselect => format!(
+                " QuickSelect on a group of k costs about 3k, so a level of {n} shapes costs O(n), whatever the group sizes; on tiny groups near the leaves a sort is as cheap."
+            ),
+        });
+    }
     if cx.is_last() && cx.phase == Phase::Query {
         let (boxes, shapes) = cx.query_facts.counts();
         let closest = cx.query.output.last().map(|&c| n(NodeId(c)));
@@ -231,5 +267,13 @@ fn slab_words(run: &AabbRun, node: NodeId, frame: BoxFrame, hit: bool, culled: b
         format!(
             "{head}: tin > tout, the intervals do not overlap, so the ray misses {name}, though it crosses both slabs."
         )
+    }
+}
+
+/// How the lesson's build finds its medians.
+fn build_select(run: &AabbRun) -> crate::aabb::Select {
+    match &run.scene.tree {
+        crate::lesson::Tree::Shapes { build, .. } => build.select,
+        crate::lesson::Tree::Hierarchy(_) => crate::aabb::Select::Quickselect,
     }
 }

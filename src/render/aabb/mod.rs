@@ -20,6 +20,8 @@ use crate::trace::Facts;
 #[derive(Default)]
 pub struct AabbFacts {
     splits: Vec<(NodeId, Axis, f64)>,
+    /// The comparisons of the splits so far.
+    comparisons: u64,
     box_tests: usize,
     shape_tests: usize,
     closest: Vec<(NodeId, f64)>,
@@ -29,7 +31,7 @@ pub struct AabbFacts {
 
 pub enum AabbUndo {
     Nothing,
-    Split,
+    Split(u64),
     BoxTest,
     ShapeTest,
     ShapeHit,
@@ -41,6 +43,11 @@ impl AabbFacts {
     /// Each group split so far, with its axis and median, in build order.
     pub fn splits(&self) -> &[(NodeId, Axis, f64)] {
         &self.splits
+    }
+
+    /// The comparisons the median splits have made so far.
+    pub fn comparisons(&self) -> u64 {
+        self.comparisons
     }
 
     /// Box tests and shape tests so far.
@@ -69,9 +76,16 @@ impl Facts<AabbStep> for AabbFacts {
 
     fn apply(&mut self, _: usize, step: &AabbStep) -> AabbUndo {
         match *step {
-            AabbStep::Split { node, axis, at, .. } => {
+            AabbStep::Split {
+                node,
+                axis,
+                at,
+                comparisons,
+                ..
+            } => {
                 self.splits.push((node, axis, at));
-                AabbUndo::Split
+                self.comparisons += comparisons;
+                AabbUndo::Split(comparisons)
             }
             AabbStep::TestBox { .. } => {
                 self.box_tests += 1;
@@ -106,8 +120,9 @@ impl Facts<AabbStep> for AabbFacts {
     fn undo(&mut self, u: AabbUndo) {
         match u {
             AabbUndo::Nothing => {}
-            AabbUndo::Split => {
+            AabbUndo::Split(k) => {
                 self.splits.pop();
+                self.comparisons -= k;
             }
             AabbUndo::BoxTest => self.box_tests -= 1,
             AabbUndo::ShapeTest => self.shape_tests -= 1,
