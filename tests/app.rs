@@ -21,6 +21,16 @@ fn harness() -> Harness<'static, TreestepApp> {
     h
 }
 
+/// A window tall enough that the whole side panel is on the screen (its
+/// Theme and View rows are below the fold at 860).
+fn tall_harness() -> Harness<'static, TreestepApp> {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1400.0, 1300.0))
+        .build_eframe(|_cc| TreestepApp::new(None));
+    h.run();
+    h
+}
+
 fn order(app: &TreestepApp) -> Vec<String> {
     let run = app.session.outcome().get::<BspRun>().expect("a BSP lesson");
     let (tree, order) = (&run.tree, &run.order);
@@ -111,11 +121,7 @@ fn no_key_press_is_lost_however_fast_they_come() {
 /// bottom bar too, not only the canvas.
 #[test]
 fn the_light_theme_applies_to_the_whole_window() {
-    // Tall enough that the side panel's Theme row is on the screen.
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1400.0, 1300.0))
-        .build_eframe(|_cc| TreestepApp::new(None));
-    h.run();
+    let mut h = tall_harness();
     h.get_by_label("Light").click();
     h.run();
     assert!(!h.ctx.global_style().visuals.dark_mode);
@@ -836,11 +842,7 @@ fn canvas_texts(app: &TreestepApp) -> Vec<(String, f32)> {
 /// projector draws larger text with the panel that matters.
 #[test]
 fn the_view_row_chooses_panels_and_the_projector() {
-    // Tall enough that the side panel's View row is on the screen.
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1400.0, 1300.0))
-        .build_eframe(|_cc| TreestepApp::new(None));
-    h.run();
+    let mut h = tall_harness();
     let has_tree = |app: &TreestepApp| canvas_texts(app).iter().any(|(t, _)| t.starts_with("BSP tree"));
     assert!(has_tree(h.state()), "the screen preset draws the tree");
     h.get_by_label("tree").click();
@@ -878,10 +880,7 @@ fn the_view_row_chooses_panels_and_the_projector() {
 /// undo step, and the lesson says so.
 #[test]
 fn the_slab_view_is_an_option_of_an_aabb_lesson() {
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1400.0, 1300.0))
-        .build_eframe(|_cc| TreestepApp::new(None));
-    h.run();
+    let mut h = tall_harness();
     h.state_mut().command(Command::OpenBuiltin("aabb-tree-ray".into()));
     h.run();
     let slabs = |h: &Harness<TreestepApp>| match &h.state().session.lesson().scene {

@@ -52,6 +52,16 @@ impl Look {
             hot: false,
         }
     }
+
+    /// A node on the stack or in the queue, waiting its turn: filled and
+    /// ringed in the active blue, in the tree and in its legend alike.
+    pub fn waiting(th: &super::theme::Theme) -> Look {
+        Look {
+            fill: th.tint(th.active, 0.35),
+            ring: Stroke::new(th.active, 2.4),
+            ..Look::plain(th)
+        }
+    }
 }
 
 /// The narrowest slot and the shortest level a node is drawn in: a tree that

@@ -178,7 +178,10 @@ pub(super) fn draw_tree(
                     Stroke::new(th.muted, 2.0).dashed(Dash::Dotted),
                     Some((Marker::Ring, th.muted)),
                 ),
-                _ if q.is_pending(code) => (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None),
+                _ if q.is_pending(code) => {
+                    let w = Look::waiting(&th);
+                    (w.fill, w.ring, None)
+                }
                 _ => (th.background, Stroke::new(th.ink, 1.4), None),
             }
         };

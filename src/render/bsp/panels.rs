@@ -86,14 +86,7 @@ pub(super) fn draw_tree(
                 },
                 "saved",
             ),
-            (
-                Look {
-                    fill: th.tint(th.active, 0.35),
-                    ring: Stroke::new(th.active, 2.4),
-                    ..plain
-                },
-                "on the stack",
-            ),
+            (Look::waiting(&th), "on the stack"),
             (
                 Look {
                     fill: th.panel,
@@ -121,7 +114,10 @@ pub(super) fn draw_tree(
                 Some((Marker::Dot, th.done)),
             )
         } else if on_stack {
-            (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None)
+            {
+                let w = Look::waiting(&th);
+                (w.fill, w.ring, None)
+            }
         } else if q.mark(code) != crate::trace::Mark::Untested {
             (th.panel, Stroke::new(th.ink, 1.4).dashed(Dash::Dotted), None)
         } else {

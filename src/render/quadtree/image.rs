@@ -146,7 +146,10 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
             };
             (f, Stroke::new(th.hit, 2.0), None)
         } else if b.is_pending(code) {
-            (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None)
+            {
+                let w = Look::waiting(&th);
+                (w.fill, w.ring, None)
+            }
         } else if b.mark(code) == Mark::Miss {
             (
                 th.panel,
@@ -187,14 +190,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
                 },
                 "leaf, clear",
             ),
-            (
-                Look {
-                    fill: th.tint(th.active, 0.35),
-                    ring: Stroke::new(th.active, 2.4),
-                    ..plain
-                },
-                "on the stack",
-            ),
+            (Look::waiting(&th), "on the stack"),
             (
                 Look {
                     fill: th.panel,

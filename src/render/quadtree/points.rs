@@ -421,7 +421,10 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
                 Stroke::new(th.miss, 2.0).dashed(Dash::Dashed),
                 Some((Marker::Cross, th.miss)),
             ),
-            _ if pending.is_pending(code) => (th.tint(th.active, 0.35), Stroke::new(th.active, 2.4), None),
+            _ if pending.is_pending(code) => {
+                let w = Look::waiting(&th);
+                (w.fill, w.ring, None)
+            }
             _ if opened.is_opened(code) => (
                 th.tint(th.front, 0.45),
                 Stroke::new(th.hit, 2.0),
@@ -459,11 +462,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
             marker: Some((Marker::Cross, th.miss)),
             ..plain
         };
-        let waiting = Look {
-            fill: th.tint(th.active, 0.35),
-            ring: Stroke::new(th.active, 2.4),
-            ..plain
-        };
+        let waiting = Look::waiting(&th);
         let entries: Vec<(Look, &str)> = match (query_side, p.query) {
             (false, _) => vec![
                 (
