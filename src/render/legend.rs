@@ -70,14 +70,14 @@ pub fn legend_row(c: &mut Canvas, a: Pt, sw: &Swatch, s: &str) {
 }
 
 /// The height of a legend flowed in lines `width` wide.
-fn flow_height(rows: &[(Swatch, &str)], width: f32) -> f32 {
+pub fn flow_height(rows: &[(Swatch, &str)], width: f32) -> f32 {
     flow_legend(rows, width)
         .last()
         .map_or(0.0, |&(_, y)| y + LEGEND_ROW + 4.0)
 }
 
 /// Draws a flowed legend with its top left at `origin`.
-fn draw_flow(c: &mut Canvas, origin: Pt, width: f32, rows: &[(Swatch, &str)]) {
+pub fn draw_flow(c: &mut Canvas, origin: Pt, width: f32, rows: &[(Swatch, &str)]) {
     for (&(x, y), (sw, label)) in flow_legend(rows, width).iter().zip(rows) {
         legend_row(c, origin + Pt::new(x, y + LEGEND_ROW / 2.0), sw, label);
     }

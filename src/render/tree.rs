@@ -53,6 +53,32 @@ impl Look {
         }
     }
 
+    /// A node looked into (a box the ray hits, a cell that overlaps or is
+    /// opened): tinted, ringed in green, with a dot.
+    pub fn looked(th: &super::theme::Theme) -> Look {
+        Look {
+            fill: th.tint(th.front, 0.45),
+            ring: Stroke::new(th.hit, 2.0),
+            marker: Some((Marker::Dot, th.hit)),
+            ..Look::plain(th)
+        }
+    }
+
+    /// A node the test ruled out, and all under it: a dashed ring and a
+    /// cross in the miss colour.
+    pub fn missed(th: &super::theme::Theme) -> Look {
+        Look {
+            ring: Stroke::new(th.miss, 2.0).dashed(Dash::Dashed),
+            marker: Some((Marker::Cross, th.miss)),
+            ..Look::plain(th)
+        }
+    }
+
+    /// The look's fill, ring and marker, as a drawer's match arms give them.
+    pub fn parts(self) -> (Rgba, Stroke, Option<(Marker, Rgba)>) {
+        (self.fill, self.ring, self.marker)
+    }
+
     /// A node on the stack or in the queue, waiting its turn: filled and
     /// ringed in the active blue, in the tree and in its legend alike.
     pub fn waiting(th: &super::theme::Theme) -> Look {

@@ -168,20 +168,13 @@ pub(super) fn draw_tree(
                     Stroke::new(th.hit, 2.2),
                     Some((Marker::Dot, th.hit)),
                 ),
-                Mark::Miss => (
-                    th.background,
-                    Stroke::new(th.miss, 2.0).dashed(Dash::Dashed),
-                    Some((Marker::Cross, th.miss)),
-                ),
+                Mark::Miss => Look::missed(&th).parts(),
                 Mark::Skipped => (
                     th.background,
                     Stroke::new(th.muted, 2.0).dashed(Dash::Dotted),
                     Some((Marker::Ring, th.muted)),
                 ),
-                _ if q.is_pending(code) => {
-                    let w = Look::waiting(&th);
-                    (w.fill, w.ring, None)
-                }
+                _ if q.is_pending(code) => Look::waiting(&th).parts(),
                 _ => (th.background, Stroke::new(th.ink, 1.4), None),
             }
         };

@@ -4,7 +4,7 @@
 use super::super::canvas::{clamp_to, Canvas, Marker, View};
 use super::super::display::{Anchor, Dash, Font, Pt, Rect, Rgba, Stroke};
 use super::super::layout::{self, fmt_num, Layout};
-use super::super::legend::{flow_legend, legend, legend_row, Swatch, LEGEND_ROW};
+use super::super::legend::{draw_flow, flow_height, legend, Swatch};
 use super::super::source::{Phase, StepCtx};
 use super::super::text;
 use super::super::theme::Theme;
@@ -67,8 +67,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     let top = inner.min.y + counter_h + 4.0;
     let side_w = if brute { 0.0 } else { 186.0 };
     let beside = Rect::from_min_max(Pt::new(inner.min.x, top), Pt::new(inner.max.x - side_w, inner.max.y));
-    let flow = flow_legend(&rows, inner.width());
-    let flow_h = flow.last().map_or(0.0, |&(_, y)| y + LEGEND_ROW + 4.0);
+    let flow_h = flow_height(&rows, inner.width());
     let under = Rect::from_min_max(Pt::new(inner.min.x, top), Pt::new(inner.max.x, inner.max.y - flow_h));
     let size = world.size().max(DVec2::splat(1e-9));
     let scale = |r: &Rect| (r.width() as f64 / size.x).min(r.height() as f64 / size.y);
@@ -365,10 +364,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
             None => side_r,
         };
         if narrow {
-            let origin = Pt::new(inner.min.x, view_r.max.y + 4.0);
-            for (&(x, y), (sw, label)) in flow.iter().zip(&rows) {
-                legend_row(c, origin + Pt::new(x, y + LEGEND_ROW / 2.0 - 4.0), sw, label);
-            }
+            draw_flow(c, Pt::new(inner.min.x, view_r.max.y), inner.width(), &rows);
         } else {
             // A column too short for every row (a projector's) keeps the
             // rows of what this frame draws.

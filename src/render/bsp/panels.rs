@@ -114,10 +114,7 @@ pub(super) fn draw_tree(
                 Some((Marker::Dot, th.done)),
             )
         } else if on_stack {
-            {
-                let w = Look::waiting(&th);
-                (w.fill, w.ring, None)
-            }
+            Look::waiting(&th).parts()
         } else if q.mark(code) != crate::trace::Mark::Untested {
             (th.panel, Stroke::new(th.ink, 1.4).dashed(Dash::Dotted), None)
         } else {

@@ -146,10 +146,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
             };
             (f, Stroke::new(th.hit, 2.0), None)
         } else if b.is_pending(code) {
-            {
-                let w = Look::waiting(&th);
-                (w.fill, w.ring, None)
-            }
+            Look::waiting(&th).parts()
         } else if b.mark(code) == Mark::Miss {
             (
                 th.panel,

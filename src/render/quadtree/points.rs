@@ -411,25 +411,10 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
         let code = i as u32;
         let q = cx.query;
         let (fill, ring, marker) = match q.mark(code) {
-            Mark::Hit | Mark::Visited => (
-                th.tint(th.front, 0.45),
-                Stroke::new(th.hit, 2.0),
-                Some((Marker::Dot, th.hit)),
-            ),
-            Mark::Miss => (
-                th.background,
-                Stroke::new(th.miss, 2.0).dashed(Dash::Dashed),
-                Some((Marker::Cross, th.miss)),
-            ),
-            _ if pending.is_pending(code) => {
-                let w = Look::waiting(&th);
-                (w.fill, w.ring, None)
-            }
-            _ if opened.is_opened(code) => (
-                th.tint(th.front, 0.45),
-                Stroke::new(th.hit, 2.0),
-                Some((Marker::Dot, th.hit)),
-            ),
+            Mark::Hit | Mark::Visited => Look::looked(&th).parts(),
+            Mark::Miss => Look::missed(&th).parts(),
+            _ if pending.is_pending(code) => Look::waiting(&th).parts(),
+            _ if opened.is_opened(code) => Look::looked(&th).parts(),
             _ if cx.phase != Phase::Query && leaves_made.contains_key(&code) => {
                 (th.tint(th.ink, 0.2), Stroke::new(th.ink, 1.4), None)
             }
@@ -451,17 +436,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
     if let Some(mut area) = area {
         // The node states, in a legend under the tree.
         let plain = Look::plain(&th);
-        let looked = Look {
-            fill: th.tint(th.front, 0.45),
-            ring: Stroke::new(th.hit, 2.0),
-            marker: Some((Marker::Dot, th.hit)),
-            ..plain
-        };
-        let skipped = Look {
-            ring: Stroke::new(th.miss, 2.0).dashed(Dash::Dashed),
-            marker: Some((Marker::Cross, th.miss)),
-            ..plain
-        };
+        let (looked, skipped) = (Look::looked(&th), Look::missed(&th));
         let waiting = Look::waiting(&th);
         let entries: Vec<(Look, &str)> = match (query_side, p.query) {
             (false, _) => vec![
