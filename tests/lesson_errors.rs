@@ -527,3 +527,20 @@ fn a_note_goes_to_its_step_or_is_refused() {
         assert_eq!(again.notes[0].at, l.notes[0].at);
     }
 }
+
+/// The new AABB fields refuse a wrong value at the field: a select that is
+/// neither way, a slabs flag that is not true or false.
+#[test]
+fn a_bad_select_or_slabs_value_is_an_error_at_its_field() {
+    const SHAPES: &str = r#""title": "t", "kind": "aabb", "ray": {"origin": [0, 0], "dir": [1, 0]}, "shapes": [{"name": "A", "polygon": [[0, 0], [1, 0], [0, 1]]}]"#;
+    expect(
+        &format!(r#"{{{SHAPES}, "build": {{"select": "bubble"}}}}"#),
+        Some("build.select"),
+        "unknown variant `bubble`",
+    );
+    expect(
+        &format!(r#"{{{SHAPES}, "slabs": 3}}"#),
+        Some("slabs"),
+        "expected a boolean",
+    );
+}
