@@ -407,6 +407,8 @@ const MIN_BOX: f32 = 16.0;
 /// Shapes under this many pixels across are labelled only when the step or
 /// the query concerns them.
 const MIN_LABELLED: f32 = 24.0;
+/// The most centroids a split draws.
+const MAX_CENTROIDS: usize = 200;
 /// The most shape labels tried in one frame.
 const LABELS: usize = 400;
 
@@ -532,8 +534,10 @@ fn draw_splits(
         (a - out, b + out)
     };
     c.line(a, b, Stroke::new(th.current, 2.6));
-    // The centroids of the group's shapes: what the median is taken of.
-    let mut stack = vec![node];
+    // The centroids of the group's shapes: what the median is taken of. A
+    // crowded group's dots would hide its halves and the median line.
+    let count = geo.leaves_under(tree, node);
+    let mut stack = if count <= MAX_CENTROIDS { vec![node] } else { Vec::new() };
     while let Some(n) = stack.pop() {
         if let Some(s) = tree.node(n).shape {
             let p = view.to_screen(geo.centroids[s.0 as usize]);
@@ -559,7 +563,6 @@ fn draw_splits(
         (Pt::new(lo.x - 6.0, lo.y), Anchor::CenterRight),
     ];
     c.label(&spots, &median, 13.0, th.current, within);
-    let count = geo.leaves_under(tree, node);
     let name = format!("{}: {}", tree.name(node), text::count(count, "shape"));
     let corner = [
         (Pt::new(group.min.x, group.min.y - 2.0 - 14.0), Anchor::TopLeft),
