@@ -6,6 +6,9 @@
 
 pub use glam::{DAffine2, DMat2, DVec2};
 
+mod circle;
+pub use circle::Circle;
+
 /// Twice the signed area of the triangle `a, b, p`: positive when `p` lies to
 /// the left of the directed line `a → b`, negative to its right, zero on it.
 /// This one test drives the BSP tree.

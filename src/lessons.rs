@@ -16,6 +16,14 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "aabb-ray-tracer-loop",
         include_str!("../lessons/aabb-ray-tracer-loop.json"),
     ),
+    (
+        "aabb-bounding-circles",
+        include_str!("../lessons/aabb-bounding-circles.json"),
+    ),
+    (
+        "aabb-bounding-boxes",
+        include_str!("../lessons/aabb-bounding-boxes.json"),
+    ),
     ("aabb-tree-ray", include_str!("../lessons/aabb-tree-ray.json")),
     (
         "aabb-hierarchy-slop",

@@ -200,6 +200,81 @@ proptest! {
         }
     }
 
+    /// The loop with a bound before each object finds the same closest hit
+    /// as the plain loop, tests every bound, tests an object only where
+    /// its bound is hit, and counts as false positives exactly the bounds
+    /// hit whose object is missed. Every bound holds its object's points
+    /// (the circle within Jung's bounds on its radius), and the verdicts
+    /// are worked out here: the disc from the distance to the ray, the box
+    /// as a polygon the ray starts in or crosses.
+    #[test]
+    fn the_loop_with_bounds_tests_objects_only_where_their_bound_is_hit(
+        shapes in prop::collection::vec((polygon(), transform()), 0..40),
+        rays in prop::collection::vec(ray(), 1..6),
+    ) {
+        use treestep::aabb::Bound;
+        let descs: Vec<ShapeDesc> = shapes.iter().enumerate()
+            .map(|(i, (p, xf))| ShapeDesc { name: format!("S{i}"), polygon: p.clone(), xf: *xf }).collect();
+        let world: Vec<Vec<DVec2>> = shapes.iter().map(|(p, xf)| p.iter().map(|&q| xf.transform_point2(q)).collect()).collect();
+        let tree = AabbTree::build_median(&descs, SplitAxis::Alternate, BoxMethod::Refit);
+        let bounds = tree.shape_bounds();
+        prop_assert_eq!(bounds.len(), world.len());
+        for (b, w) in bounds.iter().zip(&world) {
+            let c = b.circle;
+            let diam = w.iter().flat_map(|p| w.iter().map(move |q| (*p - *q).length())).fold(0.0, f64::max);
+            prop_assert!(c.radius >= diam / 2.0 * (1.0 - 1e-9) && c.radius <= diam / 3f64.sqrt() * (1.0 + 1e-9) + 1e-12, "{:?} {}", c, diam);
+            for p in w {
+                prop_assert!((*p - c.center).length() <= c.radius * (1.0 + 1e-9) + 1e-12);
+                prop_assert!(p.x >= b.bx.min.x && p.x <= b.bx.max.x && p.y >= b.bx.min.y && p.y <= b.bx.max.y);
+            }
+            let lo = w.iter().fold(DVec2::splat(f64::INFINITY), |a, &p| a.min(p));
+            let hi = w.iter().fold(DVec2::splat(f64::NEG_INFINITY), |a, &p| a.max(p));
+            prop_assert_eq!((b.bx.min, b.bx.max), (lo, hi));
+            let shoelace = (0..w.len()).map(|i| { let (a, q) = (w[i], w[(i + 1) % w.len()]); a.x * q.y - a.y * q.x }).sum::<f64>().abs() / 2.0;
+            prop_assert!((b.area - shoelace).abs() <= 1e-9 * shoelace.max(1.0));
+        }
+        for (o, d, max_t) in rays {
+            let r = Ray::with_max_t(o, d, max_t);
+            let want = tree.cast_ray_brute(&r, &mut treestep::trace::NoTrace).0;
+            for bound in [Bound::Circle, Bound::Box] {
+                let mut rec = Recorder::new();
+                let (hit, stats) = tree.cast_ray_loop(&r, bound, &bounds, &mut rec);
+                prop_assert_eq!(hit, want, "{:?}", bound);
+                let (mut hits, mut fps) = (0u32, 0u32);
+                for (i, (b, w)) in bounds.iter().zip(&world).enumerate() {
+                    let by_here = match bound {
+                        Bound::Circle => {
+                            let c = b.circle;
+                            let t = ((c.center - o).dot(d) / d.length_squared()).clamp(0.0, max_t);
+                            (o + d * t - c.center).length() <= c.radius
+                        }
+                        _ => {
+                            let q = [b.bx.min, DVec2::new(b.bx.max.x, b.bx.min.y), b.bx.max, DVec2::new(b.bx.min.x, b.bx.max.y)];
+                            let inside = o.x >= b.bx.min.x && o.x <= b.bx.max.x && o.y >= b.bx.min.y && o.y <= b.bx.max.y;
+                            inside || first_crossing(o, d, &q, max_t).is_some()
+                        }
+                    };
+                    let object = first_crossing(o, d, w, max_t).is_some();
+                    prop_assert!(by_here || !object, "object {} hit but its {:?} missed", i, bound);
+                    hits += by_here as u32;
+                    fps += (by_here && !object) as u32;
+                }
+                prop_assert_eq!(stats.bound_tests as usize, world.len());
+                prop_assert_eq!(stats.shape_tests, hits, "{:?}", bound);
+                prop_assert_eq!(stats.false_positives, fps, "{:?}", bound);
+                // Each object's shape test comes right after its bound's hit.
+                let steps = rec.finish().unwrap();
+                for (k, s) in steps.iter().enumerate() {
+                    if let AabbStep::TestShape { node, .. } = s {
+                        let before = steps[..k].iter().rev().find(|s| matches!(s, AabbStep::TestBound { .. }));
+                        let after_its_hit = matches!(before, Some(AabbStep::TestBound { node: n, hit: true, .. }) if n == node);
+                        prop_assert!(after_its_hit, "a shape test not after its bound's hit");
+                    }
+                }
+            }
+        }
+    }
+
     #[test]
     fn a_hierarchy_with_transforms_finds_the_same_closest_hit_as_brute_force(
         mut root in hierarchy(),

@@ -895,3 +895,36 @@ fn the_slab_view_is_an_option_of_an_aabb_lesson() {
     h.run();
     assert!(!slabs(&h), "undone");
 }
+
+/// The loop's bound is an option of an AABB lesson that searches every
+/// object: none, circle or box; a tree search has no bound to choose, and
+/// choosing one drops the bound (a lesson with both would not load).
+#[test]
+fn the_bound_is_an_option_of_the_ray_tracer_loop() {
+    use treestep::aabb::Bound;
+    use treestep::lesson::Search;
+    let mut h = tall_harness();
+    h.state_mut()
+        .command(Command::OpenBuiltin("aabb-bounding-circles".into()));
+    h.run();
+    let scene = |h: &Harness<TreestepApp>| match &h.state().session.lesson().scene {
+        Scene::Aabb(a) => (a.search, a.bound),
+        _ => panic!("an aabb lesson"),
+    };
+    assert_eq!(scene(&h), (Search::BruteForce, Bound::Circle));
+    h.get_by_label("box").click();
+    h.run();
+    assert_eq!(scene(&h), (Search::BruteForce, Bound::Box), "box chosen");
+    h.get_by_label("RayHitSubTree").click();
+    h.run();
+    assert_eq!(scene(&h), (Search::Tree, Bound::None), "a tree search has no bound");
+    assert!(h.query_by_label("circle").is_none(), "no bound row for a tree search");
+    let saved = treestep::app::edit::to_json(h.state().session.lesson());
+    assert!(
+        treestep::lesson::parse(&saved, "saved.json").is_ok(),
+        "what it saves loads"
+    );
+    h.state_mut().command(Command::Undo);
+    h.run();
+    assert_eq!(scene(&h), (Search::BruteForce, Bound::Box), "undone");
+}

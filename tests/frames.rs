@@ -1507,9 +1507,16 @@ fn every_aabb_box_style_drawn_is_in_the_legend() {
                 )
             };
             for (is, words) in [
-                (drawn(th.hit, Dash::Solid), vec!["the ray hits the box"]),
-                (drawn(th.miss, Dash::Dashed), vec!["misses: skip inside"]),
+                (
+                    drawn(th.hit, Dash::Solid),
+                    vec!["the ray hits the box", "the ray hits it"],
+                ),
+                (
+                    drawn(th.miss, Dash::Dashed),
+                    vec!["misses: skip inside", "missed: skip object"],
+                ),
                 (drawn(th.muted, Dash::Long), vec!["past the closest hit"]),
+                (drawn(th.hit, Dash::Long), vec!["hit, object missed"]),
                 (drawn(th.ink, Dash::Dotted), vec!["not tested yet", "a box fitted"]),
                 (filled(th.tint(th.front, 0.55)), vec!["lower half: left child"]),
                 (filled(th.tint(th.back, 0.5)), vec!["slop of (2)"]),
@@ -1606,4 +1613,130 @@ fn the_slab_lesson_draws_both_intervals_of_each_box_test() {
         }
     }
     assert_eq!(seen, 3, "a test of each box");
+}
+
+/// The circle-against-box table counts, in every frame of both bound
+/// lessons, what the trace has done so far in the lesson's own column, and
+/// in the other what that bound would have done on the same objects:
+/// worked out here from the trace's steps, the bounds' circles and boxes,
+/// and the ray, with the objects' polygons crossed independently.
+#[test]
+fn the_bound_table_counts_both_bounds_as_the_trace_does() {
+    use treestep::aabb::{AabbStep, Bound};
+    for name in ["aabb-bounding-circles", "aabb-bounding-boxes"] {
+        let (_, l, o) = shipped().into_iter().find(|(n, _, _)| n == name).unwrap();
+        let run = o.get::<treestep::run::AabbRun>().expect("an AABB run");
+        let ray = run.ray;
+        let own = run.scene.bound;
+        let crosses = |poly: &[DVec2]| {
+            (0..poly.len()).any(|i| {
+                let s = Segment::new(poly[i], poly[(i + 1) % poly.len()]);
+                let (e, w) = (s.b - s.a, s.a - ray.origin);
+                let den = ray.dir.perp_dot(e);
+                den != 0.0 && {
+                    let (t, u) = (w.perp_dot(e) / den, w.perp_dot(ray.dir) / den);
+                    t > 0.0 && (0.0..=1.0).contains(&u)
+                }
+            })
+        };
+        let treestep::lesson::Scene::Aabb(a) = &l.scene else {
+            panic!()
+        };
+        let treestep::lesson::Tree::Shapes { shapes, .. } = &a.tree else {
+            panic!()
+        };
+        let object_hit: Vec<bool> = shapes
+            .0
+            .iter()
+            .map(|s| {
+                let m = s.transform.affine();
+                crosses(
+                    &s.polygon
+                        .points()
+                        .iter()
+                        .map(|&p| m.transform_point2(p))
+                        .collect::<Vec<_>>(),
+                )
+            })
+            .collect();
+        let bound_hit = |i: usize, b: Bound| {
+            let sb = &run.bounds[i];
+            match b {
+                Bound::Circle => {
+                    let c = sb.circle;
+                    let t = ((c.center - ray.origin).dot(ray.dir) / ray.dir.length_squared()).max(0.0);
+                    (ray.at(t) - c.center).length() <= c.radius
+                }
+                _ => crosses(&sb.bx.corners()) || sb.bx.contains(ray.origin),
+            }
+        };
+        assert!(
+            (0..shapes.0.len())
+                .filter(|&i| bound_hit(i, own) && !object_hit[i])
+                .count()
+                >= 2,
+            "{name} shows false positives"
+        );
+        let mut f = Frames::new(&l, &o);
+        for k in 1..f.len() {
+            f.seek(k);
+            let list = f.draw(&style(1280, 720, ThemeName::Light));
+            let row = |label: &str| -> Vec<String> {
+                let at = list
+                    .items
+                    .iter()
+                    .find_map(|it| match it {
+                        Item::Text(t) if t.text == label => Some(t.pos),
+                        _ => None,
+                    })
+                    .unwrap_or_else(|| panic!("{name} frame {k}: no row {label:?}"));
+                let mut cells: Vec<(f32, String)> = list
+                    .items
+                    .iter()
+                    .filter_map(|it| match it {
+                        Item::Text(t) if (t.pos.y - at.y).abs() < 0.5 && t.pos.x > at.x => {
+                            Some((t.pos.x, t.text.clone()))
+                        }
+                        _ => None,
+                    })
+                    .collect();
+                cells.sort_by(|a, b| a.0.total_cmp(&b.0));
+                cells.into_iter().map(|c| c.1).collect()
+            };
+            let steps = &run.query[..k];
+            let tested = steps.iter().filter(|s| matches!(s, AabbStep::TestBound { .. })).count();
+            // Objects whose whole turn is done: at a bound's own test, its
+            // object's test is still to come.
+            let done = match steps.last() {
+                Some(AabbStep::TestBound { .. }) => tested - 1,
+                _ => tested,
+            };
+            let mut want = vec![
+                vec!["0".to_string(), tested.to_string(), tested.to_string()],
+                vec![tested.to_string()],
+                vec!["-".to_string()],
+            ];
+            for b in [Bound::Circle, Bound::Box] {
+                let hits = (0..done).filter(|&i| bound_hit(i, b)).count();
+                let fps = (0..done).filter(|&i| bound_hit(i, b) && !object_hit[i]).count();
+                if b == own {
+                    let shape_tests = steps.iter().filter(|s| matches!(s, AabbStep::TestShape { .. })).count();
+                    let misses = steps
+                        .iter()
+                        .filter(|s| matches!(s, AabbStep::TestShape { t: None, .. }))
+                        .count();
+                    assert_eq!(
+                        (hits, fps),
+                        (shape_tests, misses),
+                        "{name} frame {k}: the trace's own counts"
+                    );
+                }
+                want[1].push(hits.to_string());
+                want[2].push(fps.to_string());
+            }
+            for (label, w) in ["bound tests", "object tests", "false positives"].iter().zip(&want) {
+                assert_eq!(&row(label), w, "{name} frame {}: {label}", k + 1);
+            }
+        }
+    }
 }

@@ -544,3 +544,20 @@ fn a_bad_select_or_slabs_value_is_an_error_at_its_field() {
         "expected a boolean",
     );
 }
+
+/// A bound belongs to the ray tracer loop: with a tree search it is refused
+/// at the field, and a bound that is neither kind is refused too.
+#[test]
+fn a_bound_needs_the_ray_tracer_loop_and_a_known_kind() {
+    const SHAPES: &str = r#""title": "t", "kind": "aabb", "ray": {"origin": [0, 0], "dir": [1, 0]}, "shapes": [{"name": "A", "polygon": [[0, 0], [1, 0], [0, 1]]}]"#;
+    expect(
+        &format!(r#"{{{SHAPES}, "bound": "circle"}}"#),
+        Some("bound"),
+        "needs \"search\": \"brute_force\"",
+    );
+    expect(
+        &format!(r#"{{{SHAPES}, "search": "brute_force", "bound": "sphere"}}"#),
+        Some("bound"),
+        "unknown variant `sphere`",
+    );
+}

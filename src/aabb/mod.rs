@@ -16,6 +16,7 @@
 //! The ray query uses the method the tree was asked for; both are always
 //! available for display.
 
+mod bound;
 mod build;
 mod packed;
 mod ray;
@@ -23,6 +24,7 @@ mod select;
 mod step;
 mod validate;
 
+pub use bound::{Bound, ShapeBound};
 pub use build::{SceneNode, ShapeDesc, SplitAxis};
 pub use ray::{ChildOrder, Cull, RayHit, RayOptions, RayScratch, RayStats};
 pub use select::Select;

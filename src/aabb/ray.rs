@@ -45,12 +45,16 @@ pub struct RayHit {
 pub struct RayStats {
     pub box_tests: u32,
     pub shape_tests: u32,
+    /// The bounds the ray tracer loop tested (see [`super::Bound`]).
+    pub bound_tests: u32,
+    /// Bounds hit whose object was missed.
+    pub false_positives: u32,
 }
 
 impl RayHit {
     /// Closer wins; on an exact tie, the earlier shape.
     #[inline]
-    fn beats(t: f64, shape: ShapeId, best: &Option<RayHit>) -> bool {
+    pub(super) fn beats(t: f64, shape: ShapeId, best: &Option<RayHit>) -> bool {
         best.is_none_or(|b| t < b.t || (t == b.t && shape < b.shape))
     }
 }
@@ -330,29 +334,6 @@ impl AabbTree {
                         });
                     }
                 }
-            }
-        }
-        (best, stats)
-    }
-
-    /// The ray tracer loop: test the ray against every object in the scene and
-    /// keep the minimum t. No boxes.
-    pub fn cast_ray_brute<T: Tracer<AabbStep>>(&self, ray: &Ray, t: &mut T) -> (Option<RayHit>, RayStats) {
-        let mut stats = RayStats::default();
-        let mut best: Option<RayHit> = None;
-        for (i, s) in self.shapes.iter().enumerate() {
-            let shape = ShapeId(i as u32);
-            let local = ray.transformed(&self.world_to_local(shape));
-            stats.shape_tests += 1;
-            let hit = local.hit_polygon(self.polygon(shape), ray.max_t);
-            t.step(AabbStep::TestShape { node: s.node, t: hit });
-            if let Some(th) = hit.filter(|&th| RayHit::beats(th, shape, &best)) {
-                best = Some(RayHit {
-                    node: s.node,
-                    shape,
-                    t: th,
-                });
-                t.step(AabbStep::Closest { node: s.node, t: th });
             }
         }
         (best, stats)

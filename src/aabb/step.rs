@@ -73,6 +73,15 @@ pub enum AabbStep {
         node: NodeId,
         t: Option<f64>,
     },
+    /// The ray tracer loop tests `node`'s bound before its polygon; on a
+    /// hit, `[t0, t1]` is where the ray is inside.
+    TestBound {
+        node: NodeId,
+        bound: super::Bound,
+        hit: bool,
+        t0: f64,
+        t1: f64,
+    },
     /// `node`'s polygon is the closest hit so far, at `t`.
     Closest {
         node: NodeId,
@@ -148,6 +157,20 @@ impl AabbStep {
                 v
             }
             AabbStep::Transform { node } => json!({"op": "transform", "node": n(node)}),
+            AabbStep::TestBound {
+                node,
+                bound,
+                hit,
+                t0,
+                t1,
+            } => {
+                let mut v = json!({"op": "test_bound", "node": n(node), "bound": bound, "hit": hit});
+                if *hit {
+                    v["t0"] = json!(t0);
+                    v["t1"] = json!(t1);
+                }
+                v
+            }
             AabbStep::TestShape { node, t } => json!({"op": "test_shape", "node": n(node), "hit": t.is_some(), "t": t}),
             AabbStep::Closest { node, t } => json!({"op": "closest", "node": n(node), "t": t}),
             AabbStep::Cull { node, t0, limit } => {
@@ -173,6 +196,7 @@ impl TraceStep for AabbStep {
         "test_box",
         "transform",
         "test_shape",
+        "test_bound",
         "closest",
         "cull",
     ];
@@ -186,6 +210,7 @@ impl TraceStep for AabbStep {
             AabbStep::TestBox { .. } => "test_box",
             AabbStep::Transform { .. } => "transform",
             AabbStep::TestShape { .. } => "test_shape",
+            AabbStep::TestBound { .. } => "test_bound",
             AabbStep::Closest { .. } => "closest",
             AabbStep::Cull { .. } => "cull",
         }
@@ -200,6 +225,7 @@ impl TraceStep for AabbStep {
             | AabbStep::TestBox { node, .. }
             | AabbStep::Transform { node }
             | AabbStep::TestShape { node, .. }
+            | AabbStep::TestBound { node, .. }
             | AabbStep::Closest { node, .. }
             | AabbStep::Cull { node, .. } => node.0,
         })
@@ -220,6 +246,9 @@ impl TraceStep for AabbStep {
                 },
             ),
             AabbStep::TestShape { node, t } => Effect::Mark(node.0, if t.is_some() { Mark::Hit } else { Mark::Miss }),
+            // The object's mark is its own test's: a bound missed leaves it
+            // untested (the frames keep the bounds' verdicts apart).
+            AabbStep::TestBound { .. } => Effect::None,
             AabbStep::Closest { node, .. } => Effect::Emit(node.0),
             // A box the ray enters beyond the closest hit is skipped, not
             // missed: the ray crosses it.

@@ -1,7 +1,7 @@
 //! An AABB lesson's fields: shapes or a transform hierarchy, the box method, the ray and the search.
 
 use super::*;
-use crate::aabb::{BoxMethod, Cull, SplitAxis};
+use crate::aabb::{Bound, BoxMethod, Cull, SplitAxis};
 use serde::de::{self};
 use serde::{Deserialize, Serialize};
 
@@ -21,6 +21,9 @@ pub struct AabbScene {
     /// ray is in each, and `tin = max`, `tout = min`.
     #[serde(skip_serializing_if = "is_default")]
     pub slabs: bool,
+    /// The ray tracer loop's bound before each object (brute force only).
+    #[serde(skip_serializing_if = "is_default")]
+    pub bound: Bound,
 }
 
 pub(super) fn is_default<T: Default + PartialEq>(v: &T) -> bool {
@@ -99,6 +102,8 @@ pub(super) struct AabbLesson {
     pub(super) cull: Cull,
     #[serde(default)]
     pub(super) slabs: bool,
+    #[serde(default)]
+    pub(super) bound: Bound,
 }
 
 /// A polygon with its transform, for the automatic build. Names starting with

@@ -115,6 +115,12 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
                     })
                 }
             };
+            if l.bound != crate::aabb::Bound::None && l.search != Search::BruteForce {
+                return Err(at(
+                    "bound",
+                    "`bound` is the ray tracer loop's: it needs \"search\": \"brute_force\" (a tree's boxes are its bounds)".into(),
+                ));
+            }
             let scene = AabbScene {
                 tree,
                 ray: l.ray,
@@ -122,6 +128,7 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
                 search: l.search,
                 cull: l.cull,
                 slabs: l.slabs,
+                bound: l.bound,
             };
             (l.title, l.intro, Scene::Aabb(scene))
         }

@@ -109,6 +109,13 @@ pub trait Drawn: Send + Sync + Sized + 'static {
     const QUERY_READS_BUILD: bool = true;
     /// Keeps what of `old`, the memo of a run with the same tree, still holds.
     fn adopt_memo(_mine: &mut Self::Memo, _old: Self::Memo) {}
+    /// Whether this run kept `old`'s tree (an edit that changed only the
+    /// query): by default, whether it shares its build's steps, the same
+    /// steps and not merely equal ones. Two empty builds share nothing.
+    fn keeps_tree_of(&self, old: &Self) -> bool {
+        let (mine, theirs) = (self.build(), old.build());
+        !mine.is_empty() && std::ptr::eq(mine, theirs)
+    }
     /// The panel that matters most in a phase (the intro shows the one of
     /// the phase that follows it): by default the tree of a build and the
     /// stack (or queue) of a query.
@@ -354,9 +361,7 @@ impl<R: Drawn> FrameSource for Phased<R> {
             return;
         }
         let old = *old;
-        let (mine, theirs) = (self.run.build(), old.run.build());
-        // The same steps, not merely equal ones: the tree was kept.
-        let kept = std::ptr::eq(mine, theirs);
+        let kept = self.run.keeps_tree_of(&old.run);
         self.build = old.build;
         if kept {
             if let Some(shape) = old.shape.get() {

@@ -3,7 +3,8 @@
 
 use super::{bx, pt, rerun_from, Outcome, Runs, TraceFields, TraceWriter};
 use crate::aabb::{
-    AabbStep, AabbTree, BoxMethod, ChildOrder, NodeId, RayHit, RayOptions, RayStats, SceneNode, ShapeDesc,
+    AabbStep, AabbTree, Bound, BoxMethod, ChildOrder, NodeId, RayHit, RayOptions, RayStats, SceneNode, ShapeBound,
+    ShapeDesc,
 };
 use crate::geom::Ray;
 use crate::lesson::{AabbScene, NodeBody, NodeIn, Search, Tree};
@@ -24,6 +25,14 @@ pub struct AabbRun {
     pub query: Vec<AabbStep>,
     pub hit: Option<RayHit>,
     pub stats: RayStats,
+    /// Each object's circle and box, where the loop tests bounds (empty
+    /// otherwise); they depend only on the tree.
+    pub bounds: Arc<Vec<ShapeBound>>,
+    /// Where the loop tests bounds, both bounds' counts side by side: entry
+    /// k totals the first k objects (so it has one entry more than there
+    /// are objects), as `[circle hits, circle false positives, box hits,
+    /// box false positives]`.
+    pub bound_tally: Arc<Vec<[u32; 4]>>,
 }
 
 fn run(a: &AabbScene, limit: usize) -> Result<AabbRun, Overflow> {
@@ -43,21 +52,37 @@ fn run(a: &AabbScene, limit: usize) -> Result<AabbRun, Overflow> {
         }
         Tree::Hierarchy(root) => AabbTree::from_hierarchy_traced(&scene_node(root), a.boxes, &mut build),
     };
-    cast(a, Arc::new(tree), Arc::new(build.finish()?), limit)
+    cast(a, Arc::new(tree), Arc::new(build.finish()?), None, limit)
 }
 
 /// The run of `a` after `prev`: if only the ray or the search changed, the
 /// tree is kept and only the ray is cast again.
 fn rerun(prev: &AabbRun, a: &AabbScene, limit: usize) -> Result<AabbRun, Overflow> {
     if prev.scene.tree == a.tree && prev.scene.boxes == a.boxes && prev.build.len() <= limit {
-        cast(a, prev.tree.clone(), prev.build.clone(), limit)
+        let bounds = (!prev.bounds.is_empty()).then(|| prev.bounds.clone());
+        cast(a, prev.tree.clone(), prev.build.clone(), bounds, limit)
     } else {
         run(a, limit)
     }
 }
 
-fn cast(a: &AabbScene, tree: Arc<AabbTree>, build: Arc<Vec<AabbStep>>, limit: usize) -> Result<AabbRun, Overflow> {
+fn cast(
+    a: &AabbScene,
+    tree: Arc<AabbTree>,
+    build: Arc<Vec<AabbStep>>,
+    bounds: Option<Arc<Vec<ShapeBound>>>,
+    limit: usize,
+) -> Result<AabbRun, Overflow> {
     let ray = a.ray.ray();
+    let bounds = match a.bound {
+        Bound::None => Arc::new(Vec::new()),
+        _ => bounds.unwrap_or_else(|| Arc::new(tree.shape_bounds())),
+    };
+    let bound_tally = Arc::new(if bounds.is_empty() {
+        Vec::new()
+    } else {
+        tally(&tree, &ray, &bounds)
+    });
     let mut query = Recorder::limited(limit.saturating_sub(build.len()), 0);
     let (hit, stats) = match a.search {
         Search::Tree | Search::TreeNearFirst => {
@@ -69,7 +94,7 @@ fn cast(a: &AabbScene, tree: Arc<AabbTree>, build: Arc<Vec<AabbStep>>, limit: us
             let opts = RayOptions { order, cull: a.cull };
             tree.cast_ray_ordered(&ray, opts, &mut Default::default(), &mut query)
         }
-        Search::BruteForce => tree.cast_ray_brute(&ray, &mut query),
+        Search::BruteForce => tree.cast_ray_loop(&ray, a.bound, &bounds, &mut query),
     };
     Ok(AabbRun {
         scene: a.clone(),
@@ -79,7 +104,28 @@ fn cast(a: &AabbScene, tree: Arc<AabbTree>, build: Arc<Vec<AabbStep>>, limit: us
         query: query.finish()?,
         hit,
         stats,
+        bounds,
+        bound_tally,
     })
+}
+
+/// Each object's verdicts under both bounds, worked out one object at a
+/// time (not by the loop), and totalled.
+fn tally(tree: &AabbTree, ray: &Ray, bounds: &[ShapeBound]) -> Vec<[u32; 4]> {
+    let mut sum = [0u32; 4];
+    let mut out = vec![sum];
+    for (i, b) in bounds.iter().enumerate() {
+        let id = crate::aabb::ShapeId(i as u32);
+        let local = ray.transformed(&tree.world_to_local(id));
+        let shape = local.hit_polygon(tree.polygon(id), ray.max_t).is_some();
+        for (k, bound) in [Bound::Circle, Bound::Box].into_iter().enumerate() {
+            let hit = b.hit(bound, ray, ray.max_t).is_some();
+            sum[2 * k] += hit as u32;
+            sum[2 * k + 1] += (hit && !shape) as u32;
+        }
+        out.push(sum);
+    }
+    out
 }
 
 fn scene_node(n: &NodeIn) -> SceneNode {
@@ -135,6 +181,24 @@ impl TraceFields for AabbRun {
         w.field("box_tests", &self.stats.box_tests)?;
         w.field("shape_tests", &self.stats.shape_tests)?;
         w.field("brute_force_shape_tests", &tree.shapes.len())?;
+        if self.scene.bound != Bound::None {
+            w.field("bound_tests", &self.stats.bound_tests)?;
+            w.field("false_positives", &self.stats.false_positives)?;
+            w.lines(
+                "bounds",
+                self.bounds.iter().enumerate().map(|(i, b)| {
+                    let node = tree.shape(crate::aabb::ShapeId(i as u32)).node;
+                    json!({
+                        "name": tree.name(node),
+                        "circle": {"center": pt(b.circle.center), "radius": b.circle.radius},
+                        "box": bx(&b.bx),
+                        "area": b.area,
+                        "circle_area": b.circle.area(),
+                        "box_area": b.bx.area(),
+                    })
+                }),
+            )?;
+        }
         if let crate::lesson::Tree::Shapes { .. } = self.scene.tree {
             let comparisons: u64 = self
                 .build

@@ -3,9 +3,9 @@
 //! made and split.
 
 use super::{drag_ray, fresh_name, nearest, ray_handle_len, ray_handles, reread, Editable, Handle};
-use crate::aabb::{BoxMethod, SplitAxis};
+use crate::aabb::{Bound, BoxMethod, SplitAxis};
 use crate::geom::{polygon_contains, Aabb, DAffine2, DVec2, Segment};
-use crate::lesson::{AabbScene, NodeBody, NodeIn, ShapeIn, Tree, P2};
+use crate::lesson::{AabbScene, NodeBody, NodeIn, Search, ShapeIn, Tree, P2};
 use eframe::egui;
 
 pub(super) fn centroid(p: &[DVec2]) -> DVec2 {
@@ -251,6 +251,29 @@ impl Editable for AabbScene {
                     .selectable_value(&mut build.select, crate::aabb::Select::Sort, "sort")
                     .changed();
             });
+        }
+        ui.horizontal(|ui| {
+            ui.label("Search");
+            for (s, name) in [
+                (Search::Tree, "RayHitSubTree"),
+                (Search::TreeNearFirst, "near child first"),
+                (Search::BruteForce, "every object"),
+            ] {
+                changed |= ui.selectable_value(&mut self.search, s, name).changed();
+            }
+        });
+        if self.search == Search::BruteForce {
+            ui.horizontal(|ui| {
+                ui.label("Bound");
+                for b in [Bound::None, Bound::Circle, Bound::Box] {
+                    changed |= ui.selectable_value(&mut self.bound, b, b.name()).changed();
+                }
+            });
+        } else if self.bound != Bound::None {
+            // A bound belongs to the loop: a lesson saved with one and a
+            // tree search would not load.
+            self.bound = Bound::None;
+            changed = true;
         }
         changed |= ui.checkbox(&mut self.slabs, "Box tests axis by axis (slabs)").changed();
         changed

@@ -4,7 +4,7 @@ use super::super::layout::fmt_num;
 use super::super::source::{Phase, StepCtx};
 use super::super::text;
 use super::*;
-use crate::aabb::{AabbStep, Axis, BoxFrame, NodeId};
+use crate::aabb::{AabbStep, Axis, Bound, BoxFrame, NodeId};
 use crate::lesson::Search;
 use crate::run::AabbRun;
 
@@ -119,9 +119,37 @@ pub fn caption(run: &AabbRun, cx: &StepCtx<AabbRun>) -> String {
             } else {
                 format!("RayHitGeometry(ixfRay, {}.geom)", n(node))
             };
+            let bound = run.scene.bound;
             match t {
                 Some(t) => format!("{call}: hit at t = {}.", fmt_num(t)),
+                None if brute && bound != Bound::None => format!(
+                    "{call}: miss, though the ray hit its bounding {}: a false positive, the price of a loose bound.",
+                    bound.name()
+                ),
                 None => format!("{call}: miss."),
+            }
+        }
+        AabbStep::TestBound {
+            node,
+            bound,
+            hit,
+            t0,
+            t1,
+        } => {
+            let what = format!("{}'s bounding {}", n(node), bound.name());
+            if hit {
+                format!(
+                    "RayHitsBound(ray, {what}): hit, for t from {} to {}. So test {} itself.",
+                    fmt_num(t0),
+                    fmt_num(t1),
+                    n(node)
+                )
+            } else {
+                format!(
+                    "RayHitsBound(ray, {what}): miss, so the ray cannot hit {} inside it. Skip {} untested.",
+                    n(node),
+                    n(node)
+                )
             }
         }
         AabbStep::Closest { node, t } => {
@@ -185,6 +213,19 @@ pub fn caption(run: &AabbRun, cx: &StepCtx<AabbRun>) -> String {
         let closest = cx.query.output.last().map(|&c| n(NodeId(c)));
         let plural = |n: usize, what: &str| format!("{n} {what} test{}", if n == 1 { "" } else { "s" });
         let tests = format!("{} and {}", plural(boxes, "box"), plural(shapes, "shape"));
+        let bound = run.scene.bound;
+        let tests = if brute && bound != Bound::None {
+            let st = &run.stats;
+            format!(
+                "{} and {}, {} of them false positives. Without bounds the loop makes {}",
+                plural(st.bound_tests as usize, "bound"),
+                plural(shapes, "shape"),
+                st.false_positives,
+                plural(tree.shapes.len(), "shape")
+            )
+        } else {
+            tests
+        };
         s.push_str(&match closest {
             Some(c) => format!(" Done: {c} is hit first; {tests}."),
             None => format!(" Done: the ray hits nothing; {tests}."),
@@ -198,6 +239,14 @@ pub fn caption(run: &AabbRun, cx: &StepCtx<AabbRun>) -> String {
         }
     }
     s
+}
+
+/// The bound compared with `b`.
+pub(super) fn other(b: Bound) -> Bound {
+    match b {
+        Bound::Circle => Bound::Box,
+        _ => Bound::Circle,
+    }
 }
 
 fn axis_name(a: Axis) -> &'static str {

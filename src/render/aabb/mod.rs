@@ -3,16 +3,19 @@
 //! node's own frame, the tested boxes marked hit or miss, the closest hit so
 //! far, and this tree's tests counted against brute force.
 
+mod bounds;
 mod caption;
 mod panels;
 mod scene;
 
 use super::canvas::Canvas;
 use super::layout::Layout;
-use super::source::{Drawn, StepCtx};
-use crate::aabb::{AabbStep, Axis, BoxMethod, NodeId};
+use super::preset::Panel;
+use super::source::{Drawn, Phase, StepCtx};
+use crate::aabb::{AabbStep, Axis, Bound, BoxMethod, NodeId};
 use crate::run::AabbRun;
 use crate::trace::Facts;
+use std::sync::Arc;
 
 /// What AABB frames need beyond the stack and the output: the median splits
 /// so far, the tests counted so far, every closest hit so far, and every box
@@ -27,6 +30,9 @@ pub struct AabbFacts {
     closest: Vec<(NodeId, f64)>,
     hits: Vec<(NodeId, f64)>,
     fits: Vec<(NodeId, f64)>,
+    /// Each bound the ray tracer loop has tested so far, and whether the
+    /// ray hit it.
+    bounds: Vec<(NodeId, bool)>,
 }
 
 pub enum AabbUndo {
@@ -37,6 +43,7 @@ pub enum AabbUndo {
     ShapeHit,
     Closest,
     Fit,
+    Bound,
 }
 
 impl AabbFacts {
@@ -63,6 +70,11 @@ impl AabbFacts {
     /// Every shape the ray has hit so far, with its t, in order.
     pub fn hits(&self) -> &[(NodeId, f64)] {
         &self.hits
+    }
+
+    /// Each bound tested so far, and whether the ray hit it, in order.
+    pub fn bounds(&self) -> &[(NodeId, bool)] {
+        &self.bounds
     }
 
     /// Each node fitted so far, with method (2)'s slop over method (1).
@@ -113,6 +125,10 @@ impl Facts<AabbStep> for AabbFacts {
                 self.fits.push((node, (transformed_area - refit_area).max(0.0)));
                 AabbUndo::Fit
             }
+            AabbStep::TestBound { node, hit, .. } => {
+                self.bounds.push((node, hit));
+                AabbUndo::Bound
+            }
             _ => AabbUndo::Nothing,
         }
     }
@@ -135,6 +151,9 @@ impl Facts<AabbStep> for AabbFacts {
             }
             AabbUndo::Fit => {
                 self.fits.pop();
+            }
+            AabbUndo::Bound => {
+                self.bounds.pop();
             }
         }
     }
@@ -163,6 +182,18 @@ impl Drawn for AabbRun {
         self.tree.name(NodeId(code)).to_string()
     }
 
+    /// A loop with bounds keeps its table of circle against box, in the
+    /// tree's place.
+    fn main_panel(&self, phase: Phase) -> Panel {
+        if self.scene.bound != Bound::None {
+            Panel::Tree
+        } else if phase == Phase::Query || self.shown_build().is_empty() {
+            Panel::Stack
+        } else {
+            Panel::Tree
+        }
+    }
+
     fn build(&self) -> &[AabbStep] {
         self.shown_build()
     }
@@ -181,6 +212,11 @@ impl Drawn for AabbRun {
 
     fn tree_shape(&self) -> super::tree::Shape {
         panels::tree_shape(&self.tree)
+    }
+
+    /// The loop shows no build, but its tree is kept all the same.
+    fn keeps_tree_of(&self, old: &Self) -> bool {
+        Arc::ptr_eq(&self.tree, &old.tree)
     }
 
     /// The world geometry depends only on the tree.

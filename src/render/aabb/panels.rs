@@ -23,6 +23,16 @@ pub(super) const RAY_HIT_SUBTREE: &[&str] = &[
     "        ray.collisionInfo.update(ixfRay)",
 ];
 
+/// The loop with a bound before each object.
+pub(super) const BOUNDED_LOOP: &[&str] = &[
+    "Trace(ray)",
+    "  t_hit = infinity",
+    "  For object in scene",
+    "    If RayHitsBound(ray, object.bound)",
+    "      t_hit = min(object.intersect(ray), t_hit)",
+    "  shade at t_hit",
+];
+
 pub(super) const RAY_TRACER_LOOP: &[&str] = &[
     "Trace(ray)",
     "  t_hit = infinity",
@@ -257,6 +267,14 @@ pub(super) fn draw_lists(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepC
             }
         });
         (BUILD, "Pseudo-code: building the tree", line)
+    } else if brute && run.scene.bound != crate::aabb::Bound::None {
+        let line = cx.step.map(|s| match s {
+            AabbStep::TestBound { .. } => 3,
+            AabbStep::TestShape { .. } | AabbStep::Closest { .. } => 4,
+            _ => 2,
+        });
+        let line = if cx.is_last() { Some(5) } else { line.or(Some(1)) };
+        (BOUNDED_LOOP, "Pseudo-code: your ray tracer, with bounds", line)
     } else if brute {
         let line = cx.step.map(|s| match s {
             AabbStep::TestShape { .. } | AabbStep::Closest { .. } => 3,

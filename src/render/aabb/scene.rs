@@ -8,8 +8,9 @@ use super::super::legend::{draw_flow, flow_height, legend, Swatch};
 use super::super::source::{Phase, StepCtx};
 use super::super::text;
 use super::super::theme::Theme;
+use super::bounds;
 use super::panels::{draw_lists, draw_tree};
-use crate::aabb::{AabbStep, AabbTree, Axis, BoxMethod, NodeId};
+use crate::aabb::{AabbStep, AabbTree, Axis, Bound, BoxMethod, NodeId};
 use crate::geom::{Aabb, DAffine2, DVec2, Ray};
 use crate::lesson::Search;
 use crate::run::AabbRun;
@@ -20,10 +21,20 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     let th = c.theme.clone();
     let (tree, ray) = (&run.tree, &run.ray);
     let brute = run.scene.search == Search::BruteForce;
+    let bounded = brute && run.scene.bound != Bound::None;
     let inner = layout::panel(c, lay.scene, "Scene (world frame)");
     // Counters against brute force: on one line, or wrapped in a narrow view.
     let (boxes, shapes) = cx.query_facts.counts();
-    let counter = if brute {
+    let counter = if bounded {
+        format!(
+            "{} tested, {shapes} of {} objects tested",
+            match cx.query_facts.bounds().len() {
+                1 => format!("1 {}", run.scene.bound.name()),
+                k => format!("{k} {}", run.scene.bound.plural()),
+            },
+            tree.shapes.len()
+        )
+    } else if brute {
         format!("the ray tracer loop: {shapes} of {} objects tested", tree.shapes.len())
     } else {
         format!(
@@ -43,7 +54,9 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     let counter_h = 18.0 * counter_lines.len().max(1) as f32;
     let counter_r = Rect::from_min_max(inner.min, Pt::new(inner.max.x, inner.min.y + counter_h));
     // The legend's rows: what this frame draws.
-    let rows = if brute {
+    let rows = if bounded {
+        bounds::rows(&th, run.scene.bound)
+    } else if brute {
         Vec::new()
     } else if cx.query_side() {
         // A slab lesson's own rows first: a short column keeps those.
@@ -61,23 +74,39 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     let geo = cx.memo.get_or_init(|| Arc::new(Geometry::new(tree)));
     let (shapes_world, mut world) = (&geo.shapes, geo.world);
     world = world.grown(ray.origin);
+    if bounded {
+        world = run
+            .bounds
+            .iter()
+            .fold(world, |w, b| w.union(&bounds::extent(b, run.scene.bound)));
+    }
     // A side column for the legend and the current node's own frame, or,
     // where that leaves the view at a larger scale (a short, wide panel),
     // the legend flows under the view.
     let top = inner.min.y + counter_h + 4.0;
-    let side_w = if brute { 0.0 } else { 186.0 };
+    // (A loop with bounds has no inset: its column is as wide as its legend.)
+    let side_w = if bounded {
+        rows.iter()
+            .map(|(_, l)| 46.0 + text::width(Font::Sans, 12.0, l))
+            .fold(0.0f32, f32::max)
+            .min(186.0)
+    } else if brute {
+        0.0
+    } else {
+        186.0
+    };
     let beside = Rect::from_min_max(Pt::new(inner.min.x, top), Pt::new(inner.max.x - side_w, inner.max.y));
     let flow_h = flow_height(&rows, inner.width());
     let under = Rect::from_min_max(Pt::new(inner.min.x, top), Pt::new(inner.max.x, inner.max.y - flow_h));
     let size = world.size().max(DVec2::splat(1e-9));
     let scale = |r: &Rect| (r.width() as f64 / size.x).min(r.height() as f64 / size.y);
-    let narrow = !brute && under.height() > 40.0 && scale(&under) > 1.15 * scale(&beside);
+    let narrow = side_w > 0.0 && under.height() > 40.0 && scale(&under) > 1.15 * scale(&beside);
     let view_r = if narrow {
         under
     } else {
         Rect::from_min_max(
             beside.min,
-            Pt::new(beside.max.x - if brute { 0.0 } else { 10.0 }, beside.max.y),
+            Pt::new(beside.max.x - if side_w == 0.0 { 0.0 } else { 10.0 }, beside.max.y),
         )
     };
     let side_r = Rect::from_min_max(Pt::new(view_r.max.x + 10.0, view_r.min.y), inner.max);
@@ -149,6 +178,10 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     };
     let halves = split_now.map(|(node, ..)| halves(tree, node)).unwrap_or_default();
     let half_fill = [th.tint(th.front, 0.55), th.tint(th.back, 0.55)];
+    // The bounds the loop tests, under the shapes.
+    if bounded {
+        bounds::draw(c, &view, run, cx, step_node);
+    }
     // Shapes.
     let closest = cx.query.output.last().map(|&n| NodeId(n));
     for (node, poly) in shapes_world {
@@ -338,7 +371,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     }
 
     // The ray in the current node's own frame.
-    if !brute {
+    if side_w > 0.0 {
         // (Not in a column too short to hold it: a projector's.)
         // The ray in the node's frame, once the step has put it there: the
         // transform, the BB test and the shape test that follow it.
@@ -353,7 +386,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
                 | Some(AabbStep::Closest { .. })
         );
         let inset = step_node
-            .filter(|&id| in_frame && !tree.is_identity(id) && cx.phase == Phase::Query)
+            .filter(|&id| in_frame && !brute && !tree.is_identity(id) && cx.phase == Phase::Query)
             .filter(|_| !narrow && side_r.height() >= inset_height(&side_r) + 20.0);
         // The legend keeps above the inset.
         let legend_r = match inset {
@@ -395,7 +428,11 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
         }
     }
 
-    draw_tree(c, lay, tree, cx, &fitted, step_node, hot, brute);
+    if bounded {
+        bounds::draw_table(c, lay, run, cx);
+    } else {
+        draw_tree(c, lay, tree, cx, &fitted, step_node, hot, brute);
+    }
     draw_lists(c, lay, run, cx, brute);
 }
 
