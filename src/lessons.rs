@@ -25,6 +25,7 @@ pub const BUILTIN: &[(&str, &str)] = &[
         include_str!("../lessons/aabb-bounding-boxes.json"),
     ),
     ("aabb-tree-ray", include_str!("../lessons/aabb-tree-ray.json")),
+    ("aabb-collide-pairs", include_str!("../lessons/aabb-collide-pairs.json")),
     (
         "aabb-hierarchy-slop",
         include_str!("../lessons/aabb-hierarchy-slop.json"),

@@ -147,6 +147,9 @@ fn name_and_flatten(n: &mut SceneNode, m: DAffine2, counter: &mut usize, world: 
     }
 }
 
+/// A tree by either box method, from one scene.
+type TreeOf = Box<dyn Fn(BoxMethod) -> AabbTree>;
+
 proptest! {
     #![proptest_config(common::seeded(0xAABB, 300))]
 
@@ -275,6 +278,106 @@ proptest! {
         }
     }
 
+    /// The tree against itself finds exactly the pairs that testing every
+    /// pair of polygons finds (worked out here: an edge of one meets an
+    /// edge of the other, or a corner of one is inside the other), with a
+    /// shape test only for leaves whose world boxes overlap, every pair
+    /// pushed popped once, and the counts the trace shows. Both box methods
+    /// give the same pairs; method 1's world boxes are the points' own.
+    #[test]
+    fn colliding_pairs_match_testing_every_pair(
+        mut root in hierarchy(),
+        flat in prop::collection::vec((polygon(), transform()), 0..30),
+        hier in any::<bool>(),
+    ) {
+        let (tree_of, world): (TreeOf, Vec<Vec<DVec2>>) = if hier {
+            let mut world = Vec::new();
+            name_and_flatten(&mut root, DAffine2::IDENTITY, &mut 0, &mut world);
+            let r = root.clone();
+            (Box::new(move |m| AabbTree::from_hierarchy(&r, m)), world)
+        } else {
+            let descs: Vec<ShapeDesc> = flat.iter().enumerate()
+                .map(|(i, (p, xf))| ShapeDesc { name: format!("S{i}"), polygon: p.clone(), xf: *xf }).collect();
+            let world = flat.iter().map(|(p, xf)| p.iter().map(|&q| xf.transform_point2(q)).collect()).collect();
+            (Box::new(move |m| AabbTree::build_median(&descs, SplitAxis::Alternate, m)), world)
+        };
+        let cross = |p: DVec2, q: DVec2, r: DVec2, s: DVec2| {
+            let (d, e) = (q - p, s - r);
+            let den = d.x * e.y - d.y * e.x;
+            if den == 0.0 {
+                return false;
+            }
+            let w = r - p;
+            let (t, u) = ((w.x * e.y - w.y * e.x) / den, (w.x * d.y - w.y * d.x) / den);
+            (0.0..=1.0).contains(&t) && (0.0..=1.0).contains(&u)
+        };
+        let inside = |poly: &[DVec2], p: DVec2| {
+            let mut odd = false;
+            for i in 0..poly.len() {
+                let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+                if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y) {
+                    odd = !odd;
+                }
+            }
+            odd
+        };
+        let meet = |a: &[DVec2], b: &[DVec2]| {
+            (0..a.len()).any(|i| (0..b.len()).any(|j| cross(a[i], a[(i + 1) % a.len()], b[j], b[(j + 1) % b.len()])))
+                || inside(b, a[0]) || inside(a, b[0])
+        };
+        let mut want = Vec::new();
+        for i in 0..world.len() {
+            for j in i + 1..world.len() {
+                if meet(&world[i], &world[j]) {
+                    want.push((i as u32, j as u32));
+                }
+            }
+        }
+        let mut found = Vec::new();
+        for m in [BoxMethod::Refit, BoxMethod::TransformBox] {
+            let tree = tree_of(m);
+            let boxes = tree.world_boxes(m);
+            let mut rec = Recorder::new();
+            let (pairs, stats) = tree.collide_pairs(&boxes, &mut rec);
+            let got: Vec<(u32, u32)> = pairs.iter().map(|(a, b)| (a.0, b.0)).collect();
+            prop_assert_eq!(&got, &want, "{:?}", m);
+            found.push(got);
+            let n = world.len() as u64;
+            prop_assert!(stats.shape_pair_tests <= n * n.saturating_sub(1) / 2);
+            let steps = rec.finish().unwrap();
+            let (mut pushed, mut popped, mut box_tests, mut shape_tests) = (Vec::new(), Vec::new(), 0u64, 0u64);
+            for s in &steps {
+                match *s {
+                    AabbStep::PushPair { code, .. } => pushed.push(code),
+                    AabbStep::PopPair { code, .. } => popped.push(code),
+                    AabbStep::TestPairBox { .. } => box_tests += 1,
+                    AabbStep::TestPairShapes { a, b, .. } => {
+                        shape_tests += 1;
+                        prop_assert!(boxes[a.0 as usize].overlaps(&boxes[b.0 as usize]));
+                        prop_assert!(tree.children(a).is_empty() && tree.children(b).is_empty());
+                    }
+                    _ => {}
+                }
+            }
+            popped.sort_unstable();
+            prop_assert_eq!(&pushed, &popped, "every pair pushed is popped once");
+            prop_assert_eq!((box_tests, shape_tests), (stats.box_pair_tests, stats.shape_pair_tests));
+            // Every world box holds its objects' world points; method 1's is
+            // exactly their min/max.
+            for (i, w) in world.iter().enumerate() {
+                let node = tree.shape(treestep::aabb::ShapeId(i as u32)).node;
+                let b = boxes[node.0 as usize];
+                let lo = w.iter().fold(DVec2::splat(f64::INFINITY), |a, &p| a.min(p));
+                let hi = w.iter().fold(DVec2::splat(f64::NEG_INFINITY), |a, &p| a.max(p));
+                let tol = 1e-9 * (1.0 + hi.abs().max_element().max(lo.abs().max_element()));
+                prop_assert!(b.min.x <= lo.x + tol && b.min.y <= lo.y + tol && b.max.x >= hi.x - tol && b.max.y >= hi.y - tol);
+                if m == BoxMethod::Refit {
+                    prop_assert!((b.min - lo).abs().max_element() <= tol && (b.max - hi).abs().max_element() <= tol);
+                }
+            }
+        }
+    }
+
     #[test]
     fn a_hierarchy_with_transforms_finds_the_same_closest_hit_as_brute_force(
         mut root in hierarchy(),
@@ -319,7 +422,7 @@ proptest! {
         let mut rec = Recorder::new();
         tree.cast_ray_with(&r, &mut RayScratch::default(), &mut rec);
         for s in rec.finish().unwrap().iter().filter(|s| matches!(s, AabbStep::TestBox { .. })) {
-            let v = s.to_json(&tree, &r);
+            let v = s.to_json(&tree, Some(&r));
             let (x, y) = (&v["x"], &v["y"]);
             let hit = v["hit"].as_bool().unwrap();
             if x.is_null() || y.is_null() {

@@ -1517,7 +1517,10 @@ fn every_aabb_box_style_drawn_is_in_the_legend() {
                 ),
                 (drawn(th.muted, Dash::Long), vec!["past the closest hit"]),
                 (drawn(th.hit, Dash::Long), vec!["hit, object missed"]),
-                (drawn(th.ink, Dash::Dotted), vec!["not tested yet", "a box fitted"]),
+                (
+                    drawn(th.ink, Dash::Dotted),
+                    vec!["not tested yet", "a box fitted", "an object's box"],
+                ),
                 (filled(th.tint(th.front, 0.55)), vec!["lower half: left child"]),
                 (filled(th.tint(th.back, 0.5)), vec!["slop of (2)"]),
             ] {
@@ -1736,6 +1739,73 @@ fn the_bound_table_counts_both_bounds_as_the_trace_does() {
             }
             for (label, w) in ["bound tests", "object tests", "false positives"].iter().zip(&want) {
                 assert_eq!(&row(label), w, "{name} frame {}: {label}", k + 1);
+            }
+        }
+    }
+}
+
+/// Every frame of the collide lesson draws the world boxes of the pair its
+/// step is about (A solid, B dashed), exactly where the trace's world
+/// boxes map, and lists as colliding the pairs whose shape test has hit so
+/// far, in order.
+#[test]
+fn collide_frames_draw_the_pair_and_list_the_pairs_found() {
+    use treestep::aabb::AabbStep;
+    use treestep::render::display::Dash;
+    let th = ThemeName::Light.theme();
+    let (_, l, o) = shipped()
+        .into_iter()
+        .find(|(n, _, _)| n == "aabb-collide-pairs")
+        .unwrap();
+    let run = o.get::<treestep::run::CollideRun>().expect("a collide run");
+    assert!(run.pairs.len() >= 3 && run.stats.shape_pair_tests < run.brute_force_pair_tests());
+    let mut f = Frames::new(&l, &o);
+    for k in 1..f.len() {
+        f.seek(k);
+        let list = f.draw(&style(1280, 720, ThemeName::Light));
+        let map = list.scene.as_ref().unwrap();
+        let step = run.query[k - 1];
+        let (a, b) = match step {
+            AabbStep::PushPair { a, b, .. }
+            | AabbStep::PopPair { a, b, .. }
+            | AabbStep::TestPairBox { a, b, .. }
+            | AabbStep::TestPairShapes { a, b, .. } => (a, b),
+            _ => panic!("a pair step"),
+        };
+        let drawn = |id: treestep::aabb::NodeId, col, dash| {
+            let want: Vec<_> = run.boxes[id.0 as usize]
+                .corners()
+                .iter()
+                .map(|&p| map.to_screen(p))
+                .collect();
+            list.items.iter().any(|it| {
+                matches!(it, Item::Polyline { points, stroke, .. }
+                    if stroke.color == col && stroke.dash == dash
+                        && points.len() == 4 && points.iter().zip(&want).all(|(p, q)| (*p - *q).length() < 0.01))
+            })
+        };
+        assert!(drawn(a, th.active, Dash::Solid), "frame {}: A's box", k + 1);
+        if a != b {
+            assert!(drawn(b, th.current, Dash::Dashed), "frame {}: B's box", k + 1);
+        }
+        let found: Vec<String> = run.query[..k]
+            .iter()
+            .filter_map(|s| match *s {
+                AabbStep::TestPairShapes { a, b, hit: true, .. } => {
+                    Some(format!("{}|{}", run.tree.name(a), run.tree.name(b)))
+                }
+                _ => None,
+            })
+            .collect();
+        let texts = texts_of(&list);
+        for (i, p) in found.iter().enumerate() {
+            let at = texts
+                .iter()
+                .position(|t| t == p)
+                .unwrap_or_else(|| panic!("frame {}: {p} listed", k + 1));
+            if i > 0 {
+                let before = texts.iter().position(|t| *t == found[i - 1]).unwrap();
+                assert!(before < at, "in order");
             }
         }
     }

@@ -561,3 +561,36 @@ fn a_bound_needs_the_ray_tracer_loop_and_a_known_kind() {
         "unknown variant `sphere`",
     );
 }
+
+/// A collide lesson asks which shapes collide instead of casting a ray: not
+/// both, and none of a ray's options.
+#[test]
+fn collide_takes_the_place_of_the_ray() {
+    const SHAPES: &str =
+        r#""title": "t", "kind": "aabb", "shapes": [{"name": "A", "polygon": [[0, 0], [1, 0], [0, 1]]}]"#;
+    const RAY: &str = r#""ray": {"origin": [0, 0], "dir": [1, 0]}"#;
+    expect(
+        &format!(r#"{{{SHAPES}, {RAY}, "collide": "pairs"}}"#),
+        Some("collide"),
+        "not both",
+    );
+    expect(&format!(r#"{{{SHAPES}}}"#), Some("ray"), "needs a `ray`");
+    expect(
+        &format!(r#"{{{SHAPES}, "collide": "triples"}}"#),
+        Some("collide"),
+        "unknown variant `triples`",
+    );
+    for (field, json) in [
+        ("search", r#""search": "brute_force""#),
+        ("slabs", r#""slabs": true"#),
+        ("cull", r#""cull": "at_push""#),
+    ] {
+        expect(
+            &format!(r#"{{{SHAPES}, "collide": "pairs", {json}}}"#),
+            Some(field),
+            "a ray's",
+        );
+    }
+    let ok = format!(r#"{{{SHAPES}, "collide": "pairs", "boxes": "transform_box"}}"#);
+    assert!(treestep::lesson::parse(&ok, "ok.json").is_ok());
+}

@@ -18,6 +18,7 @@
 
 mod bound;
 mod build;
+mod collide;
 mod packed;
 mod ray;
 mod select;
@@ -26,6 +27,7 @@ mod validate;
 
 pub use bound::{Bound, ShapeBound};
 pub use build::{SceneNode, ShapeDesc, SplitAxis};
+pub use collide::{polygons_overlap, CollideStats};
 pub use ray::{ChildOrder, Cull, RayHit, RayOptions, RayScratch, RayStats};
 pub use select::Select;
 pub use step::{AabbStep, Axis, BoxFrame};

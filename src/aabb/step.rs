@@ -82,6 +82,32 @@ pub enum AabbStep {
         t0: f64,
         t1: f64,
     },
+    /// Which objects collide: the pair `a|b` goes on the stack. `code` is
+    /// the pair's item: the node count plus the number of pairs before it.
+    PushPair {
+        a: NodeId,
+        b: NodeId,
+        code: u32,
+    },
+    PopPair {
+        a: NodeId,
+        b: NodeId,
+        code: u32,
+    },
+    /// Whether the world boxes of `a` and `b` overlap.
+    TestPairBox {
+        a: NodeId,
+        b: NodeId,
+        code: u32,
+        hit: bool,
+    },
+    /// Whether the polygons of leaves `a` and `b` overlap: they collide.
+    TestPairShapes {
+        a: NodeId,
+        b: NodeId,
+        code: u32,
+        hit: bool,
+    },
     /// `node`'s polygon is the closest hit so far, at `t`.
     Closest {
         node: NodeId,
@@ -103,8 +129,8 @@ impl AabbStep {
     }
 
     /// The step as the trace writes it; `ray` is the lesson's, for the
-    /// slab intervals of a box test.
-    pub fn to_json(&self, tree: &AabbTree, ray: &Ray) -> Value {
+    /// slab intervals of a box test (a lesson with no ray has none).
+    pub fn to_json(&self, tree: &AabbTree, ray: Option<&Ray>) -> Value {
         let n = |id: &NodeId| tree.name(*id);
         match self {
             AabbStep::Split {
@@ -143,8 +169,8 @@ impl AabbStep {
                     BoxFrame::XfBb => boxes.xf_bb,
                     BoxFrame::Bb => boxes.bb,
                 };
-                let slabs = tree.ray_for(ray, *node, *frame).slabs(&bx);
-                for (axis, s) in ["x", "y"].into_iter().zip(slabs) {
+                let slabs = ray.map_or([Slab::Always; 2], |ray| tree.ray_for(ray, *node, *frame).slabs(&bx));
+                for (axis, s) in ["x", "y"].into_iter().zip(slabs).filter(|_| ray.is_some()) {
                     v[axis] = match s {
                         Slab::Between(a, b) => json!([a, b]),
                         Slab::Always => json!([null, null]),
@@ -157,6 +183,14 @@ impl AabbStep {
                 v
             }
             AabbStep::Transform { node } => json!({"op": "transform", "node": n(node)}),
+            AabbStep::PushPair { a, b, .. } => json!({"op": "push", "node": format!("{}|{}", n(a), n(b))}),
+            AabbStep::PopPair { a, b, .. } => json!({"op": "pop", "node": format!("{}|{}", n(a), n(b))}),
+            AabbStep::TestPairBox { a, b, hit, .. } => {
+                json!({"op": "test_pair_box", "node": format!("{}|{}", n(a), n(b)), "hit": hit})
+            }
+            AabbStep::TestPairShapes { a, b, hit, .. } => {
+                json!({"op": "test_pair_shapes", "node": format!("{}|{}", n(a), n(b)), "hit": hit})
+            }
             AabbStep::TestBound {
                 node,
                 bound,
@@ -197,6 +231,8 @@ impl TraceStep for AabbStep {
         "transform",
         "test_shape",
         "test_bound",
+        "test_pair_box",
+        "test_pair_shapes",
         "closest",
         "cull",
     ];
@@ -205,8 +241,10 @@ impl TraceStep for AabbStep {
         match self {
             AabbStep::Split { .. } => "split",
             AabbStep::Fit { .. } => "fit",
-            AabbStep::Push { .. } => "push",
-            AabbStep::Pop { .. } => "pop",
+            AabbStep::Push { .. } | AabbStep::PushPair { .. } => "push",
+            AabbStep::Pop { .. } | AabbStep::PopPair { .. } => "pop",
+            AabbStep::TestPairBox { .. } => "test_pair_box",
+            AabbStep::TestPairShapes { .. } => "test_pair_shapes",
             AabbStep::TestBox { .. } => "test_box",
             AabbStep::Transform { .. } => "transform",
             AabbStep::TestShape { .. } => "test_shape",
@@ -218,6 +256,10 @@ impl TraceStep for AabbStep {
 
     fn item(&self) -> Option<u32> {
         Some(match *self {
+            AabbStep::PushPair { code, .. }
+            | AabbStep::PopPair { code, .. }
+            | AabbStep::TestPairBox { code, .. }
+            | AabbStep::TestPairShapes { code, .. } => code,
             AabbStep::Split { node, .. }
             | AabbStep::Fit { node, .. }
             | AabbStep::Push { node }
@@ -237,6 +279,16 @@ impl TraceStep for AabbStep {
             AabbStep::Fit { node, .. } => Effect::Emit(node.0),
             AabbStep::Push { node } => Effect::Push(node.0),
             AabbStep::Pop { node } => Effect::Pop(node.0),
+            AabbStep::PushPair { code, .. } => Effect::Push(code),
+            AabbStep::PopPair { code, .. } => Effect::Pop(code),
+            AabbStep::TestPairBox { code, hit, .. } => Effect::Mark(code, if hit { Mark::Hit } else { Mark::Miss }),
+            AabbStep::TestPairShapes { code, hit, .. } => {
+                if hit {
+                    Effect::Emit(code)
+                } else {
+                    Effect::Mark(code, Mark::Miss)
+                }
+            }
             AabbStep::TestBox { node, hit, culled, .. } => Effect::Mark(
                 node.0,
                 match (hit, culled) {

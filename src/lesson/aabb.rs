@@ -10,7 +10,9 @@ use serde::{Deserialize, Serialize};
 pub struct AabbScene {
     #[serde(flatten)]
     pub tree: Tree,
-    pub ray: RayIn,
+    /// What is asked of the tree: a ray's closest hit, or which shapes collide.
+    #[serde(flatten)]
+    pub query: AabbQuery,
     pub boxes: BoxMethod,
     pub search: Search,
     /// When a box out of the ray's reach is skipped: at its pop, as the
@@ -55,6 +57,53 @@ impl Serialize for Tree {
     }
 }
 
+/// What an AABB lesson asks of its tree.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AabbQuery {
+    /// The closest hit of a ray.
+    Ray(RayIn),
+    /// Every pair of shapes that collide.
+    Collide(Collide),
+}
+
+/// As a lesson file has it: `"ray": {...}` or `"collide": "pairs"`.
+impl Serialize for AabbQuery {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(None)?;
+        match self {
+            AabbQuery::Ray(r) => m.serialize_entry("ray", r)?,
+            AabbQuery::Collide(c) => m.serialize_entry("collide", c)?,
+        }
+        m.end()
+    }
+}
+
+impl AabbQuery {
+    /// The ray, for a ray query.
+    pub fn ray(&self) -> Option<&RayIn> {
+        match self {
+            AabbQuery::Ray(r) => Some(r),
+            AabbQuery::Collide(_) => None,
+        }
+    }
+
+    pub fn ray_mut(&mut self) -> Option<&mut RayIn> {
+        match self {
+            AabbQuery::Ray(r) => Some(r),
+            AabbQuery::Collide(_) => None,
+        }
+    }
+}
+
+/// Which collisions are found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Collide {
+    /// Every pair of shapes whose polygons overlap.
+    Pairs,
+}
+
 /// How the ray is tested.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -93,7 +142,8 @@ pub(super) struct AabbLesson {
     pub(super) shapes: Option<NamedList<ShapeIn>>,
     pub(super) root: Option<NodeIn>,
     pub(super) build: Option<BuildIn>,
-    pub(super) ray: RayIn,
+    pub(super) ray: Option<RayIn>,
+    pub(super) collide: Option<Collide>,
     #[serde(default)]
     pub(super) boxes: BoxMethod,
     #[serde(default)]

@@ -115,6 +115,39 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
                     })
                 }
             };
+            let query = match (l.ray, l.collide) {
+                (Some(r), None) => AabbQuery::Ray(r),
+                (None, Some(c)) => AabbQuery::Collide(c),
+                (Some(_), Some(_)) => {
+                    return Err(at(
+                        "collide",
+                        "give either a `ray` (its closest hit) or `collide` (which shapes collide), not both".into(),
+                    ))
+                }
+                (None, None) => {
+                    return Err(LessonError {
+                        file: file.to_string(),
+                        field: Some("ray".into()),
+                        position: end_of(text),
+                        message: "an aabb lesson needs a `ray` (or `\"collide\": \"pairs\"`)".into(),
+                    })
+                }
+            };
+            if let AabbQuery::Collide(_) = query {
+                for (key, given) in [
+                    ("search", l.search != Search::Tree),
+                    ("cull", l.cull != crate::aabb::Cull::default()),
+                    ("slabs", l.slabs),
+                    ("bound", l.bound != crate::aabb::Bound::None),
+                ] {
+                    if given {
+                        return Err(at(
+                            key,
+                            format!("`{key}` is a ray's: `collide` descends the tree against itself"),
+                        ));
+                    }
+                }
+            }
             if l.bound != crate::aabb::Bound::None && l.search != Search::BruteForce {
                 return Err(at(
                     "bound",
@@ -123,7 +156,7 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
             }
             let scene = AabbScene {
                 tree,
-                ray: l.ray,
+                query,
                 boxes: l.boxes,
                 search: l.search,
                 cull: l.cull,

@@ -7,7 +7,7 @@ use crate::aabb::{
     ShapeDesc,
 };
 use crate::geom::Ray;
-use crate::lesson::{AabbScene, NodeBody, NodeIn, Search, Tree};
+use crate::lesson::{AabbQuery, AabbScene, NodeBody, NodeIn, RayIn, Search, Tree};
 use crate::trace::{Overflow, Recorder};
 use serde_json::json;
 use std::io;
@@ -35,7 +35,9 @@ pub struct AabbRun {
     pub bound_tally: Arc<Vec<[u32; 4]>>,
 }
 
-fn run(a: &AabbScene, limit: usize) -> Result<AabbRun, Overflow> {
+/// The tree of an AABB lesson and its traced build (by median split, or
+/// fitting a given hierarchy).
+pub(super) fn build_tree(a: &AabbScene, limit: usize) -> Result<(AabbTree, Vec<AabbStep>), Overflow> {
     let mut build = Recorder::limited(limit, 0);
     let tree = match &a.tree {
         Tree::Shapes { shapes, build: how } => {
@@ -52,28 +54,34 @@ fn run(a: &AabbScene, limit: usize) -> Result<AabbRun, Overflow> {
         }
         Tree::Hierarchy(root) => AabbTree::from_hierarchy_traced(&scene_node(root), a.boxes, &mut build),
     };
-    cast(a, Arc::new(tree), Arc::new(build.finish()?), None, limit)
+    Ok((tree, build.finish()?))
+}
+
+fn run(a: &AabbScene, ray: &RayIn, limit: usize) -> Result<AabbRun, Overflow> {
+    let (tree, build) = build_tree(a, limit)?;
+    cast(a, ray, Arc::new(tree), Arc::new(build), None, limit)
 }
 
 /// The run of `a` after `prev`: if only the ray or the search changed, the
 /// tree is kept and only the ray is cast again.
-fn rerun(prev: &AabbRun, a: &AabbScene, limit: usize) -> Result<AabbRun, Overflow> {
+fn rerun(prev: &AabbRun, a: &AabbScene, ray: &RayIn, limit: usize) -> Result<AabbRun, Overflow> {
     if prev.scene.tree == a.tree && prev.scene.boxes == a.boxes && prev.build.len() <= limit {
         let bounds = (!prev.bounds.is_empty()).then(|| prev.bounds.clone());
-        cast(a, prev.tree.clone(), prev.build.clone(), bounds, limit)
+        cast(a, ray, prev.tree.clone(), prev.build.clone(), bounds, limit)
     } else {
-        run(a, limit)
+        run(a, ray, limit)
     }
 }
 
 fn cast(
     a: &AabbScene,
+    ray: &RayIn,
     tree: Arc<AabbTree>,
     build: Arc<Vec<AabbStep>>,
     bounds: Option<Arc<Vec<ShapeBound>>>,
     limit: usize,
 ) -> Result<AabbRun, Overflow> {
-    let ray = a.ray.ray();
+    let ray = ray.ray();
     let bounds = match a.bound {
         Bound::None => Arc::new(Vec::new()),
         _ => bounds.unwrap_or_else(|| Arc::new(tree.shape_bounds())),
@@ -163,11 +171,17 @@ impl Runs for AabbScene {
     }
 
     fn run(&self, limit: usize) -> Result<Outcome, Overflow> {
-        run(self, limit).map(Outcome::new)
+        match &self.query {
+            AabbQuery::Ray(ray) => run(self, ray, limit).map(Outcome::new),
+            AabbQuery::Collide(_) => super::collide::run(self, limit).map(Outcome::new),
+        }
     }
 
     fn rerun(&self, prev: &Outcome, limit: usize) -> Result<Outcome, Overflow> {
-        rerun_from(prev, |p| rerun(p, self, limit), || run(self, limit))
+        match &self.query {
+            AabbQuery::Ray(ray) => rerun_from(prev, |p| rerun(p, self, ray, limit), || run(self, ray, limit)),
+            AabbQuery::Collide(_) => self.run(limit),
+        }
     }
 }
 
@@ -230,12 +244,15 @@ impl TraceFields for AabbRun {
         )?;
         w.lines(
             "steps",
-            self.build.iter().chain(&self.query).map(|s| s.to_json(tree, &self.ray)),
+            self.build
+                .iter()
+                .chain(&self.query)
+                .map(|s| s.to_json(tree, Some(&self.ray))),
         )
     }
 
     fn step_json(&self, k: usize) -> Option<serde_json::Value> {
         let mut steps = self.build.iter().chain(&self.query);
-        steps.nth(k).map(|s| s.to_json(&self.tree, &self.ray))
+        steps.nth(k).map(|s| s.to_json(&self.tree, Some(&self.ray)))
     }
 }

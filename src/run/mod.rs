@@ -8,6 +8,7 @@
 
 mod aabb;
 mod bsp;
+mod collide;
 mod grid;
 mod image;
 mod notes;
@@ -17,6 +18,7 @@ mod writer;
 
 pub use aabb::AabbRun;
 pub use bsp::BspRun;
+pub use collide::CollideRun;
 pub use grid::GridRun;
 pub use image::ImageRun;
 pub use notes::place_notes;

@@ -103,7 +103,7 @@ impl Editable for AabbScene {
     }
 
     fn singles(&self, world: &Aabb) -> Vec<(Handle, DVec2)> {
-        ray_handles(&self.ray, world)
+        self.query.ray().map_or_else(Vec::new, |r| ray_handles(r, world))
     }
 
     fn names(&self, h: Handle) -> Vec<&str> {
@@ -152,13 +152,17 @@ impl Editable for AabbScene {
                     }
                 }
             }
-            _ => drag_ray(&mut self.ray, h, to),
+            _ => {
+                if let Some(r) = self.query.ray_mut() {
+                    drag_ray(r, h, to)
+                }
+            }
         }
     }
 
     fn check_move(&self, h: Handle) -> Option<Result<(), String>> {
         match (h, &self.tree) {
-            (Handle::RayOrigin | Handle::RayDir, _) => Some(reread("ray", &self.ray)),
+            (Handle::RayOrigin | Handle::RayDir, _) => self.query.ray().map(|r| reread("ray", r)),
             (Handle::Shape(i), Tree::Shapes { shapes, .. }) => Some(match shapes.0.get(i) {
                 Some(s) => reread(&format!("shapes[{i}]"), s),
                 None => Err("no such shape".into()),
@@ -251,6 +255,10 @@ impl Editable for AabbScene {
                     .selectable_value(&mut build.select, crate::aabb::Select::Sort, "sort")
                     .changed();
             });
+        }
+        // The search, the bound and the slabs are a ray's.
+        if self.query.ray().is_none() {
+            return changed;
         }
         ui.horizontal(|ui| {
             ui.label("Search");

@@ -152,6 +152,11 @@ pub fn caption(run: &AabbRun, cx: &StepCtx<AabbRun>) -> String {
                 )
             }
         }
+        // (Only a collide run has these; it has its own captions.)
+        AabbStep::PushPair { .. }
+        | AabbStep::PopPair { .. }
+        | AabbStep::TestPairBox { .. }
+        | AabbStep::TestPairShapes { .. } => String::new(),
         AabbStep::Closest { node, t } => {
             if brute {
                 format!("t_hit = min(t_hit, {}): {} is the closest so far.", fmt_num(t), n(node))

@@ -5,6 +5,7 @@
 
 mod bounds;
 mod caption;
+mod collide;
 mod panels;
 mod scene;
 

@@ -1,0 +1,437 @@
+//! Frames of a collide lesson: the tree descended against itself. The
+//! scene shows the world boxes of the pair on top of the stack, what their
+//! test decided, and the pairs of objects found to collide; the tree shows
+//! the pair's two nodes; the stack holds pairs.
+
+use super::super::canvas::{Canvas, Marker};
+use super::super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
+use super::super::layout::{self, Layout};
+use super::super::legend::{self, Swatch};
+use super::super::source::{Drawn, StepCtx};
+use super::super::tree::{self, Look};
+use super::panels::tree_shape;
+use crate::aabb::{AabbStep, NodeId};
+use crate::geom::{Aabb, DVec2};
+use crate::run::CollideRun;
+use crate::trace::{Effect, Facts};
+
+/// The slides' recursion, as the descent runs it on a stack of pairs.
+const COLLIDE: &[&str] = &[
+    "CollideSubTrees(A, B)",
+    "  If A is B",
+    "    If A is group",
+    "      Foreach two children c1, c2: CollideSubTrees(c1, c2)",
+    "      Foreach child c: CollideSubTrees(c, c)",
+    "  Else If BoxesOverlap(A.box, B.box)",
+    "    If A and B are leaves",
+    "      If ShapesOverlap(A.geom, B.geom): report (A, B)",
+    "    Else Foreach child c of the larger box:",
+    "      CollideSubTrees(c, the other)",
+];
+
+/// The tests so far.
+#[derive(Default)]
+pub struct CollideFacts {
+    box_tests: usize,
+    shape_tests: usize,
+    /// The pairs found so far, as their nodes.
+    found: Vec<(NodeId, NodeId)>,
+}
+
+pub enum CollideUndo {
+    Nothing,
+    Box,
+    Shapes(bool),
+}
+
+impl Facts<AabbStep> for CollideFacts {
+    type Undo = CollideUndo;
+
+    fn apply(&mut self, _: usize, step: &AabbStep) -> CollideUndo {
+        match *step {
+            AabbStep::TestPairBox { .. } => {
+                self.box_tests += 1;
+                CollideUndo::Box
+            }
+            AabbStep::TestPairShapes { a, b, hit, .. } => {
+                self.shape_tests += 1;
+                if hit {
+                    self.found.push((a, b));
+                }
+                CollideUndo::Shapes(hit)
+            }
+            _ => CollideUndo::Nothing,
+        }
+    }
+
+    fn undo(&mut self, u: CollideUndo) {
+        match u {
+            CollideUndo::Nothing => {}
+            CollideUndo::Box => self.box_tests -= 1,
+            CollideUndo::Shapes(hit) => {
+                self.shape_tests -= 1;
+                if hit {
+                    self.found.pop();
+                }
+            }
+        }
+    }
+}
+
+impl CollideFacts {
+    /// Box pair tests and shape pair tests so far.
+    pub fn counts(&self) -> (usize, usize) {
+        (self.box_tests, self.shape_tests)
+    }
+
+    /// The pairs found so far, as their leaves.
+    pub fn found(&self) -> &[(NodeId, NodeId)] {
+        &self.found
+    }
+}
+
+/// The pair a step is about.
+fn pair_of(step: Option<&AabbStep>) -> Option<(NodeId, NodeId)> {
+    match *step? {
+        AabbStep::PushPair { a, b, .. }
+        | AabbStep::PopPair { a, b, .. }
+        | AabbStep::TestPairBox { a, b, .. }
+        | AabbStep::TestPairShapes { a, b, .. } => Some((a, b)),
+        _ => None,
+    }
+}
+
+impl Drawn for CollideRun {
+    type Step = AabbStep;
+    type Facts = CollideFacts;
+    type Memo = ();
+
+    fn question(&self, e: Effect) -> &'static str {
+        match e {
+            Effect::Pop(_) => "Which pair is popped next?",
+            _ => "Which pair collides next?",
+        }
+    }
+
+    fn item_name(&self, code: u32) -> String {
+        match self.pair(code) {
+            Some((a, b)) => format!("{}|{}", self.tree.name(a), self.tree.name(b)),
+            None if (code as usize) < self.tree.nodes.len() => self.tree.name(NodeId(code)).to_string(),
+            None => format!("#{code}"),
+        }
+    }
+
+    /// The frames start from the built tree (built as in the median-split
+    /// lessons); the trace keeps its build.
+    fn build(&self) -> &[AabbStep] {
+        &[]
+    }
+
+    fn query(&self) -> &[AabbStep] {
+        &self.query
+    }
+
+    fn caption(&self, cx: &StepCtx<'_, Self>) -> String {
+        caption(self, cx)
+    }
+
+    fn draw(&self, c: &mut Canvas, lay: &Layout, cx: &StepCtx<'_, Self>, hot: Option<u32>) {
+        draw(c, lay, self, cx, hot)
+    }
+
+    fn tree_shape(&self) -> tree::Shape {
+        tree_shape(&self.tree)
+    }
+}
+
+fn caption(run: &CollideRun, cx: &StepCtx<CollideRun>) -> String {
+    let tree = &run.tree;
+    let n = |id: NodeId| tree.name(id).to_string();
+    let leaf = |id: NodeId| tree.children(id).is_empty();
+    let mut s = match cx.step.copied() {
+        None => return String::new(),
+        Some(AabbStep::PushPair { a, b, .. }) if a == b => {
+            format!("Push {}|{}: {} against itself comes later.", n(a), n(b), n(a))
+        }
+        Some(AabbStep::PushPair { a, b, .. }) => format!("Push {}|{}: CollideSubTrees({}, {}) comes later.", n(a), n(b), n(a), n(b)),
+        Some(AabbStep::PopPair { a, b, .. }) if a == b => {
+            if leaf(a) {
+                format!("Pop {}|{}: a single object cannot collide with itself.", n(a), n(b))
+            } else {
+                format!(
+                    "Pop {}|{}: {} against itself. Pair up its children, each two and each with itself.",
+                    n(a),
+                    n(b),
+                    n(a)
+                )
+            }
+        }
+        Some(AabbStep::PopPair { a, b, .. }) => format!("Pop {}|{}: CollideSubTrees({}, {}).", n(a), n(b), n(a), n(b)),
+        Some(AabbStep::TestPairBox { a, b, hit: false, .. }) => format!(
+            "BoxesOverlap({}, {}): no. Two objects cannot collide if their bounding shapes don't overlap: no pair below {} and {} is tested.",
+            n(a),
+            n(b),
+            n(a),
+            n(b)
+        ),
+        Some(AabbStep::TestPairBox { a, b, hit: true, .. }) => {
+            if leaf(a) && leaf(b) {
+                format!(
+                    "BoxesOverlap({}, {}): yes, and both are objects: test their shapes.",
+                    n(a),
+                    n(b)
+                )
+            } else {
+                let boxes = &run.boxes;
+                let (ba, bb) = (boxes[a.0 as usize], boxes[b.0 as usize]);
+                let larger = if leaf(b) || (!leaf(a) && ba.area() >= bb.area()) { a } else { b };
+                format!(
+                    "BoxesOverlap({}, {}): yes. Descend into the larger box, {}: each of its children against the other.",
+                    n(a),
+                    n(b),
+                    n(larger)
+                )
+            }
+        }
+        Some(AabbStep::TestPairShapes { a, b, hit: true, .. }) => {
+            format!("ShapesOverlap({}, {}): yes, they collide. Report the pair.", n(a), n(b))
+        }
+        Some(AabbStep::TestPairShapes { a, b, hit: false, .. }) => format!(
+            "ShapesOverlap({}, {}): no. Their boxes overlap, but the shapes do not touch.",
+            n(a),
+            n(b)
+        ),
+        Some(_) => String::new(),
+    };
+    if cx.is_last() {
+        let (boxes, shapes) = cx.query_facts.counts();
+        let found = cx.query_facts.found().len();
+        s.push_str(&format!(
+            " Done: {} found with {} and {}; testing every pair of objects would take {} shape tests.",
+            super::super::text::count(found, "colliding pair"),
+            super::super::text::count(boxes, "box pair test"),
+            super::super::text::count(shapes, "shape pair test"),
+            run.brute_force_pair_tests()
+        ));
+    }
+    s
+}
+
+/// The leaves below `id`, by their nodes.
+fn leaves_under(run: &CollideRun, id: NodeId, out: &mut Vec<NodeId>) {
+    let kids = run.tree.children(id);
+    if kids.is_empty() {
+        out.push(id);
+    }
+    for &k in kids {
+        leaves_under(run, k, out);
+    }
+}
+
+fn draw(c: &mut Canvas, lay: &Layout, run: &CollideRun, cx: &StepCtx<CollideRun>, hot: Option<u32>) {
+    let th = c.theme.clone();
+    let tree = &run.tree;
+    let inner = layout::panel(c, lay.scene, "Scene (world frame)");
+    let (box_tests, shape_tests) = cx.query_facts.counts();
+    let counter = format!(
+        "box pair tests {box_tests} · shape pair tests {shape_tests} · all pairs: {}",
+        run.brute_force_pair_tests()
+    );
+    let counter_lines = super::super::text::wrap(Font::Sans, 13.0, &counter, inner.width());
+    for (i, l) in counter_lines.iter().enumerate() {
+        c.text(
+            inner.min + Pt::new(0.0, i as f32 * 18.0),
+            l,
+            13.0,
+            Anchor::TopLeft,
+            Font::Sans,
+            th.text,
+        );
+    }
+    let top = inner.min.y + 18.0 * counter_lines.len().max(1) as f32 + 4.0;
+    let area = Rect::from_min_max(Pt::new(inner.min.x, top), inner.max);
+    let pair = pair_of(cx.step);
+    // (Colours that keep 3:1 on the panel, as lines must.)
+    let a_st = Stroke::new(th.active, 2.6);
+    let b_st = Stroke::new(th.current, 2.6).dashed(Dash::Dashed);
+    let rows: Vec<(Swatch, &str)> = vec![
+        (Swatch::Line(a_st, None), "box of A, the pair's first"),
+        (Swatch::Line(b_st, None), "box of B, its second"),
+        (
+            Swatch::Line(Stroke::new(th.ink, 1.0).dashed(Dash::Dotted), None),
+            "an object's box",
+        ),
+        (
+            Swatch::Line(Stroke::new(th.done, 2.4), Some(Marker::Dot)),
+            "a pair found to collide",
+        ),
+    ];
+    let world = run
+        .boxes
+        .get(tree.root.map_or(0, |r| r.0 as usize))
+        .copied()
+        .unwrap_or(Aabb::EMPTY);
+    let world = if world.is_empty() {
+        Aabb::new(DVec2::ZERO, DVec2::ONE)
+    } else {
+        world
+    };
+    let present = || {
+        vec![
+            pair.is_some(),
+            pair.is_some_and(|(a, b)| a != b),
+            true,
+            !cx.query_facts.found().is_empty(),
+        ]
+    };
+    let view_r = legend::place(c, area, rows, &present, world.size());
+    let view = c.scene_view(world, view_r, 0.05);
+    c.list.scene = Some(view.map());
+    let sp = |p: DVec2| view.to_screen(p);
+    let quad = |b: &Aabb| -> Vec<Pt> { b.corners().iter().map(|&p| sp(p)).collect() };
+    // Which objects are under the pair's two nodes.
+    let (mut under_a, mut under_b) = (Vec::new(), Vec::new());
+    if let Some((a, b)) = pair {
+        leaves_under(run, a, &mut under_a);
+        if a != b {
+            leaves_under(run, b, &mut under_b);
+        }
+    }
+    let found: std::collections::HashSet<NodeId> = cx.query_facts.found().iter().flat_map(|&(a, b)| [a, b]).collect();
+    let polys: Vec<(NodeId, Vec<DVec2>)> = (0..tree.shapes.len() as u32)
+        .map(|i| {
+            let id = crate::aabb::ShapeId(i);
+            (tree.shape(id).node, tree.world_polygon(id))
+        })
+        .collect();
+    for (node, poly) in &polys {
+        let pts: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
+        let fill = if found.contains(node) {
+            th.tint(th.hit, 0.45)
+        } else if under_a.contains(node) {
+            th.tint(th.active, 0.3)
+        } else if under_b.contains(node) {
+            th.tint(th.current, 0.3)
+        } else {
+            th.tint(th.ink, 0.12)
+        };
+        let st = if hot == Some(node.0) {
+            Stroke::new(th.current, 2.4)
+        } else {
+            Stroke::new(th.ink, 1.3)
+        };
+        let (lo, hi) = pts.iter().fold((pts[0], pts[0]), |(a, b), &p| (a.min(p), b.max(p)));
+        c.list.targets.push((Rect::from_min_max(lo, hi), node.0));
+        c.polygon(pts, fill, Some(st));
+        c.polyline(
+            quad(&run.boxes[node.0 as usize]),
+            true,
+            Stroke::new(th.ink, 1.0).dashed(Dash::Dotted),
+        );
+    }
+    // The pairs found so far: a link between the two.
+    let centre = |id: NodeId| run.boxes[id.0 as usize].center();
+    for &(a, b) in cx.query_facts.found() {
+        let (p, q) = (sp(centre(a)), sp(centre(b)));
+        c.line(p, q, Stroke::new(th.done, 2.4));
+        c.marker(Marker::Dot, p, 3.5, th.done);
+        c.marker(Marker::Dot, q, 3.5, th.done);
+    }
+    // The pair on top: its two boxes.
+    if let Some((a, b)) = pair {
+        c.polyline(quad(&run.boxes[a.0 as usize]), true, a_st);
+        if a != b {
+            c.polyline(quad(&run.boxes[b.0 as usize]), true, b_st);
+        }
+        let lab = |id: NodeId, tag: &str| format!("{tag} = {}", tree.name(id));
+        // Above the box's top left corner, or else below its bottom right.
+        let spots = |id: NodeId| {
+            let q = quad(&run.boxes[id.0 as usize]);
+            let (lo, hi) = q.iter().fold((q[0], q[0]), |(a, b), &p| (a.min(p), b.max(p)));
+            [
+                (Pt::new(lo.x, lo.y - 18.0), Anchor::TopLeft),
+                (Pt::new(hi.x, hi.y + 3.0), Anchor::TopRight),
+                (Pt::new(lo.x, hi.y + 3.0), Anchor::TopLeft),
+                (Pt::new(hi.x, lo.y - 18.0), Anchor::TopRight),
+            ]
+        };
+        c.label(&spots(a), &lab(a, "A"), 13.0, th.text, &view_r);
+        if a != b {
+            c.label(&spots(b), &lab(b, "B"), 13.0, th.text, &view_r);
+        }
+    }
+    // Each object's name inside it, where it fits: a name over a small
+    // object would hide it (the pair's A and B are named by their boxes).
+    for (node, poly) in &polys {
+        let name = tree.name(*node);
+        let q: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
+        let (lo, hi) = q.iter().fold((q[0], q[0]), |(a, b), &p| (a.min(p), b.max(p)));
+        if hi.x - lo.x < super::super::text::width(Font::Sans, 12.0, name) + 4.0 || hi.y - lo.y < 16.0 {
+            continue;
+        }
+        let cen = poly.iter().fold(DVec2::ZERO, |s, &p| s + p) / poly.len().max(1) as f64;
+        let p = sp(cen);
+        let mut spots = vec![(p, Anchor::Center)];
+        spots.extend(Canvas::spots_around(p, 10.0));
+        c.label(&spots, name, 12.0, th.text, &view_r);
+    }
+
+    // The tree, with the pair's two nodes.
+    if let Some(tree_r) = lay.tree {
+        let area = layout::panel(c, tree_r, "AABB tree, against itself");
+        let plain = Look::plain(&th);
+        let look = |i: usize| {
+            let id = NodeId(i as u32);
+            let (fill, ring) = match pair {
+                Some((a, _)) if a == id => (th.tint(th.active, 0.45), Stroke::new(th.active, 2.4)),
+                Some((_, b)) if b == id => (th.tint(th.current, 0.45), Stroke::new(th.current, 2.4)),
+                _ if found.contains(&id) => (th.tint(th.hit, 0.45), Stroke::new(th.hit, 2.0)),
+                _ => (plain.fill, plain.ring),
+            };
+            Look {
+                fill,
+                ring,
+                current: pair.is_some_and(|(a, b)| a == id || b == id),
+                hot: hot == Some(i as u32),
+                ..plain
+            }
+        };
+        let label = |i: usize| tree.name(NodeId(i as u32)).to_string();
+        let focus = tree::Focus {
+            current: pair.map(|(a, _)| a.0 as usize),
+            hot: hot.map(|h| h as usize),
+        };
+        tree::draw(c, area, cx.shape, true, focus, &look, &label);
+    }
+    let name = |code: u32| run.item_name(code);
+    layout::stack_of(c, lay.stack, "Stack of pairs (top first)", "top", &cx.query.stack, name);
+    let out = &cx.query.output;
+    layout::output_lazy(
+        c,
+        lay.output,
+        "Colliding pairs",
+        out.len(),
+        &|k| run.item_name(out[k]),
+        &|_| None,
+        matches!(cx.step, Some(AabbStep::TestPairShapes { hit: true, .. })),
+    );
+    let line = cx.step.map(|s| match *s {
+        AabbStep::PopPair { a, b, .. } if a == b => 2,
+        AabbStep::PushPair { a, b, .. } if a == b => 4,
+        // Two children of one node are paired by its pop; a child and
+        // another node by the descent.
+        AabbStep::PushPair { a, b, .. } if tree.node(a).parent == tree.node(b).parent => 3,
+        AabbStep::PushPair { .. } => 9,
+        AabbStep::TestPairBox { hit: false, .. } => 5,
+        AabbStep::TestPairBox { a, b, .. } => {
+            if tree.children(a).is_empty() && tree.children(b).is_empty() {
+                6
+            } else {
+                8
+            }
+        }
+        AabbStep::TestPairShapes { .. } => 7,
+        _ => 0,
+    });
+    layout::code(c, lay.code, "Pseudo-code: which objects collide", COLLIDE, line);
+}
