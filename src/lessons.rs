@@ -26,6 +26,7 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ),
     ("aabb-tree-ray", include_str!("../lessons/aabb-tree-ray.json")),
     ("aabb-collide-pairs", include_str!("../lessons/aabb-collide-pairs.json")),
+    ("aabb-camera", include_str!("../lessons/aabb-camera.json")),
     (
         "aabb-hierarchy-slop",
         include_str!("../lessons/aabb-hierarchy-slop.json"),

@@ -640,3 +640,78 @@ fn near_first_finds_the_closest_hit_with_fewer_shape_tests() {
         "near first tests only the triangle it hits"
     );
 }
+
+proptest! {
+    #![proptest_config(common::seeded(0xCA3E, 150))]
+
+    /// A camera lesson's image is, pixel by pixel, what brute force finds
+    /// for that pixel's ray, worked out here from the lesson's numbers: the
+    /// angle atan2(look) + fov/2 - (i + 0.5) fov/n, left to right as the eye
+    /// sees, and each shape's polygon scaled, turned and moved. Every search
+    /// sees the same image; the loop tests every shape at every pixel, and
+    /// with a bound, every bound.
+    #[test]
+    fn a_camera_sees_at_each_pixel_what_brute_force_sees(
+        shapes in prop::collection::vec((0..3usize, -20.0..20.0f64, -20.0..20.0f64, -180.0..180.0f64, 0.3..3.0f64), 0..25),
+        eye in (-30.0..30.0f64, -30.0..30.0f64),
+        look_deg in -180.0..180.0f64,
+        fov in 1.0..179.0f64,
+        pixels in 1u32..40,
+    ) {
+        let polys: [&[(f64, f64)]; 3] = [
+            &[(-1.0, -1.0), (1.0, -1.0), (0.0, 1.0)],
+            &[(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)],
+            &[(1.0, 0.0), (0.5, 0.866), (-0.5, 0.866), (-1.0, 0.0), (-0.5, -0.866), (0.5, -0.866)],
+        ];
+        let json_shapes: Vec<String> = shapes.iter().enumerate().map(|(i, &(k, x, y, r, s))| {
+            let pts: Vec<String> = polys[k].iter().map(|(a, b)| format!("[{a}, {b}]")).collect();
+            format!(r#"{{"name": "S{i}", "polygon": [{}], "transform": {{"translate": [{x}, {y}], "rotate_deg": {r}, "scale": [{s}, {s}]}}}}"#, pts.join(", "))
+        }).collect();
+        let world: Vec<Vec<DVec2>> = shapes.iter().map(|&(k, x, y, r, s)| {
+            let (sin, cos) = r.to_radians().sin_cos();
+            polys[k].iter().map(|&(a, b)| DVec2::new(x + s * (a * cos - b * sin), y + s * (a * sin + b * cos))).collect()
+        }).collect();
+        let look = DVec2::new(look_deg.to_radians().cos(), look_deg.to_radians().sin());
+        let mut images = Vec::new();
+        for (search, bound) in [("tree", "none"), ("tree_near_first", "none"), ("brute_force", "none"), ("brute_force", "circle"), ("brute_force", "box")] {
+            let lesson = format!(
+                r#"{{"title": "t", "kind": "aabb", "search": "{search}", "bound": "{bound}", "shapes": [{}], "camera": {{"eye": [{}, {}], "look": [{}, {}], "fov_deg": {fov}, "pixels": {pixels}}}}}"#,
+                json_shapes.join(", "), eye.0, eye.1, look.x, look.y
+            );
+            let l = treestep::lesson::parse(&lesson, "camera.json").map_err(|e| TestCaseError::fail(e.to_string()))?;
+            let o = treestep::run::run(&l);
+            let run = o.get::<treestep::run::CameraRun>().expect("a camera run");
+            prop_assert_eq!(run.query.len(), pixels as usize);
+            let mut image = Vec::new();
+            let mut last_angle = f64::INFINITY;
+            for (i, s) in run.query.iter().enumerate() {
+                let AabbStep::Pixel { pixel, hit, t, shape_tests, bound_tests, .. } = *s else {
+                    return Err(TestCaseError::fail("a pixel step"));
+                };
+                prop_assert_eq!(pixel as usize, i);
+                let a = look.y.atan2(look.x) + fov.to_radians() / 2.0 - (i as f64 + 0.5) * fov.to_radians() / pixels as f64;
+                prop_assert!(a < last_angle, "left to right is clockwise");
+                last_angle = a;
+                let want = brute(DVec2::new(eye.0, eye.1), DVec2::new(a.cos(), a.sin()), &world, f64::INFINITY);
+                match (hit, want) {
+                    (None, None) => {}
+                    (Some(_), Some((_, wt))) => prop_assert!((t - wt).abs() <= 1e-9 * wt.max(1.0), "pixel {}: t {} against {}", i, t, wt),
+                    (h, w) => return Err(TestCaseError::fail(format!("pixel {i}: {h:?} against brute force {w:?}"))),
+                }
+                if search == "brute_force" {
+                    if bound == "none" {
+                        prop_assert_eq!(shape_tests as usize, world.len());
+                    } else {
+                        prop_assert_eq!(bound_tests as usize, world.len());
+                    }
+                }
+                image.push((hit.map(|h| run.tree.name(h).to_string()), t.is_finite().then_some(t)));
+            }
+            images.push(image);
+        }
+        for im in &images[1..] {
+            let names = |v: &Vec<(Option<String>, Option<f64>)>| v.iter().map(|p| p.0.clone()).collect::<Vec<_>>();
+            prop_assert_eq!(names(im), names(&images[0]), "every search sees the same image");
+        }
+    }
+}

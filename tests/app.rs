@@ -928,3 +928,41 @@ fn the_bound_is_an_option_of_the_ray_tracer_loop() {
     h.run();
     assert_eq!(scene(&h), (Search::BruteForce, Bound::Box), "undone");
 }
+
+/// A camera lesson's eye and look are handles: dragging them moves the
+/// camera and re-renders its image, each drag one undo step; the options
+/// set its field of view and pixels.
+#[test]
+fn the_camera_eye_and_look_are_dragged_and_its_image_follows() {
+    use treestep::app::edit::Handle;
+    use treestep::app::state::{Command, Session};
+    use treestep::geom::DVec2;
+    use treestep::lesson::AabbQuery;
+    let mut s = Session::builtin("aabb-camera").unwrap();
+    let cam = |s: &Session| match &s.lesson().scene {
+        Scene::Aabb(a) => match a.query {
+            AabbQuery::Camera(c) => c,
+            _ => panic!("a camera"),
+        },
+        _ => panic!("an aabb lesson"),
+    };
+    let image = |s: &Session| {
+        let json = treestep::run::trace_text(s.lesson(), s.outcome());
+        serde_json::from_str::<serde_json::Value>(&json).unwrap()["image"].clone()
+    };
+    let (before, seen) = (cam(&s), image(&s));
+    s.apply(Command::BeginDrag(Handle::Eye));
+    s.apply(Command::DragTo(DVec2::new(-3.0, 2.0)));
+    s.apply(Command::EndDrag);
+    assert_eq!(cam(&s).eye.0, DVec2::new(-3.0, 2.0));
+    assert_ne!(image(&s), seen, "the image follows the eye");
+    s.apply(Command::BeginDrag(Handle::RayDir));
+    s.apply(Command::DragTo(DVec2::new(-3.0, 5.0)));
+    s.apply(Command::EndDrag);
+    let look = cam(&s).look.0;
+    assert!(look.x.abs() < 1e-12 && look.y > 0.0, "looks up: {look:?}");
+    s.apply(Command::Undo);
+    s.apply(Command::Undo);
+    assert_eq!(cam(&s), before, "two drags, two undo steps");
+    assert_eq!(image(&s), seen);
+}

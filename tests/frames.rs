@@ -1509,11 +1509,11 @@ fn every_aabb_box_style_drawn_is_in_the_legend() {
             for (is, words) in [
                 (
                     drawn(th.hit, Dash::Solid),
-                    vec!["the ray hits the box", "the ray hits it"],
+                    vec!["the ray hits the box", "the ray hits it", "a box it hits"],
                 ),
                 (
                     drawn(th.miss, Dash::Dashed),
-                    vec!["misses: skip inside", "missed: skip object"],
+                    vec!["misses: skip inside", "missed: skip object", "a box it misses"],
                 ),
                 (drawn(th.muted, Dash::Long), vec!["past the closest hit"]),
                 (drawn(th.hit, Dash::Long), vec!["hit, object missed"]),
@@ -1808,5 +1808,75 @@ fn collide_frames_draw_the_pair_and_list_the_pairs_found() {
                 assert!(before < at, "in order");
             }
         }
+    }
+}
+
+/// The camera lesson's image panel: after k pixels, k bars, each as tall as
+/// its pixel's tests in proportion (the current one in the step's colour),
+/// and a strip cell in the colour of what each seeing pixel sees.
+#[test]
+fn the_camera_image_draws_a_bar_and_a_cell_per_pixel() {
+    use treestep::aabb::AabbStep;
+    let th = ThemeName::Light.theme();
+    let (_, l, o) = shipped().into_iter().find(|(n, _, _)| n == "aabb-camera").unwrap();
+    let run = o.get::<treestep::run::CameraRun>().expect("a camera run");
+    let tests: Vec<(u32, bool)> = run
+        .query
+        .iter()
+        .map(|s| match *s {
+            AabbStep::Pixel {
+                box_tests,
+                shape_tests,
+                bound_tests,
+                hit,
+                ..
+            } => (box_tests + shape_tests + bound_tests, hit.is_some()),
+            _ => panic!("a pixel step"),
+        })
+        .collect();
+    assert!(
+        tests.iter().any(|t| t.0 == 1) && tests.iter().any(|t| t.0 > 10),
+        "cheap and dear pixels"
+    );
+    let mut f = Frames::new(&l, &o);
+    for k in 1..f.len() {
+        f.seek(k);
+        let list = f.draw(&style(1280, 720, ThemeName::Light));
+        // The image panel's left edge: its title's.
+        let panel_x = list
+            .items
+            .iter()
+            .find_map(|it| match it {
+                Item::Text(t) if t.text.starts_with("Image: a pixel per ray") => Some(t.pos.x - 10.0),
+                _ => None,
+            })
+            .expect("the image panel");
+        let rects = |pick: &dyn Fn(treestep::render::display::Rgba) -> bool| -> Vec<treestep::render::display::Rect> {
+            list.items
+                .iter()
+                .filter_map(|it| match it {
+                    Item::Rect {
+                        rect,
+                        fill: Some(c),
+                        stroke: None,
+                    } if rect.min.x > panel_x && pick(*c) => Some(*rect),
+                    _ => None,
+                })
+                .collect()
+        };
+        let mut bars = rects(&|c| c == th.ink || c == th.current);
+        bars.sort_by(|a, b| a.min.x.total_cmp(&b.min.x));
+        assert_eq!(bars.len(), k, "frame {}: a bar per pixel", k + 1);
+        let per_test = bars[0].height() / tests[0].0 as f32;
+        for (b, t) in bars.iter().zip(&tests) {
+            assert!(
+                (b.height() - per_test * t.0 as f32).abs() < 0.01,
+                "frame {}: heights in proportion",
+                k + 1
+            );
+        }
+        let cells = rects(&|c| th.cycle.contains(&c));
+        let seeing = tests[..k].iter().filter(|t| t.1).count();
+        assert_eq!(cells.len(), seeing, "frame {}: a cell per seeing pixel", k + 1);
     }
 }

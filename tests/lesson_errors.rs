@@ -572,7 +572,7 @@ fn collide_takes_the_place_of_the_ray() {
     expect(
         &format!(r#"{{{SHAPES}, {RAY}, "collide": "pairs"}}"#),
         Some("collide"),
-        "not both",
+        "not more",
     );
     expect(&format!(r#"{{{SHAPES}}}"#), Some("ray"), "needs a `ray`");
     expect(
@@ -593,4 +593,60 @@ fn collide_takes_the_place_of_the_ray() {
     }
     let ok = format!(r#"{{{SHAPES}, "collide": "pairs", "boxes": "transform_box"}}"#);
     assert!(treestep::lesson::parse(&ok, "ok.json").is_ok());
+}
+
+/// A camera's fields are checked at the camera: a zero look, a field of
+/// view out of range, too many or no pixels; a camera takes the place of
+/// the ray, with no slabs; and the loop over a huge image is refused before
+/// it starts.
+#[test]
+fn a_camera_is_checked_at_its_fields() {
+    const SHAPES: &str =
+        r#""title": "t", "kind": "aabb", "shapes": [{"name": "A", "polygon": [[0, 0], [1, 0], [0, 1]]}]"#;
+    let cam = |body: &str| format!(r#"{{{SHAPES}, "camera": {{{body}}}}}"#);
+    expect(
+        &cam(r#""eye": [0, 0], "look": [0, 0], "fov_deg": 60, "pixels": 8"#),
+        Some("camera"),
+        "`look` direction must not be zero",
+    );
+    expect(
+        &cam(r#""eye": [0, 0], "look": [1, 0], "fov_deg": 200, "pixels": 8"#),
+        Some("camera"),
+        "`fov_deg` must be from 0.01 to 179",
+    );
+    expect(
+        &cam(r#""eye": [0, 0], "look": [1, 0], "fov_deg": 60, "pixels": 0"#),
+        Some("camera"),
+        "`pixels` must be from 1 to 4096",
+    );
+    expect(
+        &cam(r#""eye": [0, 0], "look": [1, 0], "fov_deg": 60, "pixels": 5000"#),
+        Some("camera"),
+        "`pixels` must be from 1 to 4096",
+    );
+    expect(
+        &cam(r#""eye": [0, 0], "look": [1, 0], "fov_deg": 60, "pixels": 8, "zoom": 2"#),
+        Some("camera.zoom"),
+        "unknown field `zoom`",
+    );
+    let both = format!(
+        r#"{{{SHAPES}, "ray": {{"origin": [0, 0], "dir": [1, 0]}}, "camera": {{"eye": [0, 0], "look": [1, 0], "fov_deg": 60, "pixels": 8}}}}"#
+    );
+    expect(&both, Some("camera"), "not more");
+    let slabs = format!(
+        r#"{{{SHAPES}, "slabs": true, "camera": {{"eye": [0, 0], "look": [1, 0], "fov_deg": 60, "pixels": 8}}}}"#
+    );
+    expect(&slabs, Some("slabs"), "a camera casts a ray per pixel");
+    // 4096 pixels against 30,000 shapes by the loop: refused by its size.
+    let shapes: Vec<String> = (0..30_000)
+        .map(|i| format!(r#"{{"name": "S{i}", "polygon": [[{i}, 0], [{i}.5, 0], [{i}, 1]]}}"#))
+        .collect();
+    let big = format!(
+        r#"{{"title": "t", "kind": "aabb", "search": "brute_force", "shapes": [{}], "camera": {{"eye": [0, -5], "look": [0, 1], "fov_deg": 90, "pixels": 4096}}}}"#,
+        shapes.join(",")
+    );
+    let l = treestep::lesson::parse(&big, "big.json").expect("a valid lesson");
+    let e = treestep::run::try_run(&l, treestep::run::Budget::default()).expect_err("refused by its size");
+    assert_eq!(e.field, "camera", "{e}");
+    assert!(e.message.contains("every pixel"), "{e}");
 }

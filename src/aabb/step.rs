@@ -108,6 +108,18 @@ pub enum AabbStep {
         code: u32,
         hit: bool,
     },
+    /// A camera's pixel is traced: its ray's closest hit (the polygon's
+    /// node) at `t`, and the tests it took. `code` is the pixel's item:
+    /// the node count plus the pixel.
+    Pixel {
+        pixel: u32,
+        code: u32,
+        hit: Option<NodeId>,
+        t: f64,
+        box_tests: u32,
+        shape_tests: u32,
+        bound_tests: u32,
+    },
     /// `node`'s polygon is the closest hit so far, at `t`.
     Closest {
         node: NodeId,
@@ -183,6 +195,24 @@ impl AabbStep {
                 v
             }
             AabbStep::Transform { node } => json!({"op": "transform", "node": n(node)}),
+            AabbStep::Pixel {
+                pixel,
+                hit,
+                t,
+                box_tests,
+                shape_tests,
+                bound_tests,
+                ..
+            } => {
+                let mut v = json!({"op": "pixel", "pixel": pixel, "hit": hit.map(|h| n(&h)), "box_tests": box_tests, "shape_tests": shape_tests});
+                if hit.is_some() {
+                    v["t"] = json!(t);
+                }
+                if *bound_tests > 0 {
+                    v["bound_tests"] = json!(bound_tests);
+                }
+                v
+            }
             AabbStep::PushPair { a, b, .. } => json!({"op": "push", "node": format!("{}|{}", n(a), n(b))}),
             AabbStep::PopPair { a, b, .. } => json!({"op": "pop", "node": format!("{}|{}", n(a), n(b))}),
             AabbStep::TestPairBox { a, b, hit, .. } => {
@@ -233,6 +263,7 @@ impl TraceStep for AabbStep {
         "test_bound",
         "test_pair_box",
         "test_pair_shapes",
+        "pixel",
         "closest",
         "cull",
     ];
@@ -245,6 +276,7 @@ impl TraceStep for AabbStep {
             AabbStep::Pop { .. } | AabbStep::PopPair { .. } => "pop",
             AabbStep::TestPairBox { .. } => "test_pair_box",
             AabbStep::TestPairShapes { .. } => "test_pair_shapes",
+            AabbStep::Pixel { .. } => "pixel",
             AabbStep::TestBox { .. } => "test_box",
             AabbStep::Transform { .. } => "transform",
             AabbStep::TestShape { .. } => "test_shape",
@@ -259,7 +291,8 @@ impl TraceStep for AabbStep {
             AabbStep::PushPair { code, .. }
             | AabbStep::PopPair { code, .. }
             | AabbStep::TestPairBox { code, .. }
-            | AabbStep::TestPairShapes { code, .. } => code,
+            | AabbStep::TestPairShapes { code, .. }
+            | AabbStep::Pixel { code, .. } => code,
             AabbStep::Split { node, .. }
             | AabbStep::Fit { node, .. }
             | AabbStep::Push { node }
@@ -280,6 +313,7 @@ impl TraceStep for AabbStep {
             AabbStep::Push { node } => Effect::Push(node.0),
             AabbStep::Pop { node } => Effect::Pop(node.0),
             AabbStep::PushPair { code, .. } => Effect::Push(code),
+            AabbStep::Pixel { code, .. } => Effect::Emit(code),
             AabbStep::PopPair { code, .. } => Effect::Pop(code),
             AabbStep::TestPairBox { code, hit, .. } => Effect::Mark(code, if hit { Mark::Hit } else { Mark::Miss }),
             AabbStep::TestPairShapes { code, hit, .. } => {

@@ -64,6 +64,70 @@ pub enum AabbQuery {
     Ray(RayIn),
     /// Every pair of shapes that collide.
     Collide(Collide),
+    /// A ray for every pixel of a 1D camera.
+    Camera(CameraIn),
+}
+
+/// A camera that sees the scene as a row of pixels: "for ray in camera:
+/// image[pixel] = Trace(ray)".
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, try_from = "RawCamera")]
+pub struct CameraIn {
+    pub eye: P2,
+    /// Where the middle of the view points.
+    pub look: P2,
+    pub fov_deg: f64,
+    pub pixels: u32,
+}
+
+/// The most pixels a camera may have.
+pub const MAX_PIXELS: u32 = 4096;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, rename = "camera")]
+pub(super) struct RawCamera {
+    pub(super) eye: P2,
+    pub(super) look: P2,
+    pub(super) fov_deg: f64,
+    pub(super) pixels: u64,
+}
+
+impl TryFrom<RawCamera> for CameraIn {
+    type Error = String;
+    fn try_from(r: RawCamera) -> Result<Self, String> {
+        if r.look.0.length() < 1e-9 {
+            return Err("the camera's `look` direction must not be zero".into());
+        }
+        if !(r.fov_deg >= 0.01 && r.fov_deg <= 179.0) {
+            return Err(format!(
+                "`fov_deg` must be from 0.01 to 179 degrees, found {}",
+                r.fov_deg
+            ));
+        }
+        let Some(pixels) = u32::try_from(r.pixels).ok().filter(|p| (1..=MAX_PIXELS).contains(p)) else {
+            return Err(format!("`pixels` must be from 1 to {MAX_PIXELS}, found {}", r.pixels));
+        };
+        Ok(CameraIn {
+            eye: r.eye,
+            look: r.look,
+            fov_deg: r.fov_deg,
+            pixels,
+        })
+    }
+}
+
+impl CameraIn {
+    /// Pixel `i`'s ray, left to right as seen from the eye: from the eye at
+    /// `atan2(look) + fov/2 - (i + 0.5) fov/n`, with no far limit.
+    pub fn ray(&self, i: u32) -> crate::geom::Ray {
+        crate::geom::Ray::new(self.eye.0, crate::geom::DVec2::from_angle(self.angle(i)))
+    }
+
+    /// Pixel `i`'s angle, in radians.
+    pub fn angle(&self, i: u32) -> f64 {
+        let fov = self.fov_deg.to_radians();
+        self.look.0.y.atan2(self.look.0.x) + fov / 2.0 - (i as f64 + 0.5) * fov / self.pixels as f64
+    }
 }
 
 /// As a lesson file has it: `"ray": {...}` or `"collide": "pairs"`.
@@ -74,6 +138,7 @@ impl Serialize for AabbQuery {
         match self {
             AabbQuery::Ray(r) => m.serialize_entry("ray", r)?,
             AabbQuery::Collide(c) => m.serialize_entry("collide", c)?,
+            AabbQuery::Camera(c) => m.serialize_entry("camera", c)?,
         }
         m.end()
     }
@@ -84,14 +149,14 @@ impl AabbQuery {
     pub fn ray(&self) -> Option<&RayIn> {
         match self {
             AabbQuery::Ray(r) => Some(r),
-            AabbQuery::Collide(_) => None,
+            _ => None,
         }
     }
 
     pub fn ray_mut(&mut self) -> Option<&mut RayIn> {
         match self {
             AabbQuery::Ray(r) => Some(r),
-            AabbQuery::Collide(_) => None,
+            _ => None,
         }
     }
 }
@@ -144,6 +209,7 @@ pub(super) struct AabbLesson {
     pub(super) build: Option<BuildIn>,
     pub(super) ray: Option<RayIn>,
     pub(super) collide: Option<Collide>,
+    pub(super) camera: Option<CameraIn>,
     #[serde(default)]
     pub(super) boxes: BoxMethod,
     #[serde(default)]

@@ -115,21 +115,27 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
                     })
                 }
             };
-            let query = match (l.ray, l.collide) {
-                (Some(r), None) => AabbQuery::Ray(r),
-                (None, Some(c)) => AabbQuery::Collide(c),
-                (Some(_), Some(_)) => {
+            let query = match (l.ray, l.collide, l.camera) {
+                (Some(r), None, None) => AabbQuery::Ray(r),
+                (None, Some(c), None) => AabbQuery::Collide(c),
+                (None, None, Some(c)) => AabbQuery::Camera(c),
+                (ray, collide, _) if ray.is_some() || collide.is_some() => {
+                    let key = if ray.is_some() && collide.is_some() {
+                        "collide"
+                    } else {
+                        "camera"
+                    };
                     return Err(at(
-                        "collide",
-                        "give either a `ray` (its closest hit) or `collide` (which shapes collide), not both".into(),
-                    ))
+                        key,
+                        "give one of a `ray` (its closest hit), `collide` (which shapes collide) or a `camera` (a ray per pixel), not more".into(),
+                    ));
                 }
-                (None, None) => {
+                _ => {
                     return Err(LessonError {
                         file: file.to_string(),
                         field: Some("ray".into()),
                         position: end_of(text),
-                        message: "an aabb lesson needs a `ray` (or `\"collide\": \"pairs\"`)".into(),
+                        message: "an aabb lesson needs a `ray` (or `\"collide\": \"pairs\"`, or a `camera`)".into(),
                     })
                 }
             };
@@ -147,6 +153,12 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
                         ));
                     }
                 }
+            }
+            if let (AabbQuery::Camera(_), true) = (&query, l.slabs) {
+                return Err(at(
+                    "slabs",
+                    "`slabs` draws one ray's box tests; a camera casts a ray per pixel".into(),
+                ));
             }
             if l.bound != crate::aabb::Bound::None && l.search != Search::BruteForce {
                 return Err(at(

@@ -82,28 +82,14 @@ fn cast(
     limit: usize,
 ) -> Result<AabbRun, Overflow> {
     let ray = ray.ray();
-    let bounds = match a.bound {
-        Bound::None => Arc::new(Vec::new()),
-        _ => bounds.unwrap_or_else(|| Arc::new(tree.shape_bounds())),
-    };
+    let bounds = bounds_for(a, &tree, bounds);
     let bound_tally = Arc::new(if bounds.is_empty() {
         Vec::new()
     } else {
         tally(&tree, &ray, &bounds)
     });
     let mut query = Recorder::limited(limit.saturating_sub(build.len()), 0);
-    let (hit, stats) = match a.search {
-        Search::Tree | Search::TreeNearFirst => {
-            let order = if a.search == Search::Tree {
-                ChildOrder::AsStored
-            } else {
-                ChildOrder::NearFirst
-            };
-            let opts = RayOptions { order, cull: a.cull };
-            tree.cast_ray_ordered(&ray, opts, &mut Default::default(), &mut query)
-        }
-        Search::BruteForce => tree.cast_ray_loop(&ray, a.bound, &bounds, &mut query),
-    };
+    let (hit, stats) = trace_ray(a, &tree, &bounds, &ray, &mut Default::default(), &mut query);
     Ok(AabbRun {
         scene: a.clone(),
         tree,
@@ -115,6 +101,38 @@ fn cast(
         bounds,
         bound_tally,
     })
+}
+
+/// The lesson's search for one ray: RayHitSubTree (children as stored or
+/// near first, culled as the lesson says), or the ray tracer loop with the
+/// lesson's bound (`bounds` is empty for none).
+pub fn trace_ray<T: crate::trace::Tracer<AabbStep>>(
+    a: &AabbScene,
+    tree: &AabbTree,
+    bounds: &[ShapeBound],
+    ray: &Ray,
+    scratch: &mut crate::aabb::RayScratch,
+    t: &mut T,
+) -> (Option<RayHit>, RayStats) {
+    match a.search {
+        Search::Tree | Search::TreeNearFirst => {
+            let order = if a.search == Search::Tree {
+                ChildOrder::AsStored
+            } else {
+                ChildOrder::NearFirst
+            };
+            tree.cast_ray_ordered(ray, RayOptions { order, cull: a.cull }, scratch, t)
+        }
+        Search::BruteForce => tree.cast_ray_loop(ray, a.bound, bounds, t),
+    }
+}
+
+/// Each object's bounds when the lesson tests them (none otherwise).
+pub(super) fn bounds_for(a: &AabbScene, tree: &AabbTree, kept: Option<Arc<Vec<ShapeBound>>>) -> Arc<Vec<ShapeBound>> {
+    match a.bound {
+        Bound::None => Arc::new(Vec::new()),
+        _ => kept.unwrap_or_else(|| Arc::new(tree.shape_bounds())),
+    }
 }
 
 /// Each object's verdicts under both bounds, worked out one object at a
@@ -170,10 +188,34 @@ impl Runs for AabbScene {
         }
     }
 
+    /// The ray tracer loop over a camera tests every object for every
+    /// pixel: known from the sizes alone.
+    fn check_size(&self, budget: super::Budget) -> Result<(), super::TooBig> {
+        let (AabbQuery::Camera(cam), Search::BruteForce, Tree::Shapes { shapes, .. }) =
+            (&self.query, self.search, &self.tree)
+        else {
+            return Ok(());
+        };
+        let tests = (cam.pixels as usize).saturating_mul(shapes.0.len());
+        let most = budget.max_steps.saturating_mul(10);
+        if tests > most {
+            return Err(super::TooBig {
+                field: "camera",
+                message: format!(
+                    "the ray tracer loop tests every object for every pixel: {} pixels and {} shapes make {tests} shape tests, over {most} (ten per step of the limit); use fewer pixels, search the tree, or raise the limit with --max-steps",
+                    cam.pixels,
+                    shapes.0.len()
+                ),
+            });
+        }
+        Ok(())
+    }
+
     fn run(&self, limit: usize) -> Result<Outcome, Overflow> {
         match &self.query {
             AabbQuery::Ray(ray) => run(self, ray, limit).map(Outcome::new),
             AabbQuery::Collide(_) => super::collide::run(self, limit).map(Outcome::new),
+            AabbQuery::Camera(cam) => super::camera::run(self, cam, limit).map(Outcome::new),
         }
     }
 
@@ -181,6 +223,11 @@ impl Runs for AabbScene {
         match &self.query {
             AabbQuery::Ray(ray) => rerun_from(prev, |p| rerun(p, self, ray, limit), || run(self, ray, limit)),
             AabbQuery::Collide(_) => self.run(limit),
+            AabbQuery::Camera(cam) => rerun_from(
+                prev,
+                |p: &super::CameraRun| super::camera::rerun(p, self, cam, limit),
+                || super::camera::run(self, cam, limit),
+            ),
         }
     }
 }

@@ -8,6 +8,7 @@
 
 mod aabb;
 mod bsp;
+mod camera;
 mod collide;
 mod grid;
 mod image;
@@ -16,8 +17,9 @@ mod points;
 mod quadtree;
 mod writer;
 
-pub use aabb::AabbRun;
+pub use aabb::{trace_ray as trace_aabb_ray, AabbRun};
 pub use bsp::BspRun;
+pub use camera::CameraRun;
 pub use collide::CollideRun;
 pub use grid::GridRun;
 pub use image::ImageRun;

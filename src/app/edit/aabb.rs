@@ -5,7 +5,7 @@
 use super::{drag_ray, fresh_name, nearest, ray_handle_len, ray_handles, reread, Editable, Handle};
 use crate::aabb::{Bound, BoxMethod, SplitAxis};
 use crate::geom::{polygon_contains, Aabb, DAffine2, DVec2, Segment};
-use crate::lesson::{AabbScene, NodeBody, NodeIn, Search, ShapeIn, Tree, P2};
+use crate::lesson::{AabbQuery, AabbScene, NodeBody, NodeIn, Search, ShapeIn, Tree, P2};
 use eframe::egui;
 
 pub(super) fn centroid(p: &[DVec2]) -> DVec2 {
@@ -103,7 +103,15 @@ impl Editable for AabbScene {
     }
 
     fn singles(&self, world: &Aabb) -> Vec<(Handle, DVec2)> {
-        self.query.ray().map_or_else(Vec::new, |r| ray_handles(r, world))
+        match &self.query {
+            AabbQuery::Ray(r) => ray_handles(r, world),
+            // The camera's eye, and the tip of where it looks.
+            AabbQuery::Camera(c) => {
+                let d = c.look.0.normalize_or_zero() * ray_handle_len(world);
+                vec![(Handle::Eye, c.eye.0), (Handle::RayDir, c.eye.0 + d)]
+            }
+            AabbQuery::Collide(_) => Vec::new(),
+        }
     }
 
     fn names(&self, h: Handle) -> Vec<&str> {
@@ -152,17 +160,25 @@ impl Editable for AabbScene {
                     }
                 }
             }
-            _ => {
-                if let Some(r) = self.query.ray_mut() {
-                    drag_ray(r, h, to)
-                }
-            }
+            _ => match &mut self.query {
+                AabbQuery::Ray(r) => drag_ray(r, h, to),
+                AabbQuery::Camera(c) => match h {
+                    Handle::Eye => c.eye = P2(to),
+                    Handle::RayDir if (to - c.eye.0).length() > 1e-9 => c.look = P2(to - c.eye.0),
+                    _ => {}
+                },
+                AabbQuery::Collide(_) => {}
+            },
         }
     }
 
     fn check_move(&self, h: Handle) -> Option<Result<(), String>> {
         match (h, &self.tree) {
-            (Handle::RayOrigin | Handle::RayDir, _) => self.query.ray().map(|r| reread("ray", r)),
+            (Handle::RayOrigin | Handle::RayDir | Handle::Eye, _) => match &self.query {
+                AabbQuery::Ray(r) => Some(reread("ray", r)),
+                AabbQuery::Camera(c) => Some(reread("camera", c)),
+                AabbQuery::Collide(_) => None,
+            },
             (Handle::Shape(i), Tree::Shapes { shapes, .. }) => Some(match shapes.0.get(i) {
                 Some(s) => reread(&format!("shapes[{i}]"), s),
                 None => Err("no such shape".into()),
@@ -256,8 +272,9 @@ impl Editable for AabbScene {
                     .changed();
             });
         }
-        // The search, the bound and the slabs are a ray's.
-        if self.query.ray().is_none() {
+        // The search and the bound are a ray's (and a camera's), the slabs
+        // one ray's.
+        if let AabbQuery::Collide(_) = self.query {
             return changed;
         }
         ui.horizontal(|ui| {
@@ -282,6 +299,19 @@ impl Editable for AabbScene {
             // tree search would not load.
             self.bound = Bound::None;
             changed = true;
+        }
+        if let AabbQuery::Camera(cam) = &mut self.query {
+            changed |= ui
+                .add(
+                    egui::Slider::new(&mut cam.fov_deg, 1.0..=179.0)
+                        .suffix("°")
+                        .text("field of view"),
+                )
+                .changed();
+            changed |= ui
+                .add(egui::Slider::new(&mut cam.pixels, 1..=256).text("pixels"))
+                .changed();
+            return changed;
         }
         changed |= ui.checkbox(&mut self.slabs, "Box tests axis by axis (slabs)").changed();
         changed

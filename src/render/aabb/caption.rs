@@ -152,8 +152,9 @@ pub fn caption(run: &AabbRun, cx: &StepCtx<AabbRun>) -> String {
                 )
             }
         }
-        // (Only a collide run has these; it has its own captions.)
-        AabbStep::PushPair { .. }
+        // (Only a collide or a camera run has these; each has its own captions.)
+        AabbStep::Pixel { .. }
+        | AabbStep::PushPair { .. }
         | AabbStep::PopPair { .. }
         | AabbStep::TestPairBox { .. }
         | AabbStep::TestPairShapes { .. } => String::new(),

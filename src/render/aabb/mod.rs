@@ -4,6 +4,7 @@
 //! far, and this tree's tests counted against brute force.
 
 mod bounds;
+mod camera;
 mod caption;
 mod collide;
 mod panels;
