@@ -42,6 +42,7 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("quadtree-nearest", include_str!("../lessons/quadtree-nearest.json")),
     ("quadtree-image", include_str!("../lessons/quadtree-image.json")),
     ("grid-ray-walk", include_str!("../lessons/grid-ray-walk.json")),
+    ("grid-objects", include_str!("../lessons/grid-objects.json")),
 ];
 
 /// A shipped lesson's JSON by name.

@@ -966,3 +966,42 @@ fn the_camera_eye_and_look_are_dragged_and_its_image_follows() {
     assert_eq!(cam(&s), before, "two drags, two undo steps");
     assert_eq!(image(&s), seen);
 }
+
+/// A grid's shapes are edited as an AABB lesson's: dragged by their centre,
+/// added by a click (a plain walk starts holding objects), deleted (the
+/// last one gone, the walk is plain again); a shape dragged out of the
+/// bounds is refused and the lesson keeps its place.
+#[test]
+fn a_grids_shapes_are_dragged_added_and_deleted() {
+    use treestep::app::edit::Handle;
+    use treestep::app::state::{Command, Session};
+    use treestep::geom::DVec2;
+    let shapes = |s: &Session| match &s.lesson().scene {
+        Scene::Grid(g) => g
+            .shapes
+            .as_ref()
+            .map(|l| l.0.iter().map(|x| x.transform.translate.0).collect::<Vec<_>>()),
+        _ => panic!("a grid lesson"),
+    };
+    let mut s = Session::builtin("grid-objects").unwrap();
+    let before = shapes(&s).unwrap();
+    s.apply(Command::BeginDrag(Handle::Shape(0)));
+    s.apply(Command::DragTo(DVec2::new(7.5, 7.5)));
+    s.apply(Command::EndDrag);
+    let moved = shapes(&s).unwrap();
+    assert_ne!(moved[0], before[0], "moved");
+    assert_eq!(&moved[1..], &before[1..], "only it");
+    s.apply(Command::BeginDrag(Handle::Shape(0)));
+    s.apply(Command::DragTo(DVec2::new(40.0, 7.5)));
+    s.apply(Command::EndDrag);
+    assert_eq!(shapes(&s).unwrap()[0], moved[0], "out of the bounds: refused");
+    let mut w = Session::builtin("grid-ray-walk").unwrap();
+    assert_eq!(shapes(&w), None);
+    w.apply(Command::SetTool(treestep::app::edit::Tool::Add));
+    w.apply(Command::AddAt(DVec2::new(2.0, 2.0), 10.0));
+    assert_eq!(shapes(&w).map(|v| v.len()), Some(1), "a plain walk now holds one");
+    let trace = treestep::run::trace_text(w.lesson(), w.outcome());
+    assert!(trace.contains("\"registered\""), "and its trace says where");
+    w.apply(Command::Delete(Handle::Shape(0)));
+    assert_eq!(shapes(&w), None, "plain again");
+}

@@ -140,3 +140,111 @@ fn the_walk_stops_at_max_t_and_at_the_bounds_and_enters_from_outside() {
         "pointing away"
     );
 }
+
+/// First crossing of a polygon's boundary at 0 < t <= max_t, written out here.
+fn first_crossing(o: DVec2, d: DVec2, poly: &[DVec2], max_t: f64) -> Option<f64> {
+    let mut best: Option<f64> = None;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        let e = b - a;
+        let den = d.x * e.y - d.y * e.x;
+        if den == 0.0 {
+            continue;
+        }
+        let w = a - o;
+        let t = (w.x * e.y - w.y * e.x) / den;
+        let u = (w.x * d.y - w.y * d.x) / den;
+        if t > 0.0 && t <= max_t && (0.0..=1.0).contains(&u) && best.is_none_or(|b| t < b) {
+            best = Some(t);
+        }
+    }
+    best
+}
+
+proptest! {
+    #![proptest_config(common::seeded(0x6B1D, 300))]
+
+    /// A grid that holds objects finds the closest hit that testing every
+    /// object finds; lists each object in exactly the cells its closed box
+    /// overlaps; tests an object at most once, and only one listed in a
+    /// cell it walked; walks a prefix of the plain walk, stopping at the
+    /// first cell the closest hit lies within.
+    #[test]
+    fn a_grid_with_objects_finds_the_closest_hit_testing_each_once(
+        nx in 1u32..12, ny in 1u32..12,
+        shapes in prop::collection::vec((0.5..19.5f64, 0.5..19.5f64, 0.1..2.0f64, 0usize..2), 0..20),
+        o in (-5.0..25.0f64, -5.0..25.0f64),
+        a in 0.0..std::f64::consts::TAU,
+        max_t in prop_oneof![Just(f64::INFINITY), 1.0..40.0f64],
+        coarse in any::<bool>(),
+    ) {
+        let g = UniformGrid::new(Aabb::new(DVec2::ZERO, DVec2::splat(20.0)), nx, ny);
+        // Coarse scenes put box edges exactly on cell walls.
+        let snap = |v: f64| if coarse { (v * 2.0).round() / 2.0 } else { v };
+        let polys: Vec<Vec<DVec2>> = shapes.iter().map(|&(x, y, r, k)| {
+            let (x, y, r) = (snap(x), snap(y), snap(r).max(0.5));
+            let r = r.min(x).min(y).min(20.0 - x).min(20.0 - y);
+            if k == 0 {
+                vec![DVec2::new(x - r, y - r), DVec2::new(x + r, y - r), DVec2::new(x, y + r)]
+            } else {
+                vec![DVec2::new(x - r, y - r), DVec2::new(x + r, y - r), DVec2::new(x + r, y + r), DVec2::new(x - r, y + r)]
+            }
+        }).collect();
+        let held = g.register(polys.clone());
+        for j in 0..ny {
+            for i in 0..nx {
+                let cell = g.cell_box(i, j);
+                let want: Vec<u32> = (0..polys.len() as u32).filter(|&s| {
+                    let b = Aabb::from_points(polys[s as usize].iter().copied());
+                    b.min.x <= cell.max.x && cell.min.x <= b.max.x && b.min.y <= cell.max.y && cell.min.y <= b.max.y
+                }).collect();
+                prop_assert_eq!(held.in_cell([i, j]), want.as_slice(), "cell ({}, {})", i, j);
+            }
+        }
+        let (o, d) = (DVec2::new(o.0, o.1), DVec2::new(a.cos(), a.sin()));
+        let ray = Ray::with_max_t(o, d, max_t);
+        let mut rec = Recorder::new();
+        let mut cells = Vec::new();
+        let (hit, tests) = g.cast_ray_objects(&ray, &held, &mut cells, &mut rec);
+        let want = polys.iter().enumerate()
+            .filter_map(|(s, p)| first_crossing(o, d, p, max_t).map(|t| (s as u32, t)))
+            .min_by(|x, y| x.1.total_cmp(&y.1).then(x.0.cmp(&y.0)));
+        match (hit, want) {
+            (None, None) => {}
+            (Some((_, t)), Some((_, wt))) => prop_assert!((t - wt).abs() <= 1e-9 * wt.max(1.0), "t {} against {}", t, wt),
+            (h, w) => return Err(TestCaseError::fail(format!("grid {h:?}, every object {w:?}"))),
+        }
+        let steps = rec.finish().unwrap();
+        let mut tested = Vec::new();
+        let mut here: Vec<u32> = Vec::new();
+        for s in &steps {
+            match *s {
+                GridStep::Visit { cell, .. } => here = held.in_cell(cell).to_vec(),
+                GridStep::TestShape { shape, .. } => {
+                    prop_assert!(!tested.contains(&shape), "object {} tested twice", shape);
+                    prop_assert!(here.contains(&shape), "object {} is not listed in the cell", shape);
+                    tested.push(shape);
+                }
+                GridStep::Mailbox { shape } => prop_assert!(tested.contains(&shape) && here.contains(&shape)),
+                _ => {}
+            }
+        }
+        prop_assert_eq!(tested.len() as u32, tests);
+        let plain = g.cast_ray(&ray);
+        prop_assert!(plain.starts_with(&cells), "a prefix of the plain walk");
+        let visits: Vec<(f64, f64)> = steps.iter().filter_map(|s| match *s {
+            GridStep::Visit { t0, t1, .. } => Some((t0, t1)),
+            _ => None,
+        }).collect();
+        match hit {
+            Some((_, t)) if cells.len() < plain.len() || matches!(steps.last(), Some(GridStep::Exit { why: treestep::grid::Exit::Hit, .. })) => {
+                let last = visits.last().unwrap();
+                prop_assert!(t <= last.1, "stopped at the cell holding the hit");
+                for v in &visits[..visits.len() - 1] {
+                    prop_assert!(t > v.1, "not before it");
+                }
+            }
+            _ => prop_assert_eq!(&cells, &plain, "no hit: the whole walk"),
+        }
+    }
+}

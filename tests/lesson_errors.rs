@@ -650,3 +650,24 @@ fn a_camera_is_checked_at_its_fields() {
     assert_eq!(e.field, "camera", "{e}");
     assert!(e.message.contains("every pixel"), "{e}");
 }
+
+/// A grid holds only shapes inside its bounds, refused at the shape with
+/// its line:column; and shapes whose boxes cover more cells than the step
+/// limit are refused by their size before any work.
+#[test]
+fn a_grids_shapes_lie_inside_it_and_fit_the_limit() {
+    const RAY: &str = r#""ray": {"origin": [0, 0], "dir": [1, 1]}"#;
+    expect(
+        &format!(
+            r#"{{{GRID}, {RAY}, "shapes": [{{"name": "In", "polygon": [[1, 1], [2, 1], [1, 2]]}}, {{"name": "Out", "polygon": [[3, 3], [5, 3], [3, 5]]}}]}}"#
+        ),
+        Some("shapes[1]"),
+        "reaches outside the grid's bounds",
+    );
+    let big = r#"{"title": "t", "kind": "grid", "bounds": {"min": [0, 0], "max": [4, 4]}, "cells": [4096, 4096], "ray": {"origin": [0, 0], "dir": [1, 1]}, "shapes": [{"name": "All", "polygon": [[0, 0], [4, 0], [4, 4], [0, 4]]}]}"#;
+    let l = treestep::lesson::parse(big, "big.json").expect("a valid lesson");
+    let budget = treestep::run::Budget { max_steps: 1_000_000 };
+    let e = treestep::run::try_run(&l, budget).expect_err("refused by its size");
+    assert_eq!(e.field, "shapes", "{e}");
+    assert!(e.message.contains("16777216 cells"), "{e}");
+}

@@ -5,9 +5,11 @@
 //! Amanatides and Woo's "fast voxel traversal". At each step the ray crosses
 //! whichever cell wall (vertical or horizontal) it reaches first.
 
+mod objects;
 mod step;
 
-pub use step::{Exit, GridStep, Stepped};
+pub use objects::GridObjects;
+pub use step::{Exit, GridStep, Stepped, SHAPE_CODE};
 
 use crate::geom::{Aabb, Ray};
 use crate::trace::{NoTrace, Tracer};
@@ -50,6 +52,19 @@ impl UniformGrid {
     /// a wall walks the cells above or to the right of it. A ray that only
     /// touches the bounds visits nothing.
     pub fn cast_ray_into<T: Tracer<GridStep>>(&self, ray: &Ray, out: &mut Vec<[u32; 2]>, t: &mut T) {
+        self.walk(ray, out, t, |_, _, _, _| false);
+    }
+
+    /// The walk, calling `visit(cell, t0, t1, tracer)` in each cell after
+    /// its visit step; a visit that returns true ends the walk there, at t1
+    /// (`Exit::Hit`).
+    pub(crate) fn walk<T: Tracer<GridStep>>(
+        &self,
+        ray: &Ray,
+        out: &mut Vec<[u32; 2]>,
+        t: &mut T,
+        mut visit: impl FnMut([u32; 2], f64, f64, &mut T) -> bool,
+    ) {
         out.clear();
         let Some((t_start, t_end)) = ray.hit_box(&self.bounds, ray.max_t).filter(|(a, b)| b > a) else {
             t.step(GridStep::Exit {
@@ -89,12 +104,17 @@ impl UniformGrid {
             let t_next = next[0].min(next[1]);
             let c = [cell[0] as u32, cell[1] as u32];
             out.push(c);
+            let t1 = t_next.min(t_end);
             t.step(GridStep::Visit {
                 cell: c,
                 t0: t_cur,
-                t1: t_next.min(t_end),
+                t1,
                 how,
             });
+            if visit(c, t_cur, t1, t) {
+                t.step(GridStep::Exit { t: t1, why: Exit::Hit });
+                return;
+            }
             if t_next >= t_end {
                 t.step(GridStep::Exit { t: t_end, why });
                 return;

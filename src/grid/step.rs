@@ -3,7 +3,7 @@
 use serde::Serialize;
 use serde_json::{json, Value};
 
-use crate::trace::{Effect, TraceStep};
+use crate::trace::{Effect, Mark, TraceStep};
 
 /// How the walk got into a cell.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -29,6 +29,9 @@ pub enum Exit {
     Bounds,
     /// It reached `max_t` inside the grid.
     MaxT,
+    /// The closest hit so far lies in the cell just walked: no cell beyond
+    /// can hold a nearer one.
+    Hit,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -43,11 +46,28 @@ pub enum GridStep {
     },
     /// The walk ends at `t`.
     Exit { t: f64, why: Exit },
+    /// Object `shape`, listed in the cell, is tested against the ray.
+    TestShape { shape: u32, t: Option<f64> },
+    /// Object `shape`, listed in the cell, was tested in an earlier cell:
+    /// its mailbox says so, and it is not tested again.
+    Mailbox { shape: u32 },
+    /// Object `shape` is the closest hit so far, at `t`.
+    Closest { shape: u32, t: f64 },
 }
 
+/// Objects' replay items: above every cell's (`j · 65536 + i` < 2^31).
+pub const SHAPE_CODE: u32 = 1 << 31;
+
 impl GridStep {
-    pub fn to_json(&self) -> Value {
+    /// The step as the trace writes it; `names` are the objects'.
+    pub fn to_json(&self, names: &[String]) -> Value {
+        let n = |s: &u32| names.get(*s as usize).map_or("", |s| s.as_str());
         match self {
+            GridStep::TestShape { shape, t } => {
+                json!({"op": "test_shape", "node": n(shape), "hit": t.is_some(), "t": t})
+            }
+            GridStep::Mailbox { shape } => json!({"op": "mailbox", "node": n(shape)}),
+            GridStep::Closest { shape, t } => json!({"op": "closest", "node": n(shape), "t": t}),
             GridStep::Visit { cell, t0, t1, how } => json!({
                 "op": "visit", "node": format!("({},{})", cell[0], cell[1]), "cell": cell, "t0": t0, "t1": t1, "via": how
             }),
@@ -58,12 +78,15 @@ impl GridStep {
 
 /// Replay items are cells, numbered `j · 65536 + i`.
 impl TraceStep for GridStep {
-    const OPS: &'static [&'static str] = &["visit", "exit"];
+    const OPS: &'static [&'static str] = &["visit", "exit", "test_shape", "mailbox", "closest"];
 
     fn op(&self) -> &'static str {
         match self {
             GridStep::Visit { .. } => "visit",
             GridStep::Exit { .. } => "exit",
+            GridStep::TestShape { .. } => "test_shape",
+            GridStep::Mailbox { .. } => "mailbox",
+            GridStep::Closest { .. } => "closest",
         }
     }
 
@@ -71,13 +94,19 @@ impl TraceStep for GridStep {
         match self {
             GridStep::Visit { cell, .. } => Some(cell[1] * 65536 + cell[0]),
             GridStep::Exit { .. } => None,
+            GridStep::TestShape { shape, .. } | GridStep::Mailbox { shape } | GridStep::Closest { shape, .. } => {
+                Some(SHAPE_CODE + shape)
+            }
         }
     }
 
     fn effect(&self) -> Effect {
-        match self {
+        match *self {
             GridStep::Visit { cell, .. } => Effect::Emit(cell[1] * 65536 + cell[0]),
-            GridStep::Exit { .. } => Effect::None,
+            GridStep::TestShape { shape, t } => {
+                Effect::Mark(SHAPE_CODE + shape, if t.is_some() { Mark::Hit } else { Mark::Miss })
+            }
+            GridStep::Exit { .. } | GridStep::Mailbox { .. } | GridStep::Closest { .. } => Effect::None,
         }
     }
 }

@@ -10,6 +10,24 @@ pub struct GridScene {
     pub bounds: Bounds,
     pub cells: Cells,
     pub ray: RayIn,
+    /// Objects the grid holds, as in a flat AABB lesson; the ray tests
+    /// those listed in the cells it walks.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shapes: Option<NamedList<ShapeIn>>,
+}
+
+impl GridScene {
+    /// Each object's polygon in the world.
+    pub fn world_polygons(&self) -> Vec<Vec<crate::geom::DVec2>> {
+        self.shapes.as_ref().map_or_else(Vec::new, |s| {
+            s.0.iter()
+                .map(|s| {
+                    let m = s.transform.affine();
+                    s.polygon.points().iter().map(|&p| m.transform_point2(p)).collect()
+                })
+                .collect()
+        })
+    }
 }
 
 /// `[nx, ny]`: 1 to 4096 cells on each axis.
@@ -48,4 +66,5 @@ pub(super) struct GridLesson {
     pub(super) bounds: Bounds,
     pub(super) cells: Cells,
     pub(super) ray: RayIn,
+    pub(super) shapes: Option<NamedList<ShapeIn>>,
 }

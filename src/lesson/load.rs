@@ -234,6 +234,7 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
                 bounds: l.bounds,
                 cells: l.cells,
                 ray: l.ray,
+                shapes: l.shapes,
             };
             (l.title, l.intro, Scene::Grid(scene))
         }
@@ -400,6 +401,21 @@ pub(super) fn check(lesson: &Lesson, text: &str, file: &str) -> Result<(), Lesso
                             stack.push((k, format!("{path}.children[{i}]"), big, small));
                         }
                     }
+                }
+            }
+        }
+        Scene::Grid(g) => {
+            // The grid holds what lies in its bounds: an object partly
+            // outside could be hit where no cell lists it.
+            for (i, poly) in g.world_polygons().iter().enumerate() {
+                if !poly.iter().all(|&p| g.bounds.0.contains(p)) {
+                    let name = g.shapes.as_ref().map_or("", |s| s.0[i].name.0.as_str());
+                    return Err(LessonError {
+                        file: file.to_string(),
+                        field: Some(format!("shapes[{i}]")),
+                        position: find_value(text, "name", name).or_else(|| find_key(text, "shapes")),
+                        message: format!("shape \"{name}\" reaches outside the grid's bounds: a grid holds only what lies inside them"),
+                    });
                 }
             }
         }

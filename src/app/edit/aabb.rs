@@ -2,19 +2,12 @@
 //! parts and the levers that turn its groups), the ray, and how boxes are
 //! made and split.
 
-use super::{drag_ray, fresh_name, nearest, ray_handle_len, ray_handles, reread, Editable, Handle};
+use super::shapes::centroid;
+use super::{drag_ray, ray_handle_len, ray_handles, reread, Editable, Handle};
 use crate::aabb::{Bound, BoxMethod, SplitAxis};
-use crate::geom::{polygon_contains, Aabb, DAffine2, DVec2, Segment};
-use crate::lesson::{AabbQuery, AabbScene, NodeBody, NodeIn, Search, ShapeIn, Tree, P2};
+use crate::geom::{Aabb, DAffine2, DVec2};
+use crate::lesson::{AabbQuery, AabbScene, NodeBody, NodeIn, Search, Tree, P2};
 use eframe::egui;
-
-pub(super) fn centroid(p: &[DVec2]) -> DVec2 {
-    p.iter().fold(DVec2::ZERO, |a, &b| a + b) / p.len().max(1) as f64
-}
-
-pub(super) fn shape_center(s: &ShapeIn) -> DVec2 {
-    s.transform.affine().transform_point2(centroid(&s.polygon.points()))
-}
 
 pub(super) fn is_part(n: &NodeIn) -> bool {
     matches!(n.body, NodeBody::Polygon(_))
@@ -86,11 +79,7 @@ fn lever_len(world: &Aabb) -> f64 {
 impl Editable for AabbScene {
     fn elements(&self, world: &Aabb, out: &mut Vec<(Handle, DVec2)>) {
         match &self.tree {
-            Tree::Shapes { shapes, .. } => {
-                for (i, s) in shapes.0.iter().enumerate() {
-                    out.push((Handle::Shape(i), shape_center(s)));
-                }
-            }
+            Tree::Shapes { shapes, .. } => shapes.elements(world, out),
             Tree::Hierarchy(root) => {
                 for (i, (up, n)) in nodes_of(root, is_part).into_iter().enumerate() {
                     out.push((Handle::Part(i), part_center(&up, n)));
@@ -116,7 +105,7 @@ impl Editable for AabbScene {
 
     fn names(&self, h: Handle) -> Vec<&str> {
         match (&self.tree, h) {
-            (Tree::Shapes { shapes, .. }, Handle::Shape(_)) => shapes.0.iter().map(|s| s.name.0.as_str()).collect(),
+            (Tree::Shapes { shapes, .. }, Handle::Shape(_)) => shapes.names(h),
             (Tree::Hierarchy(root), Handle::Part(_)) => nodes_of(root, is_part)
                 .into_iter()
                 .map(|(_, n)| n.name.0.as_str())
@@ -131,12 +120,7 @@ impl Editable for AabbScene {
 
     fn drag(&mut self, h: Handle, to: DVec2) {
         match (h, &mut self.tree) {
-            (Handle::Shape(i), Tree::Shapes { shapes, .. }) => {
-                if let Some(s) = shapes.make_mut().get_mut(i) {
-                    let d = to - shape_center(s);
-                    s.transform.translate = P2(s.transform.translate.0 + d);
-                }
-            }
+            (Handle::Shape(_), Tree::Shapes { shapes, .. }) => shapes.drag(h, to),
             (Handle::Part(i), Tree::Hierarchy(root)) => {
                 if let Some((up, n)) = nth_mut(root, DAffine2::IDENTITY, is_part, &mut { i }) {
                     // The move, in the parent's frame, where the part's
@@ -179,58 +163,31 @@ impl Editable for AabbScene {
                 AabbQuery::Camera(c) => Some(reread("camera", c)),
                 AabbQuery::Collide(_) => None,
             },
-            (Handle::Shape(i), Tree::Shapes { shapes, .. }) => Some(match shapes.0.get(i) {
-                Some(s) => reread(&format!("shapes[{i}]"), s),
-                None => Err("no such shape".into()),
-            }),
+            (Handle::Shape(_), Tree::Shapes { shapes, .. }) => shapes.check_move(h),
             // A hierarchy's parts move together: the whole lesson is checked.
             _ => None,
         }
     }
 
     fn add_at(&mut self, at: DVec2, size: f64) -> bool {
-        let Tree::Shapes { shapes, .. } = &mut self.tree else {
-            return false;
-        };
-        let name = fresh_name("N", |n| shapes.0.iter().any(|x| x.name.0 == n));
-        let h = (size * 0.03).max(1e-3);
-        let sq = [(-h, -h), (h, -h), (h, h), (-h, h)].map(|(x, y)| P2(DVec2::new(x, y)));
-        let mut s: ShapeIn = serde_json::from_value(serde_json::json!({
-            "name": name,
-            "polygon": sq.iter().map(|p| [p.0.x, p.0.y]).collect::<Vec<_>>(),
-        }))
-        .expect("a square is a valid shape");
-        s.transform.translate = P2(at);
-        shapes.make_mut().push(s);
-        true
+        match &mut self.tree {
+            Tree::Shapes { shapes, .. } => shapes.add_at(at, size),
+            Tree::Hierarchy(_) => false,
+        }
     }
 
     fn delete(&mut self, h: Handle) -> bool {
-        match (h, &mut self.tree) {
-            (Handle::Shape(i), Tree::Shapes { shapes, .. }) if i < shapes.0.len() => {
-                shapes.make_mut().remove(i);
-                true
-            }
-            _ => false,
+        match &mut self.tree {
+            Tree::Shapes { shapes, .. } => shapes.delete(h),
+            Tree::Hierarchy(_) => false,
         }
     }
 
     fn element_at(&self, at: DVec2, tol: f64) -> Option<Handle> {
-        let Tree::Shapes { shapes, .. } = &self.tree else {
-            return None;
-        };
-        nearest(
-            shapes.0.iter().enumerate().map(|(i, s)| {
-                let m = s.transform.affine();
-                let poly: Vec<DVec2> = s.polygon.points().iter().map(|&q| m.transform_point2(q)).collect();
-                let edge = (0..poly.len())
-                    .map(|k| Segment::new(poly[k], poly[(k + 1) % poly.len()]).distance(at))
-                    .fold(f64::INFINITY, f64::min);
-                (i, if polygon_contains(&poly, at) { 0.0 } else { edge })
-            }),
-            tol,
-        )
-        .map(Handle::Shape)
+        match &self.tree {
+            Tree::Shapes { shapes, .. } => shapes.element_at(at, tol),
+            Tree::Hierarchy(_) => None,
+        }
     }
 
     fn pivot(&self, h: Handle) -> Option<DVec2> {

@@ -10,6 +10,7 @@ mod aabb;
 mod bsp;
 mod grid;
 mod quadtree;
+mod shapes;
 
 use crate::geom::{Aabb, DVec2};
 use crate::lesson::{self, Lesson, P2};
@@ -312,7 +313,8 @@ pub fn checked_move(l: Lesson, h: Handle) -> Result<Lesson, String> {
 
 #[cfg(test)]
 mod tests {
-    use super::aabb::{centroid, is_group, is_part, nodes_of, shape_center};
+    use super::aabb::{is_group, is_part, nodes_of};
+    use super::shapes::{centroid, shape_center};
     use super::*;
     use crate::lesson::{Name, QuadtreeScene, Scene, SegmentIn, Tree};
 

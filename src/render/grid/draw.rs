@@ -1,14 +1,17 @@
 //! The drawing of a grid frame: the cells the ray visits, numbered in order,
 //! with the ray, the walls ahead of it, and the table of visits.
 
-use super::super::canvas::{Canvas, Marker};
+use super::super::canvas::{clamp_to, Canvas, Marker};
+use super::super::display::Dash;
 use super::super::display::{Anchor, Font, Pt, Rect, Stroke};
 use super::super::layout::{self, fmt_num, Entry, Layout};
+use super::super::legend::{self, Swatch};
 use super::super::source::StepCtx;
 use super::super::text;
 use crate::geom::{DVec2, Ray};
 use crate::grid::{Exit, GridStep, Stepped, UniformGrid};
 use crate::run::GridRun;
+use crate::trace::Mark;
 
 pub(super) const WALK: &[&str] = &[
     "Walk(ray)   // Amanatides & Woo",
@@ -21,12 +24,65 @@ pub(super) const WALK: &[&str] = &[
     "    if they are equal: step through the corner",
 ];
 
-pub fn caption(cx: &StepCtx<GridRun>) -> String {
+/// The walk with objects in the cells, mailboxed.
+pub(super) const WALK_OBJECTS: &[&str] = &[
+    "Trace(ray)   // a grid that holds objects",
+    "  find the first cell the ray enters",
+    "  while inside the grid and t <= max_t",
+    "    Foreach object in cell",
+    "      if its mailbox holds this ray: skip it",
+    "      t_hit = min(object.intersect(ray), t_hit)",
+    "    if t_hit <= t where the ray leaves the cell: stop",
+    "    step to the nearer wall's cell (x, y or corner)",
+];
+
+pub fn caption(run: &GridRun, cx: &StepCtx<GridRun>) -> String {
     let Some(step) = cx.step else {
         return String::new();
     };
     let k = cx.query.output.len();
+    let name = |s: u32| run.names().get(s as usize).cloned().unwrap_or_default();
+    // What the walk cost, against the tree and the loop.
+    let tally = || {
+        run.objects.as_ref().map_or(String::new(), |o| {
+            format!(
+                " {} in {k} cells; the AABB tree makes {} box and {} shape tests, the loop over every object {}.",
+                text::count(cx.query_facts.tests(), "shape test"),
+                o.tree_tests.0,
+                o.tree_tests.1,
+                o.names.len()
+            )
+        })
+    };
     match *step {
+        GridStep::TestShape { shape, t } => match t {
+            Some(t) => format!("{} is listed in this cell: test it. Hit at t = {}.", name(shape), fmt_num(t)),
+            None => format!("{} is listed in this cell: test it. Miss.", name(shape)),
+        },
+        GridStep::Mailbox { shape } => format!(
+            "{} is listed here too, but its mailbox holds this ray: it was tested in an earlier cell, and is not tested again.",
+            name(shape)
+        ),
+        GridStep::Closest { shape, t } => {
+            let mut s = format!("t_hit = {}: {} is the closest hit so far.", fmt_num(t), name(shape));
+            if let Some(&(_, _, t1, _)) = cx.query_facts.visits().last().filter(|v| t > v.2) {
+                s.push_str(&format!(
+                    " But it lies beyond this cell (left at t = {}): a nearer one may be in the next cells. Walk on.",
+                    fmt_num(t1)
+                ));
+            }
+            s
+        }
+        GridStep::Exit { t, why: Exit::Hit } => {
+            let (s, th) = cx.query_facts.closest().unwrap_or((0, t));
+            format!(
+                "The closest hit, {} at t = {}, lies in this cell (the ray leaves it at t = {}): no cell beyond can hold a nearer one. Stop.{}",
+                name(s),
+                fmt_num(th),
+                fmt_num(t),
+                tally()
+            )
+        }
         GridStep::Visit { cell, t0, t1, how } => {
             let via = match how {
                 Stepped::Start => "It is the first cell the ray enters".to_string(),
@@ -45,13 +101,16 @@ pub fn caption(cx: &StepCtx<GridRun>) -> String {
         GridStep::Exit { t, why } => match why {
             Exit::Missed => "The ray never enters the grid: no cell is visited.".to_string(),
             Exit::Bounds => format!(
-                "At t = {} the ray leaves the grid. Done: {k} cells visited.",
-                fmt_num(t)
+                "At t = {} the ray leaves the grid. Done: {k} cells visited.{}",
+                fmt_num(t),
+                tally()
             ),
             Exit::MaxT => format!(
-                "The ray ends at t = max_t = {} inside the grid. Done: {k} cells visited.",
-                fmt_num(t)
+                "The ray ends at t = max_t = {} inside the grid. Done: {k} cells visited.{}",
+                fmt_num(t),
+                tally()
             ),
+            Exit::Hit => String::new(),
         },
     }
 }
@@ -83,12 +142,59 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &GridRun, cx: &StepCtx<GridRun>, 
     if ray.max_t.is_finite() {
         world = world.grown(ray.at(ray.max_t));
     }
-    let view = c.scene_view(world, inner, 0.04);
+    // With objects: the tests so far against the tree and the loop, and a
+    // legend of the objects' states.
+    let view_area = match &run.objects {
+        None => inner,
+        Some(o) => {
+            let counter = format!(
+                "shape tests {} · AABB tree: {} tests · every object: {}",
+                cx.query_facts.tests(),
+                o.tree_tests.0 + o.tree_tests.1,
+                o.names.len()
+            );
+            let lines = text::wrap(Font::Sans, 13.0, &counter, inner.width());
+            for (i, l) in lines.iter().enumerate() {
+                c.text(
+                    inner.min + Pt::new(0.0, 18.0 * i as f32),
+                    l,
+                    13.0,
+                    Anchor::TopLeft,
+                    Font::Sans,
+                    th.text,
+                );
+            }
+            let area = Rect::from_min_max(
+                Pt::new(inner.min.x, inner.min.y + 18.0 * lines.len().max(1) as f32 + 4.0),
+                inner.max,
+            );
+            let rows = vec![
+                (Swatch::Line(Stroke::new(th.active, 2.2), None), "listed in this cell"),
+                (Swatch::Line(Stroke::new(th.hit, 2.2), None), "tested: hit"),
+                (
+                    Swatch::Line(Stroke::new(th.miss, 1.6).dashed(Dash::Dashed), None),
+                    "tested: miss",
+                ),
+                (
+                    Swatch::Line(Stroke::new(th.done, 1.0), Some(Marker::Diamond)),
+                    "closest hit so far",
+                ),
+            ];
+            let present = || vec![true, true, true, cx.query_facts.closest().is_some()];
+            // A panel too short for a legend and a view keeps the view.
+            let rows = if area.height() < 150.0 { Vec::new() } else { rows };
+            legend::place(c, area, rows, &present, world.size())
+        }
+    };
+    let view = c.scene_view(world, view_area, 0.04);
     c.list.scene = Some(view.map());
     let sp = |p: DVec2| view.to_screen(p);
     let visits = cx.query_facts.visits();
+    // The cell the walk is in: its visit, and the tests made there.
     let cur = match cx.step {
-        Some(GridStep::Visit { cell, .. }) => Some(*cell),
+        Some(
+            GridStep::Visit { .. } | GridStep::TestShape { .. } | GridStep::Mailbox { .. } | GridStep::Closest { .. },
+        ) => visits.last().map(|v| v.0),
         _ => None,
     };
     // Visited cells, shaded.
@@ -119,6 +225,69 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &GridRun, cx: &StepCtx<GridRun>, 
             c.rect(r, None, Some(Stroke::new(th.current, 3.0)));
         }
     }
+    // The objects: those listed in the current cell ringed, the tested
+    // ones by their verdict, the closest filled.
+    if let Some(o) = &run.objects {
+        let here: &[u32] = cur.map_or(&[], |c| o.held.in_cell(c));
+        let step_shape = match cx.step {
+            Some(GridStep::TestShape { shape, .. } | GridStep::Mailbox { shape } | GridStep::Closest { shape, .. }) => {
+                Some(*shape)
+            }
+            _ => None,
+        };
+        let closest = cx.query_facts.closest();
+        for (s, poly) in o.held.polys.iter().enumerate() {
+            let s = s as u32;
+            let pts: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
+            let mark = cx.query.mark(crate::grid::SHAPE_CODE + s);
+            let fill = if closest.is_some_and(|(b, _)| b == s) {
+                th.tint(th.hit, 0.6)
+            } else if mark == Mark::Hit {
+                th.tint(th.hit, 0.25)
+            } else if mark == Mark::Miss {
+                th.tint(th.ink, 0.05)
+            } else {
+                th.tint(th.ink, 0.18)
+            };
+            let st = if step_shape == Some(s) {
+                Stroke::new(th.current, 2.6)
+            } else if here.contains(&s) {
+                Stroke::new(th.active, 2.2)
+            } else if mark == Mark::Hit {
+                Stroke::new(th.hit, 2.2)
+            } else if mark == Mark::Miss {
+                Stroke::new(th.miss, 1.6).dashed(Dash::Dashed)
+            } else {
+                Stroke::new(th.ink, 1.3)
+            };
+            c.polygon(pts, fill, Some(st));
+        }
+        if let Some((_, t)) = closest {
+            let p = sp(ray.at(t));
+            c.marker(Marker::Diamond, p, 5.5, th.done);
+            c.reserve(Rect::from_min_max(p - Pt::splat(7.0), p + Pt::splat(7.0)));
+            c.label(
+                &Canvas::spots_around(p, 10.0),
+                &format!("closest, t = {}", fmt_num(t)),
+                12.0,
+                th.text,
+                &view_area,
+            );
+        }
+        for (s, poly) in o.held.polys.iter().enumerate() {
+            let name = &o.names[s];
+            let q: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
+            let (lo, hi) = q.iter().fold((q[0], q[0]), |(a, b), &p| (a.min(p), b.max(p)));
+            if hi.x - lo.x < text::width(Font::Sans, 12.0, name) + 4.0 || hi.y - lo.y < 16.0 {
+                continue;
+            }
+            let cen = poly.iter().fold(DVec2::ZERO, |a, &p| a + p) / poly.len().max(1) as f64;
+            let p = sp(cen);
+            let mut spots = vec![(p, Anchor::Center)];
+            spots.extend(Canvas::spots_around(p, 10.0));
+            c.label(&spots, name, 12.0, th.text, &view_area);
+        }
+    }
     // The ray.
     let far = if ray.max_t.is_finite() {
         ray.max_t
@@ -127,7 +296,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &GridRun, cx: &StepCtx<GridRun>, 
     };
     let a = sp(ray.origin);
     let b = sp(ray.at(far));
-    c.arrow(a, b, Stroke::new(th.ray, 2.0), 9.0);
+    c.arrow(a, clamp_to(a, b, &view_area), Stroke::new(th.ray, 2.0), 9.0);
     c.circle(a, 4.0, Some(th.ray), None);
     if let Some(&(_, t0, t1, _)) = visits.last() {
         c.line(sp(ray.at(t0)), sp(ray.at(t1)), Stroke::new(th.ray, 5.0));
@@ -233,6 +402,26 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &GridRun, cx: &StepCtx<GridRun>, 
         &|_| None,
         cur.is_some(),
     );
+    if run.objects.is_some() {
+        let line = cx.step.map(|s| match *s {
+            GridStep::Visit {
+                how: Stepped::Start, ..
+            } => 1,
+            GridStep::Visit { .. } => 7,
+            GridStep::Mailbox { .. } => 4,
+            GridStep::TestShape { .. } | GridStep::Closest { .. } => 5,
+            GridStep::Exit { why: Exit::Hit, .. } => 6,
+            GridStep::Exit { .. } => 2,
+        });
+        layout::code(
+            c,
+            lay.code,
+            "Pseudo-code: a grid that holds objects",
+            WALK_OBJECTS,
+            line,
+        );
+        return;
+    }
     let line = match cx.step {
         None => None,
         Some(GridStep::Visit { how, .. }) => Some(match how {
@@ -240,6 +429,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &GridRun, cx: &StepCtx<GridRun>, 
             _ => 4,
         }),
         Some(GridStep::Exit { .. }) => Some(3),
+        Some(_) => None,
     };
     layout::code(c, lay.code, "Pseudo-code: walking a uniform grid", WALK, line);
 }

@@ -15,31 +15,66 @@ use crate::trace::Facts;
 #[derive(Default)]
 pub struct GridFacts {
     visits: Vec<([u32; 2], f64, f64, Stepped)>,
+    /// Shape tests so far.
+    tests: usize,
+    /// Each closest hit so far (object, t), oldest first.
+    closest: Vec<(u32, f64)>,
 }
 
 impl GridFacts {
     pub fn visits(&self) -> &[([u32; 2], f64, f64, Stepped)] {
         &self.visits
     }
+
+    /// The shape tests so far.
+    pub fn tests(&self) -> usize {
+        self.tests
+    }
+
+    /// The closest hit so far.
+    pub fn closest(&self) -> Option<(u32, f64)> {
+        self.closest.last().copied()
+    }
+}
+
+pub enum GridUndo {
+    Nothing,
+    Visit,
+    Test,
+    Closest,
 }
 
 impl Facts<GridStep> for GridFacts {
-    /// Whether the step was a visit.
-    type Undo = bool;
+    type Undo = GridUndo;
 
-    fn apply(&mut self, _: usize, step: &GridStep) -> bool {
+    fn apply(&mut self, _: usize, step: &GridStep) -> GridUndo {
         match *step {
             GridStep::Visit { cell, t0, t1, how } => {
                 self.visits.push((cell, t0, t1, how));
-                true
+                GridUndo::Visit
             }
-            _ => false,
+            GridStep::TestShape { .. } => {
+                self.tests += 1;
+                GridUndo::Test
+            }
+            GridStep::Closest { shape, t } => {
+                self.closest.push((shape, t));
+                GridUndo::Closest
+            }
+            _ => GridUndo::Nothing,
         }
     }
 
-    fn undo(&mut self, visit: bool) {
-        if visit {
-            self.visits.pop();
+    fn undo(&mut self, u: GridUndo) {
+        match u {
+            GridUndo::Nothing => {}
+            GridUndo::Visit => {
+                self.visits.pop();
+            }
+            GridUndo::Test => self.tests -= 1,
+            GridUndo::Closest => {
+                self.closest.pop();
+            }
         }
     }
 }
@@ -60,7 +95,10 @@ impl Drawn for GridRun {
     }
 
     fn item_name(&self, code: u32) -> String {
-        format!("cell ({}, {})", code % 65536, code / 65536)
+        match code.checked_sub(crate::grid::SHAPE_CODE) {
+            Some(s) => self.names().get(s as usize).cloned().unwrap_or_default(),
+            None => format!("cell ({}, {})", code % 65536, code / 65536),
+        }
     }
 
     fn build(&self) -> &[GridStep] {
@@ -72,7 +110,7 @@ impl Drawn for GridRun {
     }
 
     fn caption(&self, cx: &StepCtx<'_, Self>) -> String {
-        draw::caption(cx)
+        draw::caption(self, cx)
     }
 
     fn draw(&self, c: &mut Canvas, lay: &Layout, cx: &StepCtx<'_, Self>, hot: Option<u32>) {
