@@ -41,6 +41,7 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ("quadtree-range", include_str!("../lessons/quadtree-range.json")),
     ("quadtree-nearest", include_str!("../lessons/quadtree-nearest.json")),
     ("quadtree-image", include_str!("../lessons/quadtree-image.json")),
+    ("quadtree-scan", include_str!("../lessons/quadtree-scan.json")),
     ("grid-ray-walk", include_str!("../lessons/grid-ray-walk.json")),
     ("grid-objects", include_str!("../lessons/grid-objects.json")),
 ];

@@ -1880,3 +1880,61 @@ fn the_camera_image_draws_a_bar_and_a_cell_per_pixel() {
         assert_eq!(cells.len(), seeing, "frame {}: a cell per seeing pixel", k + 1);
     }
 }
+
+/// A lesson's `show_steps` gives a frame only to the steps it names (and
+/// the scene and the last step): each shown frame is the same picture, bar
+/// its counter, as the frame of that step with every step shown, and
+/// stepping back and forth lands on the same frames.
+#[test]
+fn show_steps_keeps_only_the_frames_of_the_steps_it_names() {
+    let (_, mut l, o) = shipped().into_iter().find(|(n, _, _)| n == "quadtree-image").unwrap();
+    let mut every = Frames::new(&l, &o);
+    l.show_steps = vec!["split".into()];
+    let mut some = Frames::new(&l, &o);
+    let splits = (1..every.len()).filter(|&f| every.op_at(f) == Some("split")).count();
+    let last_is_split = every.op_at(every.len() - 1) == Some("split");
+    assert_eq!(some.len(), 1 + splits + usize::from(!last_is_split));
+    let (b, q) = some.phase_lengths();
+    assert_eq!(b + q + 1, some.len());
+    let strip = |list: DisplayList| -> Vec<Item> {
+        list.items
+            .into_iter()
+            .filter(|it| !matches!(it, Item::Text(t) if t.text.contains(" · frame ")))
+            .collect()
+    };
+    let mut source = 0;
+    for k in 0..some.len() {
+        some.seek(k);
+        assert_eq!(some.frame(), k);
+        let op = some.op_at(k);
+        if k > 0 && k + 1 < some.len() {
+            assert_eq!(op, Some("split"), "frame {}", k + 1);
+        }
+        // The matching frame with every step shown.
+        source = if k == 0 {
+            0
+        } else if k + 1 == some.len() {
+            every.len() - 1
+        } else {
+            (source + 1..every.len())
+                .find(|&f| every.op_at(f) == Some("split"))
+                .unwrap()
+        };
+        every.seek(source);
+        assert_eq!(some.caption(), every.caption(), "frame {}", k + 1);
+        let st = style(640, 360, ThemeName::Light);
+        assert_eq!(
+            strip(some.draw(&st)),
+            strip(every.draw(&st)),
+            "frame {} is source frame {}",
+            k + 1,
+            source + 1
+        );
+    }
+    // Back and forth lands on the same frame.
+    some.seek(5);
+    let five = some.caption();
+    some.seek(some.len() - 1);
+    some.seek(5);
+    assert_eq!(some.caption(), five);
+}

@@ -671,3 +671,23 @@ fn a_grids_shapes_lie_inside_it_and_fit_the_limit() {
     assert_eq!(e.field, "shapes", "{e}");
     assert!(e.message.contains("16777216 cells"), "{e}");
 }
+
+/// `show_steps` names steps of the lesson's kind, at least one.
+#[test]
+fn show_steps_names_the_kinds_steps() {
+    expect(
+        &format!(r#"{{{GRID}, "ray": {{"origin": [0, 0], "dir": [1, 1]}}, "show_steps": ["split"]}}"#),
+        Some("show_steps"),
+        "`split` is not a step of this lesson's kind; its steps are visit, exit",
+    );
+    expect(
+        &format!(r#"{{{GRID}, "ray": {{"origin": [0, 0], "dir": [1, 1]}}, "show_steps": []}}"#),
+        Some("show_steps"),
+        "names no step",
+    );
+    expect(
+        &format!(r#"{{{GRID}, "ray": {{"origin": [0, 0], "dir": [1, 1]}}, "show_steps": "visit"}}"#),
+        Some("show_steps"),
+        "a sequence",
+    );
+}

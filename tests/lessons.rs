@@ -305,7 +305,18 @@ fn every_frames_op_is_its_steps_op_in_the_trace() {
         assert!(b + q <= ops.len(), "{name}");
         assert_eq!(f.op_at(0), None, "{name}: the intro has no step");
         let shown: Vec<&str> = (1..f.len()).map(|i| f.op_at(i).expect("a step")).collect();
+        // Every step's frame, then those the lesson shows (and the last).
+        let mut every = l.clone();
+        every.show_steps.clear();
+        let (b, q) = treestep::render::Frames::new(&every, &o).phase_lengths();
         let traced: Vec<&str> = ops[..b].iter().chain(&ops[ops.len() - q..]).copied().collect();
+        let n = traced.len();
+        let traced: Vec<&str> = traced
+            .into_iter()
+            .enumerate()
+            .filter(|&(i, op)| l.show_steps.is_empty() || i + 1 == n || l.show_steps.iter().any(|s| s == op))
+            .map(|(_, op)| op)
+            .collect();
         assert_eq!(shown, traced, "{name}");
         assert!(shown.iter().all(|op| f.ops().contains(op)), "{name}");
     }

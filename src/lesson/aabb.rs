@@ -204,6 +204,10 @@ pub(super) struct AabbLesson {
     #[serde(default)]
     #[allow(dead_code)]
     pub(super) notes: de::IgnoredAny,
+    /// Read on its own (see `load.rs`).
+    #[serde(default)]
+    #[allow(dead_code)]
+    pub(super) show_steps: de::IgnoredAny,
     pub(super) shapes: Option<NamedList<ShapeIn>>,
     pub(super) root: Option<NodeIn>,
     pub(super) build: Option<BuildIn>,

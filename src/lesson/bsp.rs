@@ -26,6 +26,10 @@ pub(super) struct BspLesson {
     #[serde(default)]
     #[allow(dead_code)]
     pub(super) notes: de::IgnoredAny,
+    /// Read on its own (see `load.rs`).
+    #[serde(default)]
+    #[allow(dead_code)]
+    pub(super) show_steps: de::IgnoredAny,
     pub(super) segments: NamedList<SegmentIn>,
     #[serde(default)]
     pub(super) splitter: SplitterIn,

@@ -63,6 +63,10 @@ pub(super) struct GridLesson {
     #[serde(default)]
     #[allow(dead_code)]
     pub(super) notes: de::IgnoredAny,
+    /// Read on its own (see `load.rs`).
+    #[serde(default)]
+    #[allow(dead_code)]
+    pub(super) show_steps: de::IgnoredAny,
     pub(super) bounds: Bounds,
     pub(super) cells: Cells,
     pub(super) ray: RayIn,

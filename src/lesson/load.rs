@@ -1,6 +1,7 @@
 //! Reading a lesson: the JSON, each kind's fields, and the checks that need the whole lesson.
 
 use super::*;
+use crate::trace::TraceStep;
 use serde::Deserialize;
 use std::path::Path;
 
@@ -239,6 +240,36 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
             (l.title, l.intro, Scene::Grid(scene))
         }
     };
+    // The steps that get a frame: each an op of this kind's steps.
+    #[derive(Deserialize)]
+    struct ShowProbe {
+        #[serde(default)]
+        show_steps: Vec<String>,
+    }
+    let show_steps = read::<ShowProbe>(text, file)?.show_steps;
+    let ops: &[&str] = match &scene {
+        Scene::Bsp(_) => crate::bsp::BspStep::OPS,
+        Scene::Aabb(_) => crate::aabb::AabbStep::OPS,
+        Scene::Quadtree(QuadtreeScene::Points(_)) => crate::quadtree::QuadStep::OPS,
+        Scene::Quadtree(QuadtreeScene::Image(_)) => crate::quadtree::RegionStep::OPS,
+        Scene::Grid(_) => crate::grid::GridStep::OPS,
+    };
+    if let Some(bad) = show_steps.iter().find(|s| !ops.contains(&s.as_str())) {
+        return Err(at(
+            "show_steps",
+            format!(
+                "`{}` is not a step of this lesson's kind; its steps are {}",
+                super::error::tidy(bad),
+                ops.join(", ")
+            ),
+        ));
+    }
+    if show_steps.is_empty() && value.get("show_steps").is_some() {
+        return Err(at(
+            "show_steps",
+            "`show_steps` names no step; give ops such as [\"split\", \"leaf\"], or leave it out for every step".into(),
+        ));
+    }
     let notes = read::<notes::NotesProbe>(text, file)?.notes;
     let places = notes::positions(text, notes.len());
     let lesson = Lesson {
@@ -246,6 +277,7 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
         intro,
         scene,
         notes: notes.into_iter().zip(places).map(|(n, p)| n.note(p)).collect(),
+        show_steps,
     };
     // After the typed read, which explains a wrong type better: an array
     // left now is one that serde took for a struct.
@@ -265,8 +297,9 @@ pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
 /// The first place where an array stands for an object. serde reads a
 /// struct from an array of its fields in order, so `"splitter": ["first",
 /// 0]` would load; the lesson format has no such form. Its arrays are
-/// points and sizes (numbers), lists (objects), a polygon (points) and an
-/// image (strings); any other array is a struct written as one.
+/// points and sizes (numbers), lists (objects), a polygon (points), an
+/// image and `show_steps` (strings); any other array is a struct written as
+/// one.
 fn array_for_object(v: &serde_json::Value, path: &str) -> Option<String> {
     use serde_json::Value;
     let key = path.rsplit('.').next().unwrap_or(path);
@@ -283,7 +316,7 @@ fn array_for_object(v: &serde_json::Value, path: &str) -> Option<String> {
             let all = |f: fn(&Value) -> bool| a.iter().all(f);
             let fine = all(Value::is_number)
                 || all(Value::is_object)
-                || (key == "image" && all(Value::is_string))
+                || ((key == "image" || key == "show_steps") && all(Value::is_string))
                 || (key == "polygon" && all(|p| p.as_array().is_some_and(|p| p.iter().all(Value::is_number))));
             if !fine {
                 return Some(path.to_string());

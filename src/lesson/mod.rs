@@ -47,6 +47,11 @@ pub struct Lesson {
     /// The lecturer's notes, each tied to a step.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub notes: Vec<Note>,
+    /// The steps that get a frame (as the trace names their ops), for a
+    /// lesson whose every step would be too many frames: the others are
+    /// still made, between the frames. Empty: every step.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub show_steps: Vec<String>,
 }
 
 /// The kind of lesson, with its fields.

@@ -130,6 +130,10 @@ pub(super) struct QuadtreeLesson {
     #[serde(default)]
     #[allow(dead_code)]
     pub(super) notes: de::IgnoredAny,
+    /// Read on its own (see `load.rs`).
+    #[serde(default)]
+    #[allow(dead_code)]
+    pub(super) show_steps: de::IgnoredAny,
     pub(super) bounds: Option<Bounds>,
     // Read wide, so that any whole number gets the range message.
     pub(super) capacity: Option<u64>,

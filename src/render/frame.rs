@@ -72,17 +72,59 @@ pub struct Frames {
     source: Box<dyn FrameSource>,
     /// The lecturer's notes by frame, in frame order.
     notes: Vec<(usize, String)>,
+    /// Where the lesson shows only some steps (`show_steps`): the source's
+    /// frames that are shown, in order, the first and the last always
+    /// among them. `None`: every frame.
+    shown: Option<Vec<usize>>,
 }
 
 impl Frames {
     pub fn new(lesson: &Lesson, outcome: &Outcome) -> Self {
+        let source = outcome.frames();
+        let shown = (!lesson.show_steps.is_empty()).then(|| {
+            let last = source.len().saturating_sub(1);
+            (0..source.len())
+                .filter(|&f| {
+                    f == 0
+                        || f == last
+                        || source
+                            .op_at(f)
+                            .is_some_and(|op| lesson.show_steps.iter().any(|s| s == op))
+                })
+                .collect::<Vec<usize>>()
+        });
+        // A note an edit has left without its step is not shown (the
+        // command line refuses such a lesson with the reason). A note on a
+        // step not shown goes to the next frame shown.
+        let mut notes = crate::run::place_notes(lesson, outcome, "").unwrap_or_default();
+        if let Some(sh) = &shown {
+            for n in &mut notes {
+                n.0 = sh.partition_point(|&f| f < n.0).min(sh.len() - 1);
+            }
+            notes.dedup_by_key(|n| n.0);
+        }
         Frames {
             title: lesson.title.clone(),
             intro: lesson.intro.clone(),
-            source: outcome.frames(),
-            // A note an edit has left without its step is not shown (the
-            // command line refuses such a lesson with the reason).
-            notes: crate::run::place_notes(lesson, outcome, "").unwrap_or_default(),
+            source,
+            notes,
+            shown,
+        }
+    }
+
+    /// The source's frame for frame `f`.
+    fn source_frame(&self, f: usize) -> usize {
+        match &self.shown {
+            Some(sh) => sh[f.min(sh.len() - 1)],
+            None => f,
+        }
+    }
+
+    /// The frame that shows source frame `sf`, or the first after it.
+    fn frame_of(&self, sf: usize) -> usize {
+        match &self.shown {
+            Some(sh) => sh.partition_point(|&f| f < sf).min(sh.len() - 1),
+            None => sf,
         }
     }
 
@@ -95,9 +137,10 @@ impl Frames {
             .map(|k| self.notes[k].1.as_str())
     }
 
-    /// The number of frames: one for the scene, then one per step.
+    /// The number of frames: one for the scene, then one per step (or
+    /// per step the lesson shows).
     pub fn len(&self) -> usize {
-        self.source.len()
+        self.shown.as_ref().map_or_else(|| self.source.len(), Vec::len)
     }
 
     /// Takes over what `old`, the cursor of the run this one re-ran, has
@@ -112,13 +155,20 @@ impl Frames {
 
     /// The number of build steps and of query steps that the frames show.
     pub fn phase_lengths(&self) -> (usize, usize) {
-        self.source.phase_lengths()
+        let (build, query) = self.source.phase_lengths();
+        match &self.shown {
+            None => (build, query),
+            Some(sh) => {
+                let b = sh.iter().filter(|&&f| (1..=build).contains(&f)).count();
+                (b, sh.len() - 1 - b)
+            }
+        }
     }
 
     /// The op of frame `f`'s step, as the trace names it (none for frame 0,
     /// the intro).
     pub fn op_at(&self, f: usize) -> Option<&'static str> {
-        self.source.op_at(f)
+        self.source.op_at(self.source_frame(f))
     }
 
     /// Every op this lesson's kind of step can be.
@@ -129,12 +179,19 @@ impl Frames {
     /// The step predict mode asks about: the next pop or dequeue (or visit),
     /// as (its frame, its item).
     pub fn next_event(&self) -> Option<(usize, u32)> {
-        self.source.next_event()
+        self.source.next_event().map(|(f, item)| (self.frame_of(f), item))
     }
 
     /// The last pop or dequeue (or visit) before this frame.
     pub fn prev_event(&self) -> Option<(usize, u32)> {
-        self.source.prev_event()
+        let (f, item) = self.source.prev_event()?;
+        let k = self.frame_of(f);
+        // (The last frame shown at or before it.)
+        let k = match &self.shown {
+            Some(sh) if sh[k] > f => k.saturating_sub(1),
+            _ => k,
+        };
+        Some((k, item))
     }
 
     /// What predict mode asks about the next event.
@@ -149,12 +206,18 @@ impl Frames {
 
     /// Moves to frame `f` (clamped to the last).
     pub fn seek(&mut self, f: usize) {
-        self.source.seek(f)
+        let sf = self.source_frame(f);
+        self.source.seek(sf)
     }
 
     /// The frame shown now.
     pub fn frame(&self) -> usize {
-        self.source.frame()
+        let sf = self.source.frame();
+        match &self.shown {
+            // (The source is only ever sought to shown frames.)
+            Some(sh) => sh.partition_point(|&f| f <= sf).saturating_sub(1),
+            None => sf,
+        }
     }
 
     /// The phase of the frame shown now.

@@ -201,8 +201,24 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
         area = tree::legend(c, area, &entries);
         tree::draw(c, area, cx.shape, cx.built, focus, &look, &label);
     }
-    layout::stack_of(c, lay.stack, "Stack (top first)", "top", &cx.build.stack, |code| {
-        tree.node(NodeId(code)).name()
+    // A deep tree's paths (NW.NE.SW.NW.SW.SE) are too long for the lists:
+    // there a square goes by its size and its top left pixel.
+    let deep = tree.side >= DEEP_SIDE;
+    let list_name = |id: NodeId| {
+        let n = tree.node(id);
+        if deep {
+            format!("{0}×{0} at {1},{2}", n.size, n.col, n.row)
+        } else {
+            n.name()
+        }
+    };
+    let stack_title = if deep {
+        "Stack: squares at column,row"
+    } else {
+        "Stack (top first)"
+    };
+    layout::stack_of(c, lay.stack, stack_title, "top", &cx.build.stack, |code| {
+        list_name(NodeId(code))
     });
     let out = &cx.build.output;
     layout::output_lazy(
@@ -211,8 +227,8 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
         "Leaves (# set, . clear)",
         out.len(),
         &|k| {
-            let n = tree.node(NodeId(out[k]));
-            format!("{} {}", n.name(), if n.value() { "#" } else { "." })
+            let id = NodeId(out[k]);
+            format!("{} {}", list_name(id), if tree.node(id).value() { "#" } else { "." })
         },
         &|_| None,
         matches!(cx.step, Some(RegionStep::Leaf { .. })),
@@ -226,3 +242,6 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
     });
     layout::code(c, lay.code, "Pseudo-code: a region quadtree of pixels", IMAGE, line);
 }
+
+/// From this image side up, the lists name squares by place, not path.
+const DEEP_SIDE: u32 = 64;
