@@ -236,9 +236,13 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CameraRun, cx: &StepCtx<CameraRun>, 
             Swatch::Line(Stroke::new(th.muted, 1.2).dashed(Dash::Long), None),
             "the field of view",
         ),
+        (
+            Swatch::Line(Stroke::new(th.ray, 1.6).dashed(Dash::Dashed), None),
+            "where it looks",
+        ),
     ];
     let has_boxes = tested.iter().any(|s| matches!(s, AabbStep::TestBox { .. }));
-    let present = || vec![current.is_some(), done.len() > 1, has_boxes, has_boxes, true];
+    let present = || vec![current.is_some(), done.len() > 1, has_boxes, has_boxes, true, true];
     // A panel too short for a legend and a view keeps the view.
     let rows = if area.height() < 150.0 { Vec::new() } else { rows };
     let view_r = legend::place(c, area, rows, &present, world.size());
@@ -319,6 +323,15 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CameraRun, cx: &StepCtx<CameraRun>, 
             );
         }
     }
+    // Where the camera looks, as long as the app's handle for it is far.
+    let seen_world = Aabb::new(
+        view.to_world(Pt::new(view_r.min.x, view_r.max.y)),
+        view.to_world(Pt::new(view_r.max.x, view_r.min.y)),
+    );
+    let len = (seen_world.size().max_element() * 0.15).max(1e-6);
+    let tip = sp(cam.eye.0 + cam.look.0.normalize_or_zero() * len);
+    c.arrow(eye, tip, Stroke::new(th.ray, 1.6).dashed(Dash::Dashed), 7.0);
+    c.label(&Canvas::spots_around(tip, 8.0), "look", 12.0, th.ray, &view_r);
     c.circle(eye, 7.0, Some(th.background), Some(Stroke::new(th.ray, 2.0)));
     c.circle(eye, 3.0, Some(th.ray), None);
     c.reserve(Rect::from_min_max(eye - Pt::splat(8.0), eye + Pt::splat(8.0)));
