@@ -3,33 +3,14 @@
 
 mod common;
 
+use common::first_crossing;
+
 use proptest::prelude::*;
 use treestep::aabb::{
     AabbStep, AabbTree, BoxMethod, ChildOrder, Cull, RayOptions, RayScratch, SceneNode, Select, ShapeDesc, SplitAxis,
 };
 use treestep::geom::{trs, DAffine2, DVec2, Ray};
 use treestep::trace::{Recorder, Replay};
-
-/// First crossing of a world-space polygon's boundary, written out
-/// independently of the library.
-fn first_crossing(o: DVec2, d: DVec2, poly: &[DVec2], max_t: f64) -> Option<f64> {
-    let mut best: Option<f64> = None;
-    for i in 0..poly.len() {
-        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-        let e = b - a;
-        let den = d.x * e.y - d.y * e.x;
-        if den == 0.0 {
-            continue;
-        }
-        let w = a - o;
-        let t = (w.x * e.y - w.y * e.x) / den;
-        let u = (w.x * d.y - w.y * d.x) / den;
-        if t > 0.0 && t <= max_t && (0.0..=1.0).contains(&u) && best.is_none_or(|b| t < b) {
-            best = Some(t);
-        }
-    }
-    best
-}
 
 /// Brute force over world polygons: (index, t) of the closest.
 fn brute(o: DVec2, d: DVec2, world: &[Vec<DVec2>], max_t: f64) -> Option<(usize, f64)> {

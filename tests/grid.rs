@@ -3,6 +3,8 @@
 
 mod common;
 
+use common::first_crossing;
+
 use proptest::prelude::*;
 use treestep::geom::{Aabb, DVec2, Ray};
 use treestep::grid::{GridStep, UniformGrid};
@@ -139,26 +141,6 @@ fn the_walk_stops_at_max_t_and_at_the_bounds_and_enters_from_outside() {
         g.cast_ray(&Ray::new(DVec2::new(5.0, 0.5), DVec2::X)).is_empty(),
         "pointing away"
     );
-}
-
-/// First crossing of a polygon's boundary at 0 < t <= max_t, written out here.
-fn first_crossing(o: DVec2, d: DVec2, poly: &[DVec2], max_t: f64) -> Option<f64> {
-    let mut best: Option<f64> = None;
-    for i in 0..poly.len() {
-        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-        let e = b - a;
-        let den = d.x * e.y - d.y * e.x;
-        if den == 0.0 {
-            continue;
-        }
-        let w = a - o;
-        let t = (w.x * e.y - w.y * e.x) / den;
-        let u = (w.x * d.y - w.y * d.x) / den;
-        if t > 0.0 && t <= max_t && (0.0..=1.0).contains(&u) && best.is_none_or(|b| t < b) {
-            best = Some(t);
-        }
-    }
-    best
 }
 
 proptest! {

@@ -203,6 +203,42 @@ impl<'t> Canvas<'t> {
         None
     }
 
+    /// Names a polygon (its points on the screen) at its centre, or near
+    /// it, only where the name fits inside: over a small shape a name would
+    /// hide it.
+    pub fn label_inside(&mut self, poly: &[Pt], name: &str, size: f32, color: Rgba, within: &Rect) {
+        let Some(&first) = poly.first() else { return };
+        let (lo, hi) = poly.iter().fold((first, first), |(a, b), &p| (a.min(p), b.max(p)));
+        if hi.x - lo.x < text::width(Font::Sans, size, name) + 4.0 || hi.y - lo.y < 16.0 {
+            return;
+        }
+        let cen = poly.iter().fold(Pt::ZERO, |a, &p| a + p) / poly.len() as f32;
+        let mut spots = vec![(cen, Anchor::Center)];
+        spots.extend(Canvas::spots_around(cen, 10.0));
+        self.label(&spots, name, size, color, within);
+    }
+
+    /// A scene's counter lines at the top of `r`, wrapped to its width;
+    /// returns `r` below them.
+    pub fn counter(&mut self, r: Rect, s: &str) -> Rect {
+        let color = self.theme.text;
+        let lines = text::wrap(Font::Sans, 13.0, s, r.width());
+        for (i, l) in lines.iter().enumerate() {
+            self.text(
+                r.min + Pt::new(0.0, 18.0 * i as f32),
+                l,
+                13.0,
+                Anchor::TopLeft,
+                Font::Sans,
+                color,
+            );
+        }
+        Rect::from_min_max(
+            Pt::new(r.min.x, r.min.y + 18.0 * lines.len().max(1) as f32 + 4.0),
+            r.max,
+        )
+    }
+
     /// The eight spots around a point, nearest first, for [`Canvas::label`].
     pub fn spots_around(p: Pt, d: f32) -> [(Pt, Anchor); 8] {
         let k = d * 0.75;

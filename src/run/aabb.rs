@@ -41,20 +41,24 @@ pub(super) fn build_tree(a: &AabbScene, limit: usize) -> Result<(AabbTree, Vec<A
     let mut build = Recorder::limited(limit, 0);
     let tree = match &a.tree {
         Tree::Shapes { shapes, build: how } => {
-            let descs: Vec<ShapeDesc> = shapes
-                .0
-                .iter()
-                .map(|s| ShapeDesc {
-                    name: s.name.0.clone(),
-                    polygon: s.polygon.points(),
-                    xf: s.transform.affine(),
-                })
-                .collect();
-            AabbTree::build_median_traced(&descs, how.split, how.select, a.boxes, &mut build)
+            AabbTree::build_median_traced(&shape_descs(shapes), how.split, how.select, a.boxes, &mut build)
         }
         Tree::Hierarchy(root) => AabbTree::from_hierarchy_traced(&scene_node(root), a.boxes, &mut build),
     };
     Ok((tree, build.finish()?))
+}
+
+/// A lesson's flat shapes, as the median split takes them.
+pub(super) fn shape_descs(shapes: &crate::lesson::NamedList<crate::lesson::ShapeIn>) -> Vec<ShapeDesc> {
+    shapes
+        .0
+        .iter()
+        .map(|s| ShapeDesc {
+            name: s.name.0.clone(),
+            polygon: s.polygon.points(),
+            xf: s.transform.affine(),
+        })
+        .collect()
 }
 
 fn run(a: &AabbScene, ray: &RayIn, limit: usize) -> Result<AabbRun, Overflow> {

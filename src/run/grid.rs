@@ -2,7 +2,7 @@
 //! where the grid holds objects, testing those listed in each cell.
 
 use super::{pt, Budget, Outcome, Runs, TooBig, TraceFields, TraceWriter};
-use crate::aabb::{AabbTree, BoxMethod, ShapeDesc, SplitAxis};
+use crate::aabb::{AabbTree, BoxMethod, SplitAxis};
 use crate::geom::Ray;
 use crate::grid::{GridObjects, GridStep, UniformGrid};
 use crate::lesson::GridScene;
@@ -48,15 +48,7 @@ fn run(g: &GridScene, limit: usize) -> Result<GridRun, Overflow> {
         Some(shapes) => {
             let held = grid.register(g.world_polygons());
             let (hit, shape_tests) = grid.cast_ray_objects(&ray, &held, &mut cells, &mut rec);
-            let descs: Vec<ShapeDesc> = shapes
-                .0
-                .iter()
-                .map(|s| ShapeDesc {
-                    name: s.name.0.clone(),
-                    polygon: s.polygon.points(),
-                    xf: s.transform.affine(),
-                })
-                .collect();
+            let descs = super::aabb::shape_descs(shapes);
             let tree = AabbTree::build_median(&descs, SplitAxis::Alternate, BoxMethod::Refit);
             let (_, st) = tree.cast_ray(&ray);
             Some(Objects {

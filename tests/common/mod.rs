@@ -1,9 +1,11 @@
-//! Shared by the tests: seeded proptest configurations, and scratch
-//! folders that a test removes when it ends.
+//! Shared by the tests: seeded proptest configurations, scratch folders
+//! that a test removes when it ends, and a ray's first crossing of a
+//! polygon worked out without the library.
 
 #![allow(dead_code)]
 
 use proptest::test_runner::{Config, RngSeed};
+use treestep::geom::DVec2;
 
 /// A proptest configuration with a fixed seed, so that every run (and CI)
 /// tests the same scenes, and no failure files are written.
@@ -92,4 +94,25 @@ impl AsRef<std::ffi::OsStr> for ScratchFile {
     fn as_ref(&self) -> &std::ffi::OsStr {
         self.path.as_os_str()
     }
+}
+
+/// First crossing of a world-space polygon's boundary, written out
+/// independently of the library.
+pub fn first_crossing(o: DVec2, d: DVec2, poly: &[DVec2], max_t: f64) -> Option<f64> {
+    let mut best: Option<f64> = None;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        let e = b - a;
+        let den = d.x * e.y - d.y * e.x;
+        if den == 0.0 {
+            continue;
+        }
+        let w = a - o;
+        let t = (w.x * e.y - w.y * e.x) / den;
+        let u = (w.x * d.y - w.y * d.x) / den;
+        if t > 0.0 && t <= max_t && (0.0..=1.0).contains(&u) && best.is_none_or(|b| t < b) {
+            best = Some(t);
+        }
+    }
+    best
 }

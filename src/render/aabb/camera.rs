@@ -184,19 +184,7 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CameraRun, cx: &StepCtx<CameraRun>, 
         cam.pixels,
         brute(run) as u64 * done.len() as u64
     );
-    let lines = text::wrap(Font::Sans, 13.0, &counter, inner.width());
-    for (i, l) in lines.iter().enumerate() {
-        c.text(
-            inner.min + Pt::new(0.0, 18.0 * i as f32),
-            l,
-            13.0,
-            Anchor::TopLeft,
-            Font::Sans,
-            th.text,
-        );
-    }
-    let top = inner.min.y + 18.0 * lines.len().max(1) as f32 + 4.0;
-    let area = Rect::from_min_max(Pt::new(inner.min.x, top), inner.max);
+    let area = c.counter(inner, &counter);
     let polys: Vec<(NodeId, Vec<DVec2>)> = (0..tree.shapes.len() as u32)
         .map(|i| {
             let id = crate::aabb::ShapeId(i);
@@ -336,19 +324,10 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CameraRun, cx: &StepCtx<CameraRun>, 
     c.circle(eye, 3.0, Some(th.ray), None);
     c.reserve(Rect::from_min_max(eye - Pt::splat(8.0), eye + Pt::splat(8.0)));
     c.label(&Canvas::spots_around(eye, 11.0), "eye", 13.0, th.ray, &view_r);
+    // A name over a small object would hide it: the strip names them.
     for (node, poly) in &polys {
-        let name = tree.name(*node);
         let q: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
-        let (lo, hi) = q.iter().fold((q[0], q[0]), |(a, b), &p| (a.min(p), b.max(p)));
-        // A name over a small object would hide it: the strip names them.
-        if hi.x - lo.x < text::width(Font::Sans, 12.0, name) + 4.0 || hi.y - lo.y < 16.0 {
-            continue;
-        }
-        let cen = poly.iter().fold(DVec2::ZERO, |s, &p| s + p) / poly.len().max(1) as f64;
-        let p = sp(cen);
-        let mut spots = vec![(p, Anchor::Center)];
-        spots.extend(Canvas::spots_around(p, 10.0));
-        c.label(&spots, name, 12.0, th.text, &view_r);
+        c.label_inside(&q, tree.name(*node), 12.0, th.text, &view_r);
     }
 
     draw_image(c, lay, run, cx, current);

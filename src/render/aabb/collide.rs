@@ -4,7 +4,7 @@
 //! the pair's two nodes; the stack holds pairs.
 
 use super::super::canvas::{Canvas, Marker};
-use super::super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
+use super::super::display::{Anchor, Dash, Pt, Rect, Stroke};
 use super::super::layout::{self, Layout};
 use super::super::legend::{self, Swatch};
 use super::super::source::{Drawn, StepCtx};
@@ -237,19 +237,7 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CollideRun, cx: &StepCtx<CollideRun>
         "box pair tests {box_tests} · shape pair tests {shape_tests} · all pairs: {}",
         run.brute_force_pair_tests()
     );
-    let counter_lines = super::super::text::wrap(Font::Sans, 13.0, &counter, inner.width());
-    for (i, l) in counter_lines.iter().enumerate() {
-        c.text(
-            inner.min + Pt::new(0.0, i as f32 * 18.0),
-            l,
-            13.0,
-            Anchor::TopLeft,
-            Font::Sans,
-            th.text,
-        );
-    }
-    let top = inner.min.y + 18.0 * counter_lines.len().max(1) as f32 + 4.0;
-    let area = Rect::from_min_max(Pt::new(inner.min.x, top), inner.max);
+    let area = c.counter(inner, &counter);
     let pair = pair_of(cx.step);
     // (Colours that keep 3:1 on the panel, as lines must.)
     let a_st = Stroke::new(th.active, 2.6);
@@ -363,17 +351,8 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CollideRun, cx: &StepCtx<CollideRun>
     // Each object's name inside it, where it fits: a name over a small
     // object would hide it (the pair's A and B are named by their boxes).
     for (node, poly) in &polys {
-        let name = tree.name(*node);
         let q: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
-        let (lo, hi) = q.iter().fold((q[0], q[0]), |(a, b), &p| (a.min(p), b.max(p)));
-        if hi.x - lo.x < super::super::text::width(Font::Sans, 12.0, name) + 4.0 || hi.y - lo.y < 16.0 {
-            continue;
-        }
-        let cen = poly.iter().fold(DVec2::ZERO, |s, &p| s + p) / poly.len().max(1) as f64;
-        let p = sp(cen);
-        let mut spots = vec![(p, Anchor::Center)];
-        spots.extend(Canvas::spots_around(p, 10.0));
-        c.label(&spots, name, 12.0, th.text, &view_r);
+        c.label_inside(&q, tree.name(*node), 12.0, th.text, &view_r);
     }
 
     // The tree, with the pair's two nodes.

@@ -153,21 +153,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &GridRun, cx: &StepCtx<GridRun>, 
                 o.tree_tests.0 + o.tree_tests.1,
                 o.names.len()
             );
-            let lines = text::wrap(Font::Sans, 13.0, &counter, inner.width());
-            for (i, l) in lines.iter().enumerate() {
-                c.text(
-                    inner.min + Pt::new(0.0, 18.0 * i as f32),
-                    l,
-                    13.0,
-                    Anchor::TopLeft,
-                    Font::Sans,
-                    th.text,
-                );
-            }
-            let area = Rect::from_min_max(
-                Pt::new(inner.min.x, inner.min.y + 18.0 * lines.len().max(1) as f32 + 4.0),
-                inner.max,
-            );
+            let area = c.counter(inner, &counter);
             let rows = vec![
                 (Swatch::Line(Stroke::new(th.active, 2.2), None), "listed in this cell"),
                 (Swatch::Line(Stroke::new(th.hit, 2.2), None), "tested: hit"),
@@ -275,17 +261,8 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &GridRun, cx: &StepCtx<GridRun>, 
             );
         }
         for (s, poly) in o.held.polys.iter().enumerate() {
-            let name = &o.names[s];
             let q: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
-            let (lo, hi) = q.iter().fold((q[0], q[0]), |(a, b), &p| (a.min(p), b.max(p)));
-            if hi.x - lo.x < text::width(Font::Sans, 12.0, name) + 4.0 || hi.y - lo.y < 16.0 {
-                continue;
-            }
-            let cen = poly.iter().fold(DVec2::ZERO, |a, &p| a + p) / poly.len().max(1) as f64;
-            let p = sp(cen);
-            let mut spots = vec![(p, Anchor::Center)];
-            spots.extend(Canvas::spots_around(p, 10.0));
-            c.label(&spots, name, 12.0, th.text, &view_area);
+            c.label_inside(&q, &o.names[s], 12.0, th.text, &view_area);
         }
     }
     // The ray.
