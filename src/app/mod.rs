@@ -293,11 +293,20 @@ impl TreestepApp {
             .on_hover_text(title);
         ui.separator();
         ui.label("Lessons");
-        for (name, _) in crate::lessons::BUILTIN {
-            let on = self.session.source() == *name;
-            if ui.selectable_label(on, *name).clicked() && !on {
-                self.command(Command::OpenBuiltin(name.to_string()));
+        // In two columns, half as tall, so that the scene's options below
+        // stay nearer the top; each kind's lessons keep together.
+        let half = crate::lessons::BUILTIN.len().div_ceil(2);
+        let mut open = None;
+        ui.columns(2, |cols| {
+            for (k, (name, _)) in crate::lessons::BUILTIN.iter().enumerate() {
+                let on = self.session.source() == *name;
+                if cols[k / half].selectable_label(on, *name).clicked() && !on {
+                    open = Some(name.to_string());
+                }
             }
+        });
+        if let Some(name) = open {
+            self.command(Command::OpenBuiltin(name));
         }
         ui.separator();
         // The intro whole: the canvas's caption box cuts a long one short.
