@@ -262,6 +262,14 @@ impl TryFrom<RawShape> for ShapeIn {
     }
 }
 
+impl ShapeIn {
+    /// The polygon's points in the world: its transform applied.
+    pub fn world_points(&self) -> Vec<crate::geom::DVec2> {
+        let m = self.transform.affine();
+        self.polygon.points().iter().map(|&p| m.transform_point2(p)).collect()
+    }
+}
+
 impl Named for ShapeIn {
     fn name(&self) -> &Name {
         &self.name

@@ -19,14 +19,9 @@ pub struct GridScene {
 impl GridScene {
     /// Each object's polygon in the world.
     pub fn world_polygons(&self) -> Vec<Vec<crate::geom::DVec2>> {
-        self.shapes.as_ref().map_or_else(Vec::new, |s| {
-            s.0.iter()
-                .map(|s| {
-                    let m = s.transform.affine();
-                    s.polygon.points().iter().map(|&p| m.transform_point2(p)).collect()
-                })
-                .collect()
-        })
+        self.shapes
+            .as_ref()
+            .map_or_else(Vec::new, |s| s.0.iter().map(ShapeIn::world_points).collect())
     }
 }
 

@@ -218,6 +218,16 @@ impl<'t> Canvas<'t> {
         self.label(&spots, name, size, color, within);
     }
 
+    /// The closest hit so far on a ray: a diamond at `p`, kept clear, and
+    /// its t beside it.
+    pub fn closest_hit(&mut self, p: Pt, t: f64, within: &Rect) {
+        let (done, color) = (self.theme.done, self.theme.text);
+        self.marker(Marker::Diamond, p, 5.5, done);
+        self.reserve(Rect::from_min_max(p - Pt::splat(7.0), p + Pt::splat(7.0)));
+        let s = format!("closest, t = {}", super::layout::fmt_num(t));
+        self.label(&Canvas::spots_around(p, 10.0), &s, 12.0, color, within);
+    }
+
     /// A scene's counter lines at the top of `r`, wrapped to its width;
     /// returns `r` below them.
     pub fn counter(&mut self, r: Rect, s: &str) -> Rect {

@@ -412,41 +412,12 @@ fn note_room(n: &str, width: f32) -> f32 {
 /// `s` at `size`, or smaller (down to [`SMALLEST_TEXT`]) if that is what
 /// fits in `room`; shortened with "…" only if even that does not.
 fn fitted(s: &str, size: f32, room: f32) -> (String, f32) {
-    let fit = |s: &str| {
-        [size, 13.0, 12.0, 11.0, SMALLEST_TEXT]
-            .into_iter()
-            .filter(|&k| k <= size)
-            .find(|&k| text::width(Font::Sans, k, s) <= room)
-    };
-    if let Some(k) = fit(s) {
-        return (s.to_string(), k);
-    }
-    // A deep quadrant path ("NE.NE.SW.NW.SE #") drops its dots before it is
-    // cut: the two-letter quadrants still read apart.
-    if let Some(short) = compact_quadrants(s) {
-        if let Some(k) = fit(&short) {
-            return (short, k);
-        }
-    }
-    (text::ellipsize(Font::Sans, SMALLEST_TEXT, s, room), SMALLEST_TEXT)
-}
-
-/// `s` with the dots of its leading quadrant path removed, if it begins
-/// with one of two or more quadrants (NW, NE, SW, SE).
-fn compact_quadrants(s: &str) -> Option<String> {
-    let (path, rest) = s.split_once(' ').map_or((s, ""), |(p, r)| (p, r));
-    let parts: Vec<&str> = path.split('.').collect();
-    if parts.len() < 2 || !parts.iter().all(|p| matches!(*p, "NW" | "NE" | "SW" | "SE")) {
-        return None;
-    }
-    // (A one-character tag after it, such as a leaf's # or ., closes up too.)
-    Some(if rest.is_empty() {
-        parts.concat()
-    } else if rest.chars().count() == 1 {
-        format!("{}{rest}", parts.concat())
-    } else {
-        format!("{} {rest}", parts.concat())
-    })
+    let size = [size, 13.0, 12.0, 11.0, SMALLEST_TEXT]
+        .into_iter()
+        .filter(|&k| k <= size)
+        .find(|&k| text::width(Font::Sans, k, s) <= room)
+        .unwrap_or(SMALLEST_TEXT);
+    (text::ellipsize(Font::Sans, size, s, room), size)
 }
 
 /// One entry of the stack or queue column.

@@ -71,8 +71,7 @@ impl Editable for NamedList<ShapeIn> {
     fn element_at(&self, at: DVec2, tol: f64) -> Option<Handle> {
         nearest(
             self.0.iter().enumerate().map(|(i, s)| {
-                let m = s.transform.affine();
-                let poly: Vec<DVec2> = s.polygon.points().iter().map(|&q| m.transform_point2(q)).collect();
+                let poly = s.world_points();
                 let edge = (0..poly.len())
                     .map(|k| Segment::new(poly[k], poly[(k + 1) % poly.len()]).distance(at))
                     .fold(f64::INFINITY, f64::min);

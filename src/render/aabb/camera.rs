@@ -73,7 +73,7 @@ impl crate::trace::Facts<AabbStep> for CameraFacts {
 impl Drawn for CameraRun {
     type Step = AabbStep;
     type Facts = CameraFacts;
-    type Memo = ();
+    type Memo = super::WorldPolys;
 
     fn question(&self, _: Effect) -> &'static str {
         "What does the next pixel see?"
@@ -84,6 +84,17 @@ impl Drawn for CameraRun {
             Some(AabbStep::Pixel { pixel, .. }) => format!("pixel {pixel}"),
             _ if (code as usize) < self.tree.nodes.len() => self.tree.name(NodeId(code)).to_string(),
             _ => format!("#{code}"),
+        }
+    }
+
+    /// A camera moved keeps the tree (and the shapes' world points).
+    fn keeps_tree_of(&self, old: &Self) -> bool {
+        std::sync::Arc::ptr_eq(&self.tree, &old.tree)
+    }
+
+    fn adopt_memo(mine: &mut Self::Memo, old: Self::Memo) {
+        if let Some(p) = old.into_inner() {
+            let _ = mine.set(p);
         }
     }
 
@@ -185,12 +196,7 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CameraRun, cx: &StepCtx<CameraRun>, 
         brute(run) as u64 * done.len() as u64
     );
     let area = c.counter(inner, &counter);
-    let polys: Vec<(NodeId, Vec<DVec2>)> = (0..tree.shapes.len() as u32)
-        .map(|i| {
-            let id = crate::aabb::ShapeId(i);
-            (tree.shape(id).node, tree.world_polygon(id))
-        })
-        .collect();
+    let polys = super::world_polys(cx.memo, tree);
     let mut world = polys
         .iter()
         .flat_map(|(_, p)| p.iter().copied())
@@ -240,7 +246,7 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CameraRun, cx: &StepCtx<CameraRun>, 
     let far = view.world.size().length() * 3.0;
     // Shapes: those some pixel sees, tinted.
     let seen: std::collections::HashSet<NodeId> = done.iter().filter_map(|p| p.1).collect();
-    for (node, poly) in &polys {
+    for (node, poly) in polys {
         let pts: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
         // A shape some pixel sees takes its colour in the strip.
         let fill = if seen.contains(node) {
@@ -325,7 +331,7 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CameraRun, cx: &StepCtx<CameraRun>, 
     c.reserve(Rect::from_min_max(eye - Pt::splat(8.0), eye + Pt::splat(8.0)));
     c.label(&Canvas::spots_around(eye, 11.0), "eye", 13.0, th.ray, &view_r);
     // A name over a small object would hide it: the strip names them.
-    for (node, poly) in &polys {
+    for (node, poly) in polys {
         let q: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
         c.label_inside(&q, tree.name(*node), 12.0, th.text, &view_r);
     }

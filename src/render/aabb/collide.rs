@@ -104,7 +104,7 @@ fn pair_of(step: Option<&AabbStep>) -> Option<(NodeId, NodeId)> {
 impl Drawn for CollideRun {
     type Step = AabbStep;
     type Facts = CollideFacts;
-    type Memo = ();
+    type Memo = super::WorldPolys;
 
     fn question(&self, e: Effect) -> &'static str {
         match e {
@@ -286,13 +286,8 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CollideRun, cx: &StepCtx<CollideRun>
         }
     }
     let found: std::collections::HashSet<NodeId> = cx.query_facts.found().iter().flat_map(|&(a, b)| [a, b]).collect();
-    let polys: Vec<(NodeId, Vec<DVec2>)> = (0..tree.shapes.len() as u32)
-        .map(|i| {
-            let id = crate::aabb::ShapeId(i);
-            (tree.shape(id).node, tree.world_polygon(id))
-        })
-        .collect();
-    for (node, poly) in &polys {
+    let polys = super::world_polys(cx.memo, tree);
+    for (node, poly) in polys {
         let pts: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
         let fill = if found.contains(node) {
             th.tint(th.hit, 0.45)
@@ -350,7 +345,7 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CollideRun, cx: &StepCtx<CollideRun>
     }
     // Each object's name inside it, where it fits: a name over a small
     // object would hide it (the pair's A and B are named by their boxes).
-    for (node, poly) in &polys {
+    for (node, poly) in polys {
         let q: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
         c.label_inside(&q, tree.name(*node), 12.0, th.text, &view_r);
     }

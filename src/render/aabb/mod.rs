@@ -161,6 +161,23 @@ impl Facts<AabbStep> for AabbFacts {
     }
 }
 
+/// Each polygon's node and its points in the world, worked out once per
+/// tree for the frames that draw every shape (collide, camera).
+pub type WorldPolys = std::sync::OnceLock<Arc<Vec<(NodeId, Vec<crate::geom::DVec2>)>>>;
+
+fn world_polys<'m>(memo: &'m WorldPolys, tree: &crate::aabb::AabbTree) -> &'m [(NodeId, Vec<crate::geom::DVec2>)] {
+    memo.get_or_init(|| {
+        Arc::new(
+            (0..tree.shapes.len() as u32)
+                .map(|i| {
+                    let id = crate::aabb::ShapeId(i);
+                    (tree.shape(id).node, tree.world_polygon(id))
+                })
+                .collect(),
+        )
+    })
+}
+
 fn method_words(m: BoxMethod) -> &'static str {
     match m {
         BoxMethod::Refit => "method (1), re-fit the transformed points",

@@ -313,16 +313,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
         );
     }
     if let Some(t) = closest_t {
-        let p = sp(ray.at(t));
-        c.marker(Marker::Diamond, p, 5.5, th.done);
-        c.reserve(Rect::from_min_max(p - Pt::splat(7.0), p + Pt::splat(7.0)));
-        c.label(
-            &Canvas::spots_around(p, 10.0),
-            &format!("closest, t = {}", fmt_num(t)),
-            12.0,
-            th.text,
-            &view_r,
-        );
+        c.closest_hit(sp(ray.at(t)), t, &view_r);
     }
     c.label(&Canvas::spots_around(r0, 8.0), "ray", 13.0, th.ray, &view_r);
     // Shape labels.

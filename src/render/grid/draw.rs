@@ -249,16 +249,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &GridRun, cx: &StepCtx<GridRun>, 
             c.polygon(pts, fill, Some(st));
         }
         if let Some((_, t)) = closest {
-            let p = sp(ray.at(t));
-            c.marker(Marker::Diamond, p, 5.5, th.done);
-            c.reserve(Rect::from_min_max(p - Pt::splat(7.0), p + Pt::splat(7.0)));
-            c.label(
-                &Canvas::spots_around(p, 10.0),
-                &format!("closest, t = {}", fmt_num(t)),
-                12.0,
-                th.text,
-                &view_area,
-            );
+            c.closest_hit(sp(ray.at(t)), t, &view_area);
         }
         for (s, poly) in o.held.polys.iter().enumerate() {
             let q: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
