@@ -40,32 +40,44 @@ enum Command {
     /// Open the sandbox window on a lesson file or a shipped lesson (bare
     /// `treestep` reopens the last session, or the default lesson).
     Open { lesson: String },
-    /// Draw every step as a slide: frame-0001.png onwards, index.json with
-    /// the captions, and contact-sheet.png.
-    Export(ExportArgs),
+    /// Draw every step as a slide: a folder of frames (png, svg: frame-0001.png
+    /// onwards, index.json with the captions, and contact-sheet.png), or one
+    /// file: a PDF deck, a printed handout, a GIF or APNG animation, or an
+    /// HTML deck. pdf, handout and html take several lessons, each opened
+    /// by a title slide.
+    Export(Box<ExportArgs>),
 }
 
 #[derive(clap::Args)]
 struct ExportArgs {
-    /// A lesson file, or the name of a shipped lesson.
-    lesson: String,
-    /// The folder to write. An earlier export there is replaced whole.
+    /// Lesson files, or names of shipped lessons; several make one deck.
+    #[arg(required = true)]
+    lessons: Vec<String>,
+    /// The folder (png, svg) or file (the others) to write. An earlier
+    /// export there is replaced whole; anything else is left alone.
     #[arg(long)]
     out: PathBuf,
-    /// png or svg.
-    #[arg(long, default_value = "png", value_parser = ["png", "svg"])]
+    /// png or svg (a folder of frames), pdf, handout, gif, apng or html.
+    #[arg(long, default_value = "png", value_parser = Format::NAMES)]
     format: String,
     /// WIDTHxHEIGHT, from 320x180 to 7680x4320.
     #[arg(long, default_value = "1280x720", value_parser = export::parse_size)]
     size: (u32, u32),
-    /// light (for slides), dark or print.
-    #[arg(long, default_value = "light", value_parser = ["light", "dark", "print"])]
-    theme: String,
-    /// screen: every panel, for a screen or a handout. projector: for a
-    /// lecture hall: text at least 24 px at 1280x720, and only the scene,
-    /// the caption and the panel that matters in each phase.
-    #[arg(long, default_value = "screen", value_parser = ["screen", "projector"])]
-    preset: String,
+    /// light (for slides), dark or print. Default: light; print for a handout.
+    #[arg(long, value_parser = ["light", "dark", "print"])]
+    theme: Option<String>,
+    /// screen: every panel. projector: for a lecture hall: text at least
+    /// 24 px at 1280x720, and only the scene, the caption and the panel
+    /// that matters in each phase. Default: screen; projector for a
+    /// handout, whose small frames need its large text.
+    #[arg(long, value_parser = ["screen", "projector"])]
+    preset: Option<String>,
+    /// The handout's paper: a4 or letter.
+    #[arg(long, value_parser = ["a4", "letter"])]
+    paper: Option<String>,
+    /// An animation's frames a second (gif, apng); the last is held 2 s.
+    #[arg(long)]
+    fps: Option<f32>,
     /// The panels to draw, in either preset: scene,tree,stack,output,code,caption
     /// (the scene is always drawn).
     #[arg(long, value_parser = render::Panels::parse)]
@@ -185,53 +197,117 @@ fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {
         eprintln!("error: {e}");
         ExitCode::from(BAD_INPUT)
     };
-    let arg = args.lesson.as_str();
-    let (l, outcome) = match lessons::open(Some(arg), budget) {
-        Ok(x) => x,
-        Err(e) => return fail(e),
-    };
+    let format = Format::parse(&args.format).expect("clap checks the format");
+    if args.paper.is_some() && format != Format::Handout {
+        return fail("--paper is for --format handout".into());
+    }
+    if args.fps.is_some() && !matches!(format, Format::Gif | Format::Apng) {
+        return fail("--fps is for --format gif or apng".into());
+    }
+    if args.lessons.len() > 1 && !format.takes_several() {
+        return fail(format!(
+            "--format {} takes one lesson; several lessons go into one deck with --format pdf, handout or html",
+            format.name()
+        ));
+    }
+    let handout = format == Format::Handout;
+    let theme = args.theme.as_deref().unwrap_or(if handout { "print" } else { "light" });
+    let preset = args
+        .preset
+        .as_deref()
+        .unwrap_or(if handout { "projector" } else { "screen" });
     let choice = export::Choice {
         frames: args.frames.as_deref(),
         steps: args.steps.as_deref(),
         phase: args.phase.as_deref(),
     };
-    let frames = match export::choose_frames(&Frames::new(&l, &outcome), &choice) {
-        Ok(f) => f,
-        Err(e) => return fail(e),
-    };
-
+    let mut opened = Vec::new();
+    for arg in &args.lessons {
+        let (l, outcome) = match lessons::open(Some(arg), budget) {
+            Ok(x) => x,
+            Err(e) => return fail(e),
+        };
+        let frames = match export::choose_frames(&Frames::new(&l, &outcome), &choice) {
+            Ok(f) => f,
+            Err(e) if args.lessons.len() > 1 => return fail(format!("{arg}: {e}")),
+            Err(e) => return fail(e),
+        };
+        opened.push((arg.as_str(), l, outcome, frames));
+    }
     let job = Job {
         out: args.out.clone(),
-        format: Format::parse(&args.format).expect("clap checks the format"),
+        format,
         size: args.size,
-        theme: ThemeName::parse(&args.theme).expect("clap checks the theme"),
-        preset: if args.preset == "projector" {
+        theme: ThemeName::parse(theme).expect("clap checks the theme"),
+        preset: if preset == "projector" {
             render::Preset::Projector
         } else {
             render::Preset::Screen
         },
         panels: args.panels,
-        frames,
+        frames: None,
         progress: true,
-        source: arg.to_string(),
+        source: args.lessons.join(" "),
         counter: None,
         max_frames: args.max_frames,
+        paper: args.paper.as_deref().and_then(export::Paper::parse).unwrap_or_default(),
+        fps: args.fps.unwrap_or(export::anim::DEFAULT_FPS),
     };
     let started = std::time::Instant::now();
+    let from = |arg: &str| {
+        let from = lessons::source_of(arg);
+        match from.strip_prefix("builtin:") {
+            Some(name) => format!("the shipped lesson {name}"),
+            None => from,
+        }
+    };
+    if !format.is_folder() {
+        let parts = opened
+            .iter()
+            .map(|(arg, l, o, frames)| export::Part {
+                lesson: l,
+                outcome: o,
+                source: arg.to_string(),
+                frames: frames.clone().unwrap_or_else(|| (0..Frames::new(l, o).len()).collect()),
+            })
+            .collect();
+        let deck = export::Deck::new(parts, format);
+        return match export::export_deck(&deck, &job) {
+            Ok(s) => {
+                let what = if args.lessons.len() == 1 {
+                    from(&args.lessons[0])
+                } else {
+                    format!("{} lessons", args.lessons.len())
+                };
+                eprintln!(
+                    "wrote {} of {what} as {} ({:.1} MB) to {} in {:.1} s",
+                    treestep::render::text::count(s.frames, "frame"),
+                    format.name(),
+                    s.bytes as f64 / 1e6,
+                    s.file.display(),
+                    started.elapsed().as_secs_f64()
+                );
+                ExitCode::SUCCESS
+            }
+            Err(e) => fail(e.to_string()),
+        };
+    }
+    let (arg, l, outcome, frames) = opened.remove(0);
+    let job = Job {
+        frames,
+        source: arg.to_string(),
+        ..job
+    };
     match export::export(&l, &outcome, &job) {
         Ok(s) => {
-            let from = lessons::source_of(arg);
-            let from = match from.strip_prefix("builtin:") {
-                Some(name) => format!("the shipped lesson {name}"),
-                None => from,
-            };
             eprintln!(
-                "wrote {} of {from}, with index.json and contact-sheet.png, to {} in {:.1} s",
+                "wrote {} of {}, with index.json and contact-sheet.png, to {} in {:.1} s",
                 if s.frames == 1 {
                     "1 frame".to_string()
                 } else {
                     format!("{} frames", s.frames)
                 },
+                from(arg),
                 s.dir.display(),
                 started.elapsed().as_secs_f64()
             );

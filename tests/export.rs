@@ -117,7 +117,48 @@ fn bad_requests_are_refused_with_exit_2_and_nothing_written() {
     );
     refused(&["bsp-painter", "--out", o, "--size", "8000x4320"], "outside");
     refused(&["bsp-painter", "--out", o, "--size", "wide"], "WIDTHxHEIGHT");
-    refused(&["bsp-painter", "--out", o, "--format", "gif"], "gif");
+    refused(&["bsp-painter", "--out", o, "--format", "jpeg"], "jpeg");
+    refused(
+        &["bsp-painter", "--out", o, "--format", "pdf", "--paper", "letter"],
+        "--paper is for --format handout",
+    );
+    refused(
+        &["bsp-painter", "--out", o, "--format", "handout", "--paper", "a5"],
+        "a5",
+    );
+    refused(
+        &["bsp-painter", "--out", o, "--format", "pdf", "--fps", "4"],
+        "--fps is for --format gif or apng",
+    );
+    refused(
+        &["bsp-painter", "--out", o, "--format", "gif", "--fps", "0"],
+        "--fps 0 is outside 0 to 50",
+    );
+    refused(
+        &["bsp-painter", "--out", o, "--format", "apng", "--fps", "90"],
+        "outside 0 to 50",
+    );
+    refused(
+        &["bsp-painter", "bsp-front-to-back", "--out", o, "--format", "gif"],
+        "--format gif takes one lesson; several lessons go into one deck with --format pdf, handout or html",
+    );
+    refused(
+        &["bsp-painter", "bsp-front-to-back", "--out", o],
+        "--format png takes one lesson",
+    );
+    refused(
+        &[
+            "bsp-painter",
+            "aabb-tree-ray",
+            "--out",
+            o,
+            "--format",
+            "pdf",
+            "--steps",
+            "emit",
+        ],
+        "aabb-tree-ray: `emit` in --steps is not a step of this lesson's kind",
+    );
     refused(&["bsp-painter", "--out", o, "--theme", "neon"], "neon");
     refused(&["no-such-lesson.json", "--out", o], "no-such-lesson.json");
     refused(
@@ -208,6 +249,77 @@ fn a_re_export_never_deletes_a_file_it_did_not_write() {
     // With nothing but its own files, a re-export replaces it.
     assert!(export(&args).status.success());
     assert_eq!(files(&out), before);
+}
+
+/// A deck is one file, written beside its target and renamed over it: an
+/// earlier deck is replaced, anything else is left alone, and what a
+/// killed export left is swept up.
+#[test]
+fn a_deck_file_replaces_only_a_deck_it_wrote() {
+    let d = tmp("deckfile");
+    let pdf = d.join("lecture.pdf");
+    let args = |out: &Path, fmt: &str| -> Vec<String> {
+        [
+            "bsp-painter",
+            "--frames",
+            "1-4",
+            "--size",
+            "320x180",
+            "--format",
+            fmt,
+            "--out",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .chain([out.to_string_lossy().into_owned()])
+        .collect()
+    };
+    let run = |a: &[String]| export(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    let o = run(&args(&pdf, "pdf"));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let first = std::fs::read(&pdf).unwrap();
+    assert!(first.starts_with(b"%PDF-"));
+    // A killed export's temporary file (its process is gone), and one of
+    // a running process (pid 1), which is left alone.
+    std::fs::write(d.join(".lecture.pdf.tmp-4000000"), "half").unwrap();
+    std::fs::write(d.join(".lecture.pdf.tmp-1"), "running").unwrap();
+    let o = run(&args(&pdf, "pdf"));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read(&pdf).unwrap(), first, "the same deck again");
+    assert_eq!(
+        files(&d),
+        vec![".lecture.pdf.tmp-1".to_string(), "lecture.pdf".to_string()]
+    );
+    // The user's own files, of every deck format, are never replaced.
+    for (name, fmt) in [
+        ("mine.pdf", "pdf"),
+        ("mine-handout.pdf", "handout"),
+        ("mine.gif", "gif"),
+        ("mine.png", "apng"),
+        ("mine.html", "html"),
+    ] {
+        let p = d.join(name);
+        std::fs::write(&p, "my own slides").unwrap();
+        let a = args(&p, fmt);
+        refused(
+            &a.iter().map(String::as_str).collect::<Vec<_>>(),
+            "not written by treestep export",
+        );
+        assert_eq!(std::fs::read_to_string(&p).unwrap(), "my own slides");
+        // Once it is gone, the deck is written, and a re-export replaces it.
+        std::fs::remove_file(&p).unwrap();
+        assert!(run(&a).status.success());
+        assert!(run(&a).status.success(), "{fmt}: a re-export replaces its own file");
+    }
+    // A folder where the file should go.
+    std::fs::create_dir(d.join("folder.pdf")).unwrap();
+    let a = args(&d.join("folder.pdf"), "pdf");
+    refused(&a.iter().map(String::as_str).collect::<Vec<_>>(), "is a folder");
+    let left: Vec<String> = files(&d)
+        .into_iter()
+        .filter(|f| f.contains(".tmp-") && f != ".lecture.pdf.tmp-1")
+        .collect();
+    assert!(left.is_empty(), "no temporary file is left: {left:?}");
 }
 
 #[cfg(target_os = "linux")]

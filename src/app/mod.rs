@@ -561,9 +561,11 @@ impl TreestepApp {
             preset: self.preset,
             panels: self.panels,
         });
-        let bytes = match format {
-            Format::Png => skia::encode_png(&skia::render(&list)),
-            Format::Svg => svg::render(&list).into_bytes(),
+        // The app saves single frames, as PNG or SVG.
+        let bytes = if format == Format::Svg {
+            svg::render(&list).into_bytes()
+        } else {
+            skia::encode_png(&skia::render(&list))
         };
         let name = format!(
             "{}-{}",
@@ -597,6 +599,8 @@ impl TreestepApp {
             source: self.session.source().to_string(),
             counter: Some(done.clone()),
             max_frames: export::DEFAULT_MAX_FRAMES,
+            paper: Default::default(),
+            fps: export::anim::DEFAULT_FPS,
         };
         let r2 = result.clone();
         let ctx2 = ctx.clone();

@@ -250,6 +250,16 @@ impl Frames {
     }
 
     pub fn draw(&self, style: &Style) -> DisplayList {
+        self.draw_panels(style, self.panels(style))
+    }
+
+    /// As [`Frames::draw`], without the panel `p` (a handout or an HTML
+    /// deck prints the caption under the frame instead).
+    pub fn draw_without(&self, style: &Style, p: Panel) -> DisplayList {
+        self.draw_panels(style, self.panels(style).without(p))
+    }
+
+    fn draw_panels(&self, style: &Style, panels: Panels) -> DisplayList {
         let caption = self.caption();
         let phase = match self.phase() {
             Phase::Intro => "the scene",
@@ -270,7 +280,7 @@ impl Frames {
             style.split,
             style.min_scale,
             style.preset,
-            self.panels(style),
+            panels,
             &texts,
         );
         let mut c = Canvas::new(lay.width.ceil() as u32, lay.height.ceil() as u32, &style.theme);

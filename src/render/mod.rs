@@ -16,6 +16,7 @@ pub mod frame;
 mod grid;
 pub mod layout;
 pub mod legend;
+pub mod pdf;
 pub mod preset;
 mod quadtree;
 pub mod skia;
@@ -23,6 +24,7 @@ pub mod source;
 pub mod svg;
 pub mod text;
 pub mod theme;
+pub mod title;
 pub mod tree;
 
 pub use bsp::{strip_angles, strip_columns, strip_owners, Strip, StripColumns};

@@ -1,9 +1,13 @@
 //! The SVG backend: a display list as a vector file that stays sharp on a
-//! projector. Text stays text, in the same fonts by name.
+//! projector and looks the same in every viewer. Text is drawn with the
+//! frames' own glyph outlines, each glyph defined once (a subset of the
+//! fonts, carried in the file), and kept as invisible text over them for
+//! search, selection and copy.
 
-use super::display::{Anchor, Dash, DisplayList, Font, Item, Pt, Rgba, Stroke};
+use super::display::{Dash, DisplayList, Font, Item, Pt, Rgba, Stroke, Text};
 use super::skia::arrow_head;
-use super::text;
+use super::text::{self, Face, Seg};
+use std::collections::BTreeSet;
 use std::fmt::Write;
 
 fn n(x: f32) -> String {
@@ -64,15 +68,127 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// The list as an SVG document.
-pub fn render(list: &DisplayList) -> String {
-    let mut o = String::new();
+/// A number with up to six decimals, for glyph scales.
+fn fine(x: f32) -> String {
+    let s = format!("{:.6}", x);
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.to_string()
+    }
+}
+
+/// Glyph outlines are defined in this many units to the em, whatever their
+/// font's own: one scale then places every glyph of a text.
+const UNITS: f32 = 2048.0;
+
+/// The glyphs a document's text uses: each becomes one `<path>` in its
+/// `<defs>`, drawn by `<use>` wherever it appears. One set can serve many
+/// frames (an HTML deck defines each glyph once for all of them).
+#[derive(Clone, Debug, Default)]
+pub struct Glyphs {
+    used: BTreeSet<(Face, u16)>,
+}
+
+fn glyph_id(face: Face, id: u16) -> String {
+    format!("{}{id}", if face == Face::Ubuntu { "u" } else { "h" })
+}
+
+impl Glyphs {
+    fn note(&mut self, face: Face, id: u16) -> String {
+        self.used.insert((face, id));
+        glyph_id(face, id)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.used.is_empty()
+    }
+
+    /// `<defs>` with a path per glyph used, in [`UNITS`] to the em with y down.
+    pub fn defs(&self) -> String {
+        let mut o = String::from("<defs>\n");
+        for &(face, id) in &self.used {
+            let mut d = String::new();
+            let k = UNITS / face.units_per_em();
+            let p = |d: &mut String, q: Pt| {
+                let _ = write!(d, "{} {}", (q.x * k).round() as i32, -(q.y * k).round() as i32);
+            };
+            for seg in text::outline(face, id) {
+                match seg {
+                    Seg::Move(a) => {
+                        d.push('M');
+                        p(&mut d, a);
+                    }
+                    Seg::Line(a) => {
+                        d.push('L');
+                        p(&mut d, a);
+                    }
+                    Seg::Quad(a, b) => {
+                        d.push('Q');
+                        p(&mut d, a);
+                        d.push(' ');
+                        p(&mut d, b);
+                    }
+                    Seg::Cubic(a, b, c) => {
+                        d.push('C');
+                        p(&mut d, a);
+                        d.push(' ');
+                        p(&mut d, b);
+                        d.push(' ');
+                        p(&mut d, c);
+                    }
+                    Seg::Close => d.push('Z'),
+                }
+            }
+            let _ = writeln!(o, r#"<path id="{}" d="{d}"/>"#, glyph_id(face, id));
+        }
+        o.push_str("</defs>\n");
+        o
+    }
+}
+
+fn header(o: &mut String, list: &DisplayList, y: f32) {
+    let at = if y != 0.0 {
+        format!(r#" y="{}""#, n(y))
+    } else {
+        String::new()
+    };
     let _ = writeln!(
         o,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">"#,
+        r#"<svg xmlns="http://www.w3.org/2000/svg"{at} width="{w}" height="{h}" viewBox="0 0 {w} {h}">"#,
         w = list.width,
         h = list.height
     );
+}
+
+/// The list as a standalone SVG document, carrying the glyphs it uses.
+pub fn render(list: &DisplayList) -> String {
+    let mut glyphs = Glyphs::default();
+    let items = body(list, &mut glyphs);
+    let mut o = String::new();
+    header(&mut o, list, 0.0);
+    if !glyphs.is_empty() {
+        o.push_str(&glyphs.defs());
+    }
+    o.push_str(&items);
+    o.push_str("</svg>\n");
+    o
+}
+
+/// The list as an `<svg>` element, `y` pixels down its parent, whose glyphs
+/// are defined elsewhere in the page, by `glyphs.defs()` (the HTML deck).
+pub fn render_sharing(list: &DisplayList, glyphs: &mut Glyphs, y: f32) -> String {
+    let mut o = String::new();
+    header(&mut o, list, y);
+    o.push_str(&body(list, glyphs));
+    o.push_str("</svg>\n");
+    o
+}
+
+/// The background and the items, each glyph drawn by reference.
+fn body(list: &DisplayList, glyphs: &mut Glyphs) -> String {
+    let mut o = String::new();
     let _ = writeln!(
         o,
         r#"<rect width="{}" height="{}"{}/>"#,
@@ -162,38 +278,64 @@ pub fn render(list: &DisplayList) -> String {
                     color_attr("fill", stroke.color)
                 );
             }
-            Item::Text(t) => {
-                // Place by the box text layout measured, with the baseline
-                // from the font, so SVG and PNG agree.
-                let b = text::text_box(t);
-                let base = b.min.y + text::line_height(t.font, t.size) * ascent_share(t.font);
-                let (x, anchor) = match t.anchor {
-                    Anchor::TopLeft | Anchor::CenterLeft => (b.min.x, "start"),
-                    Anchor::TopCenter | Anchor::Center => (b.center().x, "middle"),
-                    Anchor::TopRight | Anchor::CenterRight => (b.max.x, "end"),
-                };
-                let family = match (t.font, list.heavy) {
-                    (Font::Sans, false) => "Ubuntu, 'Ubuntu Light', 'DejaVu Sans', sans-serif\" font-weight=\"300",
-                    (Font::Sans, true) => "Ubuntu, 'DejaVu Sans', sans-serif\" font-weight=\"500",
-                    (Font::Mono, _) => "Hack, 'DejaVu Sans Mono', monospace",
-                };
-                let _ = writeln!(
-                    o,
-                    r#"<text x="{}" y="{}" font-family="{family}" font-size="{}" text-anchor="{anchor}"{}>{}</text>"#,
-                    n(x),
-                    n(base),
-                    n(t.size),
-                    color_attr("fill", t.color),
-                    escape(&t.text)
-                );
-            }
+            Item::Text(t) => text_item(&mut o, t, list.heavy, glyphs),
         }
     }
-    o.push_str("</svg>\n");
     o
 }
 
-/// The ascent as a share of the line height.
-fn ascent_share(f: Font) -> f32 {
-    text::ascent(f, 100.0) / text::line_height(f, 100.0)
+/// A text item: its glyphs, then the same text, invisible, over them. A
+/// heavy text, which the PNG widens to the right by its smear, has its
+/// glyphs drawn again at steps of at most a pixel up to the smear, covering
+/// the same ink.
+fn text_item(o: &mut String, t: &Text, heavy: bool, glyphs: &mut Glyphs) {
+    let run = text::run(t);
+    let smear = text::smear(t, heavy);
+    let copies = smear.ceil() as usize;
+    let x0 = run.glyphs.first().map_or(0.0, |g| g.x);
+    // Glyphs are placed in units of the em, 1/UNITS of the size each.
+    let per_px = UNITS / t.size.max(f32::MIN_POSITIVE);
+    let _ = write!(
+        o,
+        r#"<g{} transform="matrix({s} 0 0 {s} {} {})">"#,
+        color_attr("fill", t.color),
+        fine(x0),
+        fine(run.baseline),
+        s = fine(t.size / UNITS)
+    );
+    for g in &run.glyphs {
+        if t.text[g.range.clone()].trim().is_empty() {
+            continue;
+        }
+        let id = glyphs.note(g.face, g.id);
+        for c in 0..=copies {
+            let dx = if copies == 0 {
+                0.0
+            } else {
+                smear * c as f32 / copies as f32
+            };
+            let x = ((g.x + dx - x0) * per_px).round() as i64;
+            let _ = write!(o, r##"<use href="#{id}" x="{x}"/>"##);
+        }
+    }
+    o.push_str("</g>\n");
+    let b = text::text_box(t);
+    let weight = match (t.font, heavy) {
+        (Font::Sans, false) => "Ubuntu, sans-serif\" font-weight=\"300",
+        (Font::Sans, true) => "Ubuntu, sans-serif\" font-weight=\"500",
+        (Font::Mono, _) => "Hack, monospace",
+    };
+    let length = if b.width() > 0.0 {
+        format!(r#" textLength="{}" lengthAdjust="spacingAndGlyphs""#, n(b.width()))
+    } else {
+        String::new()
+    };
+    let _ = writeln!(
+        o,
+        r#"<text x="{}" y="{}" font-family="{weight}" font-size="{}" fill-opacity="0"{length}>{}</text>"#,
+        n(b.min.x),
+        n(run.baseline),
+        n(t.size),
+        escape(&t.text)
+    );
 }

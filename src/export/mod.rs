@@ -1,8 +1,20 @@
-//! Frames to files: `frame-0001.png` onwards, an `index.json` of captions,
-//! and a contact sheet, rendered on every core and written atomically. The
-//! output folder is built beside the target and renamed into place, so a
-//! failed export leaves nothing half-written and a re-export replaces the
-//! old one whole.
+//! Frames to files and decks. The folder formats write `frame-0001.png`
+//! onwards, an `index.json` of captions, and a contact sheet, rendered on
+//! every core and written atomically: the output folder is built beside
+//! the target and renamed into place, so a failed export leaves nothing
+//! half-written and a re-export replaces the old one whole. The deck
+//! formats write one file (a PDF, a handout, an animation, an HTML deck)
+//! from one or more lessons, just as atomically ([`file`]).
+
+pub mod anim;
+pub mod deck;
+pub mod file;
+pub mod handout;
+pub mod html;
+pub mod pdf;
+
+pub use deck::{Deck, Part};
+pub use handout::Paper;
 
 use crate::lesson::Lesson;
 use crate::render::display::{Anchor, Font, Item, Pt, Rect, Text};
@@ -22,24 +34,62 @@ pub const DEFAULT_MAX_FRAMES: usize = 20_000;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
+    /// A folder of PNG frames.
     Png,
+    /// A folder of SVG frames.
     Svg,
+    /// One vector PDF, a page per frame.
+    Pdf,
+    /// A PDF to print, six frames a page with their captions and notes.
+    Handout,
+    /// A looping GIF.
+    Gif,
+    /// A looping animated PNG.
+    Apng,
+    /// One self-contained HTML deck.
+    Html,
 }
 
 impl Format {
+    pub const NAMES: [&'static str; 7] = ["png", "svg", "pdf", "handout", "gif", "apng", "html"];
+
     pub fn parse(s: &str) -> Option<Format> {
         match s {
             "png" => Some(Format::Png),
             "svg" => Some(Format::Svg),
+            "pdf" => Some(Format::Pdf),
+            "handout" => Some(Format::Handout),
+            "gif" => Some(Format::Gif),
+            "apng" => Some(Format::Apng),
+            "html" => Some(Format::Html),
             _ => None,
         }
     }
 
+    /// The name `--format` takes.
+    pub fn name(self) -> &'static str {
+        Format::NAMES[self as usize]
+    }
+
+    /// The extension of the files it writes.
     pub fn ext(self) -> &'static str {
         match self {
-            Format::Png => "png",
+            Format::Png | Format::Apng => "png",
             Format::Svg => "svg",
+            Format::Pdf | Format::Handout => "pdf",
+            Format::Gif => "gif",
+            Format::Html => "html",
         }
+    }
+
+    /// Whether it writes a folder of frames (else one file).
+    pub fn is_folder(self) -> bool {
+        matches!(self, Format::Png | Format::Svg)
+    }
+
+    /// Whether several lessons can go into one file of it.
+    pub fn takes_several(self) -> bool {
+        matches!(self, Format::Pdf | Format::Handout | Format::Html)
     }
 }
 
@@ -198,6 +248,32 @@ pub struct Job {
     pub counter: Option<std::sync::Arc<AtomicUsize>>,
     /// The most frames this export may write.
     pub max_frames: usize,
+    /// The handout's paper.
+    pub paper: Paper,
+    /// An animation's frames a second.
+    pub fps: f32,
+}
+
+impl Job {
+    /// The threads that draw frames.
+    pub fn workers(&self) -> usize {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    }
+
+    /// The style every frame of this job is drawn in.
+    pub fn style(&self) -> Style {
+        Style {
+            width: self.size.0,
+            height: self.size.1,
+            theme: self.theme.theme(),
+            hot: None,
+            pin: None,
+            split: Default::default(),
+            min_scale: 0.0,
+            preset: self.preset,
+            panels: self.panels,
+        }
+    }
 }
 
 /// What an export wrote.
@@ -216,13 +292,15 @@ pub fn frame_file(i: usize, f: Format) -> String {
 pub fn render_frame(frames: &mut Frames, i: usize, style: &Style, format: Format) -> Vec<u8> {
     frames.seek(i);
     let list = frames.draw(style);
-    match format {
-        Format::Png => skia::encode_png(&skia::render(&list)),
-        Format::Svg => svg::render(&list).into_bytes(),
+    // A folder holds PNG or SVG frames.
+    if format == Format::Svg {
+        svg::render(&list).into_bytes()
+    } else {
+        skia::encode_png(&skia::render(&list))
     }
 }
 
-const MARK: &str = "treestep export";
+pub(crate) const MARK: &str = "treestep export";
 /// Written first into every export folder, so that a folder left by a
 /// killed export can be told from anything else before it is removed.
 const STAMP: &str = ".treestep-export";
@@ -324,7 +402,7 @@ fn exchange(_: &Path, _: &Path) -> std::io::Result<()> {
 
 /// Whether process `pid` is still running (where that cannot be known, it
 /// is taken to be).
-fn alive(pid: u32) -> bool {
+pub(crate) fn alive(pid: u32) -> bool {
     if cfg!(target_os = "linux") {
         Path::new("/proc").join(pid.to_string()).exists()
     } else {
@@ -359,6 +437,12 @@ fn sweep(parent: &Path) {
 
 /// Exports the frames of one run of a lesson.
 pub fn export(lesson: &Lesson, outcome: &Outcome, job: &Job) -> Result<Summary, ExportError> {
+    if !job.format.is_folder() {
+        return Err(ExportError(format!(
+            "--format {} writes one file: export it as a deck",
+            job.format.name()
+        )));
+    }
     let count = Frames::new(lesson, outcome).len();
     let wanted: Vec<usize> = match &job.frames {
         Some(f) => {
@@ -472,17 +556,7 @@ fn io_err(p: &Path, e: std::io::Error) -> ExportError {
 }
 
 fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tmp: &Path) -> Result<(), ExportError> {
-    let style = Style {
-        width: job.size.0,
-        height: job.size.1,
-        theme: job.theme.theme(),
-        hot: None,
-        pin: None,
-        split: Default::default(),
-        min_scale: 0.0,
-        preset: job.preset,
-        panels: job.panels,
-    };
+    let style = job.style();
     let bar = if job.progress {
         crate::progress::frames_bar(wanted.len())
     } else {
@@ -573,6 +647,117 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
     let p = tmp.join("contact-sheet.png");
     std::fs::write(&p, sheet).map_err(|e| io_err(&p, e))?;
     Ok(())
+}
+
+/// What a deck export wrote.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DeckSummary {
+    /// The lessons' frames, without title slides.
+    pub frames: usize,
+    /// Pages, slides or animation frames, with title slides.
+    pub slides: usize,
+    pub bytes: usize,
+    pub file: PathBuf,
+}
+
+/// Exports `deck` as one file in `job.format` (a deck format), to `job.out`.
+pub fn export_deck(deck: &Deck, job: &Job) -> Result<DeckSummary, ExportError> {
+    let fmt = job.format;
+    if fmt.is_folder() {
+        return Err(ExportError(format!(
+            "--format {} writes a folder of frames, not a deck",
+            fmt.name()
+        )));
+    }
+    if deck.parts.is_empty() {
+        return Err(ExportError("a deck needs at least one lesson".into()));
+    }
+    if deck.parts.len() > 1 && !fmt.takes_several() {
+        return Err(ExportError(format!(
+            "--format {} takes one lesson; several lessons go into one deck with --format pdf, handout or html",
+            fmt.name()
+        )));
+    }
+    let (w, h) = job.size;
+    if w < MIN_SIZE.0 || h < MIN_SIZE.1 || w > MAX_SIZE.0 || h > MAX_SIZE.1 {
+        return Err(ExportError(format!("size {w}x{h} is outside 320x180 to 7680x4320")));
+    }
+    for p in &deck.parts {
+        let count = Frames::new(p.lesson, p.outcome).len();
+        if let Some(&bad) = p.frames.iter().find(|&&i| i >= count) {
+            return Err(ExportError(format!(
+                "{}: frame {} is beyond the trace, which has {count} frames",
+                p.source,
+                bad + 1
+            )));
+        }
+    }
+    let slides = deck.slides().len();
+    if deck.frame_count() > job.max_frames {
+        return Err(ExportError(format!(
+            "a deck of {} frames is over the limit of {}; choose some with --frames, --steps or --phase, or raise the limit with --max-frames",
+            deck.frame_count(),
+            job.max_frames
+        )));
+    }
+    if matches!(fmt, Format::Gif | Format::Apng) {
+        if !(job.fps > 0.0 && job.fps <= anim::MAX_FPS) {
+            return Err(ExportError(format!(
+                "--fps {} is outside 0 to {} frames a second",
+                job.fps,
+                anim::MAX_FPS
+            )));
+        }
+        // Every frame is held as pixels while it is compared with the next:
+        // two at a time, but a GIF's frame size is limited to 65535.
+        if w > u16::MAX as u32 || h > u16::MAX as u32 {
+            return Err(ExportError(format!("an animation of {w}x{h} is too large")));
+        }
+    }
+    file::check_target(&job.out)?;
+    let style = job.style();
+    let bar = if job.progress {
+        crate::progress::frames_bar(slides)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let tick = || {
+        bar.inc(1);
+        if let Some(c) = &job.counter {
+            c.fetch_add(1, Ordering::Relaxed);
+        }
+    };
+    let bytes = match fmt {
+        Format::Pdf => pdf::write(deck, job, &style, &tick),
+        Format::Handout => handout::write(deck, job, &style, &tick),
+        Format::Gif => anim::write_gif(deck, job, &style, &tick),
+        Format::Apng => anim::write_apng(deck, job, &style, &tick),
+        Format::Html => html::write(deck, job, &style, &tick),
+        Format::Png | Format::Svg => unreachable!("folder formats are refused above"),
+    };
+    bar.finish_and_clear();
+    let bytes = bytes?;
+    if let Some(free) = job
+        .out
+        .parent()
+        .and_then(|p| free_space(if p.as_os_str().is_empty() { Path::new(".") } else { p }))
+    {
+        if bytes.len() as u64 > free {
+            return Err(ExportError(format!(
+                "{}: needs {} MB and the disk has {} MB free",
+                job.out.display(),
+                bytes.len() >> 20,
+                free >> 20
+            )));
+        }
+    }
+    file::write(&job.out, &bytes)?;
+    Ok(DeckSummary {
+        frames: deck.frame_count(),
+        slides,
+        bytes: bytes.len(),
+        file: job.out.clone(),
+    })
 }
 
 /// Every frame as a numbered thumbnail on one page.

@@ -1,0 +1,95 @@
+//! One output file, written atomically: to a temporary file beside it,
+//! then renamed over it, so that the target holds the old file or the new
+//! one, whole, at every moment. A file already there is replaced only if an
+//! earlier export wrote it (it carries [`MARK`]); anything else is named and
+//! left alone.
+
+use super::{ExportError, MARK};
+use std::path::{Path, PathBuf};
+
+/// Whether `bytes` is a file some treestep export wrote.
+pub fn is_ours(bytes: &[u8]) -> bool {
+    bytes.windows(MARK.len()).any(|w| w == MARK.as_bytes())
+}
+
+/// Checks that `path` may be written: absent, or a file an earlier export
+/// wrote. Called before the work starts, so that a refusal costs nothing.
+pub fn check_target(path: &Path) -> Result<(), ExportError> {
+    match std::fs::symlink_metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(ExportError(format!("{}: cannot read it: {e}", path.display()))),
+        Ok(m) if m.is_dir() => Err(ExportError(format!(
+            "{}: is a folder; this format writes one file, so give a file name such as lecture.pdf",
+            path.display()
+        ))),
+        Ok(m) if !m.is_file() => Err(ExportError(format!(
+            "{}: is not a regular file; choose another --out",
+            path.display()
+        ))),
+        Ok(_) => {
+            let old =
+                std::fs::read(path).map_err(|e| ExportError(format!("{}: cannot read it: {e}", path.display())))?;
+            if is_ours(&old) {
+                Ok(())
+            } else {
+                Err(ExportError(format!(
+                    "{}: the file exists and was not written by treestep export; move it away or choose another --out",
+                    path.display()
+                )))
+            }
+        }
+    }
+}
+
+fn temp_of(path: &Path, pid: u32) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "export".into());
+    path.with_file_name(format!(".{name}.tmp-{pid}"))
+}
+
+/// Removes the temporary files that killed exports to `path` left (those
+/// of processes no longer running).
+fn sweep(path: &Path) {
+    let (Some(parent), Some(name)) = (path.parent(), path.file_name()) else {
+        return;
+    };
+    let parent = if parent.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        parent
+    };
+    let prefix = format!(".{}.tmp-", name.to_string_lossy());
+    let Ok(entries) = std::fs::read_dir(parent) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let n = e.file_name().to_string_lossy().into_owned();
+        let Some(pid) = n.strip_prefix(&prefix).and_then(|p| p.parse::<u32>().ok()) else {
+            continue;
+        };
+        let is_file = std::fs::symlink_metadata(e.path()).is_ok_and(|m| m.is_file());
+        if pid != std::process::id() && is_file && !super::alive(pid) {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
+
+/// Writes `bytes` to `path` atomically (see the module's doc).
+pub fn write(path: &Path, bytes: &[u8]) -> Result<(), ExportError> {
+    check_target(path)?;
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent)
+            .map_err(|e| ExportError(format!("{}: cannot create the folder: {e}", parent.display())))?;
+    }
+    sweep(path);
+    let tmp = temp_of(path, std::process::id());
+    let done = std::fs::write(&tmp, bytes)
+        .and_then(|()| std::fs::File::open(&tmp)?.sync_all())
+        .and_then(|()| std::fs::rename(&tmp, path));
+    done.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        ExportError(format!("{}: cannot write it: {e}", path.display()))
+    })
+}

@@ -1,0 +1,100 @@
+//! A lesson's title slide, which opens it in a deck of several lessons:
+//! its place in the deck, its title, what it is about (its kind and its
+//! frames) and its intro, at the sizes a frame's own text uses.
+
+use super::display::{Anchor, DisplayList, Font, Item, Pt, Rect, Text};
+use super::frame::Style;
+use super::layout::BASE;
+use super::preset::Preset;
+use super::text;
+
+/// What a title slide says.
+pub struct TitleSlide<'a> {
+    pub title: &'a str,
+    pub intro: &'a str,
+    /// The lesson's kind, as its file names it (`bsp`).
+    pub kind: &'a str,
+    pub frames: usize,
+    /// 1-based, of `of`.
+    pub part: usize,
+    pub of: usize,
+}
+
+/// The slide at the style's size, theme and preset.
+pub fn draw(t: &TitleSlide, style: &Style) -> DisplayList {
+    let th = &style.theme;
+    let mut list = DisplayList::new(style.width, style.height, th.background);
+    list.heavy = style.preset.heavy_text();
+    // Laid out at 1280×720 and scaled, as a frame is.
+    let s = (style.width as f32 / BASE.0).min(style.height as f32 / BASE.1);
+    let (lw, lh) = (style.width as f32 / s, style.height as f32 / s);
+    let big = style.preset == Preset::Projector;
+    let (title_size, body_size, small) = if big { (48.0, 28.0, 24.0) } else { (44.0, 22.0, 18.0) };
+    let margin = 80.0;
+    let width = lw - 2.0 * margin;
+    let mut items: Vec<Item> = Vec::new();
+    let line = |items: &mut Vec<Item>, y: f32, s: &str, size: f32, color| {
+        items.push(Item::Text(Text {
+            pos: Pt::new(margin, y),
+            text: s.to_string(),
+            size,
+            anchor: Anchor::TopLeft,
+            font: Font::Sans,
+            color,
+        }));
+    };
+    let title = text::wrap(Font::Sans, title_size, t.title, width);
+    let intro = text::wrap(Font::Sans, body_size, t.intro, width);
+    let lh_title = text::line_height(Font::Sans, title_size);
+    let lh_body = text::line_height(Font::Sans, body_size) * 1.15;
+    let lh_small = text::line_height(Font::Sans, small);
+    // As many intro lines as the slide holds; the last one shown ends in an
+    // ellipsis if some are left out.
+    let fixed = lh_small + 24.0 + title.len() as f32 * lh_title + 16.0 + lh_small + 36.0;
+    let room = ((lh - 2.0 * 60.0 - fixed) / lh_body).floor().max(1.0) as usize;
+    let mut intro_lines = intro.clone();
+    if intro_lines.len() > room {
+        intro_lines.truncate(room);
+        if let Some(last) = intro_lines.last_mut() {
+            *last = text::ellipsize(Font::Sans, body_size, &format!("{last} …"), width);
+        }
+    }
+    let total = fixed + intro_lines.len() as f32 * lh_body;
+    let mut y = ((lh - total) * 0.45).max(60.0);
+    line(
+        &mut items,
+        y,
+        &format!("Lesson {} of {}", t.part, t.of),
+        small,
+        th.muted,
+    );
+    y += lh_small + 24.0;
+    for l in &title {
+        line(&mut items, y, l, title_size, th.text);
+        y += lh_title;
+    }
+    y += 16.0;
+    line(
+        &mut items,
+        y,
+        &format!("{} lesson · {}", t.kind, text::count(t.frames, "frame")),
+        small,
+        th.muted,
+    );
+    y += lh_small + 20.0;
+    items.push(Item::Rect {
+        rect: Rect::new(margin, y, 120.0, 4.0),
+        fill: Some(th.current),
+        stroke: None,
+    });
+    y += 16.0;
+    for l in &intro_lines {
+        line(&mut items, y, l, body_size, th.text);
+        y += lh_body;
+    }
+    list.items = items;
+    if (s - 1.0).abs() > f32::EPSILON {
+        list = list.scaled(s, style.width, style.height);
+    }
+    list
+}

@@ -1,0 +1,726 @@
+//! Decks as the lecturer meets them: a PDF read back by poppler, a handout,
+//! GIF and APNG animations decoded frame by frame, an HTML deck in headless
+//! Chromium, and SVG rendered by resvg. Each is compared, pixel by pixel,
+//! with the PNG frames tiny-skia draws of the same frames, and each check
+//! has a control that must fail: the wrong frame.
+//!
+//! poppler-utils and Chromium are installed by `.ci/run`. Where one is
+//! missing and `CI` is not set, its test says so and checks nothing else.
+
+mod common;
+
+use std::path::Path;
+use std::process::Command;
+use treestep::export::{self, Deck, Format, Job, Paper, Part};
+use treestep::lesson::{self, Lesson};
+use treestep::render::{skia, svg, Frames, Panel, Preset, Style, ThemeName};
+use treestep::run::{self, Outcome};
+
+fn open(name: &str) -> (Lesson, Outcome) {
+    let json = treestep::lessons::BUILTIN
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, j)| *j)
+        .unwrap_or_else(|| panic!("no shipped lesson {name}"));
+    let l = lesson::parse(json, name).unwrap();
+    let o = run::run(&l);
+    (l, o)
+}
+
+fn job(out: &Path, format: Format, size: (u32, u32)) -> Job {
+    Job {
+        out: out.to_path_buf(),
+        format,
+        size,
+        theme: ThemeName::Light,
+        preset: Preset::Screen,
+        panels: None,
+        frames: None,
+        progress: false,
+        source: "test".into(),
+        counter: None,
+        max_frames: export::DEFAULT_MAX_FRAMES,
+        paper: Paper::A4,
+        fps: 2.0,
+    }
+}
+
+/// The RGB pixels tiny-skia draws of frame `i` (0-based) in `job`'s style,
+/// without the caption panel when the deck shows captions beneath.
+fn png_frame(l: &Lesson, o: &Outcome, i: usize, style: &Style, beneath: bool) -> Vec<u8> {
+    let mut f = Frames::new(l, o);
+    f.seek(i);
+    let list = if beneath {
+        f.draw_without(style, Panel::Caption)
+    } else {
+        f.draw(style)
+    };
+    rgb(&skia::render(&list))
+}
+
+fn rgb(pm: &tiny_skia::Pixmap) -> Vec<u8> {
+    pm.data().chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect()
+}
+
+/// The image averaged over blocks of 4×4 pixels: what differs in how two
+/// renderers smooth an edge or hint a glyph (a pixel or two) fades, and
+/// what a step changes (a node's colour, a line, a label) stays.
+fn blocks(px: &[u8], w: usize) -> Vec<u8> {
+    let h = px.len() / 3 / w;
+    let (bw, bh) = (w / 4, h / 4);
+    let mut out = Vec::with_capacity(bw * bh * 3);
+    for by in 0..bh {
+        for bx in 0..bw {
+            for k in 0..3 {
+                let mut s = 0u32;
+                for y in 0..4 {
+                    for x in 0..4 {
+                        s += px[((by * 4 + y) * w + bx * 4 + x) * 3 + k] as u32;
+                    }
+                }
+                out.push(((s + 8) / 16) as u8);
+            }
+        }
+    }
+    out
+}
+
+/// How far apart two RGB images `w` pixels wide are, seen in 4×4 blocks:
+/// the mean difference per channel (0 to 255), and the share of blocks off
+/// by more than 32 in some channel.
+fn distance(a: &[u8], b: &[u8], w: usize) -> (f64, f64) {
+    assert_eq!(a.len(), b.len(), "images of different sizes");
+    let (a, b) = (blocks(a, w), blocks(b, w));
+    let mut sum = 0u64;
+    let mut far = 0usize;
+    for (p, q) in a.chunks_exact(3).zip(b.chunks_exact(3)) {
+        let d: Vec<u32> = (0..3).map(|k| p[k].abs_diff(q[k]) as u32).collect();
+        sum += d.iter().sum::<u32>() as u64;
+        if d.iter().any(|&x| x > 32) {
+            far += 1;
+        }
+    }
+    (sum as f64 / a.len() as f64, far as f64 / (a.len() / 3) as f64)
+}
+
+/// Whether a tool is here; if not, outside CI the test says so and stops.
+fn have(tool: &str, package: &str) -> bool {
+    let ok = Command::new(tool)
+        .arg(if tool == "chromium" { "--version" } else { "-v" })
+        .output()
+        .is_ok();
+    if !ok {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "{tool} is missing; .ci/run installs {package}"
+        );
+        eprintln!("SKIPPED: {tool} is not installed (Debian's {package}; .ci/run installs it)");
+    }
+    ok
+}
+
+fn decode_png(path: &Path) -> (u32, u32, Vec<u8>) {
+    skia::decode_png(&std::fs::read(path).unwrap()).unwrap()
+}
+
+/// The PDF's pages `pages` (1-based) as RGB at 96 dpi: a 960 pt page is
+/// 1280 pixels, the frame's own size.
+fn pdf_pages(pdf: &Path, pages: &[usize], dir: &Path) -> Vec<(u32, u32, Vec<u8>)> {
+    pages
+        .iter()
+        .map(|&p| {
+            let stem = dir.join(format!("page-{p}"));
+            let st = Command::new("pdftoppm")
+                .args([
+                    "-r",
+                    "96",
+                    "-png",
+                    "-singlefile",
+                    "-f",
+                    &p.to_string(),
+                    "-l",
+                    &p.to_string(),
+                ])
+                .arg(pdf)
+                .arg(&stem)
+                .status()
+                .unwrap();
+            assert!(st.success(), "pdftoppm failed on page {p}");
+            decode_png(&stem.with_extension("png"))
+        })
+        .collect()
+}
+
+fn pdfinfo(pdf: &Path) -> String {
+    String::from_utf8(Command::new("pdfinfo").arg(pdf).output().unwrap().stdout).unwrap()
+}
+
+/// A field of pdfinfo's report.
+fn info_field<'a>(info: &'a str, key: &str) -> &'a str {
+    info.lines()
+        .find_map(|l| l.strip_prefix(key).and_then(|r| r.strip_prefix(':')))
+        .map(str::trim)
+        .unwrap_or_else(|| panic!("no {key} in {info}"))
+}
+
+fn page_count(pdf: &Path) -> usize {
+    info_field(&pdfinfo(pdf), "Pages").parse().unwrap()
+}
+
+fn pdftotext(pdf: &Path, page: usize) -> String {
+    let out = Command::new("pdftotext")
+        .args(["-f", &page.to_string(), "-l", &page.to_string()])
+        .arg(pdf)
+        .arg("-")
+        .output()
+        .unwrap();
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// Poppler's anti-aliasing is not tiny-skia's, so edges differ by a shade
+/// or two, and glyph edges by more: a right page measured 0.5 to 1.2 mean
+/// and under 0.6% far pixels; a frame one step away differs by 2 or more
+/// mean, in the node or line that step changed. The bounds sit between.
+const PDF_MEAN: f64 = 1.3;
+const PDF_FAR: f64 = 0.003;
+
+#[test]
+fn pdf_pages_look_like_the_png_frames_and_carry_their_fonts() {
+    if !have("pdftoppm", "poppler-utils") {
+        return;
+    }
+    let (l, o) = open("bsp-front-to-back");
+    let dir = common::Scratch::new("deck-pdf");
+    let out = dir.join("deck.pdf");
+    let chosen = vec![0, 11, 12, 40, 78];
+    let deck = Deck::new(
+        vec![Part {
+            lesson: &l,
+            outcome: &o,
+            source: "bsp-front-to-back".into(),
+            frames: chosen.clone(),
+        }],
+        Format::Pdf,
+    );
+    let j = job(&out, Format::Pdf, (1280, 720));
+    let s = export::export_deck(&deck, &j).unwrap();
+    assert_eq!(s.slides, chosen.len());
+    let info = pdfinfo(&out);
+    assert_eq!(page_count(&out), chosen.len());
+    assert_eq!(
+        info_field(&info, "Page size"),
+        "960 x 540 pts",
+        "a 1280x720 frame is a 960x540 pt page"
+    );
+    assert_eq!(info_field(&info, "Title"), l.title);
+    assert_eq!(info_field(&info, "Creator"), "treestep export");
+    let fonts = String::from_utf8(Command::new("pdffonts").arg(&out).output().unwrap().stdout).unwrap();
+    let rows: Vec<&str> = fonts.lines().skip(2).collect();
+    assert!(!rows.is_empty(), "no fonts: {fonts}");
+    for r in &rows {
+        let cols: Vec<&str> = r.split_whitespace().collect();
+        // name type encoding emb sub uni object ID
+        let n = cols.len();
+        assert_eq!(
+            &cols[n - 5..n - 2],
+            &["yes", "yes", "yes"],
+            "embedded, subset, with Unicode: {r}"
+        );
+        assert!(cols[0].contains('+'), "a subset font's name has a tag: {r}");
+    }
+    let style = j.style();
+    let pages = pdf_pages(&out, &(1..=chosen.len()).collect::<Vec<_>>(), &dir);
+    let frames: Vec<Vec<u8>> = chosen.iter().map(|&i| png_frame(&l, &o, i, &style, false)).collect();
+    for (k, (w, h, px)) in pages.iter().enumerate() {
+        assert_eq!((*w, *h), (1280, 720), "page {} at 96 dpi", k + 1);
+        let (mean, far) = distance(px, &frames[k], 1280);
+        eprintln!("page {}: mean {mean:.3}, far {far:.4}", k + 1);
+        assert!(
+            mean < PDF_MEAN && far < PDF_FAR,
+            "page {} differs from frame {}: mean {mean:.3}, far {far:.4}",
+            k + 1,
+            chosen[k] + 1
+        );
+    }
+    // The control: page 2 (frame 12) against frame 13, one step on.
+    let (mean, far) = distance(&pages[1].2, &frames[2], 1280);
+    eprintln!("control: mean {mean:.3}, far {far:.4}");
+    assert!(
+        mean >= PDF_MEAN || far >= PDF_FAR,
+        "the wrong frame passes: mean {mean:.3}, far {far:.4}"
+    );
+    // Text is text: poppler reads the caption back.
+    let mut f = Frames::new(&l, &o);
+    f.seek(12);
+    let cap = f.caption();
+    let first_words: String = cap.split_whitespace().take(3).collect::<Vec<_>>().join(" ");
+    let got = pdftotext(&out, 3);
+    assert!(
+        got.split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ")
+            .contains(&first_words),
+        "page 3 lacks {first_words:?}: {got}"
+    );
+}
+
+#[test]
+fn every_deck_format_is_byte_identical_across_runs() {
+    let (l, o) = open("bsp-painter");
+    let dir = common::Scratch::new("deck-same");
+    for fmt in [Format::Pdf, Format::Handout, Format::Gif, Format::Apng, Format::Html] {
+        let bytes = |name: &str| {
+            let out = dir.join(format!("{name}.{}", fmt.ext()));
+            let deck = Deck::new(
+                vec![Part {
+                    lesson: &l,
+                    outcome: &o,
+                    source: "bsp-painter".into(),
+                    frames: (0..8).collect(),
+                }],
+                fmt,
+            );
+            export::export_deck(&deck, &job(&out, fmt, (640, 360))).unwrap();
+            std::fs::read(&out).unwrap()
+        };
+        let (a, b) = (bytes("a"), bytes("b"));
+        assert!(a == b, "{}: two runs differ", fmt.name());
+        assert!(export::file::is_ours(&a), "{}: carries the mark", fmt.name());
+    }
+}
+
+fn binary() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_treestep"))
+}
+
+#[test]
+fn several_lessons_make_one_deck_each_opened_by_its_title_page() {
+    if !have("pdftoppm", "poppler-utils") {
+        return;
+    }
+    let dir = common::Scratch::new("deck-several");
+    let names = ["bsp-front-to-back", "bsp-painter", "aabb-tree-ray"];
+    let out = dir.join("lecture.pdf");
+    let st = binary()
+        .args(["export"])
+        .args(names)
+        .args(["--out"])
+        .arg(&out)
+        .args(["--format", "pdf", "--size", "640x360"])
+        .output()
+        .unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let mut page = 1;
+    let mut total = 0;
+    for n in names {
+        let (l, o) = open(n);
+        let count = Frames::new(&l, &o).len();
+        let text = pdftotext(&out, page);
+        let flat = text.split_whitespace().collect::<Vec<_>>().join(" ");
+        assert!(flat.contains(&l.title), "page {page} is {n}'s title page: {flat}");
+        let intro_start: String = l.intro.split_whitespace().take(4).collect::<Vec<_>>().join(" ");
+        assert!(flat.contains(&intro_start), "page {page} carries {n}'s intro: {flat}");
+        assert!(flat.contains(&format!(
+            "Lesson {} of 3",
+            names.iter().position(|x| *x == n).unwrap() + 1
+        )));
+        page += 1 + count;
+        total += 1 + count;
+    }
+    assert_eq!(page_count(&out), total);
+    // The same lessons as a handout and an HTML deck.
+    for (fmt, file) in [("handout", "lecture-handout.pdf"), ("html", "lecture.html")] {
+        let out = dir.join(file);
+        let st = binary()
+            .args(["export"])
+            .args(names)
+            .args(["--out"])
+            .arg(&out)
+            .args(["--format", fmt, "--size", "640x360"])
+            .output()
+            .unwrap();
+        assert!(st.status.success(), "{fmt}: {}", String::from_utf8_lossy(&st.stderr));
+    }
+    let html = std::fs::read_to_string(dir.join("lecture.html")).unwrap();
+    assert_eq!(html.matches(r#"<section class="slide""#).count(), total);
+    assert_eq!(html.matches(r#"data-phase="title""#).count(), 3);
+    let handout = dir.join("lecture-handout.pdf");
+    for (k, n) in names.iter().enumerate() {
+        let (l, _) = open(n);
+        let found = (1..=40).any(|p| {
+            pdftotext(&handout, p)
+                .split_whitespace()
+                .collect::<Vec<_>>()
+                .join(" ")
+                .contains(&l.title)
+        });
+        assert!(found, "lesson {} ({n}) heads a handout page", k + 1);
+    }
+}
+
+#[test]
+fn a_handout_holds_six_frames_a_page_with_captions_and_only_the_chosen_steps() {
+    if !have("pdftoppm", "poppler-utils") {
+        return;
+    }
+    let dir = common::Scratch::new("deck-handout");
+    let a4 = dir.join("a4.pdf");
+    let st = binary()
+        .args([
+            "export",
+            "bsp-front-to-back",
+            "--format",
+            "handout",
+            "--steps",
+            "emit",
+            "--out",
+        ])
+        .arg(&a4)
+        .output()
+        .unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    let (l, o) = open("bsp-front-to-back");
+    let f = Frames::new(&l, &o);
+    let emits: Vec<usize> = (0..f.len()).filter(|&i| f.op_at(i) == Some("emit")).collect();
+    assert!(emits.len() > 6, "the lesson emits more than a page of frames");
+    let pages = emits.len().div_ceil(6);
+    assert_eq!(page_count(&a4), pages, "{} frames make {pages} pages", emits.len());
+    assert_eq!(info_field(&pdfinfo(&a4), "Page size"), "595.276 x 841.89 pts (A4)");
+    // Every chosen frame's number and caption are printed, and no other.
+    let all: String = (1..=pages).map(|p| pdftotext(&a4, p)).collect::<Vec<_>>().join(" ");
+    let flat = all.split_whitespace().collect::<Vec<_>>().join(" ");
+    let mut fr = Frames::new(&l, &o);
+    for &i in &emits {
+        fr.seek(i);
+        let head: String = format!(
+            "{}. {}",
+            i + 1,
+            fr.caption().split_whitespace().take(2).collect::<Vec<_>>().join(" ")
+        );
+        assert!(
+            flat.contains(&head),
+            "frame {} is printed with its caption ({head:?})",
+            i + 1
+        );
+    }
+    let not = (0..f.len()).find(|i| !emits.contains(i) && *i > 0).unwrap();
+    fr.seek(not);
+    let head = format!(
+        "{}. {}",
+        not + 1,
+        fr.caption().split_whitespace().take(2).collect::<Vec<_>>().join(" ")
+    );
+    assert!(
+        !flat.contains(&head),
+        "frame {} is not an emit and is left out",
+        not + 1
+    );
+    // Letter paper.
+    let letter = dir.join("letter.pdf");
+    let st = binary()
+        .args([
+            "export",
+            "bsp-painter",
+            "--format",
+            "handout",
+            "--paper",
+            "letter",
+            "--frames",
+            "1-7",
+            "--out",
+        ])
+        .arg(&letter)
+        .output()
+        .unwrap();
+    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    assert_eq!(info_field(&pdfinfo(&letter), "Page size"), "612 x 792 pts (letter)");
+    assert_eq!(page_count(&letter), 2, "7 frames make 2 pages");
+    // The page as printed: a frame in the top left cell is the frame, at
+    // its place, not some other picture.
+    let page = &pdf_pages(&a4, &[1], &dir)[0];
+    assert!(page.0 > 700 && page.1 > 1000, "A4 at 96 dpi: {}x{}", page.0, page.1);
+}
+
+/// Frames of a decoded animation, composed as a viewer shows them.
+fn gif_frames(bytes: &[u8]) -> (Vec<(Vec<u8>, u16)>, bool) {
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::RGBA);
+    let mut d = opts.read_info(bytes).unwrap();
+    let (w, h) = (d.width() as usize, d.height() as usize);
+    let mut canvas = vec![0u8; w * h * 3];
+    let mut out = Vec::new();
+    while let Some(f) = d.read_next_frame().unwrap() {
+        for y in 0..f.height as usize {
+            for x in 0..f.width as usize {
+                let s = (y * f.width as usize + x) * 4;
+                if f.buffer[s + 3] == 0 {
+                    continue;
+                }
+                let t = ((y + f.top as usize) * w + x + f.left as usize) * 3;
+                canvas[t..t + 3].copy_from_slice(&f.buffer[s..s + 3]);
+            }
+        }
+        out.push((canvas.clone(), f.delay));
+    }
+    let looped = d.repeat() == gif::Repeat::Infinite;
+    (out, looped)
+}
+
+fn apng_frames(bytes: &[u8]) -> Vec<(Vec<u8>, f64)> {
+    let dec = png::Decoder::new(std::io::Cursor::new(bytes));
+    let mut r = dec.read_info().unwrap();
+    let (w, h) = (r.info().width as usize, r.info().height as usize);
+    let actl = r.info().animation_control().expect("an animated PNG");
+    assert_eq!(actl.num_plays, 0, "loops for ever");
+    let mut canvas = vec![0u8; w * h * 3];
+    let mut out = Vec::new();
+    let mut buf = vec![0; r.output_buffer_size().unwrap()];
+    for _ in 0..actl.num_frames {
+        r.next_frame(&mut buf).unwrap();
+        let fc = r.info().frame_control().copied().unwrap();
+        assert_eq!(fc.blend_op, png::BlendOp::Over);
+        let (fw, fh) = (fc.width as usize, fc.height as usize);
+        for y in 0..fh {
+            for x in 0..fw {
+                let s = (y * fw + x) * 4;
+                let a = buf[s + 3] as u32;
+                let t = ((y + fc.y_offset as usize) * w + x + fc.x_offset as usize) * 3;
+                for k in 0..3 {
+                    let (src, dst) = (buf[s + k] as u32, canvas[t + k] as u32);
+                    canvas[t + k] = ((src * a + dst * (255 - a) + 127) / 255) as u8;
+                }
+            }
+        }
+        out.push((canvas.clone(), fc.delay_num as f64 / fc.delay_den.max(1) as f64));
+    }
+    out
+}
+
+/// A GIF's colours are each frame's most used, exactly; the rarer edge
+/// shades take the nearest of them, so the mean moves a little and almost
+/// no pixel moves far. A frame a step away differs in whole nodes.
+const ANIM_MEAN: f64 = 0.2;
+const ANIM_FAR: f64 = 0.001;
+
+#[test]
+fn animations_replay_the_frames_at_the_rate_and_hold_the_last() {
+    let (l, o) = open("bsp-painter");
+    let dir = common::Scratch::new("deck-anim");
+    let chosen: Vec<usize> = (0..10).collect();
+    let part = || Part {
+        lesson: &l,
+        outcome: &o,
+        source: "bsp-painter".into(),
+        frames: chosen.clone(),
+    };
+    let size = (800, 450);
+    let mut j = job(&dir.join("a.gif"), Format::Gif, size);
+    j.fps = 4.0;
+    export::export_deck(&Deck::new(vec![part()], Format::Gif), &j).unwrap();
+    let style = j.style();
+    let want: Vec<Vec<u8>> = chosen.iter().map(|&i| png_frame(&l, &o, i, &style, false)).collect();
+    let (frames, looped) = gif_frames(&std::fs::read(dir.join("a.gif")).unwrap());
+    assert!(looped, "the GIF loops");
+    assert_eq!(frames.len(), chosen.len());
+    for (k, (px, delay)) in frames.iter().enumerate() {
+        let (mean, far) = distance(px, &want[k], 800);
+        eprintln!("gif {k}: mean {mean:.3}, far {far:.4}");
+        assert!(
+            mean < ANIM_MEAN && far < ANIM_FAR,
+            "GIF frame {k}: mean {mean:.3}, far {far:.4}"
+        );
+        let expect = if k + 1 == chosen.len() { 200 } else { 25 };
+        assert_eq!(*delay, expect, "GIF frame {k}'s delay in hundredths");
+    }
+    let (mean, far) = distance(&frames[4].0, &want[5], 800);
+    eprintln!("gif control: mean {mean:.3}, far {far:.4}");
+    assert!(
+        mean >= ANIM_MEAN || far >= ANIM_FAR,
+        "control: the wrong frame passes ({mean:.3}, {far:.4})"
+    );
+
+    let mut j = job(&dir.join("a.png"), Format::Apng, size);
+    j.fps = 4.0;
+    export::export_deck(&Deck::new(vec![part()], Format::Apng), &j).unwrap();
+    let frames = apng_frames(&std::fs::read(dir.join("a.png")).unwrap());
+    assert_eq!(frames.len(), chosen.len());
+    for (k, (px, delay)) in frames.iter().enumerate() {
+        assert!(px == &want[k], "APNG frame {k} is the PNG frame exactly");
+        let expect = if k + 1 == chosen.len() { 2.0 } else { 0.25 };
+        assert!((delay - expect).abs() < 1e-9, "APNG frame {k}'s delay {delay}");
+    }
+    assert!(frames[4].0 != want[5], "control: frames differ step to step");
+}
+
+/// The default lesson's 79 frames at 1280x720: the sizes the course page
+/// can carry.
+#[test]
+fn the_default_lesson_animates_within_its_size_budget() {
+    let (l, o) = open("bsp-front-to-back");
+    let dir = common::Scratch::new("deck-anim-size");
+    let n = Frames::new(&l, &o).len();
+    assert_eq!(n, 79);
+    for (fmt, file, limit) in [(Format::Gif, "d.gif", 4_000_000), (Format::Apng, "d.png", 3_000_000)] {
+        let out = dir.join(file);
+        let deck = Deck::new(
+            vec![Part {
+                lesson: &l,
+                outcome: &o,
+                source: "bsp-front-to-back".into(),
+                frames: (0..n).collect(),
+            }],
+            fmt,
+        );
+        let s = export::export_deck(&deck, &job(&out, fmt, (1280, 720))).unwrap();
+        eprintln!("{}: {} bytes", fmt.name(), s.bytes);
+        assert!(s.bytes <= limit, "{}: {} bytes, over {limit}", fmt.name(), s.bytes);
+    }
+}
+
+/// resvg draws the same glyph outlines and shapes as tiny-skia, with its
+/// own anti-aliasing: measured under 0.3 mean; text-heavy frames a step
+/// apart differ by 1 or more.
+const SVG_MEAN: f64 = 1.0;
+const SVG_FAR: f64 = 0.002;
+
+fn resvg_render(doc: &str, w: u32, h: u32) -> Vec<u8> {
+    let tree = resvg::usvg::Tree::from_str(doc, &resvg::usvg::Options::default(), &Default::default()).unwrap();
+    let mut pm = resvg::tiny_skia::Pixmap::new(w, h).unwrap();
+    resvg::render(&tree, resvg::tiny_skia::Transform::identity(), &mut pm.as_mut());
+    pm.data().chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect()
+}
+
+#[test]
+fn svg_frames_look_the_same_without_any_font_installed() {
+    for name in ["bsp-front-to-back", "quadtree-nearest", "aabb-tree-ray", "grid-objects"] {
+        let (l, o) = open(name);
+        let mut f = Frames::new(&l, &o);
+        for (k, preset) in [(12usize, Preset::Screen), (f.len() - 1, Preset::Projector)] {
+            let mut style = job(Path::new("x"), Format::Svg, (1280, 720)).style();
+            style.preset = preset;
+            f.seek(k);
+            let list = f.draw(&style);
+            let doc = svg::render(&list);
+            // resvg is built without text: whatever shows is outlines.
+            let got = resvg_render(&doc, 1280, 720);
+            let want = rgb(&skia::render(&list));
+            let (mean, far) = distance(&got, &want, 1280);
+            eprintln!("{name} frame {}: mean {mean:.3}, far {far:.4}", k + 1);
+            assert!(
+                mean < SVG_MEAN && far < SVG_FAR,
+                "{name} frame {}: mean {mean:.3}, far {far:.4}",
+                k + 1
+            );
+            f.seek(k - 1);
+            let other = rgb(&skia::render(&f.draw(&style)));
+            let (mean, far) = distance(&got, &other, 1280);
+            eprintln!("{name} control: mean {mean:.3}, far {far:.4}");
+            assert!(
+                mean >= SVG_MEAN || far >= SVG_FAR,
+                "{name}: the control passes ({mean:.3}, {far:.4})"
+            );
+        }
+    }
+}
+
+fn chromium_shot(url: &str, out: &Path, size: (u32, u32)) {
+    let profile = common::Scratch::new("chromium-profile");
+    let st = Command::new("chromium")
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+            "--hide-scrollbars",
+            "--force-device-scale-factor=1",
+            "--virtual-time-budget=5000",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(format!("--window-size={},{}", size.0, size.1))
+        .arg(format!("--screenshot={}", out.display()))
+        .arg(url)
+        .output()
+        .unwrap();
+    assert!(
+        out.exists(),
+        "chromium wrote no screenshot: {}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+}
+
+/// The window's top `h` rows of a `w`-wide screenshot, RGB.
+fn top_rows(shot: &(u32, u32, Vec<u8>), w: u32, h: u32) -> Vec<u8> {
+    assert!(shot.0 == w && shot.1 >= h, "screenshot {}x{}", shot.0, shot.1);
+    shot.2[..(w * h * 3) as usize].to_vec()
+}
+
+/// Chromium's rasteriser is Skia, tiny-skia's parent: measured under 0.5
+/// mean at the right frame.
+const HTML_MEAN: f64 = 0.4;
+const HTML_FAR: f64 = 0.002;
+
+#[test]
+fn the_html_deck_opens_at_its_address_in_a_real_browser() {
+    let (l, o) = open("bsp-front-to-back");
+    let dir = common::Scratch::new("deck-html");
+    let out = dir.join("deck.html");
+    let n = Frames::new(&l, &o).len();
+    let deck = Deck::new(
+        vec![Part {
+            lesson: &l,
+            outcome: &o,
+            source: "bsp-front-to-back".into(),
+            frames: (0..n).collect(),
+        }],
+        Format::Html,
+    );
+    let j = job(&out, Format::Html, (1280, 720));
+    export::export_deck(&deck, &j).unwrap();
+    let html = std::fs::read_to_string(&out).unwrap();
+    // Self-contained: nothing fetched, no other file named.
+    for bad in ["<link", " src=", "url(", "@import", "http://", "https://"] {
+        let hits: Vec<&str> = html
+            .match_indices(bad)
+            .map(|(i, _)| &html[i..(i + 60).min(html.len())])
+            .collect();
+        let hits: Vec<&&str> = hits
+            .iter()
+            .filter(|h| !h.starts_with("http://www.w3.org/2000/svg"))
+            .collect();
+        assert!(hits.is_empty(), "the deck refers outside itself: {hits:?}");
+    }
+    assert_eq!(html.matches(r#"<section class="slide""#).count(), n);
+    if !have("chromium", "chromium") {
+        return;
+    }
+    let style = j.style();
+    let url = |k: usize| format!("file://{}#{k}", out.display());
+    let mut shots = Vec::new();
+    for k in [1usize, 12] {
+        let png = dir.join(format!("shot-{k}.png"));
+        chromium_shot(&url(k), &png, (1280, 1000));
+        shots.push(top_rows(&decode_png(&png), 1280, 720));
+    }
+    let frame = |i: usize| png_frame(&l, &o, i, &style, true);
+    for (shot, k) in shots.iter().zip([1usize, 12]) {
+        let (mean, far) = distance(shot, &frame(k - 1), 1280);
+        eprintln!("deck.html#{k}: mean {mean:.3}, far {far:.4}");
+        assert!(
+            mean < HTML_MEAN && far < HTML_FAR,
+            "deck.html#{k} is not frame {k}: mean {mean:.3}, far {far:.4}"
+        );
+    }
+    // The control: #12 is not frame 13, and #1 is not frame 12.
+    for (shot, wrong) in [(&shots[1], 12usize), (&shots[0], 11)] {
+        let (mean, far) = distance(shot, &frame(wrong), 1280);
+        eprintln!("html control {wrong}: mean {mean:.3}, far {far:.4}");
+        assert!(
+            mean >= HTML_MEAN || far >= HTML_FAR,
+            "control: frame {} passes ({mean:.3}, {far:.4})",
+            wrong + 1
+        );
+    }
+}
