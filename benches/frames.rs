@@ -2,7 +2,8 @@
 //! and encoding the PNG, for a 228-step lesson at 1280x720 (one iteration
 //! renders every frame, so frames per second = steps / time); what one frame
 //! costs early and late in a lesson of over 100,000 steps; and what one drag
-//! costs in the app on a large scene, through egui's tessellation.
+//! costs in the app on a large scene, through egui's tessellation; and whole
+//! exports as a PNG folder and as PDF, HTML and GIF decks.
 
 mod scenes;
 
@@ -178,5 +179,59 @@ fn app_edit(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, frames, frames_cost, app_edit);
+/// Whole exports of the 228-frame bsp-least-splits at 1280x720, files
+/// written: the PNG folder beside the PDF deck, the HTML deck and the GIF,
+/// in one run. The PDF is to take at most twice the PNG folder's time.
+fn decks(c: &mut Criterion) {
+    use treestep::export::{self, Deck, Format, Job, Part};
+    let json = treestep::lessons::builtin("bsp-least-splits").unwrap();
+    let lesson = treestep::lesson::parse(json, "bsp-least-splits").unwrap();
+    let outcome = treestep::run::run(&lesson);
+    let n = Frames::new(&lesson, &outcome).len();
+    let dir = std::env::temp_dir().join(format!("treestep-bench-decks-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let job = |format: Format, out: &str| Job {
+        out: dir.join(out),
+        format,
+        size: (1280, 720),
+        theme: ThemeName::Light,
+        preset: Default::default(),
+        panels: None,
+        frames: None,
+        progress: false,
+        source: "bsp-least-splits".into(),
+        counter: None,
+        max_frames: export::DEFAULT_MAX_FRAMES,
+        paper: Default::default(),
+        fps: export::anim::DEFAULT_FPS,
+    };
+    let mut g = c.benchmark_group("decks");
+    g.throughput(Throughput::Elements(n as u64));
+    g.sample_size(10);
+    g.bench_function("png", |b| {
+        let j = job(Format::Png, "png");
+        b.iter(|| export::export(&lesson, &outcome, &j).unwrap().frames)
+    });
+    for (name, format, out) in [
+        ("pdf", Format::Pdf, "deck.pdf"),
+        ("html", Format::Html, "deck.html"),
+        ("gif", Format::Gif, "deck.gif"),
+    ] {
+        let j = job(format, out);
+        let deck = Deck::new(
+            vec![Part {
+                lesson: &lesson,
+                outcome: &outcome,
+                source: "bsp-least-splits".into(),
+                frames: (0..n).collect(),
+            }],
+            format,
+        );
+        g.bench_function(name, |b| b.iter(|| export::export_deck(&deck, &j).unwrap().bytes));
+    }
+    g.finish();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+criterion_group!(benches, frames, frames_cost, app_edit, decks);
 criterion_main!(benches);

@@ -289,6 +289,36 @@ fn every_deck_format_is_byte_identical_across_runs() {
     }
 }
 
+/// The size an export is refused by is worked out from six of its frames:
+/// it comes within a factor of two of the real size.
+#[test]
+fn a_decks_size_is_estimated_from_a_few_frames() {
+    let (l, o) = open("bsp-least-splits");
+    let dir = common::Scratch::new("deck-estimate");
+    let n = Frames::new(&l, &o).len();
+    for fmt in [Format::Pdf, Format::Handout, Format::Gif, Format::Apng, Format::Html] {
+        let out = dir.join(format!("d.{}", fmt.ext()));
+        let j = job(&out, fmt, (640, 360));
+        let deck = Deck::new(
+            vec![Part {
+                lesson: &l,
+                outcome: &o,
+                source: "bsp-least-splits".into(),
+                frames: (0..n).collect(),
+            }],
+            fmt,
+        );
+        let est = export::estimate(&deck, &j, &j.style()).unwrap() as f64;
+        let real = export::export_deck(&deck, &j).unwrap().bytes as f64;
+        eprintln!("{}: estimated {est}, wrote {real}", fmt.name());
+        assert!(
+            est > real / 2.0 && est < real * 2.0,
+            "{}: estimated {est}, wrote {real}",
+            fmt.name()
+        );
+    }
+}
+
 fn binary() -> Command {
     Command::new(env!("CARGO_BIN_EXE_treestep"))
 }
@@ -723,4 +753,116 @@ fn the_html_deck_opens_at_its_address_in_a_real_browser() {
             wrong + 1
         );
     }
+}
+
+/// The deck's keys, clicks and address, in a real browser: a copy of the
+/// deck runs a script that presses keys and clicks as a reader would (as
+/// DOM events: a headless browser has no keyboard) and records where each
+/// lands; the browser prints the page it ends with.
+#[test]
+fn the_html_deck_moves_by_keys_clicks_and_its_address() {
+    let (l, o) = open("bsp-front-to-back");
+    let dir = common::Scratch::new("deck-keys");
+    let out = dir.join("deck.html");
+    let n = Frames::new(&l, &o).len();
+    let deck = Deck::new(
+        vec![Part {
+            lesson: &l,
+            outcome: &o,
+            source: "bsp-front-to-back".into(),
+            frames: (0..n).collect(),
+        }],
+        Format::Html,
+    );
+    export::export_deck(&deck, &job(&out, Format::Html, (640, 360))).unwrap();
+    if !have("chromium", "chromium") {
+        return;
+    }
+    let probe = r#"<script>
+const log = [];
+const where = () => location.hash + '/' + slides.findIndex((s) => !s.hidden) + '/' + document.getElementById('bar').getAttribute('aria-valuenow');
+const key = (k, shift) => {
+  dispatchEvent(new KeyboardEvent('keydown', { key: k, shiftKey: !!shift, bubbles: true, cancelable: true }));
+  log.push(k.replace(' ', 'Space') + (shift ? '+Shift' : '') + '=' + where());
+};
+const click = (side) => {
+  document.querySelector('.slide:not([hidden]) svg').dispatchEvent(
+    new MouseEvent('click', { clientX: side === 'left' ? 5 : innerWidth - 5, clientY: 50, bubbles: true }));
+  log.push('click-' + side + '=' + where());
+};
+log.push('open=' + where());
+key('ArrowRight'); key(' '); key('PageDown'); key('ArrowLeft'); key(' ', true);
+key('End'); key('ArrowRight'); key('Home'); key('ArrowUp'); key('ArrowDown'); key('PageUp');
+click('right'); click('right'); click('left');
+const noteShown = () => getComputedStyle(document.querySelector('.slide:not([hidden]) .note')).display !== 'none';
+log.push('notes=' + noteShown()); key('n'); log.push('notes=' + noteShown()); key('N'); log.push('notes=' + noteShown());
+location.hash = '#30';
+setTimeout(() => { log.push('address=' + where()); log.push('bar=' + Math.round(fill.getBoundingClientRect().width / innerWidth * 1000)); document.title = 'RESULT ' + log.join(' '); }, 50);
+</script>
+</body>"#;
+    let html = std::fs::read_to_string(&out).unwrap();
+    let probed = dir.join("probe.html");
+    std::fs::write(&probed, html.replace("</body>", probe)).unwrap();
+    let profile = common::Scratch::new("chromium-profile");
+    let dom = Command::new("chromium")
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--no-first-run",
+            "--virtual-time-budget=3000",
+            "--dump-dom",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(format!("file://{}#5", probed.display()))
+        .output()
+        .unwrap();
+    let dom = String::from_utf8_lossy(&dom.stdout);
+    let title = dom
+        .split("<title>")
+        .nth(1)
+        .and_then(|t| t.split("</title>").next())
+        .unwrap_or_default();
+    let got: Vec<&str> = title
+        .strip_prefix("RESULT ")
+        .unwrap_or_else(|| panic!("the probe did not finish: {title}"))
+        .split(' ')
+        .collect();
+    let at = |k: usize| format!("#{k}/{}/{k}", k - 1);
+    let want: Vec<String> = [
+        ("open", 5),
+        ("ArrowRight", 6),
+        ("Space", 7),
+        ("PageDown", 8),
+        ("ArrowLeft", 7),
+        ("Space+Shift", 6),
+        ("End", n),
+        ("ArrowRight", n),
+        ("Home", 1),
+        ("ArrowUp", 1),
+        ("ArrowDown", 2),
+        ("PageUp", 1),
+        ("click-right", 2),
+        ("click-right", 3),
+        ("click-left", 2),
+    ]
+    .iter()
+    .map(|(k, s)| format!("{k}={}", at(*s)))
+    .chain([
+        "notes=false".to_string(),
+        format!("n={}", at(2)),
+        "notes=true".to_string(),
+        format!("N={}", at(2)),
+        "notes=false".to_string(),
+    ])
+    .chain([
+        format!("address={}", at(30)),
+        format!("bar={}", (30.0 / n as f64 * 1000.0).round()),
+    ])
+    .collect();
+    let got: Vec<String> = got.iter().map(|s| s.to_string()).collect();
+    assert_eq!(got, want);
 }

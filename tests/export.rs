@@ -251,6 +251,62 @@ fn a_re_export_never_deletes_a_file_it_did_not_write() {
     assert_eq!(files(&out), before);
 }
 
+/// A deck too large to open (a 100x scene, every frame, as HTML) is
+/// refused before the work starts, with the size it would be; fewer frames
+/// of it are written.
+#[test]
+fn a_deck_too_large_to_open_is_refused_before_the_work() {
+    let d = tmp("huge");
+    let mut seed = 7u64;
+    let mut next = || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 33) as f64 / (1u64 << 31) as f64 * 1000.0
+    };
+    let segs: Vec<String> = (0..700)
+        .map(|i| {
+            let (x, y) = (next(), next());
+            format!(
+                r#"{{"name": "S{i}", "a": [{x}, {y}], "b": [{}, {}]}}"#,
+                x + 15.0,
+                y + 9.0
+            )
+        })
+        .collect();
+    let lesson = d.join("huge.json");
+    std::fs::write(
+        &lesson,
+        format!(
+            r#"{{"title": "700 segments", "kind": "bsp", "segments": [{}], "eye": [500, 500], "splitter": {{"rule": "random", "seed": 1}}}}"#,
+            segs.join(",")
+        ),
+    )
+    .unwrap();
+    let l = lesson.to_str().unwrap();
+    let out = d.join("deck.html");
+    let started = std::time::Instant::now();
+    refused(
+        &[l, "--format", "html", "--out", out.to_str().unwrap()],
+        "an HTML deck of these",
+    );
+    refused(
+        &[l, "--format", "html", "--out", out.to_str().unwrap()],
+        "MB, over the 256 MB one may be; choose fewer with --frames, --steps or --phase",
+    );
+    eprintln!("refused in {:?}", started.elapsed());
+    assert!(!out.exists());
+    let o = export(&[
+        l,
+        "--format",
+        "html",
+        "--frames",
+        "1-40",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.exists());
+}
+
 /// A deck is one file, written beside its target and renamed over it: an
 /// earlier deck is replaced, anything else is left alone, and what a
 /// killed export left is swept up.

@@ -71,6 +71,19 @@ impl Format {
         Format::NAMES[self as usize]
     }
 
+    /// What it makes, in words.
+    pub fn noun(self) -> &'static str {
+        match self {
+            Format::Png => "a folder of PNG frames",
+            Format::Svg => "a folder of SVG frames",
+            Format::Pdf => "a PDF",
+            Format::Handout => "a handout",
+            Format::Gif => "a GIF",
+            Format::Apng => "an APNG",
+            Format::Html => "an HTML deck",
+        }
+    }
+
     /// The extension of the files it writes.
     pub fn ext(self) -> &'static str {
         match self {
@@ -716,6 +729,18 @@ pub fn export_deck(deck: &Deck, job: &Job) -> Result<DeckSummary, ExportError> {
     }
     file::check_target(&job.out)?;
     let style = job.style();
+    let (estimate, limit) = (estimate(deck, job, &style)?, max_deck_bytes(fmt));
+    if estimate > limit {
+        return Err(ExportError(format!(
+            "{}: {} of these {} frames would come to about {} MB, over the {} MB one may be; choose fewer with --frames, --steps or --phase{}",
+            job.out.display(),
+            fmt.noun(),
+            deck.frame_count(),
+            estimate >> 20,
+            limit >> 20,
+            if deck.parts.len() == 1 { ", or export a folder with --format png" } else { "" }
+        )));
+    }
     let bar = if job.progress {
         crate::progress::frames_bar(slides)
     } else {
@@ -758,6 +783,75 @@ pub fn export_deck(deck: &Deck, job: &Job) -> Result<DeckSummary, ExportError> {
         bytes: bytes.len(),
         file: job.out.clone(),
     })
+}
+
+/// The largest deck of each format: what a PDF viewer, a browser or a
+/// course page can open. A larger one is refused before the work starts.
+pub fn max_deck_bytes(f: Format) -> u64 {
+    match f {
+        Format::Pdf | Format::Handout => 512 << 20,
+        _ => 256 << 20,
+    }
+}
+
+fn write_deck(deck: &Deck, job: &Job, style: &Style) -> Result<Vec<u8>, ExportError> {
+    let tick = || {};
+    match job.format {
+        Format::Pdf => pdf::write(deck, job, style, &tick),
+        Format::Handout => handout::write(deck, job, style, &tick),
+        Format::Gif => anim::write_gif(deck, job, style, &tick),
+        Format::Apng => anim::write_apng(deck, job, style, &tick),
+        Format::Html => html::write(deck, job, style, &tick),
+        Format::Png | Format::Svg => Ok(Vec::new()),
+    }
+}
+
+/// About how many bytes `deck` comes to, from a few of its frames written
+/// in earnest: one, then six spread over the deck (an animation's, six in a
+/// row from its middle, since each stores what changed since the one
+/// before).
+pub fn estimate(deck: &Deck, job: &Job, style: &Style) -> Result<u64, ExportError> {
+    let n = deck.frame_count();
+    const K: usize = 6;
+    if n <= K {
+        return Ok(0);
+    }
+    let sub = |keep: &[usize]| -> Result<u64, ExportError> {
+        let mut at = 0;
+        let parts = deck
+            .parts
+            .iter()
+            .map(|p| {
+                let frames = (0..p.frames.len())
+                    .filter(|i| keep.contains(&(at + i)))
+                    .map(|i| p.frames[i])
+                    .collect();
+                at += p.frames.len();
+                Part {
+                    lesson: p.lesson,
+                    outcome: p.outcome,
+                    source: p.source.clone(),
+                    frames,
+                }
+            })
+            .filter(|p| !p.frames.is_empty())
+            .collect();
+        let d = Deck {
+            parts,
+            captions_beneath: deck.captions_beneath,
+        };
+        Ok(write_deck(&d, job, style)?.len() as u64)
+    };
+    // One frame alone gives what every file carries once (its fonts, its
+    // first full picture); six give what each further frame adds.
+    let keep: Vec<usize> = if matches!(job.format, Format::Gif | Format::Apng) {
+        ((n - K) / 2..(n - K) / 2 + K).collect()
+    } else {
+        (0..K).map(|j| j * (n - 1) / (K - 1)).collect()
+    };
+    let one = sub(&keep[..1])?;
+    let per = sub(&keep)?.saturating_sub(one) / (K as u64 - 1);
+    Ok(one + per * (n as u64 - 1))
 }
 
 /// Every frame as a numbered thumbnail on one page.
