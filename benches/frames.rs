@@ -15,17 +15,7 @@ use treestep::geom::DVec2;
 use treestep::render::{skia, svg, Frames, Style, ThemeName};
 
 fn style(width: u32, height: u32) -> Style {
-    Style {
-        width,
-        height,
-        theme: ThemeName::Light.theme(),
-        hot: None,
-        pin: None,
-        split: Default::default(),
-        min_scale: 0.0,
-        preset: Default::default(),
-        panels: None,
-    }
+    Style::slide(width, height, ThemeName::Light)
 }
 
 fn frames(c: &mut Criterion) {

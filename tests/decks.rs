@@ -27,6 +27,19 @@ fn open(name: &str) -> (Lesson, Outcome) {
     (l, o)
 }
 
+/// A deck of one lesson's `frames`.
+fn deck_of<'a>(l: &'a Lesson, o: &'a Outcome, frames: Vec<usize>, format: Format) -> Deck<'a> {
+    Deck::new(
+        vec![Part {
+            lesson: l,
+            outcome: o,
+            source: "test".into(),
+            frames,
+        }],
+        format,
+    )
+}
+
 fn job(out: &Path, format: Format, size: (u32, u32)) -> Job {
     Job {
         out: out.to_path_buf(),
@@ -124,13 +137,15 @@ fn decode_png(path: &Path) -> (u32, u32, Vec<u8>) {
 }
 
 /// The PDF's pages `pages` (1-based) as RGB at 96 dpi: a 960 pt page is
-/// 1280 pixels, the frame's own size.
+/// 1280 pixels, the frame's own size. Rendered by poppler's pdftocairo
+/// (its cairo backend): pdftoppm's own rasteriser hints glyphs to the pixel
+/// grid, which moves the edges of every glyph by up to a pixel.
 fn pdf_pages(pdf: &Path, pages: &[usize], dir: &Path) -> Vec<(u32, u32, Vec<u8>)> {
     pages
         .iter()
         .map(|&p| {
             let stem = dir.join(format!("page-{p}"));
-            let st = Command::new("pdftoppm")
+            let st = Command::new("pdftocairo")
                 .args([
                     "-r",
                     "96",
@@ -145,7 +160,7 @@ fn pdf_pages(pdf: &Path, pages: &[usize], dir: &Path) -> Vec<(u32, u32, Vec<u8>)
                 .arg(&stem)
                 .status()
                 .unwrap();
-            assert!(st.success(), "pdftoppm failed on page {p}");
+            assert!(st.success(), "pdftocairo failed on page {p}");
             decode_png(&stem.with_extension("png"))
         })
         .collect()
@@ -177,11 +192,16 @@ fn pdftotext(pdf: &Path, page: usize) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
-/// Poppler's anti-aliasing is not tiny-skia's, so edges differ by a shade
-/// or two, and glyph edges by more: a right page measured 0.5 to 1.2 mean
-/// and under 0.6% far pixels; a frame one step away differs by 2 or more
-/// mean, in the node or line that step changed. The bounds sit between.
+/// Cairo smooths edges its own way; seen in 4×4 blocks, the right page
+/// measured 0.64 to 0.82 mean and 0.01% of blocks far off, and the page
+/// against the frame one step on (the control) 1.37 mean and 2.2% far: what
+/// the step changed. The far share tells them apart, with room both sides.
 const PDF_MEAN: f64 = 1.3;
+/// The projector preset's text is large and heavy (drawn twice, a pixel
+/// apart), so glyph edges are most of what differs: measured at most 1.27
+/// mean and 0.24% far; the frame a step before, 15% far or more.
+const HEAVY_MEAN: f64 = 2.0;
+const HEAVY_FAR: f64 = 0.006;
 const PDF_FAR: f64 = 0.003;
 
 #[test]
@@ -193,15 +213,7 @@ fn pdf_pages_look_like_the_png_frames_and_carry_their_fonts() {
     let dir = common::Scratch::new("deck-pdf");
     let out = dir.join("deck.pdf");
     let chosen = vec![0, 11, 12, 40, 78];
-    let deck = Deck::new(
-        vec![Part {
-            lesson: &l,
-            outcome: &o,
-            source: "bsp-front-to-back".into(),
-            frames: chosen.clone(),
-        }],
-        Format::Pdf,
-    );
+    let deck = deck_of(&l, &o, chosen.clone(), Format::Pdf);
     let j = job(&out, Format::Pdf, (1280, 720));
     let s = export::export_deck(&deck, &j).unwrap();
     assert_eq!(s.slides, chosen.len());
@@ -249,6 +261,33 @@ fn pdf_pages_look_like_the_png_frames_and_carry_their_fonts() {
         mean >= PDF_MEAN || far >= PDF_FAR,
         "the wrong frame passes: mean {mean:.3}, far {far:.4}"
     );
+    // The projector's heavy text, overprinted, reads the same.
+    let proj = dir.join("projector.pdf");
+    let mut jp = job(&proj, Format::Pdf, (1280, 720));
+    jp.preset = Preset::Projector;
+    export::export_deck(&deck_of(&l, &o, vec![40, 78], Format::Pdf), &jp).unwrap();
+    for (k, (_, _, px)) in pdf_pages(&proj, &[1, 2], &dir).iter().enumerate() {
+        let i = [40, 78][k];
+        let (mean, far) = distance(px, &png_frame(&l, &o, i, &jp.style(), false), 1280);
+        eprintln!("projector page {}: mean {mean:.3}, far {far:.4}", k + 1);
+        assert!(
+            mean < HEAVY_MEAN && far < HEAVY_FAR,
+            "projector frame {}: mean {mean:.3}, far {far:.4}",
+            i + 1
+        );
+        let (mean, far) = distance(px, &png_frame(&l, &o, i - 1, &jp.style(), false), 1280);
+        eprintln!("projector control {}: mean {mean:.3}, far {far:.4}", k + 1);
+        assert!(
+            mean >= HEAVY_MEAN || far >= HEAVY_FAR,
+            "projector control passes: {mean:.3}, {far:.4}"
+        );
+    }
+    let once = pdftotext(&proj, 2);
+    let mut f = Frames::new(&l, &o);
+    f.seek(78);
+    let first = f.caption().split_whitespace().take(3).collect::<Vec<_>>().join(" ");
+    let flat = once.split_whitespace().collect::<Vec<_>>().join(" ");
+    assert_eq!(flat.matches(&first).count(), 1, "overprinted text reads once: {flat}");
     // Text is text: poppler reads the caption back.
     let mut f = Frames::new(&l, &o);
     f.seek(12);
@@ -271,15 +310,7 @@ fn every_deck_format_is_byte_identical_across_runs() {
     for fmt in [Format::Pdf, Format::Handout, Format::Gif, Format::Apng, Format::Html] {
         let bytes = |name: &str| {
             let out = dir.join(format!("{name}.{}", fmt.ext()));
-            let deck = Deck::new(
-                vec![Part {
-                    lesson: &l,
-                    outcome: &o,
-                    source: "bsp-painter".into(),
-                    frames: (0..8).collect(),
-                }],
-                fmt,
-            );
+            let deck = deck_of(&l, &o, (0..8).collect(), fmt);
             export::export_deck(&deck, &job(&out, fmt, (640, 360))).unwrap();
             std::fs::read(&out).unwrap()
         };
@@ -299,15 +330,7 @@ fn a_decks_size_is_estimated_from_a_few_frames() {
     for fmt in [Format::Pdf, Format::Handout, Format::Gif, Format::Apng, Format::Html] {
         let out = dir.join(format!("d.{}", fmt.ext()));
         let j = job(&out, fmt, (640, 360));
-        let deck = Deck::new(
-            vec![Part {
-                lesson: &l,
-                outcome: &o,
-                source: "bsp-least-splits".into(),
-                frames: (0..n).collect(),
-            }],
-            fmt,
-        );
+        let deck = deck_of(&l, &o, (0..n).collect(), fmt);
         let est = export::estimate(&deck, &j, &j.style()).unwrap() as f64;
         let real = export::export_deck(&deck, &j).unwrap().bytes as f64;
         eprintln!("{}: estimated {est}, wrote {real}", fmt.name());
@@ -527,8 +550,8 @@ fn apng_frames(bytes: &[u8]) -> Vec<(Vec<u8>, f64)> {
 }
 
 /// A GIF's colours are each frame's most used, exactly; the rarer edge
-/// shades take the nearest of them, so the mean moves a little and almost
-/// no pixel moves far. A frame a step away differs in whole nodes.
+/// shades take the nearest of them. Measured: at most 0.036 mean and no
+/// block far off; a frame a step away, 0.73 mean and 2.2% far.
 const ANIM_MEAN: f64 = 0.2;
 const ANIM_FAR: f64 = 0.001;
 
@@ -537,16 +560,10 @@ fn animations_replay_the_frames_at_the_rate_and_hold_the_last() {
     let (l, o) = open("bsp-painter");
     let dir = common::Scratch::new("deck-anim");
     let chosen: Vec<usize> = (0..10).collect();
-    let part = || Part {
-        lesson: &l,
-        outcome: &o,
-        source: "bsp-painter".into(),
-        frames: chosen.clone(),
-    };
     let size = (800, 450);
     let mut j = job(&dir.join("a.gif"), Format::Gif, size);
     j.fps = 4.0;
-    export::export_deck(&Deck::new(vec![part()], Format::Gif), &j).unwrap();
+    export::export_deck(&deck_of(&l, &o, chosen.clone(), Format::Gif), &j).unwrap();
     let style = j.style();
     let want: Vec<Vec<u8>> = chosen.iter().map(|&i| png_frame(&l, &o, i, &style, false)).collect();
     let (frames, looped) = gif_frames(&std::fs::read(dir.join("a.gif")).unwrap());
@@ -571,7 +588,7 @@ fn animations_replay_the_frames_at_the_rate_and_hold_the_last() {
 
     let mut j = job(&dir.join("a.png"), Format::Apng, size);
     j.fps = 4.0;
-    export::export_deck(&Deck::new(vec![part()], Format::Apng), &j).unwrap();
+    export::export_deck(&deck_of(&l, &o, chosen.clone(), Format::Apng), &j).unwrap();
     let frames = apng_frames(&std::fs::read(dir.join("a.png")).unwrap());
     assert_eq!(frames.len(), chosen.len());
     for (k, (px, delay)) in frames.iter().enumerate() {
@@ -592,24 +609,18 @@ fn the_default_lesson_animates_within_its_size_budget() {
     assert_eq!(n, 79);
     for (fmt, file, limit) in [(Format::Gif, "d.gif", 4_000_000), (Format::Apng, "d.png", 3_000_000)] {
         let out = dir.join(file);
-        let deck = Deck::new(
-            vec![Part {
-                lesson: &l,
-                outcome: &o,
-                source: "bsp-front-to-back".into(),
-                frames: (0..n).collect(),
-            }],
-            fmt,
-        );
+        let deck = deck_of(&l, &o, (0..n).collect(), fmt);
         let s = export::export_deck(&deck, &job(&out, fmt, (1280, 720))).unwrap();
         eprintln!("{}: {} bytes", fmt.name(), s.bytes);
         assert!(s.bytes <= limit, "{}: {} bytes, over {limit}", fmt.name(), s.bytes);
     }
 }
 
-/// resvg draws the same glyph outlines and shapes as tiny-skia, with its
-/// own anti-aliasing: measured under 0.3 mean; text-heavy frames a step
-/// apart differ by 1 or more.
+/// resvg draws the same glyph outlines and shapes as tiny-skia with its own
+/// anti-aliasing; a heavy (projector) text's overprinted copies come out a
+/// shade darker than tiny-skia's widened coverage. Measured: at most 0.92
+/// mean and 0.03% of blocks far off; the frame a step away, 0.37% far at
+/// the least (mostly 2% or more).
 const SVG_MEAN: f64 = 1.0;
 const SVG_FAR: f64 = 0.002;
 
@@ -687,8 +698,8 @@ fn top_rows(shot: &(u32, u32, Vec<u8>), w: u32, h: u32) -> Vec<u8> {
     shot.2[..(w * h * 3) as usize].to_vec()
 }
 
-/// Chromium's rasteriser is Skia, tiny-skia's parent: measured under 0.5
-/// mean at the right frame.
+/// Chromium's rasteriser is Skia, tiny-skia's parent. Measured: at most
+/// 0.11 mean and no block far off; the frame a step away, 1.7% far.
 const HTML_MEAN: f64 = 0.4;
 const HTML_FAR: f64 = 0.002;
 
@@ -698,15 +709,7 @@ fn the_html_deck_opens_at_its_address_in_a_real_browser() {
     let dir = common::Scratch::new("deck-html");
     let out = dir.join("deck.html");
     let n = Frames::new(&l, &o).len();
-    let deck = Deck::new(
-        vec![Part {
-            lesson: &l,
-            outcome: &o,
-            source: "bsp-front-to-back".into(),
-            frames: (0..n).collect(),
-        }],
-        Format::Html,
-    );
+    let deck = deck_of(&l, &o, (0..n).collect(), Format::Html);
     let j = job(&out, Format::Html, (1280, 720));
     export::export_deck(&deck, &j).unwrap();
     let html = std::fs::read_to_string(&out).unwrap();
@@ -765,15 +768,7 @@ fn the_html_deck_moves_by_keys_clicks_and_its_address() {
     let dir = common::Scratch::new("deck-keys");
     let out = dir.join("deck.html");
     let n = Frames::new(&l, &o).len();
-    let deck = Deck::new(
-        vec![Part {
-            lesson: &l,
-            outcome: &o,
-            source: "bsp-front-to-back".into(),
-            frames: (0..n).collect(),
-        }],
-        Format::Html,
-    );
+    let deck = deck_of(&l, &o, (0..n).collect(), Format::Html);
     export::export_deck(&deck, &job(&out, Format::Html, (640, 360))).unwrap();
     if !have("chromium", "chromium") {
         return;

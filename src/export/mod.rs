@@ -276,15 +276,9 @@ impl Job {
     /// The style every frame of this job is drawn in.
     pub fn style(&self) -> Style {
         Style {
-            width: self.size.0,
-            height: self.size.1,
-            theme: self.theme.theme(),
-            hot: None,
-            pin: None,
-            split: Default::default(),
-            min_scale: 0.0,
             preset: self.preset,
             panels: self.panels,
+            ..Style::slide(self.size.0, self.size.1, self.theme)
         }
     }
 }
@@ -335,7 +329,8 @@ fn free_space(dir: &Path) -> Option<u64> {
         }
         st.assume_init()
     };
-    Some(st.f_bavail as u64 * st.f_frsize as u64)
+    // A file system with no blocks at all (/proc) says nothing of its room.
+    (st.f_blocks > 0).then(|| st.f_bavail as u64 * st.f_frsize as u64)
 }
 
 #[cfg(not(target_os = "linux"))]
@@ -867,18 +862,8 @@ pub fn contact_sheet(lesson: &Lesson, outcome: &Outcome, wanted: &[usize], theme
     let (gap, label) = (12u32, 20u32);
     let w = cols * (tw + gap) + gap;
     let h = 44 + rows * (th + label + gap) + gap;
-    let th_ = theme.theme();
-    let style = Style {
-        width: tw,
-        height: th,
-        theme: th_.clone(),
-        hot: None,
-        pin: None,
-        split: Default::default(),
-        min_scale: 0.0,
-        preset: Default::default(),
-        panels: None,
-    };
+    let style = Style::slide(tw, th, theme);
+    let th_ = style.theme.clone();
     let mut sheet = crate::render::DisplayList::new(w, h, th_.background);
     sheet.push(Item::Text(Text {
         pos: Pt::new(gap as f32, 14.0),

@@ -37,6 +37,24 @@ pub struct Style {
     pub panels: Option<Panels>,
 }
 
+impl Style {
+    /// A slide's style: `width × height` in `theme`, the screen preset with
+    /// its own panels, nothing hovered or pinned.
+    pub fn slide(width: u32, height: u32, theme: super::ThemeName) -> Style {
+        Style {
+            width,
+            height,
+            theme: theme.theme(),
+            hot: None,
+            split: Split::default(),
+            pin: None,
+            min_scale: 0.0,
+            preset: Preset::Screen,
+            panels: None,
+        }
+    }
+}
+
 /// The panel divisions, as fractions: the scene's share of the width, and
 /// the tree's share of the height beside it.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
