@@ -664,22 +664,29 @@ fn svg_frames_look_the_same_without_any_font_installed() {
     }
 }
 
+/// Headless Chromium with the flags that work on these machines (no
+/// sandbox as root, no network chatter), a fresh profile, and `budget` ms
+/// of virtual time for the page's script.
+fn chromium(profile: &Path, budget: u32) -> Command {
+    let mut c = Command::new("chromium");
+    c.args([
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--no-first-run",
+    ])
+    .arg(format!("--virtual-time-budget={budget}"))
+    .arg(format!("--user-data-dir={}", profile.display()));
+    c
+}
+
 fn chromium_shot(url: &str, out: &Path, size: (u32, u32)) {
     let profile = common::Scratch::new("chromium-profile");
-    let st = Command::new("chromium")
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--no-first-run",
-            "--hide-scrollbars",
-            "--force-device-scale-factor=1",
-            "--virtual-time-budget=5000",
-        ])
-        .arg(format!("--user-data-dir={}", profile.display()))
+    let st = chromium(&profile, 5000)
+        .args(["--hide-scrollbars", "--force-device-scale-factor=1"])
         .arg(format!("--window-size={},{}", size.0, size.1))
         .arg(format!("--screenshot={}", out.display()))
         .arg(url)
@@ -799,19 +806,8 @@ setTimeout(() => { log.push('address=' + where()); log.push('bar=' + Math.round(
     let probed = dir.join("probe.html");
     std::fs::write(&probed, html.replace("</body>", probe)).unwrap();
     let profile = common::Scratch::new("chromium-profile");
-    let dom = Command::new("chromium")
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--no-first-run",
-            "--virtual-time-budget=3000",
-            "--dump-dom",
-        ])
-        .arg(format!("--user-data-dir={}", profile.display()))
+    let dom = chromium(&profile, 3000)
+        .arg("--dump-dom")
         .arg(format!("file://{}#5", probed.display()))
         .output()
         .unwrap();

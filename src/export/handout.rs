@@ -4,7 +4,7 @@
 
 use super::deck::{Deck, Drawn, Slide};
 use super::{ExportError, Job};
-use crate::render::display::{Anchor, DisplayList, Font, Item, Pt, Rect, Stroke, Text};
+use crate::render::display::{Anchor, DisplayList, Font, Item, Pt, Rect, Rgba, Stroke, Text};
 use crate::render::pdf::Pdf;
 use crate::render::{text, Style, Theme};
 
@@ -99,6 +99,24 @@ fn line(
     }));
 }
 
+/// Lines of text down from `y`, `leading` times the line height apart;
+/// returns where the next line would go.
+fn paragraph(
+    list: &mut DisplayList,
+    x: f32,
+    mut y: f32,
+    lines: &[String],
+    size: f32,
+    color: Rgba,
+    leading: f32,
+) -> f32 {
+    for l in lines {
+        line(list, Pt::new(x, y), l, size, Font::Sans, color, Anchor::TopLeft);
+        y += text::line_height(Font::Sans, size) * leading;
+    }
+    y
+}
+
 /// Wraps `s` into at most `max_lines` lines of `width`, the last ending in
 /// an ellipsis if some of it is left out.
 fn lines(s: &str, size: f32, width: f32, max_lines: usize) -> Vec<String> {
@@ -181,32 +199,25 @@ impl Writer<'_> {
         self.running = title.to_string();
         let mut sheet = self.new_sheet();
         let width = self.g.page.0 - 2.0 * MARGIN;
-        let mut y = sheet.y;
-        for l in lines(title, TITLE_PT, width, 2) {
-            line(
-                &mut sheet.list,
-                Pt::new(MARGIN, y),
-                &l,
-                TITLE_PT,
-                Font::Sans,
-                self.theme.text,
-                Anchor::TopLeft,
-            );
-            y += text::line_height(Font::Sans, TITLE_PT);
-        }
-        y += 4.0;
-        for l in lines(intro, INTRO_PT, width, 8) {
-            line(
-                &mut sheet.list,
-                Pt::new(MARGIN, y),
-                &l,
-                INTRO_PT,
-                Font::Sans,
-                self.theme.text,
-                Anchor::TopLeft,
-            );
-            y += text::line_height(Font::Sans, INTRO_PT) * 1.1;
-        }
+        let th = self.theme;
+        let y = paragraph(
+            &mut sheet.list,
+            MARGIN,
+            sheet.y,
+            &lines(title, TITLE_PT, width, 2),
+            TITLE_PT,
+            th.text,
+            1.0,
+        );
+        let y = paragraph(
+            &mut sheet.list,
+            MARGIN,
+            y + 4.0,
+            &lines(intro, INTRO_PT, width, 8),
+            INTRO_PT,
+            th.text,
+            1.1,
+        );
         sheet.y = y + GAP_Y;
         self.sheet = Some(sheet);
     }
@@ -233,7 +244,7 @@ impl Writer<'_> {
             stroke: Some(Stroke::new(theme.panel_edge, 0.5)),
         });
         // The caption and note share the rest of the cell, the caption first.
-        let mut ty = y + fh + 5.0;
+        let ty = y + fh + 5.0;
         let room = y + g.row_h - ty;
         let cap_lh = text::line_height(Font::Sans, CAPTION_PT);
         let note_lh = text::line_height(Font::Sans, NOTE_PT);
@@ -248,31 +259,16 @@ impl Writer<'_> {
         let note_h = note_lines.len() as f32 * note_lh + if note_lines.is_empty() { 0.0 } else { 3.0 };
         let cap_max = ((room - note_h) / cap_lh).floor().max(1.0) as usize;
         let label = format!("{number}. {}", d.caption);
-        for l in lines(&label, CAPTION_PT, g.cell_w, cap_max) {
-            line(
-                &mut sheet.list,
-                Pt::new(x, ty),
-                &l,
-                CAPTION_PT,
-                Font::Sans,
-                theme.text,
-                Anchor::TopLeft,
-            );
-            ty += cap_lh;
-        }
-        ty += 3.0;
-        for l in note_lines {
-            line(
-                &mut sheet.list,
-                Pt::new(x, ty),
-                &l,
-                NOTE_PT,
-                Font::Sans,
-                theme.muted,
-                Anchor::TopLeft,
-            );
-            ty += note_lh;
-        }
+        let ty = paragraph(
+            &mut sheet.list,
+            x,
+            ty,
+            &lines(&label, CAPTION_PT, g.cell_w, cap_max),
+            CAPTION_PT,
+            theme.text,
+            1.0,
+        );
+        paragraph(&mut sheet.list, x, ty + 3.0, &note_lines, NOTE_PT, theme.muted, 1.0);
         sheet.frames.push((d.list, Pt::new(x, y), scale));
         sheet.col += 1;
         if sheet.col == COLS {

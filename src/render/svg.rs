@@ -10,15 +10,21 @@ use super::text::{self, Face, Seg};
 use std::collections::BTreeSet;
 use std::fmt::Write;
 
-fn n(x: f32) -> String {
-    // Two decimals, without trailing zeros: small files, stable bytes.
-    let s = format!("{:.2}", x);
+/// `x` with up to `places` decimals, without trailing zeros: small files,
+/// stable bytes.
+fn decimals(x: f32, places: usize) -> String {
+    let s = format!("{:.*}", places, x);
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" {
         "0".into()
     } else {
         s.to_string()
     }
+}
+
+/// Two decimals, for coordinates.
+fn n(x: f32) -> String {
+    decimals(x, 2)
 }
 
 fn color_attr(name: &str, c: Rgba) -> String {
@@ -68,15 +74,9 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// A number with up to six decimals, for glyph scales.
+/// Six decimals, for glyph scales.
 fn fine(x: f32) -> String {
-    let s = format!("{:.6}", x);
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".into()
-    } else {
-        s.to_string()
-    }
+    decimals(x, 6)
 }
 
 /// Glyph outlines are defined in this many units to the em, whatever their
