@@ -21,6 +21,7 @@ pub mod geom;
 pub mod grid;
 pub mod lesson;
 pub mod lessons;
+pub mod link;
 pub mod progress;
 pub mod quadtree;
 pub mod render;

@@ -1,4 +1,6 @@
-//! The `treestep` command line: raw arguments become a validated job.
+//! The `treestep` command line: raw arguments become a validated job. In
+//! the browser there is no command line: the page starts the sandbox.
+#![cfg_attr(target_arch = "wasm32", allow(dead_code, unused_imports))]
 
 use clap::{Parser, Subcommand};
 use std::io::Write;
@@ -46,6 +48,24 @@ enum Command {
     /// HTML deck. pdf, handout and html take several lessons, each opened
     /// by a title slide.
     Export(Box<ExportArgs>),
+    /// Print a link that opens the web sandbox on a lesson: a shipped
+    /// lesson by name, or a lesson file's scene carried in the link itself.
+    Link {
+        /// A lesson file, or the name of a shipped lesson.
+        lesson: String,
+        /// The frame to open at, from 1.
+        #[arg(long)]
+        frame: Option<usize>,
+        /// Start in predict mode.
+        #[arg(long)]
+        predict: bool,
+        /// Carry the scene in the link even for a shipped lesson.
+        #[arg(long)]
+        scene: bool,
+        /// The page the site is at (where `dist/` is served).
+        #[arg(long, default_value = "http://localhost:8000/")]
+        page: String,
+    },
 }
 
 #[derive(clap::Args)]
@@ -99,6 +119,12 @@ struct ExportArgs {
 /// Bad input: exit 2 with one message on stderr.
 const BAD_INPUT: u8 = 2;
 
+#[cfg(target_arch = "wasm32")]
+fn main() {
+    treestep::app::platform::start();
+}
+
+#[cfg(not(target_arch = "wasm32"))]
 fn main() -> ExitCode {
     // A closed output pipe (`treestep check ... | head -1`) ends the process
     // quietly, as it does any Unix filter, instead of a panic on the write.
@@ -115,7 +141,7 @@ fn main() -> ExitCode {
     // Bare `treestep` and `treestep open` fail the same way (no display, a
     // bad lesson): one line on stderr, exit 2.
     let Some(command) = cli.command else {
-        return match treestep::app::run(None, budget) {
+        return match treestep::app::platform::run(None, budget) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
                 eprintln!("error: {e}");
@@ -127,7 +153,14 @@ fn main() -> ExitCode {
         Command::Trace { lesson } => trace(lesson.as_deref(), budget),
         Command::Check { lessons } => check(&lessons, budget),
         Command::Export(args) => export_lesson(&args, budget),
-        Command::Open { lesson } => match treestep::app::run(Some(&lesson), budget) {
+        Command::Link {
+            lesson,
+            frame,
+            predict,
+            scene,
+            page,
+        } => link(&lesson, frame, predict, scene, &page, budget),
+        Command::Open { lesson } => match treestep::app::platform::run(Some(&lesson), budget) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
                 eprintln!("error: {e}");
@@ -144,6 +177,35 @@ fn main() -> ExitCode {
             }
             ExitCode::SUCCESS
         }
+    }
+}
+
+fn link(name: &str, frame: Option<usize>, predict: bool, scene: bool, page: &str, budget: run::Budget) -> ExitCode {
+    let fail = |e: String| {
+        eprintln!("error: {e}");
+        ExitCode::from(BAD_INPUT)
+    };
+    let (l, outcome) = match lessons::open(Some(name), budget) {
+        Ok(x) => x,
+        Err(e) => return fail(e),
+    };
+    let frames = Frames::new(&l, &outcome).len();
+    if let Some(f) = frame.filter(|&f| f == 0 || f > frames) {
+        return fail(format!("--frame {f}: {name} has frames 1 to {frames}"));
+    }
+    let shipped = lessons::source_of(name).starts_with("builtin:");
+    let place = treestep::link::Place {
+        lesson: (shipped && !scene).then(|| name.to_string()),
+        scene: (!shipped || scene).then(|| treestep::app::edit::to_json(&l)),
+        frame: frame.map(|f| f - 1),
+        predict,
+    };
+    match place.fragment() {
+        Ok(f) => {
+            println!("{page}#{f}");
+            ExitCode::SUCCESS
+        }
+        Err(e) => fail(format!("{name}: {e}")),
     }
 }
 

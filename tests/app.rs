@@ -523,9 +523,9 @@ fn the_panels_resize_by_dragging_their_gaps() {
 #[test]
 fn browse_without_a_file_dialog_says_so() {
     use std::time::Duration;
-    let said = treestep::app::no_dialog(Duration::from_millis(3), "Open").expect("a note");
+    let said = treestep::app::platform::no_dialog(Duration::from_millis(3), "Open").expect("a note");
     assert!(said.contains("File field") && said.contains("Open"), "{said}");
-    assert_eq!(treestep::app::no_dialog(Duration::from_secs(2), "Open"), None);
+    assert_eq!(treestep::app::platform::no_dialog(Duration::from_secs(2), "Open"), None);
 }
 
 /// The lesson list stays where it is whatever the title above it: a long

@@ -8,6 +8,7 @@
 //! missing and `CI` is not set, its test says so and checks nothing else.
 
 mod common;
+use common::{distance, have, rgb};
 
 use std::path::Path;
 use std::process::Command;
@@ -69,67 +70,6 @@ fn png_frame(l: &Lesson, o: &Outcome, i: usize, style: &Style, beneath: bool) ->
         f.draw(style)
     };
     rgb(&skia::render(&list))
-}
-
-fn rgb(pm: &tiny_skia::Pixmap) -> Vec<u8> {
-    pm.data().chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect()
-}
-
-/// The image averaged over blocks of 4×4 pixels: what differs in how two
-/// renderers smooth an edge or hint a glyph (a pixel or two) fades, and
-/// what a step changes (a node's colour, a line, a label) stays.
-fn blocks(px: &[u8], w: usize) -> Vec<u8> {
-    let h = px.len() / 3 / w;
-    let (bw, bh) = (w / 4, h / 4);
-    let mut out = Vec::with_capacity(bw * bh * 3);
-    for by in 0..bh {
-        for bx in 0..bw {
-            for k in 0..3 {
-                let mut s = 0u32;
-                for y in 0..4 {
-                    for x in 0..4 {
-                        s += px[((by * 4 + y) * w + bx * 4 + x) * 3 + k] as u32;
-                    }
-                }
-                out.push(((s + 8) / 16) as u8);
-            }
-        }
-    }
-    out
-}
-
-/// How far apart two RGB images `w` pixels wide are, seen in 4×4 blocks:
-/// the mean difference per channel (0 to 255), and the share of blocks off
-/// by more than 32 in some channel.
-fn distance(a: &[u8], b: &[u8], w: usize) -> (f64, f64) {
-    assert_eq!(a.len(), b.len(), "images of different sizes");
-    let (a, b) = (blocks(a, w), blocks(b, w));
-    let mut sum = 0u64;
-    let mut far = 0usize;
-    for (p, q) in a.chunks_exact(3).zip(b.chunks_exact(3)) {
-        let d: Vec<u32> = (0..3).map(|k| p[k].abs_diff(q[k]) as u32).collect();
-        sum += d.iter().sum::<u32>() as u64;
-        if d.iter().any(|&x| x > 32) {
-            far += 1;
-        }
-    }
-    (sum as f64 / a.len() as f64, far as f64 / (a.len() / 3) as f64)
-}
-
-/// Whether a tool is here; if not, outside CI the test says so and stops.
-fn have(tool: &str, package: &str) -> bool {
-    let ok = Command::new(tool)
-        .arg(if tool == "chromium" { "--version" } else { "-v" })
-        .output()
-        .is_ok();
-    if !ok {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "{tool} is missing; .ci/run installs {package}"
-        );
-        eprintln!("SKIPPED: {tool} is not installed (Debian's {package}; .ci/run installs it)");
-    }
-    ok
 }
 
 fn decode_png(path: &Path) -> (u32, u32, Vec<u8>) {

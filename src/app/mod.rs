@@ -4,6 +4,7 @@
 
 pub mod edit;
 pub mod keys;
+pub mod platform;
 pub mod player;
 pub mod state;
 
@@ -20,6 +21,8 @@ use std::sync::{Arc, Mutex};
 
 /// How close (in points) the pointer must be to grab a handle.
 const GRAB: f32 = 10.0;
+/// How close a finger must be: a fingertip covers more than a pointer's tip.
+const GRAB_TOUCH: f32 = 22.0;
 /// The smallest text on the canvas, in points: a small window scrolls the
 /// canvas rather than draw text any smaller.
 pub const MIN_CANVAS_TEXT: f32 = 11.0;
@@ -42,16 +45,6 @@ enum Gesture {
     Dragging(crate::geom::Aabb),
     /// Drawing a new segment from this world point.
     Drawing(crate::geom::DVec2),
-}
-
-/// What to say when a file dialog gave no file after `waited`: a person
-/// takes longer than a quarter of a second to cancel one, so a quicker
-/// answer means no dialog could be shown (under Xvfb, or with no desktop
-/// portal), and the path field is the way instead.
-pub fn no_dialog(waited: std::time::Duration, button: &str) -> Option<String> {
-    (waited < std::time::Duration::from_millis(250)).then(|| {
-        format!("No file dialog can be shown here: type the lesson's path in the File field and press {button}.")
-    })
 }
 
 /// The eframe app: the session plus what only the window needs.
@@ -84,6 +77,17 @@ pub struct TreestepApp {
     pub panels: Option<crate::render::Panels>,
     resizing: Option<Divider>,
     frame_log: bool,
+    /// What the desktop or the browser does for the app.
+    host: platform::Host,
+    /// The last link Share made, shown for copying by hand.
+    pub shared: Option<String>,
+    /// The place, as of the session's revision it was worked out at.
+    place: Option<(u64, Option<crate::link::Place>)>,
+    /// When the first frame was drawn (milliseconds, the host's clock).
+    first_frame: Option<f64>,
+    /// Where some buttons were drawn this frame, named, for the page's
+    /// scripts (the browser tests press them as a student would).
+    buttons: Vec<(&'static str, egui::Rect)>,
 }
 
 /// A gap between canvas panels that can be dragged.
@@ -99,14 +103,21 @@ impl TreestepApp {
     /// The app on the autosaved session if there is one, else on the default
     /// lesson.
     pub fn new(autosave: Option<PathBuf>) -> Self {
-        let restored = autosave.as_deref().and_then(Session::restore_from);
-        let session = restored.unwrap_or_else(|| {
-            let mut s = Session::builtin(crate::lessons::DEFAULT).expect("the default lesson runs");
-            if let Some(p) = &autosave {
-                s.autosave_to(p.clone());
+        Self::with_store(autosave.map(|p| Box::new(state::FileStore(p)) as Box<dyn state::Store>))
+    }
+
+    /// The app on the store's autosave if it holds a good one, else on the
+    /// default lesson; the session is kept in the store from then on.
+    pub fn with_store(store: Option<Box<dyn state::Store>>) -> Self {
+        let session = match store.map(Session::restore_store) {
+            Some(Ok(s)) => s,
+            Some(Err(store)) => {
+                let mut s = Session::builtin(crate::lessons::DEFAULT).expect("the default lesson runs");
+                s.autosave_into(store);
+                s
             }
-            s
-        });
+            None => Session::builtin(crate::lessons::DEFAULT).expect("the default lesson runs"),
+        };
         TreestepApp {
             session,
             dark: None,
@@ -125,8 +136,115 @@ impl TreestepApp {
             preset: Default::default(),
             panels: None,
             resizing: None,
-            frame_log: std::env::var_os("TREESTEP_FRAME_LOG").is_some(),
+            frame_log: platform::Host::frame_log(),
+            host: platform::Host::new(None),
+            shared: None,
+            place: None,
+            first_frame: None,
+            buttons: Vec::new(),
         }
+    }
+
+    /// The app in a browser tab: the autosave from local storage, the
+    /// window's settings from eframe's storage, then the place the address
+    /// names.
+    pub fn on_web(cc: &eframe::CreationContext) -> Self {
+        let mut app = TreestepApp::with_store(platform::Host::autosave());
+        app.host = platform::Host::new(Some(&cc.egui_ctx));
+        app.settings_from(cc.storage);
+        if let Some(f) = app.host.address() {
+            app.go_to(&f);
+        }
+        app
+    }
+
+    /// The window's own settings, as [`eframe::App::save`] kept them.
+    pub fn settings_from(&mut self, storage: Option<&dyn eframe::Storage>) {
+        if let Some(st) = storage {
+            self.split = eframe::get_value(st, "split").unwrap_or_default();
+            self.dark = eframe::get_value(st, "dark").unwrap_or_default();
+            self.show_controls = eframe::get_value(st, "show_controls").unwrap_or(true);
+        }
+    }
+
+    /// Goes to the place an address names (see [`crate::link`]). A bad or
+    /// cut link opens the default lesson and says what was wrong, as a bad
+    /// file does. A link to the lesson already open keeps its edits (a
+    /// reload of the page).
+    pub fn go_to(&mut self, fragment: &str) {
+        let place = match crate::link::Place::parse(fragment) {
+            Ok(p) => p,
+            Err(e) => return self.bad_link(e),
+        };
+        if let Some(name) = &place.lesson {
+            if self.session.source() != name {
+                if crate::lessons::builtin(name).is_none() {
+                    return self.bad_link(format!("lesson={name}: no shipped lesson is called {name}"));
+                }
+                self.command(Command::OpenBuiltin(name.clone()));
+            }
+        }
+        if let Some(json) = place.scene {
+            if edit::to_json(self.session.lesson()) != json {
+                self.command(Command::OpenBytes(LINK.into(), json.into_bytes()));
+                if let Some(e) = self.session.error().map(str::to_string) {
+                    return self.bad_link(e);
+                }
+            }
+        }
+        if let Some(f) = place.frame {
+            self.command(Command::Seek(f));
+        }
+        if place.predict != self.session.predict() {
+            self.command(Command::SetPredict(place.predict));
+        }
+    }
+
+    fn bad_link(&mut self, e: String) {
+        self.command(Command::OpenBuiltin(crate::lessons::DEFAULT.into()));
+        self.command(Command::ShowError(format!("The link could not be opened: {e}")));
+    }
+
+    /// Where the student is, as the address says it: a shipped lesson by
+    /// name while it is unedited, else the scene itself (while it fits in a
+    /// link); the frame; the mode.
+    pub fn place(&mut self) -> crate::link::Place {
+        let rev = self.session.revision();
+        if self.place.as_ref().is_none_or(|(r, _)| *r != rev) {
+            let json = edit::to_json(self.session.lesson());
+            let name = self.session.source();
+            let pristine = crate::lessons::builtin(name)
+                .and_then(|b| crate::lesson::parse(b, name).ok())
+                .is_some_and(|b| edit::to_json(&b) == json);
+            let p = if pristine {
+                Some(crate::link::Place {
+                    lesson: Some(name.to_string()),
+                    ..Default::default()
+                })
+            } else if json.len() <= crate::link::MAX_SHARED_SCENE {
+                Some(crate::link::Place {
+                    scene: Some(json),
+                    ..Default::default()
+                })
+            } else {
+                None
+            };
+            self.place = Some((rev, p));
+        }
+        let mut p = self.place.as_ref().and_then(|(_, p)| p.clone()).unwrap_or_default();
+        p.frame = Some(self.session.player().frame());
+        p.predict = self.session.predict();
+        p
+    }
+
+    /// The link that opens this scene at this frame for anyone, or why
+    /// there is none.
+    pub fn share_link(&mut self, page: &str) -> Result<String, String> {
+        let mut p = self.place();
+        if p.lesson.is_none() {
+            p.scene = Some(edit::to_json(self.session.lesson()));
+        }
+        Ok(format!("{page}#{}", p.fragment()?))
     }
 
     fn theme(&self, ctx: &egui::Context) -> ThemeName {
@@ -148,18 +266,15 @@ impl TreestepApp {
         }
     }
 
-    fn dropped_files(&mut self, ctx: &egui::Context) {
-        let dropped: Vec<PathBuf> = ctx.input(|i| {
-            i.raw
-                .dropped_files
-                .iter()
-                .map(|f| f.path().to_path_buf())
-                .filter(|p| !p.as_os_str().is_empty())
-                .collect()
-        });
-        if let Some(p) = dropped.into_iter().next() {
-            self.path = p.display().to_string();
-            self.command(Command::OpenFile(p));
+    /// A file dropped on the window, or one the browser finished reading.
+    fn arrived_files(&mut self, ctx: &egui::Context) {
+        let dropped = ctx.input(|i| i.raw.dropped_files.first().cloned());
+        let opened = dropped.and_then(|f| self.host.dropped(&f)).or_else(|| self.host.poll());
+        if let Some(o) = opened {
+            if let platform::Opened::Path(p) = &o {
+                self.path = p.display().to_string();
+            }
+            self.command(o.command());
         }
     }
 
@@ -179,7 +294,9 @@ impl TreestepApp {
             if ui.button(play).clicked() {
                 cmds.push(Command::TogglePlay);
             }
-            if ui.button("Forward >").clicked() {
+            let fwd = ui.button("Forward >");
+            self.buttons.push(("forward", fwd.rect));
+            if fwd.clicked() {
                 cmds.push(Command::Forward);
             }
             if ui.button("Last >|").clicked() {
@@ -325,55 +442,7 @@ impl TreestepApp {
                 });
             ui.separator();
         }
-        ui.horizontal(|ui| {
-            let l = ui.label("File");
-            path_field(ui, "lesson path", &mut self.path, "lesson.json").labelled_by(l.id);
-        });
-        ui.horizontal(|ui| {
-            if ui.button("Open").clicked() {
-                let p = PathBuf::from(self.path.trim());
-                self.command(Command::OpenFile(p));
-            }
-            if ui.button("Save").clicked() {
-                let p = PathBuf::from(self.path.trim());
-                if self.session.save_file(&p).is_ok() {
-                    self.status = Some(format!("saved {}", p.display()));
-                }
-            }
-            // The desktop's own file dialog (through the XDG portal on Linux).
-            if ui.button("Browse…").clicked() {
-                let asked = std::time::Instant::now();
-                match rfd::FileDialog::new().add_filter("lesson", &["json"]).pick_file() {
-                    Some(p) => {
-                        self.file_note = None;
-                        self.path = p.display().to_string();
-                        self.command(Command::OpenFile(p));
-                    }
-                    None => self.file_note = no_dialog(asked.elapsed(), "Open"),
-                }
-            }
-            if ui.button("Save as…").clicked() {
-                let name = format!("{}.json", slug(self.session.source()));
-                let asked = std::time::Instant::now();
-                match rfd::FileDialog::new()
-                    .add_filter("lesson", &["json"])
-                    .set_file_name(name)
-                    .save_file()
-                {
-                    Some(p) => {
-                        self.path = p.display().to_string();
-                        if self.session.save_file(&p).is_ok() {
-                            self.status = Some(format!("saved {}", p.display()));
-                        }
-                    }
-                    None => self.file_note = no_dialog(asked.elapsed(), "Save"),
-                }
-            }
-        });
-        ui.small("Or drop a lesson file on the window.");
-        if let Some(n) = &self.file_note {
-            ui.colored_label(egui::Color32::from_rgb(0xD5, 0x5E, 0x00), n);
-        }
+        self.files_ui(ui);
         ui.separator();
         ui.label("Edit the scene");
         ui.horizontal(|ui| {
@@ -452,6 +521,99 @@ impl TreestepApp {
         ui.small("Space: play or pause\nLeft, Right arrows: step back, forward\nHome, End: first, last frame\n+ and -: faster, slower\nCtrl+Z: undo · Ctrl+Shift+Z: redo");
     }
 
+    /// Opening and saving lessons: a path and the desktop's dialogs, or the
+    /// browser's picker, downloads and Share.
+    fn files_ui(&mut self, ui: &mut egui::Ui) {
+        if !platform::WEB {
+            ui.horizontal(|ui| {
+                let l = ui.label("File");
+                path_field(ui, "lesson path", &mut self.path, "lesson.json").labelled_by(l.id);
+            });
+        }
+        ui.horizontal(|ui| {
+            if !platform::WEB {
+                if ui.button("Open").clicked() {
+                    let p = PathBuf::from(self.path.trim());
+                    self.command(Command::OpenFile(p));
+                }
+                if ui.button("Save").clicked() {
+                    let p = PathBuf::from(self.path.trim());
+                    if self.session.save_file(&p).is_ok() {
+                        self.status = Some(format!("saved {}", p.display()));
+                    }
+                }
+            }
+            let (open, save) = if platform::WEB {
+                ("Open…", "Save")
+            } else {
+                ("Browse…", "Save as…")
+            };
+            let b = ui.button(open).on_hover_text("Open a lesson file");
+            self.buttons.push(("open", b.rect));
+            if b.clicked() {
+                match self.host.pick_lesson() {
+                    Ok(Some(o)) => {
+                        self.file_note = None;
+                        if let platform::Opened::Path(p) = &o {
+                            self.path = p.display().to_string();
+                        }
+                        self.command(o.command());
+                    }
+                    Ok(None) => self.file_note = None,
+                    Err(n) => self.file_note = Some(n),
+                }
+            }
+            let b = ui.button(save).on_hover_text("Save the lesson as a file");
+            self.buttons.push(("save", b.rect));
+            if b.clicked() {
+                let name = format!("{}.json", slug(self.session.source()));
+                let json = edit::to_json(self.session.lesson());
+                match self.host.save_as(&name, json.as_bytes()) {
+                    Ok(Some(p)) => {
+                        if !platform::WEB {
+                            self.path = p.clone();
+                            self.session.saved_as(&p);
+                        }
+                        self.status = Some(format!("saved {p}"));
+                    }
+                    Ok(None) => {}
+                    Err(n) => self.file_note = Some(n),
+                }
+            }
+            if let Some(page) = self.host.page() {
+                let b = ui
+                    .button("Share")
+                    .on_hover_text("Copy a link that opens this scene, at this frame, for anyone");
+                self.buttons.push(("share", b.rect));
+                if b.clicked() {
+                    match self.share_link(&page) {
+                        Ok(link) => {
+                            ui.ctx().copy_text(link.clone());
+                            self.status = Some(format!("Link copied ({} characters).", link.len()));
+                            self.shared = Some(link);
+                        }
+                        Err(e) => self.file_note = Some(e),
+                    }
+                }
+            }
+        });
+        if let Some(link) = &mut self.shared {
+            ui.horizontal(|ui| {
+                let l = ui.label("Link");
+                ui.add(egui::TextEdit::singleline(link).desired_width(150.0))
+                    .labelled_by(l.id);
+            });
+        }
+        ui.small(if platform::WEB {
+            "Or drop a lesson file on the page."
+        } else {
+            "Or drop a lesson file on the window."
+        });
+        if let Some(n) = &self.file_note {
+            ui.colored_label(egui::Color32::from_rgb(0xD5, 0x5E, 0x00), n);
+        }
+    }
+
     /// The canvas's preset and panels, as `export --preset` and `--panels`
     /// choose them.
     fn view_ui(&mut self, ui: &mut egui::Ui) {
@@ -505,19 +667,25 @@ impl TreestepApp {
 
     fn export_ui(&mut self, ui: &mut egui::Ui) {
         ui.label("Export");
+        if !platform::WEB {
+            ui.horizontal(|ui| {
+                let l = ui.label("Folder");
+                path_field(ui, "export folder", &mut self.export_dir, "").labelled_by(l.id);
+            });
+        }
         ui.horizontal(|ui| {
-            let l = ui.label("Folder");
-            path_field(ui, "export folder", &mut self.export_dir, "").labelled_by(l.id);
-        });
-        ui.horizontal(|ui| {
-            if ui.button("Frame PNG").clicked() {
+            let png = ui.button("Frame PNG");
+            self.buttons.push(("png", png.rect));
+            if png.clicked() {
                 self.export_frame(ui.ctx(), Format::Png);
             }
             if ui.button("Frame SVG").clicked() {
                 self.export_frame(ui.ctx(), Format::Svg);
             }
+            // A whole lesson's frames are a folder, which a browser cannot
+            // write: the command line's `treestep export` makes decks.
             let busy = self.export.is_some();
-            if ui.add_enabled(!busy, egui::Button::new("Whole lesson")).clicked() {
+            if !platform::WEB && ui.add_enabled(!busy, egui::Button::new("Whole lesson")).clicked() {
                 self.export_lesson(ui.ctx());
             }
         });
@@ -572,11 +740,9 @@ impl TreestepApp {
             slug(self.session.source()),
             export::frame_file(f.frame(), format)
         );
-        let path = dir.join(name);
-        let r = std::fs::create_dir_all(&dir).and_then(|_| state::write_atomic(&path, &bytes));
-        match r {
-            Ok(()) => self.status = Some(format!("wrote {}", path.display())),
-            Err(e) => self.command(Command::ShowError(format!("{}: cannot write: {e}", path.display()))),
+        match self.host.deliver(&dir, &name, &bytes) {
+            Ok(m) => self.status = Some(m),
+            Err(e) => self.command(Command::ShowError(e)),
         }
     }
 
@@ -689,12 +855,17 @@ impl TreestepApp {
             })
             .unwrap_or(crate::geom::Aabb::EMPTY);
         let hs = edit::handles(self.session.lesson(), &world_box);
+        let grab = if ui.input(|i| i.any_touches()) {
+            GRAB_TOUCH
+        } else {
+            GRAB
+        };
         let near_handle = |p: Pt| -> Option<Handle> {
             let m = list.scene?;
             hs.iter()
                 .copied()
                 .map(|(h, w)| (h, m.to_screen(w).distance(p)))
-                .filter(|&(_, d)| d <= GRAB)
+                .filter(|&(_, d)| d <= grab)
                 .min_by(|a, b| a.1.total_cmp(&b.1))
                 .map(|(h, _)| h)
         };
@@ -780,7 +951,7 @@ impl TreestepApp {
         let to_world = |p: Pos2| m.to_world(local(p));
         // What a click deletes: any part of an element, within GRAB pixels.
         let element_under = |l: &crate::lesson::Lesson, p: Pos2| {
-            let tol = to_world(p).distance(to_world(p + egui::vec2(GRAB, 0.0)));
+            let tol = to_world(p).distance(to_world(p + egui::vec2(grab, 0.0)));
             edit::element_at(l, to_world(p), tol)
         };
 
@@ -880,16 +1051,17 @@ fn slug(s: &str) -> String {
 
 impl eframe::App for TreestepApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        let started = std::time::Instant::now();
+        let started = platform::Host::now_ms();
         let ctx = ui.ctx().clone();
         self.ui_inner(ui, &ctx);
+        self.follow_address(&ctx);
         // `TREESTEP_FRAME_LOG=1`: how long each repaint's work takes, for
         // measuring the real window (the README's Xvfb recipe).
         if self.frame_log {
             eprintln!(
                 "treestep frame at {:.1} ms: {:.2} ms of work (frame {} of {})",
                 ctx.input(|i| i.time) * 1e3,
-                started.elapsed().as_secs_f64() * 1e3,
+                platform::Host::now_ms() - started,
                 self.session.player().frame() + 1,
                 self.session.player().frames()
             );
@@ -909,7 +1081,55 @@ impl eframe::App for TreestepApp {
     }
 }
 
+/// What a lesson opened from a link is called.
+pub const LINK: &str = "link";
+
 impl TreestepApp {
+    /// Keeps the address at the student's place, and follows a new address
+    /// the student typed or a link opened in this tab; shows the page's
+    /// scripts what is on the canvas.
+    fn follow_address(&mut self, ctx: &egui::Context) {
+        if let Some(f) = self.host.address() {
+            self.go_to(&f);
+        }
+        if !self.session.dragging() {
+            if let Ok(f) = self.place().fragment() {
+                let now = ctx.input(|i| i.time);
+                if let Some(wait) = self.host.set_address(&f, now) {
+                    ctx.request_repaint_after(std::time::Duration::from_secs_f64(wait));
+                }
+            }
+        }
+        let first = *self.first_frame.get_or_insert_with(platform::Host::now_ms);
+        let view = self.last.as_ref().map_or(String::new(), |(l, o)| {
+            format!("{} {} {} {}", o.x, o.y, l.width, l.height)
+        });
+        let buttons = std::mem::take(&mut self.buttons)
+            .iter()
+            .map(|(n, r)| format!("{n} {} {} {} {}", r.min.x, r.min.y, r.width(), r.height()))
+            .collect::<Vec<_>>()
+            .join(";");
+        let p = self.session.player();
+        let state = [
+            ("lesson", self.session.source().to_string()),
+            ("frame", (p.frame() + 1).to_string()),
+            ("frames", p.frames().to_string()),
+            ("scene", format!("{:016x}", self.scene_hash())),
+            ("theme", self.theme(ctx).name().to_string()),
+            ("view", view),
+            ("error", self.session.error().unwrap_or_default().to_string()),
+            ("first-frame-ms", format!("{first:.0}")),
+            ("buttons", buttons),
+        ];
+        self.host.show_state(&state);
+    }
+
+    /// A hash of the scene's JSON (FNV-1a), so that a test can tell two
+    /// scenes apart without reading them whole.
+    pub fn scene_hash(&self) -> u64 {
+        scene_hash(&edit::to_json(self.session.lesson()))
+    }
+
     fn ui_inner(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
         let ctx = ctx.clone();
         if !self.fonts_set {
@@ -925,7 +1145,7 @@ impl TreestepApp {
             self.window_theme = Some(self.dark);
         }
         self.keys(&ctx);
-        self.dropped_files(&ctx);
+        self.arrived_files(&ctx);
         // Playback follows the wall clock: egui's stable_dt is fixed at 1/60 s
         // on timed wake-ups, which made Play run at a fraction of its speed.
         let now = ctx.input(|i| i.time);
@@ -980,55 +1200,6 @@ pub fn fonts() -> egui::FontDefinitions {
     f
 }
 
-/// Opens the window. Fails with a message (not a panic) when there is no
-/// display.
-/// With `lesson`, the window opens on it (a file or a shipped lesson's
-/// name); without, on the last session or the default lesson.
-pub fn run(lesson: Option<&str>, budget: crate::run::Budget) -> Result<(), String> {
-    keep_freed_memory();
-    let opened = match lesson {
-        Some(name) => {
-            let (l, o) = crate::lessons::open(Some(name), budget)?;
-            Some((name.to_string(), l, o))
-        }
-        None => None,
-    };
-    let no_display = std::env::var_os("DISPLAY").is_none() && std::env::var_os("WAYLAND_DISPLAY").is_none();
-    if no_display && cfg!(target_os = "linux") {
-        return Err(no_display_message());
-    }
-    let options = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default()
-            .with_title("treestep")
-            .with_inner_size([1400.0, 860.0])
-            .with_min_inner_size([800.0, 500.0]),
-        persist_window: true,
-        ..Default::default()
-    };
-    let autosave = state::autosave_path();
-    eframe::run_native(
-        "treestep",
-        options,
-        Box::new(move |cc| {
-            let mut app = TreestepApp::new(autosave.clone());
-            if let Some(st) = cc.storage {
-                app.split = eframe::get_value(st, "split").unwrap_or_default();
-                app.dark = eframe::get_value(st, "dark").unwrap_or_default();
-                app.show_controls = eframe::get_value(st, "show_controls").unwrap_or(true);
-            }
-            if let Some((name, l, o)) = opened {
-                app.session = Session::from_run(name, l, o);
-                if let Some(p) = autosave {
-                    app.session.autosave_to(p);
-                }
-            }
-            app.session.set_budget(budget);
-            Ok(Box::new(app))
-        }),
-    )
-    .map_err(|e| format!("{e}\n{}", no_display_message()))
-}
-
 /// A one-line path field that keeps what was typed in the frame it loses
 /// focus. egui gives up a field's focus when a click lands elsewhere, before
 /// the field reads that frame's typing: a path typed just before a quick
@@ -1076,8 +1247,9 @@ fn path_field(ui: &mut egui::Ui, salt: &str, text: &mut String, hint: &str) -> e
     )
 }
 
-fn no_display_message() -> String {
-    "treestep: no display to open the sandbox window on. To make slides without a window, run \
-     `treestep export LESSON --out DIR` (see `treestep export --help`)."
-        .to_string()
+/// FNV-1a over a scene's JSON: the `data-scene` the web page shows.
+pub fn scene_hash(json: &str) -> u64 {
+    json.bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
 }

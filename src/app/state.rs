@@ -59,6 +59,9 @@ pub enum Command {
     // Lessons.
     OpenBuiltin(String),
     OpenFile(PathBuf),
+    /// A lesson file's bytes, read by the browser (its picker, a drop or a
+    /// link), and the name to call it by.
+    OpenBytes(String, Vec<u8>),
     // Edits, each one undo step.
     Undo,
     Redo,
@@ -112,7 +115,10 @@ pub struct Session {
     undo: Vec<(String, Lesson)>,
     redo: Vec<(String, Lesson)>,
     drag: Option<Drag>,
-    autosave: Option<PathBuf>,
+    autosave: Option<Box<dyn Store>>,
+    /// Counts the runs the session has had: it changes whenever the lesson
+    /// does.
+    revision: u64,
     /// What an open or an edit may cost; one over it is refused, and the
     /// scene stays as it was.
     budget: Budget,
@@ -147,6 +153,7 @@ impl Session {
             redo: Vec::new(),
             drag: None,
             autosave: None,
+            revision: 0,
             budget: Budget::default(),
         }
     }
@@ -235,6 +242,14 @@ impl Session {
             }
             Command::OpenBuiltin(name) => self.open_builtin(&name),
             Command::OpenFile(p) => self.open_file(&p),
+            Command::OpenBytes(name, bytes) => {
+                let r = lesson::parse_bytes(bytes, &name)
+                    .map_err(|e| e.to_string())
+                    .and_then(|l| self.switch(name, l));
+                if let Err(e) = r {
+                    self.error = Some(e);
+                }
+            }
             Command::Undo => self.undo(),
             Command::Redo => self.redo(),
             Command::SetLesson(l) => {
@@ -271,6 +286,7 @@ impl Session {
 
     /// A new run in place of the old: a fresh cursor at the player's frame.
     fn set_run(&mut self, l: Lesson, o: Outcome) -> Lesson {
+        self.revision += 1;
         let prev = std::mem::replace(&mut self.lesson, l);
         let old = std::mem::replace(&mut self.frames, Frames::new(&self.lesson, &o));
         self.frames.adopt(old);
@@ -313,6 +329,17 @@ impl Session {
         if let Err(e) = r {
             self.error = Some(e);
         }
+    }
+
+    /// Changes whenever the lesson does (an edit, an undo, an open).
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    /// The lesson was saved to this path (by a dialog): it is its source now.
+    pub fn saved_as(&mut self, path: &str) {
+        self.source = path.to_string();
+        self.error = None;
     }
 
     /// Writes the lesson as JSON, atomically.
@@ -507,21 +534,23 @@ impl Session {
 
     /// Keeps the session in this file after every change.
     pub fn autosave_to(&mut self, path: PathBuf) {
-        self.autosave = Some(path);
+        self.autosave_into(Box::new(FileStore(path)));
+    }
+
+    /// Keeps the session in this store after every change.
+    pub fn autosave_into(&mut self, store: Box<dyn Store>) {
+        self.autosave = Some(store);
     }
 
     fn save(&self) {
-        if let Some(p) = &self.autosave {
+        if let Some(store) = &self.autosave {
             let s = Saved {
                 source: self.source.clone(),
                 lesson: edit::to_json(&self.lesson),
                 frame: self.player.frame(),
             };
             if let Ok(text) = serde_json::to_string(&s) {
-                if let Some(dir) = p.parent() {
-                    let _ = std::fs::create_dir_all(dir);
-                }
-                let _ = write_atomic(p, text.as_bytes());
+                let _ = store.store(&text);
             }
         }
     }
@@ -531,16 +560,52 @@ impl Session {
         self.save();
     }
 
-    /// The session from an autosave, if there is a good one.
+    /// The session from an autosave file, if there is a good one.
     pub fn restore_from(path: &Path) -> Option<Session> {
-        let text = std::fs::read_to_string(path).ok()?;
-        let s: Saved = serde_json::from_str(&text).ok()?;
-        let l = lesson::parse(&s.lesson, &s.source).ok()?;
-        let o = run::try_run(&l, Budget::default()).ok()?;
+        Session::restore_store(Box::new(FileStore(path.to_path_buf()))).ok()
+    }
+
+    /// The session from a store's autosave, if it holds a good one; it
+    /// goes on saving there. Without one, the store comes back.
+    pub fn restore_store(store: Box<dyn Store>) -> Result<Session, Box<dyn Store>> {
+        let read = || {
+            let s: Saved = serde_json::from_str(&store.load()?).ok()?;
+            let l = lesson::parse(&s.lesson, &s.source).ok()?;
+            let o = run::try_run(&l, Budget::default()).ok()?;
+            Some((s, l, o))
+        };
+        let Some((s, l, o)) = read() else {
+            return Err(store);
+        };
         let mut sess = Session::with(s.source, l, o);
         sess.apply(Command::Seek(s.frame));
-        sess.autosave = Some(path.to_path_buf());
-        Some(sess)
+        sess.autosave = Some(store);
+        Ok(sess)
+    }
+}
+
+/// Where an autosave is kept: a file on the desktop, the browser's local
+/// storage on the web.
+pub trait Store {
+    /// The last text stored, if any.
+    fn load(&self) -> Option<String>;
+    /// Replaces the stored text whole, or leaves the old.
+    fn store(&self, text: &str) -> Result<(), String>;
+}
+
+/// An autosave in a file, replaced atomically.
+pub struct FileStore(pub PathBuf);
+
+impl Store for FileStore {
+    fn load(&self) -> Option<String> {
+        std::fs::read_to_string(&self.0).ok()
+    }
+
+    fn store(&self, text: &str) -> Result<(), String> {
+        if let Some(dir) = self.0.parent() {
+            let _ = std::fs::create_dir_all(dir);
+        }
+        write_atomic(&self.0, text.as_bytes()).map_err(|e| format!("{}: {e}", self.0.display()))
     }
 }
 
@@ -565,14 +630,4 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     std::fs::rename(&tmp, path).inspect_err(|_| {
         let _ = std::fs::remove_file(&tmp);
     })
-}
-
-/// Where the autosave lives: `$XDG_DATA_HOME/treestep` or
-/// `~/.local/share/treestep`.
-pub fn autosave_path() -> Option<PathBuf> {
-    let base = std::env::var_os("XDG_DATA_HOME")
-        .map(PathBuf::from)
-        .filter(|p| p.is_absolute())
-        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".local/share")))?;
-    Some(base.join("treestep").join("autosave.json"))
 }

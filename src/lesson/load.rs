@@ -26,6 +26,13 @@ pub fn load(path: &Path) -> Result<Lesson, LessonError> {
         position: None,
         message: format!("cannot read the lesson: {e}"),
     })?;
+    parse_bytes(bytes, &file)
+}
+
+/// Validates a lesson file's bytes (a file the browser read, say); `file`
+/// names it in errors.
+pub fn parse_bytes(bytes: Vec<u8>, file: &str) -> Result<Lesson, LessonError> {
+    let file = file.to_string();
     let text = String::from_utf8(bytes).map_err(|e| {
         let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
