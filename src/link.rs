@@ -94,8 +94,19 @@ fn kb(n: usize) -> String {
     format!("{:.1} KB", n as f64 / 1024.0)
 }
 
-/// A scene's JSON, deflated and in URL-safe base64 without padding.
+/// JSON without its spaces and line breaks (the keys in their order): what
+/// a link carries. Text that is not JSON comes back as it was.
+pub fn minify(json: &str) -> String {
+    serde_json::from_str::<serde_json::Value>(json)
+        .ok()
+        .and_then(|v| serde_json::to_string(&v).ok())
+        .unwrap_or_else(|| json.to_string())
+}
+
+/// A scene's JSON, without its spaces, deflated and in URL-safe base64
+/// without padding. A scene over [`MAX_SHARED_SCENE`] so written is refused.
 pub fn encode_scene(json: &str) -> Result<String, String> {
+    let json = minify(json);
     if json.len() > MAX_SHARED_SCENE {
         return Err(format!(
             "this scene is {} of JSON; a link carries scenes up to {}. Save it and share the file instead.",
@@ -186,12 +197,19 @@ mod tests {
         let json = crate::lessons::builtin(crate::lessons::DEFAULT).unwrap();
         let enc = encode_scene(json).unwrap();
         assert!(enc.len() < json.len() * 3 / 4, "{} of {}", enc.len(), json.len());
-        assert_eq!(decode_scene(&enc).unwrap(), json);
+        let back = decode_scene(&enc).unwrap();
+        assert_eq!(back, minify(json));
+        assert!(back.len() < json.len());
+        let v = |t: &str| serde_json::from_str::<serde_json::Value>(t).unwrap();
+        assert_eq!(v(&back), v(json));
         for cut in [enc.len() / 2, enc.len() - 3] {
             let e = decode_scene(&enc[..cut]).unwrap_err();
             assert!(e.contains("cut short"), "{e}");
         }
         assert!(encode_scene(&"x".repeat(MAX_SHARED_SCENE + 1)).is_err());
+        // Spaces do not count against the limit.
+        let spaced = format!("[{}1]", " ".repeat(MAX_SHARED_SCENE));
+        assert_eq!(decode_scene(&encode_scene(&spaced).unwrap()).unwrap(), "[1]");
     }
 
     #[test]

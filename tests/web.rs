@@ -262,6 +262,9 @@ fn the_site_works_in_chromium_as_a_student_meets_it() {
     assert_eq!(first["stepped"]["frame"], "4");
     let hash = first["stepped"]["hash"].as_str().unwrap();
     assert_eq!(hash, format!("#lesson={}&frame=4", treestep::lessons::DEFAULT));
+    // A new address typed into the same tab opens its place.
+    assert_eq!(first["typed"]["lesson"], "grid-ray-walk");
+    assert_eq!(first["typed"]["frame"], "2");
 
     // A deep link into another lesson.
     let slop = &r["slop"];

@@ -81,13 +81,16 @@ pub struct TreestepApp {
     host: platform::Host,
     /// The last link Share made, shown for copying by hand.
     pub shared: Option<String>,
-    /// The place, as of the session's revision it was worked out at.
-    place: Option<(u64, Option<crate::link::Place>)>,
+    /// What the address says of the scene, as of the session's revision
+    /// it was worked out at.
+    scene_place: Option<ScenePlace>,
     /// When the first frame was drawn (milliseconds, the host's clock).
     first_frame: Option<f64>,
     /// Where some buttons were drawn this frame, named, for the page's
     /// scripts (the browser tests press them as a student would).
     buttons: Vec<(&'static str, egui::Rect)>,
+    /// The last frame's work in milliseconds: drawing, then the address.
+    work_ms: (f64, f64),
 }
 
 /// A gap between canvas panels that can be dragged.
@@ -139,9 +142,10 @@ impl TreestepApp {
             frame_log: platform::Host::frame_log(),
             host: platform::Host::new(None),
             shared: None,
-            place: None,
+            scene_place: None,
             first_frame: None,
             buttons: Vec::new(),
+            work_ms: (0.0, 0.0),
         }
     }
 
@@ -185,7 +189,7 @@ impl TreestepApp {
             }
         }
         if let Some(json) = place.scene {
-            if edit::to_json(self.session.lesson()) != json {
+            if crate::link::minify(&edit::to_json(self.session.lesson())) != json {
                 self.command(Command::OpenBytes(LINK.into(), json.into_bytes()));
                 if let Some(e) = self.session.error().map(str::to_string) {
                     return self.bad_link(e);
@@ -205,36 +209,68 @@ impl TreestepApp {
         self.command(Command::ShowError(format!("The link could not be opened: {e}")));
     }
 
-    /// Where the student is, as the address says it: a shipped lesson by
-    /// name while it is unedited, else the scene itself (while it fits in a
-    /// link); the frame; the mode.
-    pub fn place(&mut self) -> crate::link::Place {
+    /// What the address says of the scene, worked out once per change of
+    /// the lesson: a scene's link is its JSON deflated, too slow to redo at
+    /// every frame of a large one.
+    fn scene_place(&mut self) -> &ScenePlace {
         let rev = self.session.revision();
-        if self.place.as_ref().is_none_or(|(r, _)| *r != rev) {
+        if self.scene_place.as_ref().is_none_or(|w| w.revision != rev) {
             let json = edit::to_json(self.session.lesson());
             let name = self.session.source();
             let pristine = crate::lessons::builtin(name)
                 .and_then(|b| crate::lesson::parse(b, name).ok())
                 .is_some_and(|b| edit::to_json(&b) == json);
-            let p = if pristine {
-                Some(crate::link::Place {
+            let hash = scene_hash(&json);
+            let place = if pristine {
+                crate::link::Place {
                     lesson: Some(name.to_string()),
                     ..Default::default()
-                })
-            } else if json.len() <= crate::link::MAX_SHARED_SCENE {
-                Some(crate::link::Place {
-                    scene: Some(json),
+                }
+            } else if let Some(small) =
+                Some(crate::link::minify(&json)).filter(|j| j.len() <= crate::link::MAX_SHARED_SCENE)
+            {
+                crate::link::Place {
+                    scene: Some(small),
                     ..Default::default()
-                })
+                }
             } else {
-                None
+                Default::default()
             };
-            self.place = Some((rev, p));
+            let fragment = place.fragment().unwrap_or_default();
+            self.scene_place = Some(ScenePlace {
+                revision: rev,
+                place,
+                fragment,
+                hash,
+            });
         }
-        let mut p = self.place.as_ref().and_then(|(_, p)| p.clone()).unwrap_or_default();
+        self.scene_place.as_ref().expect("worked out above")
+    }
+
+    /// Where the student is, as the address says it: a shipped lesson by
+    /// name while it is unedited, else the scene itself (while it fits in a
+    /// link); the frame; the mode.
+    pub fn place(&mut self) -> crate::link::Place {
+        let mut p = self.scene_place().place.clone();
         p.frame = Some(self.session.player().frame());
         p.predict = self.session.predict();
         p
+    }
+
+    /// The address's fragment for [`TreestepApp::place`].
+    pub fn fragment(&mut self) -> String {
+        let rest = crate::link::Place {
+            frame: Some(self.session.player().frame()),
+            predict: self.session.predict(),
+            ..Default::default()
+        };
+        let rest = rest.fragment().unwrap_or_default();
+        let head = &self.scene_place().fragment;
+        if head.is_empty() {
+            rest
+        } else {
+            format!("{head}&{rest}")
+        }
     }
 
     /// The link that opens this scene at this frame for anyone, or why
@@ -1054,7 +1090,9 @@ impl eframe::App for TreestepApp {
         let started = platform::Host::now_ms();
         let ctx = ui.ctx().clone();
         self.ui_inner(ui, &ctx);
+        let drawn = platform::Host::now_ms();
         self.follow_address(&ctx);
+        self.work_ms = (drawn - started, platform::Host::now_ms() - drawn);
         // `TREESTEP_FRAME_LOG=1`: how long each repaint's work takes, for
         // measuring the real window (the README's Xvfb recipe).
         if self.frame_log {
@@ -1081,6 +1119,17 @@ impl eframe::App for TreestepApp {
     }
 }
 
+/// What the address says of the scene at one revision of the session.
+struct ScenePlace {
+    revision: u64,
+    /// The lesson by name, or the scene, or neither (too large for a link).
+    place: crate::link::Place,
+    /// `place` as a fragment.
+    fragment: String,
+    /// [`scene_hash`] of the scene's JSON.
+    hash: u64,
+}
+
 /// What a lesson opened from a link is called.
 pub const LINK: &str = "link";
 
@@ -1093,11 +1142,10 @@ impl TreestepApp {
             self.go_to(&f);
         }
         if !self.session.dragging() {
-            if let Ok(f) = self.place().fragment() {
-                let now = ctx.input(|i| i.time);
-                if let Some(wait) = self.host.set_address(&f, now) {
-                    ctx.request_repaint_after(std::time::Duration::from_secs_f64(wait));
-                }
+            let f = self.fragment();
+            let now = ctx.input(|i| i.time);
+            if let Some(wait) = self.host.set_address(&f, now) {
+                ctx.request_repaint_after(std::time::Duration::from_secs_f64(wait));
             }
         }
         let first = *self.first_frame.get_or_insert_with(platform::Host::now_ms);
@@ -1120,14 +1168,15 @@ impl TreestepApp {
             ("error", self.session.error().unwrap_or_default().to_string()),
             ("first-frame-ms", format!("{first:.0}")),
             ("buttons", buttons),
+            ("work-ms", format!("{:.1} {:.1}", self.work_ms.0, self.work_ms.1)),
         ];
         self.host.show_state(&state);
     }
 
     /// A hash of the scene's JSON (FNV-1a), so that a test can tell two
     /// scenes apart without reading them whole.
-    pub fn scene_hash(&self) -> u64 {
-        scene_hash(&edit::to_json(self.session.lesson()))
+    pub fn scene_hash(&mut self) -> u64 {
+        self.scene_place().hash
     }
 
     fn ui_inner(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {

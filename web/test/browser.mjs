@@ -70,8 +70,13 @@ await run("first", async () => {
   for (let i = 0; i < 3; i++) await page.keyboard.press("ArrowRight");
   await page.waitForTimeout(800);
   const stepped = await state(page);
+  // A new address typed in this tab (no reload): the app goes there.
+  await page.evaluate(() => { location.hash = "#lesson=grid-ray-walk&frame=2"; });
+  await page.waitForFunction(() => document.getElementById("treestep").dataset.lesson === "grid-ray-walk",
+    null, { timeout: 5000 }).catch(() => {});
+  const typed = await state(page);
   await ctx.close();
-  return { ...st, stepped, errors: page.errors };
+  return { ...st, stepped, typed, errors: page.errors };
 });
 
 // 2. A deep link into another lesson.

@@ -41,6 +41,13 @@ fn window() -> Option<web_sys::Window> {
 
 impl Host {
     pub fn new(ctx: Option<&egui::Context>) -> Host {
+        // A new address (typed, or a link followed in this tab) wakes the
+        // app, which reads it at its next frame.
+        if let (Some(w), Some(c)) = (window(), ctx.cloned()) {
+            let wake = Closure::<dyn Fn()>::new(move || c.request_repaint());
+            let _ = w.add_event_listener_with_callback("hashchange", wake.as_ref().unchecked_ref());
+            wake.forget();
+        }
         Host {
             arrived: Default::default(),
             ctx: ctx.cloned(),
@@ -280,7 +287,12 @@ pub fn start() {
         let started = eframe::WebRunner::new()
             .start(
                 canvas,
-                eframe::WebOptions::default(),
+                eframe::WebOptions {
+                    // Dithering is a shader pass over every pixel: on a
+                    // software renderer (no GPU) it halves the frame rate.
+                    dithering: false,
+                    ..Default::default()
+                },
                 Box::new(|cc| Ok(Box::new(crate::app::TreestepApp::on_web(cc)))),
             )
             .await;
