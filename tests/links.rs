@@ -197,6 +197,13 @@ proptest! {
         let enc = format!("scene={}", encode_scene(json).unwrap());
         let mut a = app();
         a.go_to(&enc[..cut.min(enc.len())]);
-        prop_assert!(a.session.frames().len() > 0);
+        prop_assert!(!a.session.frames().is_empty());
+        if cut >= enc.len() {
+            prop_assert_eq!(a.session.error(), None);
+            prop_assert_eq!(a.session.source(), treestep::app::LINK);
+        } else {
+            // Cut: the default lesson, said or (an empty link) not.
+            prop_assert_eq!(a.session.source(), DEFAULT);
+        }
     }
 }
