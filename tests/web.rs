@@ -244,7 +244,7 @@ fn the_site_works_in_chromium_as_a_student_meets_it() {
     let r = browser(
         &base,
         out,
-        &serde_json::json!({"link": link, "lesson": file, "only": ["first", "slop", "link", "cut", "share", "files"]}),
+        &serde_json::json!({"link": link, "lesson": file, "only": ["first", "slop", "link", "cut", "share", "files", "tablet"]}),
     );
     let (dl, dout) = open(treestep::lessons::DEFAULT);
 
@@ -317,6 +317,19 @@ fn the_site_works_in_chromium_as_a_student_meets_it() {
     );
     assert_eq!(f["offline"]["lesson"], "grid-ray-walk");
     assert_eq!(f["offline"]["frame"], "3");
+
+    // A tablet starts with the canvas whole, the side panel hidden.
+    let tab = &r["tablet"];
+    assert_eq!(
+        (tab["lesson"].as_str(), tab["frame"].as_str()),
+        (Some("quadtree-nearest"), Some("12"))
+    );
+    let (_, _, tw, _) = view(tab);
+    assert!(tw >= 1000, "the canvas is {tw} wide in a 1024 wide tablet");
+    assert!(
+        !tab["buttons"].as_str().unwrap().contains("open"),
+        "the side panel shows"
+    );
 
     // Touch: a tap is a click, and a drag moves the eye.
     let v = view(first);

@@ -69,6 +69,9 @@ pub struct TreestepApp {
     pub split: crate::render::Split,
     /// The side panel is shown; a small window can hide it for the canvas.
     pub show_controls: bool,
+    /// The student chose whether the side panel shows (now or in an
+    /// earlier visit); until then a narrow screen starts without it.
+    controls_chosen: bool,
     /// The canvas's look: every panel (screen) or a lecture hall's
     /// (projector), as `--preset` chooses for exports; frames exported from
     /// here use it too.
@@ -136,6 +139,7 @@ impl TreestepApp {
             file_note: None,
             split: Default::default(),
             show_controls: true,
+            controls_chosen: false,
             preset: Default::default(),
             panels: None,
             resizing: None,
@@ -167,7 +171,9 @@ impl TreestepApp {
         if let Some(st) = storage {
             self.split = eframe::get_value(st, "split").unwrap_or_default();
             self.dark = eframe::get_value(st, "dark").unwrap_or_default();
-            self.show_controls = eframe::get_value(st, "show_controls").unwrap_or(true);
+            let chosen: Option<bool> = eframe::get_value(st, "show_controls");
+            self.show_controls = chosen.unwrap_or(true);
+            self.controls_chosen = chosen.is_some();
         }
     }
 
@@ -373,6 +379,7 @@ impl TreestepApp {
                 .clicked()
             {
                 self.show_controls = !self.show_controls;
+                self.controls_chosen = true;
             }
             ui.separator();
             let (build, query) = s.frames().phase_lengths();
@@ -1110,7 +1117,9 @@ impl eframe::App for TreestepApp {
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         eframe::set_value(storage, "split", &self.split);
         eframe::set_value(storage, "dark", &self.dark);
-        eframe::set_value(storage, "show_controls", &self.show_controls);
+        if self.controls_chosen {
+            eframe::set_value(storage, "show_controls", &self.show_controls);
+        }
         self.session.save_now();
     }
 
@@ -1129,6 +1138,9 @@ struct ScenePlace {
     /// [`scene_hash`] of the scene's JSON.
     hash: u64,
 }
+
+/// A screen narrower than this (points) starts with the side panel hidden.
+const NARROW: f32 = 1200.0;
 
 /// What a lesson opened from a link is called.
 pub const LINK: &str = "link";
@@ -1201,6 +1213,12 @@ impl TreestepApp {
         self.command(Command::Tick(now));
         if let Some(t) = self.session.player().until_next() {
             ctx.request_repaint_after(std::time::Duration::from_secs_f64(t.max(0.005)));
+        }
+        // A tablet or a narrow browser window starts with the canvas whole:
+        // with the side panel it would scroll, which a finger on the canvas
+        // cannot do (a drag there moves a handle).
+        if platform::WEB && !self.controls_chosen && ctx.content_rect().width() < NARROW {
+            self.show_controls = false;
         }
         if self.show_controls {
             egui::Panel::right("controls")

@@ -134,6 +134,9 @@ await run("files", async () => {
   const page = await open(ctx, base);
   const first = await state(page);
   const chooser = page.waitForEvent("filechooser");
+  // Playwright turns on its interception of the picker asynchronously: a
+  // click at once can open the picker before it listens.
+  await page.waitForTimeout(300);
   const o = button(first, "open");
   await page.mouse.click(o.x, o.y);
   await (await chooser).setFiles(plan.lesson);
@@ -192,6 +195,17 @@ await run("touch", async () => {
   }
   await ctx.close();
   return { st, tapped, dragged };
+});
+
+// 8. A tablet: the canvas gets the whole width, the side panel waits behind
+// Show controls.
+await run("tablet", async () => {
+  const ctx = await browser.newContext({ viewport: { width: 1024, height: 768 }, hasTouch: true });
+  const page = await open(ctx, `${base}#lesson=quadtree-nearest&frame=12&mode=predict`);
+  const st = await state(page);
+  await page.screenshot({ path: path.join(out, "tablet.png") });
+  await ctx.close();
+  return st;
 });
 
 fs.writeFileSync(path.join(out, "results.json"), JSON.stringify(results, null, 1));
