@@ -1005,3 +1005,24 @@ fn a_grids_shapes_are_dragged_added_and_deleted() {
     w.apply(Command::Delete(Handle::Shape(0)));
     assert_eq!(shapes(&w), None, "plain again");
 }
+
+/// With the side panel hidden (a tablet starts so), predict mode's question
+/// and score show under the timeline.
+#[test]
+fn predict_mode_asks_its_question_with_the_controls_hidden() {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1024.0, 640.0))
+        .build_eframe(|_cc| TreestepApp::new(None));
+    h.state_mut().go_to("lesson=quadtree-nearest&frame=12&mode=predict");
+    h.run();
+    h.get_by_label("Hide controls").click();
+    h.run();
+    h.run();
+    assert!(h.query_by_label("treestep").is_none(), "the side panel is gone");
+    let q = h.state().session.question().expect("a question at frame 12");
+    assert!(h.query_by_label_contains(q).is_some(), "no question under the timeline");
+    assert!(h.query_by_label("Score: 0 of 0").is_some());
+    h.state_mut().command(Command::SetPredict(false));
+    h.run();
+    assert!(h.query_by_label_contains(q).is_none());
+}

@@ -527,25 +527,7 @@ impl TreestepApp {
             self.command(Command::SetPredict(predict));
         }
         if self.session.predict() {
-            let sc = self.session.score();
-            ui.label(format!("Score: {} of {}", sc.right, sc.tried));
-            match self.session.verdict() {
-                Some(Verdict::Right(m)) => {
-                    ui.colored_label(egui::Color32::from_rgb(0x00, 0x9E, 0x73), format!("Right: {m}"));
-                }
-                Some(Verdict::Wrong(m, _)) => {
-                    ui.colored_label(egui::Color32::from_rgb(0xD5, 0x5E, 0x00), format!("No: {m}"));
-                }
-                Some(Verdict::Done) | None => {}
-            }
-            match self.session.question() {
-                Some(q) => {
-                    ui.small(format!("{q} Click it in the tree or the scene."));
-                }
-                None => {
-                    ui.label(format!("Done: {} of {} right.", sc.right, sc.tried));
-                }
-            }
+            self.predict_status(ui);
         }
         ui.separator();
         self.export_ui(ui);
@@ -562,6 +544,30 @@ impl TreestepApp {
         ui.separator();
         ui.label("Keys");
         ui.small("Space: play or pause\nLeft, Right arrows: step back, forward\nHome, End: first, last frame\n+ and -: faster, slower\nCtrl+Z: undo · Ctrl+Shift+Z: redo");
+    }
+
+    /// Predict mode's score, the verdict on the last answer, and the
+    /// question: in the side panel, or under the timeline while it is hidden.
+    fn predict_status(&self, ui: &mut egui::Ui) {
+        let sc = self.session.score();
+        ui.label(format!("Score: {} of {}", sc.right, sc.tried));
+        match self.session.verdict() {
+            Some(Verdict::Right(m)) => {
+                ui.colored_label(egui::Color32::from_rgb(0x00, 0x9E, 0x73), format!("Right: {m}"));
+            }
+            Some(Verdict::Wrong(m, _)) => {
+                ui.colored_label(egui::Color32::from_rgb(0xD5, 0x5E, 0x00), format!("No: {m}"));
+            }
+            Some(Verdict::Done) | None => {}
+        }
+        match self.session.question() {
+            Some(q) => {
+                ui.label(format!("{q} Click it in the tree or the scene."));
+            }
+            None => {
+                ui.label(format!("Done: {} of {} right.", sc.right, sc.tried));
+            }
+        }
     }
 
     /// Opening and saving lessons: a path and the desktop's dialogs, or the
@@ -1231,6 +1237,12 @@ impl TreestepApp {
         egui::Panel::bottom("playback").show(ui, |ui| {
             if let Some(e) = self.session.error() {
                 ui.colored_label(egui::Color32::from_rgb(0xD5, 0x5E, 0x00), format!("Error: {e}"));
+            }
+            if self.session.predict() && !self.show_controls {
+                ui.horizontal_wrapped(|ui| {
+                    ui.strong("Predict mode.");
+                    self.predict_status(ui);
+                });
             }
             self.controls(ui);
         });
