@@ -244,7 +244,7 @@ fn the_site_works_in_chromium_as_a_student_meets_it() {
     let r = browser(
         &base,
         out,
-        &serde_json::json!({"link": link, "lesson": file, "only": ["first", "slop", "link", "cut", "share", "files", "tablet"]}),
+        &serde_json::json!({"link": link, "lesson": file, "only": ["first", "slop", "link", "cut", "share", "files", "drop", "tablet"]}),
     );
     let (dl, dout) = open(treestep::lessons::DEFAULT);
 
@@ -317,6 +317,12 @@ fn the_site_works_in_chromium_as_a_student_meets_it() {
     );
     assert_eq!(f["offline"]["lesson"], "grid-ray-walk");
     assert_eq!(f["offline"]["frame"], "3");
+
+    // A lesson file dropped on the page opens.
+    let dr = &r["drop"];
+    assert_eq!(dr["dropped"]["scene"], want_scene.as_str());
+    assert_eq!(dr["dropped"]["lesson"], "dropped.json");
+    assert_eq!(dr["dropped"]["error"], "");
 
     // A tablet starts with the canvas whole, the side panel hidden.
     let tab = &r["tablet"];

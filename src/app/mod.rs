@@ -1104,7 +1104,10 @@ impl eframe::App for TreestepApp {
         let ctx = ui.ctx().clone();
         self.ui_inner(ui, &ctx);
         let drawn = platform::Host::now_ms();
-        self.follow_address(&ctx);
+        // The desktop has no address and no page scripts.
+        if platform::WEB {
+            self.follow_address(&ctx);
+        }
         self.work_ms = (drawn - started, platform::Host::now_ms() - drawn);
         // `TREESTEP_FRAME_LOG=1`: how long each repaint's work takes, for
         // measuring the real window (the README's Xvfb recipe).
@@ -1154,12 +1157,14 @@ pub const LINK: &str = "link";
 impl TreestepApp {
     /// Keeps the address at the student's place, and follows a new address
     /// the student typed or a link opened in this tab; shows the page's
-    /// scripts what is on the canvas.
+    /// scripts what is on the canvas. During a drag, which changes the scene
+    /// at every move, the scene's part waits for the drop.
     fn follow_address(&mut self, ctx: &egui::Context) {
         if let Some(f) = self.host.address() {
             self.go_to(&f);
         }
-        if !self.session.dragging() {
+        let settled = !self.session.dragging();
+        if settled {
             let f = self.fragment();
             let now = ctx.input(|i| i.time);
             if let Some(wait) = self.host.set_address(&f, now) {
@@ -1170,17 +1175,18 @@ impl TreestepApp {
         let view = self.last.as_ref().map_or(String::new(), |(l, o)| {
             format!("{} {} {} {}", o.x, o.y, l.width, l.height)
         });
-        let buttons = std::mem::take(&mut self.buttons)
+        let buttons = self
+            .buttons
             .iter()
             .map(|(n, r)| format!("{n} {} {} {} {}", r.min.x, r.min.y, r.width(), r.height()))
             .collect::<Vec<_>>()
             .join(";");
+        let scene = settled.then(|| format!("{:016x}", self.scene_hash()));
         let p = self.session.player();
-        let state = [
+        let mut state = vec![
             ("lesson", self.session.source().to_string()),
             ("frame", (p.frame() + 1).to_string()),
             ("frames", p.frames().to_string()),
-            ("scene", format!("{:016x}", self.scene_hash())),
             ("theme", self.theme(ctx).name().to_string()),
             ("view", view),
             ("error", self.session.error().unwrap_or_default().to_string()),
@@ -1188,6 +1194,7 @@ impl TreestepApp {
             ("buttons", buttons),
             ("work-ms", format!("{:.1} {:.1}", self.work_ms.0, self.work_ms.1)),
         ];
+        state.extend(scene.map(|h| ("scene", h)));
         self.host.show_state(&state);
     }
 
@@ -1199,6 +1206,7 @@ impl TreestepApp {
 
     fn ui_inner(&mut self, ui: &mut egui::Ui, ctx: &egui::Context) {
         let ctx = ctx.clone();
+        self.buttons.clear();
         if !self.fonts_set {
             ctx.set_fonts(fonts());
             self.fonts_set = true;

@@ -79,25 +79,21 @@ await run("first", async () => {
   return { ...st, stepped, typed, errors: page.errors };
 });
 
-// 2. A deep link into another lesson.
-await run("slop", async () => {
-  const ctx = await browser.newContext({ viewport: VIEW });
-  const page = await open(ctx, `${base}#lesson=aabb-hierarchy-slop&frame=20`);
+// A fresh visit to `url`: what the page shows, and its screenshot.
+async function visit(name, url, viewport = VIEW, touch = false) {
+  const ctx = await browser.newContext({ viewport, hasTouch: touch });
+  const page = await open(ctx, url);
   const st = await state(page);
-  await page.screenshot({ path: path.join(out, "slop.png") });
+  await page.screenshot({ path: path.join(out, `${name}.png`) });
   await ctx.close();
   return { ...st, errors: page.errors };
-});
+}
+
+// 2. A deep link into another lesson.
+await run("slop", () => visit("slop", `${base}#lesson=aabb-hierarchy-slop&frame=20`));
 
 // 3. A link made by `treestep link` from an edited lesson file.
-await run("link", async () => {
-  const ctx = await browser.newContext({ viewport: VIEW });
-  const page = await open(ctx, plan.link);
-  const st = await state(page);
-  await page.screenshot({ path: path.join(out, "link.png") });
-  await ctx.close();
-  return { ...st, errors: page.errors };
-});
+await run("link", () => visit("link", plan.link));
 
 // 4. A link cut short.
 await run("cut", async () => {
@@ -167,6 +163,26 @@ await run("files", async () => {
   return { first, opened, saved, png, reloaded, offline, errors: page.errors };
 });
 
+// 7a. A lesson file dropped on the page.
+await run("drop", async () => {
+  const ctx = await browser.newContext({ viewport: VIEW });
+  const page = await open(ctx, base);
+  const first = await state(page);
+  const text = fs.readFileSync(plan.lesson, "utf8");
+  const dt = await page.evaluateHandle((t) => {
+    const d = new DataTransfer();
+    d.items.add(new File([t], "dropped.json", { type: "application/json" }));
+    return d;
+  }, text);
+  for (const type of ["dragenter", "dragover", "drop"]) {
+    await page.dispatchEvent("canvas", type, { dataTransfer: dt });
+  }
+  await settle(page, sceneNot(first.scene));
+  const dropped = await state(page);
+  await ctx.close();
+  return { first, dropped, errors: page.errors };
+});
+
 // 7. Touch: a tap is a click (Forward), and a drag moves a handle.
 await run("touch", async () => {
   const ctx = await browser.newContext({ viewport: VIEW, hasTouch: true });
@@ -199,14 +215,8 @@ await run("touch", async () => {
 
 // 8. A tablet: the canvas gets the whole width, the side panel waits behind
 // Show controls.
-await run("tablet", async () => {
-  const ctx = await browser.newContext({ viewport: { width: 1024, height: 768 }, hasTouch: true });
-  const page = await open(ctx, `${base}#lesson=quadtree-nearest&frame=12&mode=predict`);
-  const st = await state(page);
-  await page.screenshot({ path: path.join(out, "tablet.png") });
-  await ctx.close();
-  return st;
-});
+await run("tablet", () =>
+  visit("tablet", `${base}#lesson=quadtree-nearest&frame=12&mode=predict`, { width: 1024, height: 768 }, true));
 
 fs.writeFileSync(path.join(out, "results.json"), JSON.stringify(results, null, 1));
 await browser.close();
