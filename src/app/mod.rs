@@ -283,7 +283,9 @@ impl TreestepApp {
     /// there is none.
     pub fn share_link(&mut self, page: &str) -> Result<String, String> {
         let mut p = self.place();
-        if p.lesson.is_none() {
+        // The place already holds the scene while it fits in a link; a
+        // larger one goes in here so that the fragment says why it cannot.
+        if p.lesson.is_none() && p.scene.is_none() {
             p.scene = Some(edit::to_json(self.session.lesson()));
         }
         Ok(format!("{page}#{}", p.fragment()?))
