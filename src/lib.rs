@@ -14,6 +14,7 @@
 //! steps for [`trace::Replay`] to rebuild any frame.
 
 pub mod aabb;
+#[cfg(feature = "app")]
 pub mod app;
 pub mod bsp;
 pub mod export;

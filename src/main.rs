@@ -119,9 +119,28 @@ struct ExportArgs {
 /// Bad input: exit 2 with one message on stderr.
 const BAD_INPUT: u8 = 2;
 
-#[cfg(target_arch = "wasm32")]
+#[cfg(all(feature = "app", target_arch = "wasm32"))]
 fn main() {
     treestep::app::platform::start();
+}
+
+/// The sandbox's window, on `lesson` or the default lesson.
+#[cfg(all(feature = "app", not(target_arch = "wasm32")))]
+fn open(lesson: Option<&str>, budget: run::Budget) -> ExitCode {
+    match treestep::app::platform::run(lesson, budget) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(BAD_INPUT)
+        }
+    }
+}
+
+/// A build without the window says so, and what it can do instead.
+#[cfg(not(feature = "app"))]
+fn open(_lesson: Option<&str>, _budget: run::Budget) -> ExitCode {
+    eprintln!("error: this treestep was built without the sandbox (the `app` feature); `treestep trace`, `check`, `link` and `export` work, or build it with the default features");
+    ExitCode::from(BAD_INPUT)
 }
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -141,13 +160,7 @@ fn main() -> ExitCode {
     // Bare `treestep` and `treestep open` fail the same way (no display, a
     // bad lesson): one line on stderr, exit 2.
     let Some(command) = cli.command else {
-        return match treestep::app::platform::run(None, budget) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(BAD_INPUT)
-            }
-        };
+        return open(None, budget);
     };
     match command {
         Command::Trace { lesson } => trace(lesson.as_deref(), budget),
@@ -160,13 +173,7 @@ fn main() -> ExitCode {
             scene,
             page,
         } => link(&lesson, frame, predict, scene, &page, budget),
-        Command::Open { lesson } => match treestep::app::platform::run(Some(&lesson), budget) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(BAD_INPUT)
-            }
-        },
+        Command::Open { lesson } => open(Some(&lesson), budget),
         Command::Lessons => {
             let mut out = std::io::stdout().lock();
             for (name, json) in lessons::BUILTIN {
@@ -196,7 +203,7 @@ fn link(name: &str, frame: Option<usize>, predict: bool, scene: bool, page: &str
     let shipped = lessons::source_of(name).starts_with("builtin:");
     let place = treestep::link::Place {
         lesson: (shipped && !scene).then(|| name.to_string()),
-        scene: (!shipped || scene).then(|| treestep::app::edit::to_json(&l)),
+        scene: (!shipped || scene).then(|| lesson::to_json(&l)),
         frame: frame.map(|f| f - 1),
         predict,
     };

@@ -32,7 +32,7 @@ if [ ! -x web/node_modules/.bin/wasm-opt ] || ! cmp -s web/package-lock.json web
   (cd web && npm ci --no-audit --no-fund --loglevel=error)
 fi
 
-cargo build --locked --profile web --target wasm32-unknown-unknown --bin treestep
+cargo build --locked --profile web --target wasm32-unknown-unknown --no-default-features --features app --bin treestep
 
 # A fresh folder beside the old, swapped in at the end: a failed build
 # leaves the last good site as it was.

@@ -3,36 +3,11 @@
 //! several lessons each lesson starts a page, headed by its title and intro.
 
 use super::deck::{Deck, Drawn, Slide};
+use super::Paper;
 use super::{ExportError, Job};
 use crate::render::display::{Anchor, DisplayList, Font, Item, Pt, Rect, Rgba, Stroke, Text};
 use crate::render::pdf::Pdf;
 use crate::render::{text, Style, Theme};
-
-/// A paper size, in points.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Paper {
-    #[default]
-    A4,
-    Letter,
-}
-
-impl Paper {
-    pub fn parse(s: &str) -> Option<Paper> {
-        match s {
-            "a4" | "A4" => Some(Paper::A4),
-            "letter" | "Letter" => Some(Paper::Letter),
-            _ => None,
-        }
-    }
-
-    /// Width and height in points, portrait.
-    pub fn size(self) -> (f32, f32) {
-        match self {
-            Paper::A4 => (595.276, 841.89),
-            Paper::Letter => (612.0, 792.0),
-        }
-    }
-}
 
 const MARGIN: f32 = 40.0;
 const GAP_X: f32 = 20.0;

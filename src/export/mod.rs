@@ -9,12 +9,15 @@
 pub mod anim;
 pub mod deck;
 pub mod file;
+#[cfg(feature = "pdf")]
 pub mod handout;
 pub mod html;
+pub mod paper;
+#[cfg(feature = "pdf")]
 pub mod pdf;
 
 pub use deck::{Deck, Part};
-pub use handout::Paper;
+pub use paper::Paper;
 
 use crate::lesson::Lesson;
 use crate::render::display::{Anchor, Font, Item, Pt, Rect, Text};
@@ -748,8 +751,12 @@ pub fn export_deck(deck: &Deck, job: &Job) -> Result<DeckSummary, ExportError> {
         }
     };
     let bytes = match fmt {
+        #[cfg(feature = "pdf")]
         Format::Pdf => pdf::write(deck, job, &style, &tick),
+        #[cfg(feature = "pdf")]
         Format::Handout => handout::write(deck, job, &style, &tick),
+        #[cfg(not(feature = "pdf"))]
+        Format::Pdf | Format::Handout => Err(no_pdf()),
         Format::Gif => anim::write_gif(deck, job, &style, &tick),
         Format::Apng => anim::write_apng(deck, job, &style, &tick),
         Format::Html => html::write(deck, job, &style, &tick),
@@ -780,6 +787,14 @@ pub fn export_deck(deck: &Deck, job: &Job) -> Result<DeckSummary, ExportError> {
     })
 }
 
+/// The refusal of a PDF deck by a build without the `pdf` feature.
+#[cfg(not(feature = "pdf"))]
+fn no_pdf() -> ExportError {
+    ExportError(
+        "this treestep was built without PDF support: build it with the default features (or `--features pdf`)".into(),
+    )
+}
+
 /// The largest deck of each format: what a PDF viewer, a browser or a
 /// course page can open. A larger one is refused before the work starts.
 pub fn max_deck_bytes(f: Format) -> u64 {
@@ -792,8 +807,12 @@ pub fn max_deck_bytes(f: Format) -> u64 {
 fn write_deck(deck: &Deck, job: &Job, style: &Style) -> Result<Vec<u8>, ExportError> {
     let tick = || {};
     match job.format {
+        #[cfg(feature = "pdf")]
         Format::Pdf => pdf::write(deck, job, style, &tick),
+        #[cfg(feature = "pdf")]
         Format::Handout => handout::write(deck, job, style, &tick),
+        #[cfg(not(feature = "pdf"))]
+        Format::Pdf | Format::Handout => Err(no_pdf()),
         Format::Gif => anim::write_gif(deck, job, style, &tick),
         Format::Apng => anim::write_apng(deck, job, style, &tick),
         Format::Html => html::write(deck, job, style, &tick),

@@ -48,6 +48,11 @@ pub fn parse_bytes(bytes: Vec<u8>, file: &str) -> Result<Lesson, LessonError> {
     parse(&text, &file)
 }
 
+/// The lesson as JSON, as a lesson file has it.
+pub fn to_json(l: &Lesson) -> String {
+    serde_json::to_string_pretty(l).expect("a lesson serializes") + "\n"
+}
+
 /// Validates lesson text; `file` names it in errors.
 pub fn parse(text: &str, file: &str) -> Result<Lesson, LessonError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);

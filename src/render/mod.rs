@@ -11,11 +11,13 @@ mod aabb;
 mod bsp;
 pub mod canvas;
 pub mod display;
+#[cfg(feature = "app")]
 pub mod egui;
 pub mod frame;
 mod grid;
 pub mod layout;
 pub mod legend;
+#[cfg(feature = "pdf")]
 pub mod pdf;
 pub mod preset;
 mod quadtree;

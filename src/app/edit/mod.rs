@@ -283,10 +283,7 @@ pub fn options(l: &mut Lesson, ui: &mut egui::Ui) -> bool {
     with_scene!(&mut l.scene, s => s.options(ui))
 }
 
-/// The lesson as JSON, as a lesson file has it.
-pub fn to_json(l: &Lesson) -> String {
-    serde_json::to_string_pretty(l).expect("a lesson serializes") + "\n"
-}
+pub use crate::lesson::to_json;
 
 /// The lesson after an edit, validated as if read from a file.
 pub fn checked(l: &Lesson) -> Result<Lesson, String> {

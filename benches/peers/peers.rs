@@ -1,0 +1,613 @@
+//! treestep's structures side by side with the crates a Rust engineer would
+//! otherwise pick, at both precisions, on the same seeded data in the same
+//! run, tracing off. `cargo bench -p treestep-peers` runs it all (see
+//! docs/benchmarks.md for the settings whose figures hold).
+
+use criterion::{BenchmarkId, Criterion};
+use std::hint::black_box;
+use treestep::aabb::{AabbTree, BoxMethod, ChildOrder, Cull, RayOptions, RayScratch, ShapeDesc, SplitAxis};
+use treestep::bsp::{BspTree, Order, SplitRule};
+use treestep::geom::{Aabb, DAffine2, DVec2, Ray, Segment};
+use treestep::grid::UniformGrid;
+use treestep::quadtree::NearestQueue;
+use treestep::quadtree::PointQuadtree;
+use treestep::rng::SplitMix64;
+use treestep::trace::{NoTrace, Recorder};
+
+const WORLD: f64 = 1000.0;
+
+fn boxes(n: usize, seed: u64) -> Vec<Aabb> {
+    let mut r = SplitMix64::new(seed);
+    (0..n)
+        .map(|_| {
+            let size = DVec2::new(1.0 + 9.0 * r.unit(), 1.0 + 9.0 * r.unit());
+            let min = DVec2::new(r.unit() * (WORLD - size.x), r.unit() * (WORLD - size.y));
+            Aabb::new(min, min + size)
+        })
+        .collect()
+}
+
+fn rays(n: usize, seed: u64) -> Vec<Ray> {
+    let mut r = SplitMix64::new(seed);
+    (0..n)
+        .map(|_| {
+            let o = DVec2::new(r.unit() * WORLD, r.unit() * WORLD);
+            let a = r.unit() * std::f64::consts::TAU;
+            Ray::new(o, DVec2::new(a.cos(), a.sin()))
+        })
+        .collect()
+}
+
+fn points(n: usize, seed: u64) -> Vec<DVec2> {
+    let mut r = SplitMix64::new(seed);
+    (0..n).map(|_| DVec2::new(r.unit() * WORLD, r.unit() * WORLD)).collect()
+}
+
+fn descs(bs: &[Aabb]) -> Vec<ShapeDesc> {
+    bs.iter()
+        .enumerate()
+        .map(|(i, b)| ShapeDesc {
+            name: format!("b{i}"),
+            polygon: b.corners().to_vec(),
+            xf: DAffine2::IDENTITY,
+        })
+        .collect()
+}
+
+/// Rays from outside every box: origins on a circle around the world, each
+/// aimed at a uniform point inside it.
+fn rays_from_outside(n: usize, seed: u64) -> Vec<Ray> {
+    let mut r = SplitMix64::new(seed);
+    let c = DVec2::splat(WORLD / 2.0);
+    (0..n)
+        .map(|_| {
+            let a = r.unit() * std::f64::consts::TAU;
+            let o = c + DVec2::new(a.cos(), a.sin()) * WORLD;
+            let target = DVec2::new(r.unit() * WORLD, r.unit() * WORLD);
+            Ray::new(o, (target - o).normalize())
+        })
+        .collect()
+}
+
+/// parry at one precision: its boxes, its rays, and the closest hit on a
+/// hollow box (treestep's shapes are polygons, and a ray hits a polygon's
+/// boundary: one from inside a box hits where it leaves).
+macro_rules! parry_at {
+    ($m:ident, $krate:ident, $f:ty) => {
+        mod $m {
+            use super::{Aabb, Ray};
+            use $krate::bounding_volume::Aabb as PAabb;
+            use $krate::math::Vector;
+            use $krate::partitioning::{Bvh, BvhBuildStrategy};
+            use $krate::query::{Ray as PRay, RayCast};
+
+            pub fn boxes(bs: &[Aabb]) -> Vec<PAabb> {
+                bs.iter()
+                    .map(|b| {
+                        PAabb::new(
+                            Vector::new(b.min.x as $f, b.min.y as $f),
+                            Vector::new(b.max.x as $f, b.max.y as $f),
+                        )
+                    })
+                    .collect()
+            }
+
+            /// The build from treestep's input, the conversion included.
+            pub fn build(bs: &[Aabb]) -> (Bvh, Vec<PAabb>) {
+                let pa = boxes(bs);
+                (Bvh::from_leaves(BvhBuildStrategy::Binned, &pa), pa)
+            }
+
+            pub fn rays(rs: &[Ray]) -> Vec<PRay> {
+                rs.iter()
+                    .map(|r| {
+                        PRay::new(
+                            Vector::new(r.origin.x as $f, r.origin.y as $f),
+                            Vector::new(r.dir.x as $f, r.dir.y as $f),
+                        )
+                    })
+                    .collect()
+            }
+
+            #[inline]
+            pub fn hit(bvh: &Bvh, pa: &[PAabb], r: &PRay) -> Option<f64> {
+                bvh.cast_ray(r, <$f>::MAX, |leaf, best| {
+                    pa[leaf as usize].cast_local_ray(r, best, false)
+                })
+                .map(|(_, t)| t as f64)
+            }
+        }
+    };
+}
+parry_at!(p32, parry2d, f32);
+parry_at!(p64, parry2d_f64, f64);
+
+fn aabb(c: &mut Criterion) {
+    let mut build = c.benchmark_group("aabb_build");
+    for n in [10_000usize, 100_000] {
+        let bs = boxes(n, 1);
+        // Each from the same boxes, converting them to its own input.
+        build.bench_with_input(BenchmarkId::new("treestep", n), &n, |b, _| {
+            b.iter(|| AabbTree::build_median(&descs(black_box(&bs)), SplitAxis::LongestAxis, BoxMethod::Refit))
+        });
+        build.bench_with_input(BenchmarkId::new("parry2d", n), &n, |b, _| {
+            b.iter(|| p32::build(black_box(&bs)))
+        });
+        build.bench_with_input(BenchmarkId::new("parry2d_f64", n), &n, |b, _| {
+            b.iter(|| p64::build(black_box(&bs)))
+        });
+    }
+    build.finish();
+
+    for (group, rs, sizes) in [
+        ("aabb_ray", rays_from_outside(10_000, 2), &[10_000usize, 100_000][..]),
+        ("aabb_ray_inside", rays(10_000, 2), &[10_000, 100_000][..]),
+    ] {
+        let mut q = c.benchmark_group(group);
+        q.sample_size(10);
+        for &n in sizes {
+            let bs = boxes(n, 1);
+            let tree = AabbTree::build_median(&descs(&bs), SplitAxis::LongestAxis, BoxMethod::Refit);
+            let (b32, a32) = p32::build(&bs);
+            let (b64, a64) = p64::build(&bs);
+            let (r32, r64) = (p32::rays(&rs), p64::rays(&rs));
+            // The same closest hit as parry-f64 on every ray (to 1e-9), and
+            // as parry's f32 to its precision, before any timing.
+            let mut scratch = RayScratch::default();
+            let mut off32 = 0;
+            for (i, r) in rs.iter().enumerate() {
+                let ours = tree
+                    .cast_ray_ordered(r, RayOptions::FAST, &mut scratch, &mut NoTrace)
+                    .0
+                    .map(|h| h.t);
+                let theirs = p64::hit(&b64, &a64, &r64[i]);
+                assert!(
+                    ours.zip(theirs)
+                        .map_or(ours.is_none() && theirs.is_none(), |(a, b)| (a - b).abs()
+                            <= 1e-9 * a.max(1.0)),
+                    "{group}: treestep {ours:?} and parry2d-f64 {theirs:?} disagree"
+                );
+                let t32 = p32::hit(&b32, &a32, &r32[i]);
+                off32 += !ours.zip(t32).map_or(ours.is_none() && t32.is_none(), |(a, b)| {
+                    (a - b).abs() <= 1e-3 * a.max(1.0)
+                }) as usize;
+            }
+            // f32 rounding moves a grazing ray's hit to a neighbour now and then.
+            assert!(
+                off32 * 1000 <= rs.len(),
+                "{group}: parry2d (f32) differs on {off32} rays"
+            );
+            q.bench_with_input(BenchmarkId::new("treestep", n), &n, |b, _| {
+                let mut scratch = RayScratch::default();
+                b.iter(|| {
+                    rs.iter()
+                        .filter(|r| {
+                            tree.cast_ray_ordered(r, RayOptions::FAST, &mut scratch, &mut NoTrace)
+                                .0
+                                .is_some()
+                        })
+                        .count()
+                })
+            });
+            q.bench_with_input(BenchmarkId::new("parry2d", n), &n, |b, _| {
+                b.iter(|| r32.iter().filter(|r| p32::hit(&b32, &a32, r).is_some()).count())
+            });
+            q.bench_with_input(BenchmarkId::new("parry2d_f64", n), &n, |b, _| {
+                b.iter(|| r64.iter().filter(|r| p64::hit(&b64, &a64, r).is_some()).count())
+            });
+            if group == "aabb_ray" {
+                // The slides' walk, children as stored and culled at the pop,
+                // as the lessons trace it.
+                let slides = RayOptions {
+                    order: ChildOrder::AsStored,
+                    cull: Cull::AtPop,
+                };
+                q.bench_with_input(BenchmarkId::new("treestep_as_stored", n), &n, |b, _| {
+                    let mut scratch = RayScratch::default();
+                    b.iter(|| {
+                        rs.iter()
+                            .filter(|r| tree.cast_ray_ordered(r, slides, &mut scratch, &mut NoTrace).0.is_some())
+                            .count()
+                    })
+                });
+            }
+            if group == "aabb_ray" && n == 10_000 {
+                q.bench_with_input(BenchmarkId::new("brute_force", n), &n, |b, _| {
+                    b.iter(|| {
+                        rs.iter()
+                            .filter(|r| {
+                                bs.iter()
+                                    .filter_map(|bx| r.hit_box(bx, f64::INFINITY).map(|h| h.0))
+                                    .fold(f64::INFINITY, f64::min)
+                                    .is_finite()
+                            })
+                            .count()
+                    })
+                });
+            }
+        }
+        q.finish();
+    }
+}
+
+fn quadtree(c: &mut Criterion) {
+    use rstar::{RTree, AABB};
+    let bounds = Aabb::new(DVec2::ZERO, DVec2::splat(WORLD));
+    let mut build = c.benchmark_group("quadtree_build");
+    build.sample_size(10);
+    for n in [100_000usize, 1_000_000] {
+        let ps = points(n, 3);
+        let arr: Vec<[f64; 2]> = ps.iter().map(|p| [p.x, p.y]).collect();
+        build.bench_with_input(BenchmarkId::new("treestep", n), &n, |b, _| {
+            b.iter(|| PointQuadtree::build(bounds, black_box(ps.clone()), 8, 16))
+        });
+        build.bench_with_input(BenchmarkId::new("rstar", n), &n, |b, _| {
+            b.iter(|| RTree::bulk_load(black_box(arr.clone())))
+        });
+    }
+    build.finish();
+
+    // Rectangles of about 1% of the area: 100 x 100.
+    let mut r = SplitMix64::new(4);
+    let rects: Vec<Aabb> = (0..1000)
+        .map(|_| {
+            let min = DVec2::new(r.unit() * (WORLD - 100.0), r.unit() * (WORLD - 100.0));
+            Aabb::new(min, min + DVec2::splat(100.0))
+        })
+        .collect();
+    let queries = points(10_000, 5);
+    struct Set {
+        n: usize,
+        ps: Vec<DVec2>,
+        qt: PointQuadtree,
+        rt: RTree<[f64; 2]>,
+    }
+    let sets: Vec<Set> = [100_000usize, 1_000_000]
+        .into_iter()
+        .map(|n| {
+            let ps = points(n, 3);
+            let arr: Vec<[f64; 2]> = ps.iter().map(|p| [p.x, p.y]).collect();
+            Set {
+                n,
+                qt: PointQuadtree::build(bounds, ps.clone(), 8, 16),
+                rt: RTree::bulk_load(arr),
+                ps,
+            }
+        })
+        .collect();
+    let mut range = c.benchmark_group("quadtree_range");
+    range.sample_size(10);
+    for Set { n, ps, qt, rt } in &sets {
+        let n = *n;
+        range.bench_function(BenchmarkId::new("treestep", n), |b| {
+            let (mut stack, mut found) = (Vec::new(), Vec::new());
+            b.iter(|| {
+                rects
+                    .iter()
+                    .map(|q| {
+                        qt.locate_in_rect_into(q, &mut found, &mut stack, &mut NoTrace);
+                        found.len()
+                    })
+                    .sum::<usize>()
+            })
+        });
+        range.bench_function(BenchmarkId::new("treestep_sorted", n), |b| {
+            let mut stack = Vec::new();
+            b.iter(|| {
+                rects
+                    .iter()
+                    .map(|q| qt.locate_in_rect_with(q, &mut stack, &mut NoTrace).len())
+                    .sum::<usize>()
+            })
+        });
+        range.bench_function(BenchmarkId::new("rstar", n), |b| {
+            b.iter(|| {
+                rects
+                    .iter()
+                    .map(|q| {
+                        rt.locate_in_envelope(AABB::from_corners([q.min.x, q.min.y], [q.max.x, q.max.y]))
+                            .count()
+                    })
+                    .sum::<usize>()
+            })
+        });
+        if n == 100_000 {
+            range.bench_function(BenchmarkId::new("brute_force", n), |b| {
+                b.iter(|| {
+                    rects
+                        .iter()
+                        .map(|q| ps.iter().filter(|p| q.contains(**p)).count())
+                        .sum::<usize>()
+                })
+            });
+        }
+    }
+    range.finish();
+
+    let mut near = c.benchmark_group("quadtree_nearest");
+    near.sample_size(10);
+    for Set { n, ps, qt, rt } in &sets {
+        let n = *n;
+        let arr: Vec<[f64; 2]> = ps.iter().map(|p| [p.x, p.y]).collect();
+        let arr32: Vec<[f32; 2]> = ps.iter().map(|p| [p.x as f32, p.y as f32]).collect();
+
+        let kd64: kiddo::ImmutableKdTree<f64, 2> = kiddo::ImmutableKdTree::new_from_slice(&arr).expect("points");
+        let kd32: kiddo::ImmutableKdTree<f32, 2> = kiddo::ImmutableKdTree::new_from_slice(&arr32).expect("points");
+        // The same nearest point as rstar for every query (kiddo's f32 may
+        // pick another at a near tie, so it is checked by distance).
+        let mut heap = Default::default();
+        for q in &queries {
+            let ours = qt
+                .nearest_with(*q, NearestQueue::Contenders, &mut heap, &mut NoTrace)
+                .map(|h| h.1);
+            let theirs = rt
+                .nearest_neighbor([q.x, q.y])
+                .map(|p| DVec2::new(p[0], p[1]).distance(*q));
+            assert_eq!(ours, theirs, "treestep and rstar disagree at {q}");
+            let k32 = kd32
+                .query(&[q.x as f32, q.y as f32])
+                .nearest_one::<kiddo::SquaredEuclidean<f32>>()
+                .execute();
+            let d32 = ps[k32.item as usize].distance(*q);
+            assert!(
+                (d32 - ours.unwrap_or(f64::NAN)).abs() <= 1e-3,
+                "kiddo f32 is far off at {q}"
+            );
+        }
+        // The id names the queue: only the contenders are queued.
+        near.bench_function(BenchmarkId::new("treestep", n), |b| {
+            let mut heap = Default::default();
+            b.iter(|| {
+                queries
+                    .iter()
+                    .map(|&q| {
+                        qt.nearest_with(q, NearestQueue::Contenders, &mut heap, &mut NoTrace)
+                            .map_or(0, |h| h.0 as usize)
+                    })
+                    .sum::<usize>()
+            })
+        });
+        near.bench_function(BenchmarkId::new("rstar", n), |b| {
+            b.iter(|| {
+                queries
+                    .iter()
+                    .map(|q| rt.nearest_neighbor([q.x, q.y]).map_or(0, |p| p[0] as usize))
+                    .sum::<usize>()
+            })
+        });
+        near.bench_function(BenchmarkId::new("kiddo", n), |b| {
+            b.iter(|| {
+                queries
+                    .iter()
+                    .map(|q| {
+                        kd32.query(&[q.x as f32, q.y as f32])
+                            .nearest_one::<kiddo::SquaredEuclidean<f32>>()
+                            .execute()
+                            .item as usize
+                    })
+                    .sum::<usize>()
+            })
+        });
+        near.bench_function(BenchmarkId::new("kiddo_f64", n), |b| {
+            b.iter(|| {
+                queries
+                    .iter()
+                    .map(|q| {
+                        kd64.query(&[q.x, q.y])
+                            .nearest_one::<kiddo::SquaredEuclidean<f64>>()
+                            .execute()
+                            .item as usize
+                    })
+                    .sum::<usize>()
+            })
+        });
+    }
+    near.finish();
+}
+
+fn segments(n: usize, seed: u64) -> Vec<(String, Segment)> {
+    let mut r = SplitMix64::new(seed);
+    (0..n)
+        .map(|i| {
+            let a = DVec2::new(r.unit() * WORLD, r.unit() * WORLD);
+            let th = r.unit() * std::f64::consts::TAU;
+            let len = 5.0 + 25.0 * r.unit();
+            (
+                format!("s{i}"),
+                Segment::new(a, a + DVec2::new(th.cos(), th.sin()) * len),
+            )
+        })
+        .collect()
+}
+
+fn bsp(c: &mut Criterion) {
+    let mut build = c.benchmark_group("bsp_build");
+    build.sample_size(10);
+    for n in [1000usize, 10_000] {
+        let segs = segments(n, 6);
+        for (name, rule) in [
+            ("first", SplitRule::First),
+            ("random", SplitRule::Random { seed: 7 }),
+            ("least_splits", SplitRule::LeastSplits),
+        ] {
+            if rule == SplitRule::LeastSplits && n > 1000 && std::env::var_os("TREESTEP_BENCH_ALL").is_none() {
+                // O(n²) per level: minutes at 10,000. Set TREESTEP_BENCH_ALL=1 to run it.
+                continue;
+            }
+            build.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
+                b.iter(|| BspTree::build(black_box(segs.clone()), rule).frags.len())
+            });
+        }
+    }
+    build.finish();
+
+    let mut paint = c.benchmark_group("bsp_painter");
+    for n in [1000usize, 10_000] {
+        let tree = BspTree::build(segments(n, 6), SplitRule::Random { seed: 7 });
+        let eyes = points(100, 8);
+        paint.bench_with_input(BenchmarkId::new("treestep", n), &n, |b, _| {
+            let (mut out, mut stack) = (Vec::new(), treestep::bsp::PaintScratch::default());
+            b.iter(|| {
+                let mut total = 0;
+                for &e in &eyes {
+                    tree.paint_order_into(e, Order::BackToFront, &mut out, &mut stack, &mut NoTrace);
+                    total += out.len();
+                }
+                total
+            })
+        });
+        // What any depth-first walk costs, with nothing else: each eye's far
+        // and near children worked out beforehand (not timed), then only the
+        // push/pop walk over them, saving nodes when popped.
+        let none = u32::MAX;
+        let kid = |k: Option<treestep::bsp::NodeId>| k.map_or(none, |k| k.0);
+        let links: Vec<Vec<[u32; 2]>> = eyes
+            .iter()
+            .map(|&e| {
+                (0..tree.nodes.len() as u32)
+                    .map(|i| {
+                        let id = treestep::bsp::NodeId(i);
+                        let (l, n) = (tree.line(id), tree.node(id));
+                        let (front, back) = (kid(n.front), kid(n.back));
+                        if treestep::geom::orient(l.a, l.b, e) >= 0.0 {
+                            [back, front]
+                        } else {
+                            [front, back]
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let root = tree.root.map_or(none, |r| r.0);
+        paint.bench_with_input(BenchmarkId::new("walk_only", n), &n, |b, _| {
+            let (mut out, mut stack) = (Vec::<u32>::new(), Vec::<u32>::new());
+            b.iter(|| {
+                let mut total = 0;
+                for next in &links {
+                    out.clear();
+                    let mut cur = root;
+                    loop {
+                        while cur != none {
+                            stack.push(cur);
+                            cur = next[cur as usize][0];
+                        }
+                        let Some(x) = stack.pop() else { break };
+                        out.push(x);
+                        cur = next[x as usize][1];
+                    }
+                    total += out.len();
+                }
+                total
+            })
+        });
+        // The lower bound: one side test per fragment, for each eye.
+        let lines: Vec<Segment> = tree.final_fragments().map(|f| tree.frag(f).line).collect();
+        paint.bench_with_input(BenchmarkId::new("side_tests", n), &n, |b, _| {
+            b.iter(|| {
+                let mut front = 0usize;
+                for &e in &eyes {
+                    for l in &lines {
+                        front += (treestep::geom::orient(l.a, l.b, e) >= 0.0) as usize;
+                    }
+                }
+                front
+            })
+        });
+    }
+    paint.finish();
+}
+
+fn grid(c: &mut Criterion) {
+    let g = UniformGrid::new(Aabb::new(DVec2::ZERO, DVec2::splat(WORLD)), 256, 256);
+    let rs = rays(10_000, 9);
+    let mut grp = c.benchmark_group("grid_ray");
+    grp.sample_size(10);
+    grp.bench_function("treestep/256x256", |b| {
+        let mut cells = Vec::new();
+        b.iter(|| {
+            rs.iter()
+                .map(|r| {
+                    g.cast_ray_into(r, &mut cells, &mut NoTrace);
+                    cells.len()
+                })
+                .sum::<usize>()
+        })
+    });
+    grp.finish();
+}
+
+fn trace_overhead(c: &mut Criterion) {
+    let bs = boxes(10_000, 1);
+    let tree = AabbTree::build_median(&descs(&bs), SplitAxis::LongestAxis, BoxMethod::Refit);
+    let rs = rays(1000, 2);
+    let bsp = BspTree::build(segments(1000, 6), SplitRule::Random { seed: 7 });
+    let eyes = points(100, 8);
+    let mut g = c.benchmark_group("trace_overhead");
+    g.sample_size(10);
+    g.bench_function("notrace/aabb_ray", |b| {
+        let mut stack = RayScratch::default();
+        b.iter(|| {
+            rs.iter()
+                .filter(|r| tree.cast_ray_with(r, &mut stack, &mut NoTrace).0.is_some())
+                .count()
+        })
+    });
+    g.bench_function("recorded/aabb_ray", |b| {
+        let mut stack = RayScratch::default();
+        let mut rec = Recorder::new();
+        b.iter(|| {
+            rec.steps.clear();
+            rs.iter()
+                .filter(|r| tree.cast_ray_with(r, &mut stack, &mut rec).0.is_some())
+                .count()
+        })
+    });
+    g.bench_function("notrace/bsp_painter", |b| {
+        let (mut out, mut stack) = (Vec::new(), treestep::bsp::PaintScratch::default());
+        b.iter(|| {
+            for &e in &eyes {
+                bsp.paint_order_into(e, Order::BackToFront, &mut out, &mut stack, &mut NoTrace);
+            }
+            out.len()
+        })
+    });
+    g.bench_function("recorded/bsp_painter", |b| {
+        let (mut out, mut stack) = (Vec::new(), treestep::bsp::PaintScratch::default());
+        let mut rec = Recorder::new();
+        b.iter(|| {
+            rec.steps.clear();
+            for &e in &eyes {
+                bsp.paint_order_into(e, Order::BackToFront, &mut out, &mut stack, &mut rec);
+            }
+            rec.steps.len()
+        })
+    });
+    g.finish();
+}
+
+/// The machine, as the figures must name it: the CPU's model from the
+/// kernel, and the thread count.
+fn machine() -> String {
+    let model = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|m| m.trim().to_string())
+        })
+        .unwrap_or_else(|| std::env::consts::ARCH.to_string());
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    format!("{model}, {threads} threads")
+}
+
+fn main() {
+    println!("machine: {}", machine());
+    let mut c = Criterion::default().configure_from_args();
+    aabb(&mut c);
+    quadtree(&mut c);
+    bsp(&mut c);
+    grid(&mut c);
+    trace_overhead(&mut c);
+    c.final_summary();
+}
