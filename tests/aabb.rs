@@ -9,7 +9,7 @@ use proptest::prelude::*;
 use treestep::aabb::{
     AabbStep, AabbTree, BoxMethod, ChildOrder, Cull, RayOptions, RayScratch, SceneNode, Select, ShapeDesc, SplitAxis,
 };
-use treestep::geom::{trs, DAffine2, DVec2, Ray};
+use treestep::geom::{trs, Aabb, DAffine2, DVec2, Ray};
 use treestep::trace::{Recorder, Replay};
 
 /// Brute force over world polygons: (index, t) of the closest.
@@ -133,6 +133,27 @@ type TreeOf = Box<dyn Fn(BoxMethod) -> AabbTree>;
 
 proptest! {
     #![proptest_config(common::seeded(0xAABB, 300))]
+
+    #[test]
+    fn a_tree_over_boxes_is_the_tree_over_their_rectangles(
+        boxes in prop::collection::vec((-100.0..100.0f64, -100.0..100.0f64, 0.0..20.0f64, 0.0..20.0f64), 0..60),
+        alternate in any::<bool>(),
+        m in method(),
+    ) {
+        let bs: Vec<Aabb> = boxes
+            .iter()
+            .map(|&(x, y, w, h)| Aabb::new(DVec2::new(x, y), DVec2::new(x + w, y + h)))
+            .collect();
+        let descs: Vec<ShapeDesc> = bs
+            .iter()
+            .enumerate()
+            .map(|(i, b)| ShapeDesc { name: format!("b{i}"), polygon: b.corners().to_vec(), xf: DAffine2::IDENTITY })
+            .collect();
+        let rule = if alternate { SplitAxis::Alternate } else { SplitAxis::LongestAxis };
+        let tree = AabbTree::build_median_boxes(&bs, rule, m);
+        prop_assert_eq!(tree.validate(), Ok(()));
+        prop_assert!(tree == AabbTree::build_median(&descs, rule, m), "the same tree, node for node");
+    }
 
     #[test]
     fn a_flat_tree_finds_the_same_closest_hit_as_brute_force(

@@ -4,7 +4,7 @@
 mod common;
 
 use proptest::prelude::*;
-use treestep::bsp::{BspStep, BspTree, Class, FragId, Order, SplitRule};
+use treestep::bsp::{BspStep, BspTree, Class, EyeSide, FragId, NodeId, Order, SplitRule};
 use treestep::geom::{DVec2, Segment};
 use treestep::trace::{Recorder, Replay};
 
@@ -202,6 +202,39 @@ fn scene() -> impl Strategy<Value = (Vec<(String, Segment)>, DVec2)> {
     })
 }
 
+/// The slides' traversal written as plain recursion, independently of the
+/// library's stack loop: the side test and push at each node, the far side,
+/// then the pop and the node's fragments, then the near side.
+fn recursive_steps(tree: &BspTree, eye: DVec2, order: Order, node: Option<NodeId>, steps: &mut Vec<BspStep>) {
+    let Some(id) = node else { return };
+    let frags = tree.node_frags(id);
+    let splitter = frags[0];
+    let l = tree.line(id);
+    let value = (l.b - l.a).perp_dot(eye - l.a);
+    let front = value >= 0.0;
+    let side = if front { EyeSide::Front } else { EyeSide::Back };
+    steps.push(BspStep::Side {
+        node: splitter,
+        side,
+        value,
+    });
+    steps.push(BspStep::Push { node: splitter });
+    let n = tree.node(id);
+    let (far, near) = if front == (order == Order::BackToFront) {
+        (n.back, n.front)
+    } else {
+        (n.front, n.back)
+    };
+    recursive_steps(tree, eye, order, far, steps);
+    steps.push(BspStep::Pop { node: splitter });
+    let mut saved: Vec<FragId> = frags.to_vec();
+    if order == Order::FrontToBack {
+        saved.reverse();
+    }
+    steps.extend(saved.into_iter().map(|frag| BspStep::Emit { node: splitter, frag }));
+    recursive_steps(tree, eye, order, near, steps);
+}
+
 fn rules() -> impl Strategy<Value = SplitRule> {
     prop_oneof![
         Just(SplitRule::First),
@@ -276,6 +309,40 @@ proptest! {
             let total: f64 = pieces.iter().map(|p| p.length()).sum();
             prop_assert!((total - s.length()).abs() <= 1e-9 * s.length());
         }
+    }
+
+    #[test]
+    fn the_traversal_makes_the_recursions_steps_and_order(
+        (segs, eye) in scene(),
+        rule in rules(),
+        ftb in any::<bool>(),
+        collinear in 0..4usize,
+        on_a_line in any::<bool>(),
+    ) {
+        // Some segments repeated along their own lines (collinear fragments
+        // at a node), and sometimes the eye on a splitting line.
+        let mut segs = segs;
+        for k in 0..collinear.min(segs.len()) {
+            let (name, s) = segs[k].clone();
+            let d = s.b - s.a;
+            segs.push((format!("{name}c"), Segment::new(s.b + d * 0.5, s.b + d * 1.5)));
+        }
+        let eye = if on_a_line { segs[0].1.a + (segs[0].1.b - segs[0].1.a) * 0.25 } else { eye };
+        let tree = BspTree::build(segs, rule);
+        let order = if ftb { Order::FrontToBack } else { Order::BackToFront };
+        let mut want = Vec::new();
+        recursive_steps(&tree, eye, order, tree.root, &mut want);
+        let mut rec = Recorder::new();
+        let mut out = Vec::new();
+        tree.paint_order_into(eye, order, &mut out, &mut Default::default(), &mut rec);
+        prop_assert_eq!(&rec.steps, &want);
+        let emits: Vec<FragId> = want.iter().filter_map(|s| match s {
+            BspStep::Emit { frag, .. } => Some(*frag),
+            _ => None,
+        }).collect();
+        prop_assert_eq!(&out, &emits);
+        // Untraced, the same order.
+        prop_assert_eq!(tree.paint_order(eye, order), emits);
     }
 
     #[test]

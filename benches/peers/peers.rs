@@ -128,6 +128,10 @@ fn aabb(c: &mut Criterion) {
         let bs = boxes(n, 1);
         // Each from the same boxes, converting them to its own input.
         build.bench_with_input(BenchmarkId::new("treestep", n), &n, |b, _| {
+            b.iter(|| AabbTree::build_median_boxes(black_box(&bs), SplitAxis::LongestAxis, BoxMethod::Refit))
+        });
+        // The same tree from named rectangles (a lesson's shapes), made first.
+        build.bench_with_input(BenchmarkId::new("treestep_shapes", n), &n, |b, _| {
             b.iter(|| AabbTree::build_median(&descs(black_box(&bs)), SplitAxis::LongestAxis, BoxMethod::Refit))
         });
         build.bench_with_input(BenchmarkId::new("parry2d", n), &n, |b, _| {
@@ -456,45 +460,23 @@ fn bsp(c: &mut Criterion) {
                 total
             })
         });
-        // What any depth-first walk costs, with nothing else: each eye's far
-        // and near children worked out beforehand (not timed), then only the
-        // push/pop walk over them, saving nodes when popped.
-        let none = u32::MAX;
-        let kid = |k: Option<treestep::bsp::NodeId>| k.map_or(none, |k| k.0);
-        let links: Vec<Vec<[u32; 2]>> = eyes
+        // What the depth-first walk costs alone: each eye's sides worked
+        // out beforehand (a byte per node, not timed), then only the
+        // push/pop walk over the one array all eyes share.
+        let sides: Vec<Vec<u8>> = eyes
             .iter()
             .map(|&e| {
-                (0..tree.nodes.len() as u32)
-                    .map(|i| {
-                        let id = treestep::bsp::NodeId(i);
-                        let (l, n) = (tree.line(id), tree.node(id));
-                        let (front, back) = (kid(n.front), kid(n.back));
-                        if treestep::geom::orient(l.a, l.b, e) >= 0.0 {
-                            [back, front]
-                        } else {
-                            [front, back]
-                        }
-                    })
-                    .collect()
+                let mut s = Vec::new();
+                tree.eye_sides_into(e, Order::BackToFront, &mut s);
+                s
             })
             .collect();
-        let root = tree.root.map_or(none, |r| r.0);
         paint.bench_with_input(BenchmarkId::new("walk_only", n), &n, |b, _| {
-            let (mut out, mut stack) = (Vec::<u32>::new(), Vec::<u32>::new());
+            let (mut out, mut stack) = (Vec::new(), treestep::bsp::PaintScratch::default());
             b.iter(|| {
                 let mut total = 0;
-                for next in &links {
-                    out.clear();
-                    let mut cur = root;
-                    loop {
-                        while cur != none {
-                            stack.push(cur);
-                            cur = next[cur as usize][0];
-                        }
-                        let Some(x) = stack.pop() else { break };
-                        out.push(x);
-                        cur = next[x as usize][1];
-                    }
+                for (e, s) in eyes.iter().zip(&sides) {
+                    tree.paint_order_by_sides(*e, Order::BackToFront, s, &mut out, &mut stack, &mut NoTrace);
                     total += out.len();
                 }
                 total

@@ -45,13 +45,14 @@ pub enum SplitAxis {
 }
 
 /// A shape as stored before its node exists, on one cache line: where its
-/// name lies, its transform's frame, its own box and its input points.
+/// name lies, its transform's frame, its own box and its input points
+/// (`None`: the corners of `bb`, for a tree over plain boxes).
 #[repr(align(64))]
 struct Leaf<'a> {
     name: (u32, u32),
     frame: u32,
     bb: Aabb,
-    polygon: &'a [DVec2],
+    polygon: Option<&'a [DVec2]>,
 }
 
 /// What the median split reads.
@@ -125,30 +126,66 @@ impl AabbTree {
         method: BoxMethod,
         t: &mut T,
     ) -> AabbTree {
+        let points = shapes.iter().map(|s| s.polygon.len()).sum();
+        Self::median_over(shapes.len(), points, rule, select, method, t, |tree, i| {
+            let s = &shapes[i];
+            let c = Aabb::from_points(s.polygon.iter().map(|&p| s.xf.transform_point2(p))).center();
+            (tree.store_shape(&s.name, &s.polygon, s.xf), c)
+        })
+    }
+
+    /// A tree over plain boxes, as a ray tracer or a physics engine has them:
+    /// the same tree as [`AabbTree::build_median`] over each box as a
+    /// rectangle named `b0`, `b1`, ... with no transform, without making
+    /// those rectangles first.
+    pub fn build_median_boxes(boxes: &[Aabb], rule: SplitAxis, method: BoxMethod) -> AabbTree {
+        Self::median_over(
+            boxes.len(),
+            4 * boxes.len(),
+            rule,
+            Select::Quickselect,
+            method,
+            &mut NoTrace,
+            |tree, i| {
+                let b = boxes[i];
+                let c = Aabb::from_points(b.corners().iter().map(|&p| DAffine2::IDENTITY.transform_point2(p))).center();
+                (tree.store_box(i as u32, b), c)
+            },
+        )
+    }
+
+    /// The median build over `n` shapes, each stored by `store` (its leaf
+    /// and the centroid the split sorts), `points` points in all.
+    fn median_over<'a, T: Tracer<AabbStep>>(
+        n: usize,
+        points: usize,
+        rule: SplitAxis,
+        select: Select,
+        method: BoxMethod,
+        t: &mut T,
+        mut store: impl FnMut(&mut AabbTree, usize) -> (Leaf<'a>, DVec2),
+    ) -> AabbTree {
         let mut tree = AabbTree {
             method,
             ..AabbTree::default()
         };
-        let nodes = (2 * shapes.len()).saturating_sub(1);
+        let nodes = (2 * n).saturating_sub(1);
         tree.nodes.reserve_exact(nodes);
         tree.bbs.reserve_exact(nodes);
         tree.child_list.reserve_exact(nodes.saturating_sub(1));
-        tree.points.reserve_exact(shapes.iter().map(|s| s.polygon.len()).sum());
-        tree.shapes.reserve_exact(shapes.len());
+        tree.points.reserve_exact(points);
+        tree.shapes.reserve_exact(n);
         // One pass over the shapes in input order stores each one's name and
         // transform and sums it up on one line, so that the split, which
         // meets the shapes in tree order, reads one line per leaf.
-        let (leaves, mut centroids): (Vec<Leaf>, Vec<Centroid>) = shapes
-            .iter()
-            .enumerate()
-            .map(|(i, s)| {
-                let leaf = tree.store_shape(&s.name, &s.polygon, s.xf);
-                let c = Aabb::from_points(s.polygon.iter().map(|&p| s.xf.transform_point2(p))).center();
+        let (leaves, mut centroids): (Vec<Leaf>, Vec<Centroid>) = (0..n)
+            .map(|i| {
+                let (leaf, c) = store(&mut tree, i);
                 let key = [total_order(c.x), total_order(c.y)];
                 (leaf, Centroid { key, shape: i as u32 })
             })
             .unzip();
-        if !shapes.is_empty() {
+        if n > 0 {
             // Shapes keep their input order in `shapes`, whatever the tree does.
             let mut m = Median {
                 leaves: &leaves,
@@ -182,7 +219,7 @@ impl AabbTree {
         }
         if idx.len() <= 8 {
             for c in idx.iter() {
-                m.leaves[c.shape as usize].polygon.first().map(prefetch);
+                m.leaves[c.shape as usize].polygon.and_then(|p| p.first()).map(prefetch);
             }
         }
         let id = self.add_group(m.groups, parent, depth);
@@ -284,7 +321,7 @@ impl AabbTree {
             frame: self.push_frame(xf),
             // The polygon's own box, found here while its points are at hand.
             bb: Aabb::from_points(polygon.iter().copied()),
-            polygon,
+            polygon: Some(polygon),
         };
         self.shapes.push(Shape {
             node: NodeId(u32::MAX),
@@ -293,12 +330,34 @@ impl AabbTree {
         leaf
     }
 
+    /// Stores box `k` as the rectangle `b<k>`, with no transform.
+    fn store_box<'a>(&mut self, k: u32, b: Aabb) -> Leaf<'a> {
+        let start = self.names.len() as u32;
+        self.names.push('b');
+        push_decimal(&mut self.names, k);
+        self.shapes.push(Shape {
+            node: NodeId(u32::MAX),
+            world: 0,
+        });
+        Leaf {
+            name: (start, self.names.len() as u32),
+            frame: NONE,
+            // The corners' box: the box itself.
+            bb: Aabb::from_points(b.corners()),
+            polygon: None,
+        }
+    }
+
     /// The geometry node of a stored shape.
     fn push_leaf(&mut self, leaf: &Leaf, sid: ShapeId, parent: Option<NodeId>, depth: u32) -> NodeId {
         let id = self.push_node(leaf.name, leaf.frame, parent, depth);
         let n = &mut self.nodes[id.0 as usize];
-        (n.first, n.len, n.shape) = (self.points.len() as u32, leaf.polygon.len() as u32, Some(sid));
-        self.points.extend_from_slice(leaf.polygon);
+        let first = self.points.len() as u32;
+        match leaf.polygon {
+            Some(p) => self.points.extend_from_slice(p),
+            None => self.points.extend_from_slice(&leaf.bb.corners()),
+        }
+        (n.first, n.len, n.shape) = (first, self.points.len() as u32 - first, Some(sid));
         self.bbs[id.0 as usize] = [leaf.bb; 2];
         self.shapes[sid.0 as usize].node = id;
         id
