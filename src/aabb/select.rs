@@ -20,6 +20,7 @@ pub enum Select {
 /// Puts the element of rank `k` (by `less`, a strict total order) at `k`,
 /// those before it in rank before it and the rest after; returns the
 /// comparisons made.
+#[inline]
 pub fn select_nth<T: Copy>(v: &mut [T], k: usize, how: Select, less: impl Fn(&T, &T) -> bool) -> u64 {
     match how {
         Select::Sort => merge_sort(v, &less),
@@ -30,6 +31,7 @@ pub fn select_nth<T: Copy>(v: &mut [T], k: usize, how: Select, less: impl Fn(&T,
 /// Quickselect with a median-of-three pivot and Lomuto's partition. After
 /// 2 log2 n + 8 rounds (a run of bad pivots), what is left is sorted, so the
 /// worst case stays O(n log n).
+#[inline]
 fn quickselect<T: Copy>(v: &mut [T], k: usize, less: &impl Fn(&T, &T) -> bool) -> u64 {
     let mut count = 0u64;
     let (mut lo, mut hi) = (0usize, v.len());
