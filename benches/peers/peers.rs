@@ -151,7 +151,7 @@ fn aabb(c: &mut Criterion) {
         q.sample_size(10);
         for &n in sizes {
             let bs = boxes(n, 1);
-            let tree = AabbTree::build_median(&descs(&bs), SplitAxis::LongestAxis, BoxMethod::Refit);
+            let tree = AabbTree::build_median_boxes(&bs, SplitAxis::LongestAxis, BoxMethod::Refit);
             let (b32, a32) = p32::build(&bs);
             let (b64, a64) = p64::build(&bs);
             let (r32, r64) = (p32::rays(&rs), p64::rays(&rs));
@@ -520,7 +520,7 @@ fn grid(c: &mut Criterion) {
 
 fn trace_overhead(c: &mut Criterion) {
     let bs = boxes(10_000, 1);
-    let tree = AabbTree::build_median(&descs(&bs), SplitAxis::LongestAxis, BoxMethod::Refit);
+    let tree = AabbTree::build_median_boxes(&bs, SplitAxis::LongestAxis, BoxMethod::Refit);
     let rs = rays(1000, 2);
     let bsp = BspTree::build(segments(1000, 6), SplitRule::Random { seed: 7 });
     let eyes = points(100, 8);
