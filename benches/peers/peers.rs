@@ -460,9 +460,9 @@ fn bsp(c: &mut Criterion) {
                 total
             })
         });
-        // What the depth-first walk costs alone: each eye's sides worked
-        // out beforehand (a byte per node, not timed), then only the
-        // push/pop walk over the one array all eyes share.
+        // What the walk costs alone: each eye's sides worked out beforehand
+        // (a byte per node, not timed), then only the pass that places each
+        // node, over the one array all eyes share.
         let sides: Vec<Vec<u8>> = eyes
             .iter()
             .map(|&e| {

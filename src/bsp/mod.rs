@@ -68,11 +68,9 @@ pub struct BspTree {
     /// Each node's splitting line, beside the nodes, so that a traversal
     /// reads 32 bytes per node and not a whole fragment.
     node_lines: Vec<Segment>,
-    /// What the visibility traversal reads at each node, 16 bytes, with one
+    /// What the visibility traversal reads at each node, 24 bytes, with one
     /// more entry at the end standing for "no node" (see `painter`).
     walk: Vec<painter::Walk>,
-    /// The number of levels: the traversal's stack never holds more.
-    height: u32,
     pub root: Option<NodeId>,
 }
 

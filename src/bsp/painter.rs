@@ -3,8 +3,18 @@
 //! are popped. Each node is pushed on the way down to its far side; when the
 //! far side is done it is popped, its segments are saved, and only then is its
 //! near side traversed ("remember to pop before traversing children").
+//!
+//! The walk's order needs no stack to be worked out, though. A node is saved
+//! after everything on its far side and before everything on its near side,
+//! so its place in the order is where its subtree starts plus the number of
+//! fragments on its far side. Its far subtree starts where it starts, and its
+//! near subtree just after its own fragments. Going through the nodes parent
+//! before child, each node's place follows from its parent's in a few
+//! additions, with no branch and no pointer to chase. The steps of the walk
+//! (each push, pop and save) are placed the same way, so a traced run gives
+//! the slides' steps one by one, in the slides' order.
 
-use super::{BspStep, BspTree, EyeSide, FragId, NodeId};
+use super::{BspStep, BspTree, EyeSide, FragId};
 use crate::geom::{orient, DVec2};
 use crate::trace::{NoTrace, Tracer};
 use serde::{Deserialize, Serialize};
@@ -20,57 +30,78 @@ pub enum Order {
     FrontToBack,
 }
 
-/// A node as the traversal sees it, in one array shared by every eye. Nodes
-/// are numbered in preorder (a node, its front subtree, its back subtree), so
-/// a walk mostly reads forward. Index `nodes.len()` is "no node": its
-/// children are itself, so the walk can read past a missing child without
-/// asking first.
+/// A node as the traversal sees it, in one array shared by every eye, in
+/// the nodes' order (a parent before its children). Index `nodes.len()` is
+/// "no node": a missing child points there, so a place written for it lands
+/// in a spare slot.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(super) struct Walk {
     /// Front, back.
     kids: [u32; 2],
+    /// How many fragments the front and the back subtrees hold.
+    below: [u32; 2],
     /// The splitter's fragment: what a node with nothing collinear saves.
     first: u32,
     /// How many fragments lie on its line besides the splitter.
     rest: u32,
 }
 
-// What the traversal reads at each node: 16 bytes (see docs/architecture.md).
-const _: () = assert!(std::mem::size_of::<Walk>() == 16);
+// What the traversal reads at each node: 24 bytes (see docs/architecture.md).
+const _: () = assert!(std::mem::size_of::<Walk>() == 24);
 
 /// Working space for [`BspTree::paint_order_into`], reusable across calls.
 #[derive(Clone, Debug, Default)]
 pub struct PaintScratch {
-    /// (node, its near side); entry 0 is a sentinel.
-    stack: Vec<(u32, u32)>,
+    /// For every node, where its subtree starts in the order.
+    starts: Vec<u32>,
     /// For every node, whether the eye's far side of its line is its back.
     sides: Vec<u8>,
+    /// A traced run's steps, placed before they are handed on.
+    steps: StepPlaces,
 }
 
 impl BspTree {
     /// Packs the traversal's copy of the nodes, once built.
     pub(super) fn pack_walk(&mut self) {
-        (self.walk, self.height) = self.walk_copy();
+        self.walk = self.walk_copy();
     }
 
-    /// The walk array and the height, from the nodes.
-    pub(super) fn walk_copy(&self) -> (Vec<Walk>, u32) {
+    /// The walk array, from the nodes. A child comes after its parent, so
+    /// going backwards counts every subtree before its parent needs it.
+    pub(super) fn walk_copy(&self) -> Vec<Walk> {
         let none = self.nodes.len() as u32;
-        let kid = |k: Option<NodeId>| k.map_or(none, |k| k.0);
-        let walk = self
-            .nodes
-            .iter()
-            .map(|n| Walk {
-                kids: [kid(n.front), kid(n.back)],
-                first: self.node_frags[n.frags_start as usize].0,
-                rest: n.frags_len - 1,
-            })
-            .chain([Walk {
+        let mut walk = vec![
+            Walk {
                 kids: [none, none],
                 ..Walk::default()
-            }])
-            .collect();
-        (walk, self.nodes.iter().map(|n| n.depth + 1).max().unwrap_or(0))
+            };
+            self.nodes.len() + 1
+        ];
+        for (i, n) in self.nodes.iter().enumerate().rev() {
+            let mut w = Walk {
+                first: self.node_frags[n.frags_start as usize].0,
+                rest: n.frags_len - 1,
+                ..walk[i]
+            };
+            for (k, kid) in [n.front, n.back].into_iter().enumerate() {
+                let kid = kid.map_or(none, |k| k.0);
+                let below = &walk[kid as usize];
+                w.kids[k] = kid;
+                w.below[k] = below.below[0] + below.below[1] + (kid != none) as u32 * (below.rest + 1);
+            }
+            walk[i] = w;
+        }
+        walk
+    }
+
+    /// Whether every child comes after its parent, as the walk needs.
+    pub(super) fn parents_first(&self) -> bool {
+        self.nodes.iter().enumerate().all(|(i, n)| {
+            [n.front, n.back]
+                .into_iter()
+                .flatten()
+                .all(|k| k.0 as usize > i && (k.0 as usize) < self.nodes.len())
+        }) && self.root.is_none_or(|r| r.0 == 0)
     }
 
     /// The fragments in visibility order from `eye`.
@@ -83,8 +114,7 @@ impl BspTree {
     /// The eye's side of every node's line, in one pass over the lines (a
     /// loop the compiler runs several lines at a time): for each node, 1 if
     /// its far side is its back (the eye is in front, or on the line) for
-    /// `BackToFront`, and the other way round for `FrontToBack`. One more
-    /// entry, for "no node", ends the list.
+    /// `BackToFront`, and the other way round for `FrontToBack`.
     pub fn eye_sides_into(&self, eye: DVec2, order: Order, sides: &mut Vec<u8>) {
         let far_first = (order == Order::BackToFront) as u8;
         sides.clear();
@@ -93,7 +123,6 @@ impl BspTree {
                 .iter()
                 .map(|l| ((orient(l.a, l.b, eye) >= 0.0) as u8) ^ far_first ^ 1),
         );
-        sides.push(0);
     }
 
     /// The traversal itself, reporting each side test, push, pop and emit.
@@ -112,16 +141,9 @@ impl BspTree {
         scratch.sides = sides;
     }
 
-    /// The depth-first walk, given the eye's side of every line
-    /// ([`BspTree::eye_sides_into`]); `eye` is read only for the trace.
-    ///
-    /// Each turn of the loop does one of the slides' moves: at a node, push
-    /// it and go to its far side; at no node, pop, save the popped node's
-    /// segments, and go to its near side. A node with nothing on its far
-    /// side is pushed and popped in the same turn, as the trace shows. Which
-    /// move is a coin toss for the CPU, so the next node, the stack and the
-    /// output are worked out for every move and the right one kept: there
-    /// is no branch to guess.
+    /// The order, given the eye's side of every line
+    /// ([`BspTree::eye_sides_into`]), by placing each node in one pass (see
+    /// the module's doc); `eye` is read only for the trace.
     pub fn paint_order_by_sides<T: Tracer<BspStep>>(
         &self,
         eye: DVec2,
@@ -131,110 +153,122 @@ impl BspTree {
         scratch: &mut PaintScratch,
         t: &mut T,
     ) {
-        let none = self.nodes.len() as u32;
-        assert_eq!(sides.len(), self.walk.len(), "one side per node, and one for no node");
+        let n = self.nodes.len();
+        assert_eq!(sides.len(), n, "one side per node");
         let far_first = order == Order::BackToFront;
-        let stack = &mut scratch.stack;
-        stack.clear();
-        stack.resize(self.height as usize + 2, (none, none));
-        // One spare slot: a turn that pushes also writes a fragment it drops.
+        let starts = &mut scratch.starts;
+        starts.clear();
+        starts.resize(n + 1, 0);
         out.clear();
-        out.resize(self.node_frags.len() + 1, FragId(0));
-        let (mut cur, mut sp, mut op) = (self.root.map_or(none, |r| r.0), 1usize, 0usize);
+        out.resize(self.node_frags.len(), FragId(0));
+        let steps = &mut scratch.steps;
+        steps.prepare::<T>(self);
         // Plain slices, so that the loop keeps them in registers.
-        let (stack, out_s, walk) = (&mut stack[..], &mut out[..], &self.walk[..]);
-        loop {
-            let at_node = cur != none;
-            if !at_node & (sp == 1) {
-                break;
+        let (starts, out_s, walk) = (&mut starts[..], &mut out[..], &self.walk[..]);
+        // The start of node i's subtree. The next node is mostly a child of
+        // this one, whose start is worked out here and passed on in a
+        // register; otherwise an ancestor wrote it to `starts` long before.
+        let mut start = 0;
+        for i in 0..n {
+            let w = walk[i];
+            let written = starts[i + 1];
+            let back_far = sides[i] != 0;
+            let ([front, back], [front_below, back_below]) = (w.kids, w.below);
+            let (far, near) = if back_far { (back, front) } else { (front, back) };
+            let own = start + if back_far { back_below } else { front_below };
+            let near_start = own + 1 + w.rest;
+            out_s[own as usize] = FragId(w.first);
+            if w.rest != 0 {
+                self.save_collinear(i, far_first, own as usize, out_s);
             }
-            let w = walk[cur as usize];
-            let [front, back] = w.kids;
-            let back_far = sides[cur as usize] != 0;
-            let far = if back_far { back } else { front };
-            let near = if back_far { front } else { back };
-            // At a node with a far side: push. At one without: push and pop
-            // at once, saving it. At no node: pop and save the top.
-            let push = at_node & (far != none);
-            let (top, up) = stack[sp - 1];
-            stack[sp] = (cur, near);
-            let saved = if at_node { cur } else { top };
-            let sw = walk[saved as usize];
-            out_s[op] = FragId(sw.first);
+            starts[far as usize] = start;
+            starts[near as usize] = near_start;
             if T::ENABLED {
-                self.trace_turn(eye, cur, at_node, push, &w, &sw, t);
+                let saved = &out_s[own as usize..][..1 + w.rest as usize];
+                steps.place(self, eye, i, &w, back_far as usize, saved);
             }
-            if !push & (sw.rest != 0) {
-                op = self.save_collinear(saved, far_first, op, out_s, t);
-            }
-            op += !push as usize;
-            let next = if at_node { near } else { up };
-            cur = if push { far } else { next };
-            sp = (sp + push as usize) - (!at_node as usize);
+            let next = i as u32 + 1;
+            start = if far == next {
+                start
+            } else if near == next {
+                near_start
+            } else {
+                written
+            };
         }
-        out.truncate(op);
-    }
-
-    /// The steps of one turn of the walk: the side test and push at a node,
-    /// and the pop and save of the node that is done.
-    #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn trace_turn<T: Tracer<BspStep>>(
-        &self,
-        eye: DVec2,
-        cur: u32,
-        at_node: bool,
-        push: bool,
-        w: &Walk,
-        sw: &Walk,
-        t: &mut T,
-    ) {
-        if at_node {
-            let l = self.node_lines[cur as usize];
-            let value = orient(l.a, l.b, eye);
-            let side = if value >= 0.0 { EyeSide::Front } else { EyeSide::Back };
-            let splitter = FragId(w.first);
-            t.step(BspStep::Side {
-                node: splitter,
-                side,
-                value,
-            });
-            t.step(BspStep::Push { node: splitter });
-        }
-        if !push {
-            let splitter = FragId(sw.first);
-            t.step(BspStep::Pop { node: splitter });
-            if sw.rest == 0 {
-                t.step(BspStep::Emit {
-                    node: splitter,
-                    frag: splitter,
-                });
-            }
-        }
+        steps.replay(t);
     }
 
     /// Saves all of a node's fragments when it holds more than its splitter
-    /// (rare): the splitter first, or last from front to back. Returns the
-    /// output position of the last.
+    /// (rare): the splitter first, or last from front to back.
     #[cold]
-    fn save_collinear<T: Tracer<BspStep>>(
-        &self,
-        node: u32,
-        far_first: bool,
-        op: usize,
-        out: &mut [FragId],
-        t: &mut T,
-    ) -> usize {
-        let frags = self.node_frags(NodeId(node));
+    fn save_collinear(&self, node: usize, far_first: bool, at: usize, out: &mut [FragId]) {
+        let n = &self.nodes[node];
+        let frags = &self.node_frags[n.frags_start as usize..][..n.frags_len as usize];
         let k = frags.len();
         for i in 0..k {
-            let f = if far_first { frags[i] } else { frags[k - 1 - i] };
-            out[op + i] = f;
-            t.step(BspStep::Emit {
-                node: frags[0],
-                frag: f,
-            });
+            out[at + i] = if far_first { frags[i] } else { frags[k - 1 - i] };
         }
-        op + k - 1
+    }
+}
+
+/// Where each of the walk's steps falls, for a traced run. A node's steps
+/// are its side test and push, then its far subtree's, then its pop and one
+/// save per fragment, then its near subtree's.
+#[derive(Clone, Debug, Default)]
+struct StepPlaces {
+    /// For every node, where its subtree's steps start.
+    starts: Vec<u32>,
+    /// For every node, how many steps its subtree takes (none for "no node").
+    subtree: Vec<u32>,
+    /// The steps, each at its place; every place is written once.
+    steps: Vec<BspStep>,
+}
+
+impl StepPlaces {
+    /// Makes room for `tree`'s steps, if `T` keeps them.
+    fn prepare<T: Tracer<BspStep>>(&mut self, tree: &BspTree) {
+        if !T::ENABLED {
+            return;
+        }
+        let n = tree.nodes.len();
+        self.subtree.clear();
+        self.subtree.resize(n + 1, 0);
+        for i in (0..n).rev() {
+            let w = &tree.walk[i];
+            self.subtree[i] = 4 + w.rest + self.subtree[w.kids[0] as usize] + self.subtree[w.kids[1] as usize];
+        }
+        let total = if n == 0 { 0 } else { self.subtree[0] as usize };
+        self.starts.clear();
+        self.starts.resize(n + 1, 0);
+        self.steps.clear();
+        self.steps.resize(total, BspStep::Push { node: FragId(0) });
+    }
+
+    /// Places node `i`'s steps, its saves read from the order (`saved`),
+    /// and passes its subtrees their starts.
+    fn place(&mut self, tree: &BspTree, eye: DVec2, i: usize, w: &Walk, far: usize, saved: &[FragId]) {
+        let near = far ^ 1;
+        let start = self.starts[i] as usize;
+        let l = tree.node_lines[i];
+        let value = orient(l.a, l.b, eye);
+        let side = if value >= 0.0 { EyeSide::Front } else { EyeSide::Back };
+        let node = FragId(w.first);
+        let pop = start + 2 + self.subtree[w.kids[far] as usize] as usize;
+        self.steps[start] = BspStep::Side { node, side, value };
+        self.steps[start + 1] = BspStep::Push { node };
+        self.steps[pop] = BspStep::Pop { node };
+        for (s, &frag) in self.steps[pop + 1..].iter_mut().zip(saved) {
+            *s = BspStep::Emit { node, frag };
+        }
+        self.starts[w.kids[far] as usize] = start as u32 + 2;
+        self.starts[w.kids[near] as usize] = (pop + 2 + w.rest as usize) as u32;
+    }
+
+    /// Hands the steps to the tracer in order.
+    fn replay<T: Tracer<BspStep>>(&self, t: &mut T) {
+        for &s in &self.steps {
+            t.step(s);
+        }
     }
 }

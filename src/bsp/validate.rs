@@ -69,8 +69,10 @@ impl BspTree {
                 None => {}
             }
         }
-        let (walk, height) = self.walk_copy();
-        if walk != self.walk || height != self.height {
+        if !self.parents_first() {
+            return Err("a node comes before its parent".into());
+        }
+        if self.walk_copy() != self.walk {
             return Err("the traversal's packed copy disagrees with the nodes".into());
         }
         Ok(())
