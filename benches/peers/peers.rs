@@ -5,122 +5,17 @@
 
 use criterion::{BenchmarkId, Criterion};
 use std::hint::black_box;
-use treestep::aabb::{AabbTree, BoxMethod, ChildOrder, Cull, RayOptions, RayScratch, ShapeDesc, SplitAxis};
+use treestep::aabb::{AabbTree, BoxMethod, ChildOrder, Cull, RayOptions, RayScratch, SplitAxis};
 use treestep::bsp::{BspTree, Order, SplitRule};
-use treestep::geom::{Aabb, DAffine2, DVec2, Ray, Segment};
+use treestep::geom::{Aabb, DVec2, Segment};
 use treestep::grid::UniformGrid;
 use treestep::quadtree::NearestQueue;
 use treestep::quadtree::PointQuadtree;
-use treestep::rng::SplitMix64;
 use treestep::trace::{NoTrace, Recorder};
 
-const WORLD: f64 = 1000.0;
-
-fn boxes(n: usize, seed: u64) -> Vec<Aabb> {
-    let mut r = SplitMix64::new(seed);
-    (0..n)
-        .map(|_| {
-            let size = DVec2::new(1.0 + 9.0 * r.unit(), 1.0 + 9.0 * r.unit());
-            let min = DVec2::new(r.unit() * (WORLD - size.x), r.unit() * (WORLD - size.y));
-            Aabb::new(min, min + size)
-        })
-        .collect()
-}
-
-fn rays(n: usize, seed: u64) -> Vec<Ray> {
-    let mut r = SplitMix64::new(seed);
-    (0..n)
-        .map(|_| {
-            let o = DVec2::new(r.unit() * WORLD, r.unit() * WORLD);
-            let a = r.unit() * std::f64::consts::TAU;
-            Ray::new(o, DVec2::new(a.cos(), a.sin()))
-        })
-        .collect()
-}
-
-fn points(n: usize, seed: u64) -> Vec<DVec2> {
-    let mut r = SplitMix64::new(seed);
-    (0..n).map(|_| DVec2::new(r.unit() * WORLD, r.unit() * WORLD)).collect()
-}
-
-fn descs(bs: &[Aabb]) -> Vec<ShapeDesc> {
-    bs.iter()
-        .enumerate()
-        .map(|(i, b)| ShapeDesc {
-            name: format!("b{i}"),
-            polygon: b.corners().to_vec(),
-            xf: DAffine2::IDENTITY,
-        })
-        .collect()
-}
-
-/// Rays from outside every box: origins on a circle around the world, each
-/// aimed at a uniform point inside it.
-fn rays_from_outside(n: usize, seed: u64) -> Vec<Ray> {
-    let mut r = SplitMix64::new(seed);
-    let c = DVec2::splat(WORLD / 2.0);
-    (0..n)
-        .map(|_| {
-            let a = r.unit() * std::f64::consts::TAU;
-            let o = c + DVec2::new(a.cos(), a.sin()) * WORLD;
-            let target = DVec2::new(r.unit() * WORLD, r.unit() * WORLD);
-            Ray::new(o, (target - o).normalize())
-        })
-        .collect()
-}
-
-/// parry at one precision: its boxes, its rays, and the closest hit on a
-/// hollow box (treestep's shapes are polygons, and a ray hits a polygon's
-/// boundary: one from inside a box hits where it leaves).
-macro_rules! parry_at {
-    ($m:ident, $krate:ident, $f:ty) => {
-        mod $m {
-            use super::{Aabb, Ray};
-            use $krate::bounding_volume::Aabb as PAabb;
-            use $krate::math::Vector;
-            use $krate::partitioning::{Bvh, BvhBuildStrategy};
-            use $krate::query::{Ray as PRay, RayCast};
-
-            pub fn boxes(bs: &[Aabb]) -> Vec<PAabb> {
-                bs.iter()
-                    .map(|b| {
-                        PAabb::new(
-                            Vector::new(b.min.x as $f, b.min.y as $f),
-                            Vector::new(b.max.x as $f, b.max.y as $f),
-                        )
-                    })
-                    .collect()
-            }
-
-            /// The build from treestep's input, the conversion included.
-            pub fn build(bs: &[Aabb]) -> (Bvh, Vec<PAabb>) {
-                let pa = boxes(bs);
-                (Bvh::from_leaves(BvhBuildStrategy::Binned, &pa), pa)
-            }
-
-            pub fn rays(rs: &[Ray]) -> Vec<PRay> {
-                rs.iter()
-                    .map(|r| {
-                        PRay::new(
-                            Vector::new(r.origin.x as $f, r.origin.y as $f),
-                            Vector::new(r.dir.x as $f, r.dir.y as $f),
-                        )
-                    })
-                    .collect()
-            }
-
-            #[inline]
-            pub fn hit(bvh: &Bvh, pa: &[PAabb], r: &PRay) -> Option<f64> {
-                bvh.cast_ray(r, <$f>::MAX, |leaf, best| {
-                    pa[leaf as usize].cast_local_ray(r, best, false)
-                })
-                .map(|(_, t)| t as f64)
-            }
-        }
-    };
-}
-parry_at!(p32, parry2d, f32);
-parry_at!(p64, parry2d_f64, f64);
+#[path = "common.rs"]
+mod common;
+use common::*;
 
 fn aabb(c: &mut Criterion) {
     let mut build = c.benchmark_group("aabb_build");
@@ -183,21 +78,13 @@ fn aabb(c: &mut Criterion) {
             );
             q.bench_with_input(BenchmarkId::new("treestep", n), &n, |b, _| {
                 let mut scratch = RayScratch::default();
-                b.iter(|| {
-                    rs.iter()
-                        .filter(|r| {
-                            tree.cast_ray_ordered(r, RayOptions::FAST, &mut scratch, &mut NoTrace)
-                                .0
-                                .is_some()
-                        })
-                        .count()
-                })
+                b.iter(|| treestep_ray_hits(&tree, &rs, &mut scratch))
             });
             q.bench_with_input(BenchmarkId::new("parry2d", n), &n, |b, _| {
-                b.iter(|| r32.iter().filter(|r| p32::hit(&b32, &a32, r).is_some()).count())
+                b.iter(|| p32::hits(&b32, &a32, &r32))
             });
             q.bench_with_input(BenchmarkId::new("parry2d_f64", n), &n, |b, _| {
-                b.iter(|| r64.iter().filter(|r| p64::hit(&b64, &a64, r).is_some()).count())
+                b.iter(|| p64::hits(&b64, &a64, &r64))
             });
             if group == "aabb_ray" {
                 // The slides' walk, children as stored and culled at the pop,
@@ -235,7 +122,7 @@ fn aabb(c: &mut Criterion) {
 }
 
 fn quadtree(c: &mut Criterion) {
-    use rstar::{RTree, AABB};
+    use rstar::RTree;
     let bounds = Aabb::new(DVec2::ZERO, DVec2::splat(WORLD));
     let mut build = c.benchmark_group("quadtree_build");
     build.sample_size(10);
@@ -251,14 +138,7 @@ fn quadtree(c: &mut Criterion) {
     }
     build.finish();
 
-    // Rectangles of about 1% of the area: 100 x 100.
-    let mut r = SplitMix64::new(4);
-    let rects: Vec<Aabb> = (0..1000)
-        .map(|_| {
-            let min = DVec2::new(r.unit() * (WORLD - 100.0), r.unit() * (WORLD - 100.0));
-            Aabb::new(min, min + DVec2::splat(100.0))
-        })
-        .collect();
+    let rects = range_rects();
     let queries = points(10_000, 5);
     struct Set {
         n: usize,
@@ -285,15 +165,7 @@ fn quadtree(c: &mut Criterion) {
         let n = *n;
         range.bench_function(BenchmarkId::new("treestep", n), |b| {
             let (mut stack, mut found) = (Vec::new(), Vec::new());
-            b.iter(|| {
-                rects
-                    .iter()
-                    .map(|q| {
-                        qt.locate_in_rect_into(q, &mut found, &mut stack, &mut NoTrace);
-                        found.len()
-                    })
-                    .sum::<usize>()
-            })
+            b.iter(|| treestep_range(qt, &rects, &mut found, &mut stack))
         });
         range.bench_function(BenchmarkId::new("treestep_sorted", n), |b| {
             let mut stack = Vec::new();
@@ -304,17 +176,7 @@ fn quadtree(c: &mut Criterion) {
                     .sum::<usize>()
             })
         });
-        range.bench_function(BenchmarkId::new("rstar", n), |b| {
-            b.iter(|| {
-                rects
-                    .iter()
-                    .map(|q| {
-                        rt.locate_in_envelope(AABB::from_corners([q.min.x, q.min.y], [q.max.x, q.max.y]))
-                            .count()
-                    })
-                    .sum::<usize>()
-            })
-        });
+        range.bench_function(BenchmarkId::new("rstar", n), |b| b.iter(|| rstar_range(rt, &rects)));
         if n == 100_000 {
             range.bench_function(BenchmarkId::new("brute_force", n), |b| {
                 b.iter(|| {
@@ -361,67 +223,17 @@ fn quadtree(c: &mut Criterion) {
         // The id names the queue: only the contenders are queued.
         near.bench_function(BenchmarkId::new("treestep", n), |b| {
             let mut heap = Default::default();
-            b.iter(|| {
-                queries
-                    .iter()
-                    .map(|&q| {
-                        qt.nearest_with(q, NearestQueue::Contenders, &mut heap, &mut NoTrace)
-                            .map_or(0, |h| h.0 as usize)
-                    })
-                    .sum::<usize>()
-            })
+            b.iter(|| treestep_nearest(qt, &queries, &mut heap))
         });
-        near.bench_function(BenchmarkId::new("rstar", n), |b| {
-            b.iter(|| {
-                queries
-                    .iter()
-                    .map(|q| rt.nearest_neighbor([q.x, q.y]).map_or(0, |p| p[0] as usize))
-                    .sum::<usize>()
-            })
-        });
+        near.bench_function(BenchmarkId::new("rstar", n), |b| b.iter(|| rstar_nearest(rt, &queries)));
         near.bench_function(BenchmarkId::new("kiddo", n), |b| {
-            b.iter(|| {
-                queries
-                    .iter()
-                    .map(|q| {
-                        kd32.query(&[q.x as f32, q.y as f32])
-                            .nearest_one::<kiddo::SquaredEuclidean<f32>>()
-                            .execute()
-                            .item as usize
-                    })
-                    .sum::<usize>()
-            })
+            b.iter(|| kiddo_nearest(&kd32, &queries))
         });
         near.bench_function(BenchmarkId::new("kiddo_f64", n), |b| {
-            b.iter(|| {
-                queries
-                    .iter()
-                    .map(|q| {
-                        kd64.query(&[q.x, q.y])
-                            .nearest_one::<kiddo::SquaredEuclidean<f64>>()
-                            .execute()
-                            .item as usize
-                    })
-                    .sum::<usize>()
-            })
+            b.iter(|| kiddo_nearest_f64(&kd64, &queries))
         });
     }
     near.finish();
-}
-
-fn segments(n: usize, seed: u64) -> Vec<(String, Segment)> {
-    let mut r = SplitMix64::new(seed);
-    (0..n)
-        .map(|i| {
-            let a = DVec2::new(r.unit() * WORLD, r.unit() * WORLD);
-            let th = r.unit() * std::f64::consts::TAU;
-            let len = 5.0 + 25.0 * r.unit();
-            (
-                format!("s{i}"),
-                Segment::new(a, a + DVec2::new(th.cos(), th.sin()) * len),
-            )
-        })
-        .collect()
 }
 
 fn bsp(c: &mut Criterion) {
@@ -450,15 +262,8 @@ fn bsp(c: &mut Criterion) {
         let tree = BspTree::build(segments(n, 6), SplitRule::Random { seed: 7 });
         let eyes = points(100, 8);
         paint.bench_with_input(BenchmarkId::new("treestep", n), &n, |b, _| {
-            let (mut out, mut stack) = (Vec::new(), treestep::bsp::PaintScratch::default());
-            b.iter(|| {
-                let mut total = 0;
-                for &e in &eyes {
-                    tree.paint_order_into(e, Order::BackToFront, &mut out, &mut stack, &mut NoTrace);
-                    total += out.len();
-                }
-                total
-            })
+            let (mut out, mut scratch) = (Vec::new(), treestep::bsp::PaintScratch::default());
+            b.iter(|| paint_all(&tree, &eyes, &mut out, &mut scratch))
         });
         // What the walk costs alone: each eye's sides worked out beforehand
         // (a byte per node, not timed), then only the pass that places each
@@ -565,22 +370,6 @@ fn trace_overhead(c: &mut Criterion) {
         })
     });
     g.finish();
-}
-
-/// The machine, as the figures must name it: the CPU's model from the
-/// kernel, and the thread count.
-fn machine() -> String {
-    let model = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .and_then(|l| l.split(':').nth(1))
-                .map(|m| m.trim().to_string())
-        })
-        .unwrap_or_else(|| std::env::consts::ARCH.to_string());
-    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    format!("{model}, {threads} threads")
 }
 
 fn main() {

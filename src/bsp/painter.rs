@@ -175,8 +175,11 @@ impl BspTree {
             let back_far = sides[i] != 0;
             let ([front, back], [front_below, back_below]) = (w.kids, w.below);
             let (far, near) = if back_far { (back, front) } else { (front, back) };
-            let own = start + if back_far { back_below } else { front_below };
-            let near_start = own + 1 + w.rest;
+            let far_below = if back_far { back_below } else { front_below };
+            let own = start + far_below;
+            // From `start`, not `own`: one addition on the path to the next
+            // node's start instead of three.
+            let near_start = start + (far_below + 1 + w.rest);
             out_s[own as usize] = FragId(w.first);
             if w.rest != 0 {
                 self.save_collinear(i, far_first, own as usize, out_s);
