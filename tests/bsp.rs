@@ -346,6 +346,25 @@ proptest! {
     }
 
     #[test]
+    fn a_limited_recorder_keeps_the_first_steps_and_refuses_the_rest(
+        (segs, eye) in scene(),
+        rule in rules(),
+        cut in 0.0..1.2f64,
+    ) {
+        let tree = BspTree::build(segs, rule);
+        let mut want = Vec::new();
+        recursive_steps(&tree, eye, Order::BackToFront, tree.root, &mut want);
+        // A limit below, at and above the walk's step count.
+        for limit in [(want.len() as f64 * cut) as usize, want.len().saturating_sub(1), want.len()] {
+            let mut rec = Recorder::limited(limit, 0);
+            let mut out = Vec::new();
+            tree.paint_order_into(eye, Order::BackToFront, &mut out, &mut Default::default(), &mut rec);
+            prop_assert_eq!(&rec.steps[..], &want[..limit.min(want.len())]);
+            prop_assert_eq!(rec.finish().is_ok(), limit >= want.len(), "limit {} of {}", limit, want.len());
+        }
+    }
+
+    #[test]
     fn the_traversal_pushes_and_pops_in_stack_order((segs, eye) in scene(), rule in rules(), ftb in any::<bool>()) {
         let mut rec = Recorder::new();
         let tree = BspTree::build_traced(segs, rule, &mut rec);

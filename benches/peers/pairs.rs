@@ -17,9 +17,9 @@ mod common;
 use common::*;
 
 /// Turns per pair; the ratio reported is their median.
-const TURNS: usize = 21;
+const TURNS: usize = 101;
 /// The least time one side of a turn runs for, in seconds.
-const SIDE_SECONDS: f64 = 0.04;
+const SIDE_SECONDS: f64 = 0.03;
 
 /// One side of a pair: a batch of work, returning a count that is kept.
 type Side<'a> = Box<dyn FnMut() -> usize + 'a>;
@@ -42,6 +42,9 @@ fn reps_for(f: &mut Side) -> usize {
 /// Times `a` against `b` in turns and prints a row: each side's median time
 /// per call, the median ratio, the least and greatest, and the target.
 fn pair(name: &str, target: f64, mut a: Side, mut b: Side) {
+    if !wanted(name) {
+        return;
+    }
     let (ra, rb) = (reps_for(&mut a), reps_for(&mut b));
     let (mut ta, mut tb, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
     for turn in 0..TURNS {
@@ -68,6 +71,15 @@ fn pair(name: &str, target: f64, mut a: Side, mut b: Side) {
         ms(ma),
         ms(mb)
     );
+}
+
+/// Whether `name` contains the filter given on the command line, if any
+/// (`cargo bench -p treestep-peers --bench pairs -- nearest`).
+fn wanted(name: &str) -> bool {
+    std::env::args()
+        .skip(1)
+        .find(|a| !a.starts_with("--"))
+        .is_none_or(|f| name.contains(&f))
 }
 
 fn ms(s: f64) -> String {
@@ -152,6 +164,9 @@ fn main() {
     println!("| painter | ns per fragment (median of {TURNS} turns) | least–greatest | side tests, ns per fragment | target |");
     println!("|---|---|---|---|---|");
     for n in [1000usize, 10_000] {
+        if !wanted(&format!("bsp_painter/{n}")) {
+            continue;
+        }
         let tree = BspTree::build(segments(n, 6), SplitRule::Random { seed: 7 });
         let eyes = points(100, 8);
         let lines: Vec<_> = tree.final_fragments().map(|f| tree.frag(f).line).collect();

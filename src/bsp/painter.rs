@@ -162,7 +162,7 @@ impl BspTree {
         out.clear();
         out.resize(self.node_frags.len(), FragId(0));
         let steps = &mut scratch.steps;
-        steps.prepare::<T>(self);
+        steps.prepare(self, t);
         // Plain slices, so that the loop keeps them in registers.
         let (starts, out_s, walk) = (&mut starts[..], &mut out[..], &self.walk[..]);
         // The start of node i's subtree. The next node is mostly a child of
@@ -229,8 +229,10 @@ struct StepPlaces {
 }
 
 impl StepPlaces {
-    /// Makes room for `tree`'s steps, if `T` keeps them.
-    fn prepare<T: Tracer<BspStep>>(&mut self, tree: &BspTree) {
+    /// Makes room for `tree`'s steps, if `t` keeps them: no more than one
+    /// past what it will keep, so that a run too long for it is refused
+    /// without first holding all of its steps.
+    fn prepare<T: Tracer<BspStep>>(&mut self, tree: &BspTree, t: &T) {
         if !T::ENABLED {
             return;
         }
@@ -245,7 +247,16 @@ impl StepPlaces {
         self.starts.clear();
         self.starts.resize(n + 1, 0);
         self.steps.clear();
-        self.steps.resize(total, BspStep::Push { node: FragId(0) });
+        let kept = total.min(t.room().saturating_add(1));
+        self.steps.resize(kept, BspStep::Push { node: FragId(0) });
+    }
+
+    /// Puts a step at its place, if the tracer keeps that far.
+    #[inline]
+    fn put(&mut self, at: usize, step: BspStep) {
+        if let Some(s) = self.steps.get_mut(at) {
+            *s = step;
+        }
     }
 
     /// Places node `i`'s steps, its saves read from the order (`saved`),
@@ -258,11 +269,11 @@ impl StepPlaces {
         let side = if value >= 0.0 { EyeSide::Front } else { EyeSide::Back };
         let node = FragId(w.first);
         let pop = start + 2 + self.subtree[w.kids[far] as usize] as usize;
-        self.steps[start] = BspStep::Side { node, side, value };
-        self.steps[start + 1] = BspStep::Push { node };
-        self.steps[pop] = BspStep::Pop { node };
-        for (s, &frag) in self.steps[pop + 1..].iter_mut().zip(saved) {
-            *s = BspStep::Emit { node, frag };
+        self.put(start, BspStep::Side { node, side, value });
+        self.put(start + 1, BspStep::Push { node });
+        self.put(pop, BspStep::Pop { node });
+        for (k, &frag) in saved.iter().enumerate() {
+            self.put(pop + 1 + k, BspStep::Emit { node, frag });
         }
         self.starts[w.kids[far] as usize] = start as u32 + 2;
         self.starts[w.kids[near] as usize] = (pop + 2 + w.rest as usize) as u32;

@@ -26,6 +26,15 @@ pub trait Tracer<S> {
     #[inline]
     fn spend(&mut self, _bytes: usize) {}
 
+    /// How many more steps the tracer will keep. An algorithm that works
+    /// out its steps before handing them on (the BSP painter places them)
+    /// need make no more than one past this: that one tells the tracer it is
+    /// full.
+    #[inline]
+    fn room(&self) -> usize {
+        usize::MAX
+    }
+
     /// True once the tracer will keep no more steps. A builder whose work
     /// can grow faster than its input (a BSP tree's cuts) stops there; the
     /// result is then refused, never shown.
@@ -115,6 +124,11 @@ impl<S> Tracer<S> for Recorder<S> {
     fn spend(&mut self, bytes: usize) {
         self.spent = self.spent.saturating_add(bytes / STEP_BYTES);
         self.over |= self.steps.len().saturating_add(self.spent) > self.limit;
+    }
+
+    #[inline]
+    fn room(&self) -> usize {
+        self.limit.saturating_sub(self.spent).saturating_sub(self.steps.len())
     }
 
     #[inline]
