@@ -4,6 +4,9 @@
 //! taken within each turn. A drift over minutes moves both sides of a turn
 //! alike, so it cancels in the ratio; criterion's figures, taken minutes
 //! apart, do not cancel it. `cargo bench -p treestep-peers --bench pairs`.
+//!
+//! The batches are `common.rs`'s, which `peers.rs` checks before it times
+//! them: the same closest hits as parry, the same nearest points as rstar.
 
 use std::hint::black_box;
 use std::time::Instant;
