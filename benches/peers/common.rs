@@ -261,3 +261,16 @@ pub fn paint_all(
         })
         .sum()
 }
+
+/// One side test per fragment line for every eye (the painter's floor); the
+/// lines with the eye in front, counted.
+pub fn side_tests(lines: &[Segment], eyes: &[DVec2]) -> usize {
+    eyes.iter()
+        .map(|&e| {
+            lines
+                .iter()
+                .filter(|l| treestep::geom::orient(l.a, l.b, e) >= 0.0)
+                .count()
+        })
+        .sum()
+}

@@ -42,31 +42,38 @@ fn reps_for(f: &mut Side) -> usize {
     ((SIDE_SECONDS / once).ceil() as usize).max(1)
 }
 
+/// Times `a` and `b` in turns, A then B, then B then A: the seconds of one
+/// call of each, per turn.
+fn turns(a: &mut Side, b: &mut Side) -> (Vec<f64>, Vec<f64>) {
+    let (ra, rb) = (reps_for(a), reps_for(b));
+    let (mut ta, mut tb) = (Vec::new(), Vec::new());
+    for turn in 0..TURNS {
+        if turn % 2 == 0 {
+            ta.push(time(a, ra));
+            tb.push(time(b, rb));
+        } else {
+            tb.push(time(b, rb));
+            ta.push(time(a, ra));
+        }
+    }
+    (ta, tb)
+}
+
+/// The median, sorting `v`.
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
 /// Times `a` against `b` in turns and prints a row: each side's median time
 /// per call, the median ratio, the least and greatest, and the target.
 fn pair(name: &str, target: f64, mut a: Side, mut b: Side) {
     if !wanted(name) {
         return;
     }
-    let (ra, rb) = (reps_for(&mut a), reps_for(&mut b));
-    let (mut ta, mut tb, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
-    for turn in 0..TURNS {
-        let (x, y) = if turn % 2 == 0 {
-            let x = time(&mut a, ra);
-            (x, time(&mut b, rb))
-        } else {
-            let y = time(&mut b, rb);
-            (time(&mut a, ra), y)
-        };
-        ta.push(x);
-        tb.push(y);
-        ratios.push(x / y);
-    }
-    let med = |v: &mut Vec<f64>| {
-        v.sort_by(f64::total_cmp);
-        v[v.len() / 2]
-    };
-    let (ma, mb, mr) = (med(&mut ta), med(&mut tb), med(&mut ratios));
+    let (mut ta, mut tb) = turns(&mut a, &mut b);
+    let mut ratios: Vec<f64> = ta.iter().zip(&tb).map(|(x, y)| x / y).collect();
+    let (ma, mb, mr) = (median(&mut ta), median(&mut tb), median(&mut ratios));
     let (lo, hi) = (ratios[0], ratios[ratios.len() - 1]);
     let met = if mr <= target { "yes" } else { "no" };
     println!(
@@ -176,31 +183,18 @@ fn main() {
         let frags = (eyes.len() * lines.len()) as f64;
         let (mut out, mut scratch) = (Vec::new(), Default::default());
         let mut paint: Side = Box::new(|| paint_all(&tree, &eyes, &mut out, &mut scratch));
-        let mut sides: Side = Box::new(|| {
-            eyes.iter()
-                .map(|&e| {
-                    lines
-                        .iter()
-                        .filter(|l| treestep::geom::orient(l.a, l.b, e) >= 0.0)
-                        .count()
-                })
-                .sum()
-        });
-        let (rp, rs) = (reps_for(&mut paint), reps_for(&mut sides));
-        let (mut tp, mut ts) = (Vec::new(), Vec::new());
-        for _ in 0..TURNS {
-            tp.push(time(&mut paint, rp) * 1e9 / frags);
-            ts.push(time(&mut sides, rs) * 1e9 / frags);
-        }
-        tp.sort_by(f64::total_cmp);
-        ts.sort_by(f64::total_cmp);
+        let mut sides: Side = Box::new(|| side_tests(&lines, &eyes));
+        let (tp, ts) = turns(&mut paint, &mut sides);
+        let mut tp: Vec<f64> = tp.iter().map(|t| t * 1e9 / frags).collect();
+        let mut ts: Vec<f64> = ts.iter().map(|t| t * 1e9 / frags).collect();
+        let (mp, msides) = (median(&mut tp), median(&mut ts));
         println!(
             "| bsp_painter/{n} ({} fragments, 100 eyes) | {:.2} | {:.2}–{:.2} | {:.2} | ≤ 5 |",
             lines.len(),
-            tp[TURNS / 2],
+            mp,
             tp[0],
             tp[TURNS - 1],
-            ts[TURNS / 2]
+            msides
         );
     }
 }

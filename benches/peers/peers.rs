@@ -290,15 +290,7 @@ fn bsp(c: &mut Criterion) {
         // The lower bound: one side test per fragment, for each eye.
         let lines: Vec<Segment> = tree.final_fragments().map(|f| tree.frag(f).line).collect();
         paint.bench_with_input(BenchmarkId::new("side_tests", n), &n, |b, _| {
-            b.iter(|| {
-                let mut front = 0usize;
-                for &e in &eyes {
-                    for l in &lines {
-                        front += (treestep::geom::orient(l.a, l.b, e) >= 0.0) as usize;
-                    }
-                }
-                front
-            })
+            b.iter(|| side_tests(&lines, &eyes))
         });
     }
     paint.finish();
