@@ -5,8 +5,10 @@
 mod common;
 
 use proptest::prelude::*;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 use treestep::geom::{Aabb, DVec2};
-use treestep::quadtree::{NearestQueue, PointQuadtree, QuadStep, RegionQuadtree};
+use treestep::quadtree::{NearestQueue, NodeId, PointQuadtree, QuadItem, QuadStep, RegionQuadtree};
 use treestep::trace::{Recorder, Replay};
 
 fn bounds() -> Aabb {
@@ -93,6 +95,18 @@ proptest! {
             }
         }
         prop_assert_eq!(t.nearest(q), want, "untraced nearest");
+    }
+
+    #[test]
+    fn nearest_steps_are_a_plain_best_first_search_over_the_display_nodes(t in tree(), qx in -4.0..20.0f64, qy in -4.0..20.0f64, snap in any::<bool>()) {
+        let q = if snap { DVec2::new(qx.round() * 0.5, qy.round() * 0.5) } else { DVec2::new(qx, qy) };
+        for queue in [NearestQueue::Everything, NearestQueue::Contenders] {
+            let mut rec = Recorder::new();
+            let got = t.nearest_with(q, queue, &mut Default::default(), &mut rec);
+            let (want_steps, want) = plain_best_first(&t, q, queue == NearestQueue::Contenders);
+            prop_assert_eq!(got, want);
+            prop_assert_eq!(format!("{:?}", rec.steps), format!("{:?}", want_steps), "{:?}", queue);
+        }
     }
 
     #[test]
@@ -183,6 +197,99 @@ fn a_region_quadtree_of_a_plain_image_is_one_leaf() {
         t.world_box(t.leaves()[0]),
         Aabb::new(DVec2::new(0., 1.), DVec2::new(1., 2.))
     );
+}
+
+/// The slides' best-first search, written plainly over the display nodes
+/// (their stored bounds and child lists), with a heap of (distance², cells
+/// before points, index): the steps the quadtree's search must report.
+fn plain_best_first(t: &PointQuadtree, q: DVec2, contenders: bool) -> (Vec<QuadStep>, Option<(u32, f64)>) {
+    type Key = (u64, u8, u32);
+    let key = |d2: f64, item: QuadItem| match item {
+        QuadItem::Node(n) => (d2.to_bits(), 0, n.0),
+        QuadItem::Point(p) => (d2.to_bits(), 1, p),
+    };
+    let item = |k: Key| {
+        if k.1 == 0 {
+            QuadItem::Node(NodeId(k.2))
+        } else {
+            QuadItem::Point(k.2)
+        }
+    };
+    let dist = |k: Key| f64::from_bits(k.0).sqrt();
+    let mut steps = Vec::new();
+    let mut best: Option<Key> = None;
+    if contenders {
+        if let Some(l) = t.locate(q) {
+            best = l
+                .points
+                .iter()
+                .map(|&p| key(t.points[p as usize].distance_squared(q), QuadItem::Point(p)))
+                .min();
+            if let Some(b) = best {
+                steps.push(QuadStep::Seed {
+                    leaf: l.node,
+                    point: b.2,
+                    distance: dist(b),
+                });
+            }
+        }
+    }
+    let mut heap = BinaryHeap::new();
+    let mut push = |heap: &mut BinaryHeap<Reverse<Key>>, k: Key, steps: &mut Vec<QuadStep>| {
+        if contenders && best.is_some_and(|b| k > b) {
+            steps.push(QuadStep::Skip {
+                item: item(k),
+                distance: dist(k),
+            });
+            return;
+        }
+        if k.1 == 1 && best.is_none_or(|b| k < b) {
+            best = Some(k);
+        }
+        heap.push(Reverse(k));
+        steps.push(QuadStep::Enqueue {
+            item: item(k),
+            distance: dist(k),
+        });
+    };
+    if !t.points.is_empty() {
+        let root = t.root();
+        push(
+            &mut heap,
+            key(t.node(root).bounds.distance_squared(q), QuadItem::Node(root)),
+            &mut steps,
+        );
+    }
+    while let Some(Reverse(k)) = heap.pop() {
+        steps.push(QuadStep::Dequeue {
+            item: item(k),
+            distance: dist(k),
+        });
+        match item(k) {
+            QuadItem::Point(p) => return (steps, Some((p, dist(k)))),
+            QuadItem::Node(id) => match t.node(id).children() {
+                None => {
+                    for &p in t.points_in(id) {
+                        push(
+                            &mut heap,
+                            key(t.points[p as usize].distance_squared(q), QuadItem::Point(p)),
+                            &mut steps,
+                        );
+                    }
+                }
+                Some(kids) => {
+                    for k in kids.into_iter().filter(|&k| t.node(k).point_count() > 0) {
+                        push(
+                            &mut heap,
+                            key(t.node(k).bounds.distance_squared(q), QuadItem::Node(k)),
+                            &mut steps,
+                        );
+                    }
+                }
+            },
+        }
+    }
+    (steps, None)
 }
 
 /// A tracer that keeps every step but is not `ENABLED`.

@@ -49,9 +49,59 @@ pub struct PointQuadtree {
     /// The points in `order`'s order: a leaf's points lie side by side, so a
     /// query scans them without jumping about.
     packed: Vec<DVec2>,
+    /// What a search reads of each cell besides its bounds, four siblings to
+    /// a cache line (see [`Cell`]).
+    cells: Vec<Quad>,
     pub capacity: usize,
     pub max_depth: u8,
 }
+
+/// What nearest-neighbour search and point location read of a cell, 8
+/// bytes: its children, or its points if it is a leaf, and how many points
+/// it holds. The display node is 56 bytes with its bounds and name; a search
+/// reads these instead, four siblings and their parent's bounds to a cache
+/// line ([`Quad`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(super) struct Cell {
+    /// The index of the NW child, or with [`LEAF`] set, where the points
+    /// start in `order` and `packed`.
+    link: u32,
+    pub len: u32,
+}
+
+const LEAF: u32 = 1 << 31;
+
+impl Cell {
+    /// The index of the NW child (the other three follow it); `None` for a
+    /// leaf.
+    #[inline]
+    pub fn first_child(&self) -> Option<u32> {
+        (self.link & LEAF == 0).then_some(self.link)
+    }
+}
+
+/// Four sibling cells and their parent's bounds, one cache line: what a
+/// search reads to open a cell (its children's bounds are its quadrants,
+/// worked out exactly as the build did) or to step down into one. Cell
+/// `id` is slot `(id + 3) % 4` of quad `(id + 3) / 4`: the root fills the
+/// last slot of quad 0, and each node's children (`first_child` is 1 more
+/// than a multiple of 4) fill a quad of their own, in quadrant order.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(64))]
+pub(super) struct Quad {
+    parent: Aabb,
+    cells: [Cell; 4],
+}
+
+/// Where cell `id` sits: its quad and its slot there.
+#[inline]
+const fn quad_slot(id: usize) -> (usize, usize) {
+    let i = id + 3;
+    (i / 4, i % 4)
+}
+
+const _: () = assert!(std::mem::size_of::<Cell>() == 8);
+const _: () = assert!(std::mem::size_of::<Quad>() == 64);
 
 /// Which quadrant of a cell with centre `mid` holds `p`.
 #[inline]
@@ -62,8 +112,14 @@ pub(crate) fn quadrant(mid: DVec2, p: DVec2) -> u32 {
 }
 
 /// The bounds of quadrant `q` of `b`.
+#[inline]
 pub(crate) fn quadrant_bounds(b: &Aabb, q: u32) -> Aabb {
-    let mid = b.center();
+    quadrant_of(b, b.center(), q)
+}
+
+/// The bounds of quadrant `q` of `b`, whose centre is `mid`.
+#[inline]
+pub(crate) fn quadrant_of(b: &Aabb, mid: DVec2, q: u32) -> Aabb {
     let (x0, x1) = if q & 1 == 1 { (mid.x, b.max.x) } else { (b.min.x, mid.x) };
     let (y0, y1) = if q & 2 == 2 { (b.min.y, mid.y) } else { (mid.y, b.max.y) };
     Aabb::new(DVec2::new(x0, y0), DVec2::new(x1, y1))
@@ -96,6 +152,7 @@ impl PointQuadtree {
             points,
             order: Vec::new(),
             packed: Vec::new(),
+            cells: Vec::new(),
             capacity: capacity.max(1),
             max_depth,
         };
@@ -155,7 +212,58 @@ impl PointQuadtree {
         }
         tree.order = items.iter().map(|&(p, _)| p).collect();
         tree.packed = items.into_iter().map(|(_, at)| at).collect();
+        tree.cells = tree.cells_copy();
         tree
+    }
+
+    fn cells_copy(&self) -> Vec<Quad> {
+        let mut quads = vec![Quad::default(); (self.nodes.len() + 3).div_ceil(4)];
+        for (i, n) in self.nodes.iter().enumerate() {
+            let link = if n.is_leaf() {
+                LEAF | n.points_start
+            } else {
+                n.first_child
+            };
+            assert!(
+                n.points_start < LEAF && n.first_child < LEAF,
+                "over 2^31 points or cells"
+            );
+            let (quad, slot) = quad_slot(i);
+            quads[quad].cells[slot] = Cell {
+                link,
+                len: n.points_len,
+            };
+            if !n.is_leaf() {
+                quads[quad_slot(n.first_child as usize).0].parent = n.bounds;
+            }
+        }
+        quads
+    }
+
+    /// A cell's links.
+    #[inline]
+    pub(super) fn cell(&self, id: NodeId) -> Cell {
+        let (quad, slot) = quad_slot(id.0 as usize);
+        self.cells[quad].cells[slot]
+    }
+
+    /// The four children of a cell whose first child is `first`, and that
+    /// cell's bounds (the same numbers as its node's).
+    #[inline]
+    pub(super) fn children_of(&self, first: u32) -> (&Aabb, &[Cell; 4]) {
+        let q = &self.cells[quad_slot(first as usize).0];
+        (&q.parent, &q.cells)
+    }
+
+    /// A leaf cell's points as (index, position).
+    #[inline]
+    pub(super) fn points_of(&self, c: Cell) -> impl Iterator<Item = (u32, DVec2)> + '_ {
+        let start = (c.link & !LEAF) as usize;
+        let r = start..start + c.len as usize;
+        self.order[r.clone()]
+            .iter()
+            .copied()
+            .zip(self.packed[r].iter().copied())
     }
 
     /// A node's points as (index, position), side by side in memory.
@@ -198,6 +306,9 @@ impl PointQuadtree {
         {
             return Err("the packed points do not match the points in order".into());
         }
+        if self.cells != self.cells_copy() {
+            return Err("the search's cells do not match the nodes".into());
+        }
         let mut seen = vec![false; self.points.len()];
         for (i, n) in self.nodes.iter().enumerate() {
             let id = NodeId(i as u32);
@@ -218,6 +329,9 @@ impl PointQuadtree {
                     }
                 }
                 Some(kids) => {
+                    if n.first_child % 4 != 1 {
+                        return Err(format!("the children of {} do not start a quad", n.name()));
+                    }
                     if n.point_count() <= self.capacity || n.depth >= self.max_depth {
                         return Err(format!("{} should not have split", n.name()));
                     }
@@ -227,6 +341,10 @@ impl PointQuadtree {
                         return Err(format!("the children of {} do not tile it", n.name()));
                     }
                     for (q, &k) in kids.iter().enumerate() {
+                        // Exactly: a search works a child's bounds out anew.
+                        if self.node(k).bounds != quadrant_bounds(&n.bounds, q as u32) {
+                            return Err(format!("{} is not a quadrant of its parent", self.node(k).name()));
+                        }
                         let mid = n.bounds.center();
                         if self
                             .points_in(k)

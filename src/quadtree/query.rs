@@ -1,6 +1,6 @@
 //! Queries on a point quadtree: range, nearest neighbour and point location.
 
-use super::point::quadrant;
+use super::point::{quadrant, quadrant_of, Cell};
 use super::{NodeId, PointQuadtree, QuadItem, QuadStep};
 use crate::geom::{Aabb, DVec2};
 use crate::trace::{NoTrace, Tracer};
@@ -175,9 +175,9 @@ impl PointQuadtree {
         if contenders {
             // The leaf that holds `q` is at distance 0, so it is always opened
             // and its points queued: start from the best of them.
-            if let Some(leaf) = self.descend(q, &mut NoTrace) {
+            if let Some((leaf, cell)) = self.descend(q, &mut NoTrace) {
                 best = self
-                    .points_at(leaf)
+                    .points_of(cell)
                     .map(|(p, at)| Entry::new(at.distance_squared(q), QuadItem::Point(p)))
                     .max();
                 if let Some(b) = best {
@@ -236,21 +236,26 @@ impl PointQuadtree {
             });
             match item {
                 QuadItem::Point(p) => return Some((p, e.dist2().sqrt())),
-                QuadItem::Node(id) => match self.node(id).children() {
-                    None => {
-                        for (p, at) in self.points_at(id) {
-                            push(heap, at.distance_squared(q), QuadItem::Point(p), t);
+                QuadItem::Node(id) => {
+                    let cell = self.cell(id);
+                    match cell.first_child() {
+                        None => {
+                            for (p, at) in self.points_of(cell) {
+                                push(heap, at.distance_squared(q), QuadItem::Point(p), t);
+                            }
                         }
-                    }
-                    Some(kids) => {
-                        for k in kids {
-                            let n = self.node(k);
-                            if n.point_count() > 0 {
-                                push(heap, n.bounds.distance_squared(q), QuadItem::Node(k), t);
+                        Some(first) => {
+                            let (b, kids) = self.children_of(first);
+                            let mid = b.center();
+                            for (k, kid) in (0..).zip(kids) {
+                                if kid.len > 0 {
+                                    let d = quadrant_of(b, mid, k).distance_squared(q);
+                                    push(heap, d, QuadItem::Node(NodeId(first + k)), t);
+                                }
                             }
                         }
                     }
-                },
+                }
             }
             if served.get() {
                 heap.pop();
@@ -267,29 +272,34 @@ impl PointQuadtree {
     /// Point location: from the root, step into the quadrant that holds `p`
     /// until a leaf.
     pub fn locate_with<T: Tracer<QuadStep>>(&self, p: DVec2, t: &mut T) -> Option<Located> {
-        let id = self.descend(p, t)?;
+        let (id, cell) = self.descend(p, t)?;
         t.step(QuadStep::Leaf {
             node: id,
-            count: self.node(id).point_count() as u32,
+            count: cell.len,
         });
         let mut points = self.points_in(id).to_vec();
         points.sort_unstable();
         Some(Located { node: id, points })
     }
 
-    /// The leaf whose cell holds `p` (by the quadrant rule), or `None`
-    /// outside the bounds.
-    fn descend<T: Tracer<QuadStep>>(&self, p: DVec2, t: &mut T) -> Option<NodeId> {
+    /// The leaf whose cell holds `p` (by the quadrant rule), with its links,
+    /// or `None` outside the bounds. Each step reads one cache line: the
+    /// children and their parent's bounds, whose centre picks the quadrant.
+    fn descend<T: Tracer<QuadStep>>(&self, p: DVec2, t: &mut T) -> Option<(NodeId, Cell)> {
         let mut id = self.root();
         let inside = self.node(id).bounds.contains(p);
         t.step(QuadStep::TestCell { node: id, hit: inside });
         if !inside {
             return None;
         }
-        while let Some(kids) = self.node(id).children() {
-            id = kids[quadrant(self.node(id).bounds.center(), p) as usize];
+        let mut cell = self.cell(id);
+        while let Some(first) = cell.first_child() {
+            let (b, kids) = self.children_of(first);
+            let k = quadrant(b.center(), p);
+            id = NodeId(first + k);
+            cell = kids[k as usize];
             t.step(QuadStep::Descend { node: id });
         }
-        Some(id)
+        Some((id, cell))
     }
 }
