@@ -155,6 +155,38 @@ proptest! {
         prop_assert!(tree == AabbTree::build_median(&descs, rule, m), "the same tree, node for node");
     }
 
+    /// A rectangle whose corners run counter-clockwise is tested through its
+    /// box, without reading its polygon: the hit is still the polygon's own,
+    /// bit for bit (against the ray tracer loop, which reads every polygon),
+    /// from whichever corner it starts, and clockwise ones read the polygon.
+    #[test]
+    fn a_box_outline_gives_its_polygons_own_hit(
+        boxes in prop::collection::vec((-50.0..50.0f64, -50.0..50.0f64, 0.0..20.0f64, 0.0..20.0f64, 0..8usize, any::<bool>()), 1..60),
+        rays in prop::collection::vec(ray(), 1..8),
+        m in method(),
+    ) {
+        let descs: Vec<ShapeDesc> = boxes.iter().enumerate().map(|(i, &(x, y, w, h, turn, moved))| {
+            let (x, y, w, h) = if i % 3 == 0 { (x.round(), y.round(), w.round(), h.round()) } else { (x, y, w, h) };
+            let c = Aabb::new(DVec2::new(x, y), DVec2::new(x + w, y + h)).corners();
+            let mut polygon: Vec<DVec2> = (0..4).map(|k| c[(k + turn) % 4]).collect();
+            if turn >= 4 {
+                polygon.reverse();
+            }
+            let xf = if moved { trs(DVec2::new(3.0, -2.0), 30.0, DVec2::ONE) } else { DAffine2::IDENTITY };
+            ShapeDesc { name: format!("R{i}"), polygon, xf }
+        }).collect();
+        let tree = AabbTree::build_median(&descs, SplitAxis::LongestAxis, m);
+        prop_assert_eq!(tree.validate(), Ok(()));
+        for (o, d, max_t) in rays {
+            let r = Ray::with_max_t(o, d, max_t);
+            let want = tree.cast_ray_brute(&r, &mut treestep::trace::NoTrace).0.map(|h| (h.shape, h.t.to_bits()));
+            for opts in all_options() {
+                let got = tree.cast_ray_ordered(&r, opts, &mut RayScratch::default(), &mut treestep::trace::NoTrace).0;
+                prop_assert_eq!(got.map(|h| (h.shape, h.t.to_bits())), want, "{:?}", opts);
+            }
+        }
+    }
+
     #[test]
     fn a_flat_tree_finds_the_same_closest_hit_as_brute_force(
         shapes in prop::collection::vec((polygon(), transform()), 0..60),

@@ -8,7 +8,7 @@
 //! hit or a transformed node, sit apart.
 
 use super::{AabbTree, NodeId};
-use crate::geom::{Aabb, DAffine2};
+use crate::geom::{Aabb, DAffine2, DVec2};
 
 /// No transform, or no shape.
 pub(super) const NONE: u32 = u32::MAX;
@@ -28,11 +28,17 @@ pub(super) struct Slot {
 const LEAF: u32 = 1 << 31;
 /// The slot's transform is not the identity (see [`Packed::frame`]).
 const FRAMED: u32 = 1 << 30;
+/// A leaf whose polygon is its own `xfBB`'s corners, counter-clockwise
+/// (from any corner), with no transform: the ray crosses the same directed
+/// edges whether they are read from the polygon or from the box beside the
+/// slot, so the box's corners stand in for the polygon and the query does not
+/// fetch it.
+const BOXED: u32 = 1 << 29;
 
 impl Slot {
     #[inline]
     pub fn len(&self) -> u32 {
-        self.meta & (FRAMED - 1)
+        self.meta & (BOXED - 1)
     }
 
     #[inline]
@@ -43,6 +49,12 @@ impl Slot {
     #[inline]
     pub fn is_framed(&self) -> bool {
         self.meta & FRAMED != 0
+    }
+
+    /// A leaf whose polygon is its box (see [`BOXED`]).
+    #[inline]
+    pub fn is_boxed(&self) -> bool {
+        self.meta & BOXED != 0
     }
 }
 
@@ -133,7 +145,7 @@ impl AabbTree {
             let n = self.node(id);
             let boxes = self.boxes(id);
             let mut meta = n.len;
-            assert!(meta < FRAMED, "a node with over 2^30 children or points");
+            assert!(meta < BOXED, "a node with over 2^29 children or points");
             if self.is_identity(id) {
                 p.slot_frames.push(NONE);
             } else {
@@ -146,6 +158,10 @@ impl AabbTree {
             }
             if n.shape.is_some() {
                 meta |= LEAF;
+                let polygon = &self.points[n.first as usize..(n.first + n.len) as usize];
+                if meta & FRAMED == 0 && is_box_outline(polygon, &boxes.xf_bb) {
+                    meta |= BOXED;
+                }
             }
             p.shapes.push(n.shape.map_or(NONE, |s| s.0));
             (boxes.xf_bb, Slot { first: n.first, meta })
@@ -166,6 +182,15 @@ impl AabbTree {
     pub(super) fn packed_agrees(&self) -> bool {
         self.packed_copy() == self.packed
     }
+}
+
+/// Whether `polygon` is `bx`'s corners in [`Aabb::corners`]' order, starting
+/// at any of them, bit for bit: then its edges, each from one point to the
+/// next, are the box's.
+fn is_box_outline(polygon: &[DVec2], bx: &Aabb) -> bool {
+    let c = bx.corners();
+    let same = |a: DVec2, b: DVec2| a.x.to_bits() == b.x.to_bits() && a.y.to_bits() == b.y.to_bits();
+    polygon.len() == 4 && (0..4).any(|r| (0..4).all(|i| same(polygon[i], c[(i + r) % 4])))
 }
 
 /// Asks the CPU to start loading `x` into the cache, so that a node's

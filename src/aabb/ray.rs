@@ -263,7 +263,15 @@ impl AabbTree {
             let span = h.first as usize..(h.first + h.len()) as usize;
             if h.is_leaf() {
                 stats.shape_tests += 1;
-                let hit = local.hit_polygon(&self.points[span], limit);
+                // A box's outline is read from the box already at hand.
+                let corners;
+                let polygon = if h.is_boxed() {
+                    corners = p.xf_bb(e.slot).corners();
+                    &corners[..]
+                } else {
+                    &self.points[span]
+                };
+                let hit = local.hit_polygon(polygon, limit);
                 t.step(AabbStep::TestShape { node: id(), t: hit });
                 let shape = || ShapeId(p.shape(e.slot));
                 if let Some(th) = hit.filter(|&th| RayHit::beats(th, shape(), &best)) {
@@ -292,7 +300,10 @@ impl AabbTree {
                 } else {
                     let kid = p.slot(slot);
                     if kid.is_leaf() {
-                        self.points.get(kid.first as usize).map(prefetch);
+                        // A box's outline is here already.
+                        if !kid.is_boxed() {
+                            self.points.get(kid.first as usize).map(prefetch);
+                        }
                     } else if let Some(pair) = p.pairs.get(kid.first as usize / 2) {
                         // 80 bytes: two cache lines.
                         prefetch(&pair.boxes[0]);

@@ -102,6 +102,7 @@ const fn quad_slot(id: usize) -> (usize, usize) {
 
 const _: () = assert!(std::mem::size_of::<Cell>() == 8);
 const _: () = assert!(std::mem::size_of::<Quad>() == 64);
+const _: () = assert!(std::mem::size_of::<QuadNode>() == 56);
 
 /// Which quadrant of a cell with centre `mid` holds `p`.
 #[inline]
