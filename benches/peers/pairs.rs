@@ -165,6 +165,21 @@ fn main() {
             Box::new(|| treestep_nearest(&qt, &queries, &mut heap)),
             Box::new(|| kiddo_nearest(&kd32, &queries)),
         );
+        // Not the target's row: the same search over leaves of up to 32
+        // points, kiddo's bucket size (the lesson's `capacity`).
+        let qt32 = PointQuadtree::build(bounds, ps.clone(), 32, 16);
+        let mut heap = Default::default();
+        assert_eq!(
+            treestep_nearest(&qt32, &queries, &mut heap),
+            treestep_nearest(&qt, &queries, &mut heap),
+            "the same nearest points"
+        );
+        pair(
+            &format!("quadtree_nearest/{n} (capacity 32) vs kiddo (f32)"),
+            2.0,
+            Box::new(|| treestep_nearest(&qt32, &queries, &mut heap)),
+            Box::new(|| kiddo_nearest(&kd32, &queries)),
+        );
     }
 
     // The painter has no peer: its time per fragment, in turns with the side
