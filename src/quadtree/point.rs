@@ -259,8 +259,13 @@ impl PointQuadtree {
     /// A leaf cell's points as (index, position).
     #[inline]
     pub(super) fn points_of(&self, c: Cell) -> impl Iterator<Item = (u32, DVec2)> + '_ {
-        let start = (c.link & !LEAF) as usize;
-        let r = start..start + c.len as usize;
+        self.run(c.link & !LEAF, c.len)
+    }
+
+    /// `len` points from `start` in `order`, as (index, position).
+    #[inline]
+    fn run(&self, start: u32, len: u32) -> impl Iterator<Item = (u32, DVec2)> + '_ {
+        let r = start as usize..(start + len) as usize;
         self.order[r.clone()]
             .iter()
             .copied()
@@ -271,11 +276,7 @@ impl PointQuadtree {
     #[inline]
     pub fn points_at(&self, id: NodeId) -> impl Iterator<Item = (u32, DVec2)> + '_ {
         let n = self.node(id);
-        let r = n.points_start as usize..(n.points_start + n.points_len) as usize;
-        self.order[r.clone()]
-            .iter()
-            .copied()
-            .zip(self.packed[r].iter().copied())
+        self.run(n.points_start, n.points_len)
     }
 
     #[inline]
