@@ -71,20 +71,19 @@ pub fn rays_from_outside(n: usize, seed: u64) -> Vec<Ray> {
 macro_rules! parry_at {
     ($m:ident, $krate:ident, $f:ty) => {
         pub mod $m {
-            use super::{Aabb, Ray};
+            use super::{Aabb, DVec2, Ray};
             use $krate::bounding_volume::Aabb as PAabb;
             use $krate::math::Vector;
             use $krate::partitioning::{Bvh, BvhBuildStrategy};
             use $krate::query::{Ray as PRay, RayCast};
 
+            fn vector(p: DVec2) -> Vector {
+                Vector::new(p.x as $f, p.y as $f)
+            }
+
             pub fn boxes(bs: &[Aabb]) -> Vec<PAabb> {
                 bs.iter()
-                    .map(|b| {
-                        PAabb::new(
-                            Vector::new(b.min.x as $f, b.min.y as $f),
-                            Vector::new(b.max.x as $f, b.max.y as $f),
-                        )
-                    })
+                    .map(|b| PAabb::new(vector(b.min), vector(b.max)))
                     .collect()
             }
 
@@ -96,12 +95,7 @@ macro_rules! parry_at {
 
             pub fn rays(rs: &[Ray]) -> Vec<PRay> {
                 rs.iter()
-                    .map(|r| {
-                        PRay::new(
-                            Vector::new(r.origin.x as $f, r.origin.y as $f),
-                            Vector::new(r.dir.x as $f, r.dir.y as $f),
-                        )
-                    })
+                    .map(|r| PRay::new(vector(r.origin), vector(r.dir)))
                     .collect()
             }
 

@@ -158,15 +158,9 @@ fn main() {
             Box::new(|| treestep_nearest(&qt, &queries, &mut heap)),
             Box::new(|| rstar_nearest(&rt, &queries)),
         );
-        let mut heap = Default::default();
-        pair(
-            &format!("quadtree_nearest/{n} vs kiddo (f32)"),
-            2.0,
-            Box::new(|| treestep_nearest(&qt, &queries, &mut heap)),
-            Box::new(|| kiddo_nearest(&kd32, &queries)),
-        );
-        // Not the target's row: the same search over leaves of up to 32
-        // points, kiddo's bucket size (the lesson's `capacity`).
+        // The target's row, then one that is not: the same search over
+        // leaves of up to 32 points, kiddo's bucket size (the lesson's
+        // `capacity`), its answers first checked against the target tree's.
         let qt32 = PointQuadtree::build(bounds, ps.clone(), 32, 16);
         let mut heap = Default::default();
         assert_eq!(
@@ -174,12 +168,14 @@ fn main() {
             treestep_nearest(&qt, &queries, &mut heap),
             "the same nearest points"
         );
-        pair(
-            &format!("quadtree_nearest/{n} (capacity 32) vs kiddo (f32)"),
-            2.0,
-            Box::new(|| treestep_nearest(&qt32, &queries, &mut heap)),
-            Box::new(|| kiddo_nearest(&kd32, &queries)),
-        );
+        for (tree, leaves) in [(&qt, ""), (&qt32, " (capacity 32)")] {
+            pair(
+                &format!("quadtree_nearest/{n}{leaves} vs kiddo (f32)"),
+                2.0,
+                Box::new(|| treestep_nearest(tree, &queries, &mut heap)),
+                Box::new(|| kiddo_nearest(&kd32, &queries)),
+            );
+        }
     }
 
     // The painter has no peer: its time per fragment, in turns with the side
