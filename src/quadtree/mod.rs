@@ -17,7 +17,7 @@ mod region;
 mod step;
 
 pub use point::{PointQuadtree, QuadNode};
-pub use query::{Entry, Located, NearestQueue};
+pub use query::{Entry, Frontier, Located, NearestQueue};
 pub use region::{RegionNode, RegionQuadtree};
 pub use step::{QuadItem, QuadStep, RegionStep, POINT_ITEM};
 

@@ -29,11 +29,11 @@ pub struct Located {
     pub points: Vec<u32>,
 }
 
-/// An entry of the nearest-neighbour frontier, ordered so that the heap pops
-/// the smallest distance first; on equal distance cells before points (a cell
-/// may still hold an earlier point at that distance), then lower index.
-/// (Public so that callers can reuse one heap across queries.)
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// An entry of the nearest-neighbour frontier, ordered so that the greater
+/// entry is served first: the smaller distance; on equal distance cells
+/// before points (a cell may still hold an earlier point at that distance),
+/// then lower index. No two entries of one search are equal.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Entry {
     /// The squared distance's bits (a float that is not negative orders as
     /// its bits), then 1 for a point, then the index: one integer compare,
@@ -81,6 +81,72 @@ impl Ord for Entry {
     #[inline]
     fn cmp(&self, o: &Self) -> Ordering {
         o.key.cmp(&self.key)
+    }
+}
+
+/// How many entries the frontier holds in its flat array before it turns
+/// into a binary heap.
+const FLAT: usize = 16;
+
+/// The nearest-neighbour search's priority queue, reusable across queries.
+///
+/// A search usually holds one to four entries, so they sit unsorted in a
+/// small array and `pop` scans it for the greatest. Whether an entry is
+/// queued or skipped is then an addition, not a branch the processor must
+/// guess: the entry is written either way, and the length grows only if it
+/// is kept. Once the array fills, its entries move to a binary heap until
+/// that empties. Both serve the same entries in the same order, since no two
+/// are equal.
+#[derive(Clone, Debug, Default)]
+pub struct Frontier {
+    /// `len` entries, then whatever was last written.
+    flat: [Entry; FLAT],
+    len: usize,
+    /// Empty while the flat array is in use.
+    heap: BinaryHeap<Entry>,
+}
+
+impl Frontier {
+    #[inline]
+    fn clear(&mut self) {
+        self.len = 0;
+        self.heap.clear();
+    }
+
+    /// Queues `e` if `keep`.
+    #[inline]
+    fn offer(&mut self, e: Entry, keep: bool) {
+        if !self.heap.is_empty() {
+            if keep {
+                self.heap.push(e);
+            }
+            return;
+        }
+        self.flat[self.len] = e;
+        self.len += keep as usize;
+        if self.len == FLAT {
+            self.heap.extend(self.flat);
+            self.len = 0;
+        }
+    }
+
+    /// Takes the entry served next.
+    #[inline]
+    fn pop(&mut self) -> Option<Entry> {
+        if !self.heap.is_empty() {
+            return self.heap.pop();
+        }
+        let live = &self.flat[..self.len];
+        let (&first, rest) = live.split_first()?;
+        let (mut at, mut top) = (0, first);
+        for (i, &e) in (1..).zip(rest) {
+            if e > top {
+                (at, top) = (i, e);
+            }
+        }
+        self.len -= 1;
+        self.flat[at] = self.flat[self.len];
+        Some(top)
     }
 }
 
@@ -153,7 +219,7 @@ impl PointQuadtree {
 
     /// The nearest point to `q` and its distance; on a tie, the earliest point.
     pub fn nearest(&self, q: DVec2) -> Option<(u32, f64)> {
-        self.nearest_with(q, NearestQueue::Contenders, &mut BinaryHeap::new(), &mut NoTrace)
+        self.nearest_with(q, NearestQueue::Contenders, &mut Frontier::default(), &mut NoTrace)
     }
 
     /// Best-first search: a priority queue of cells and points keyed by their
@@ -164,13 +230,13 @@ impl PointQuadtree {
         &self,
         q: DVec2,
         queue: NearestQueue,
-        heap: &mut BinaryHeap<Entry>,
+        frontier: &mut Frontier,
         t: &mut T,
     ) -> Option<(u32, f64)> {
-        heap.clear();
+        frontier.clear();
         let contenders = queue == NearestQueue::Contenders;
-        // The best point queued so far, as a heap entry (the heap's `Ord` is
-        // reversed: a greater entry is served earlier).
+        // The best point queued so far, as a queue entry (a greater entry is
+        // served earlier).
         let mut best: Option<Entry> = None;
         if contenders {
             // The leaf that holds `q` is at distance 0, so it is always opened
@@ -191,74 +257,54 @@ impl PointQuadtree {
                 }
             }
         }
-        // The entry just served stays on top of the heap until the first
-        // entry queued after it takes its place: one sift instead of a pop
-        // and a push. The queue is the same either way.
-        let served = std::cell::Cell::new(false);
-        let mut push = |heap: &mut BinaryHeap<Entry>, dist2: f64, item: QuadItem, t: &mut T| {
+        let mut offer = |frontier: &mut Frontier, dist2: f64, item: QuadItem, t: &mut T| {
             let e = Entry::new(dist2, item);
-            if contenders && best.is_some_and(|b| e < b) {
-                t.step(QuadStep::Skip {
-                    item,
-                    distance: dist2.sqrt(),
-                });
-                return;
-            }
-            if matches!(item, QuadItem::Point(_)) && best.is_none_or(|b| e > b) {
-                best = Some(e);
-            }
-            if served.replace(false) {
-                if let Some(mut top) = heap.peek_mut() {
-                    *top = e;
-                }
+            let keep = !(contenders && best.is_some_and(|b| e < b));
+            let distance = dist2.sqrt();
+            if keep {
+                t.step(QuadStep::Enqueue { item, distance });
             } else {
-                heap.push(e);
+                t.step(QuadStep::Skip { item, distance });
             }
-            t.step(QuadStep::Enqueue {
-                item,
-                distance: dist2.sqrt(),
-            });
+            if matches!(item, QuadItem::Point(_)) {
+                // A kept point ranks no later than the best (or there is none).
+                best = Some(best.map_or(e, |b| if keep { b.max(e) } else { b }));
+            }
+            frontier.offer(e, keep);
         };
         if !self.points.is_empty() {
-            push(
-                heap,
-                self.node(self.root()).bounds.distance_squared(q),
-                QuadItem::Node(self.root()),
-                t,
-            );
+            let d = self.node(self.root()).bounds.distance_squared(q);
+            offer(frontier, d, QuadItem::Node(self.root()), t);
         }
-        while let Some(&e) = heap.peek() {
-            served.set(true);
+        while let Some(e) = frontier.pop() {
             let item = e.item();
             t.step(QuadStep::Dequeue {
                 item,
                 distance: e.dist2().sqrt(),
             });
-            match item {
+            let id = match item {
                 QuadItem::Point(p) => return Some((p, e.dist2().sqrt())),
-                QuadItem::Node(id) => {
-                    let cell = self.cell(id);
-                    match cell.first_child() {
-                        None => {
-                            for (p, at) in self.points_of(cell) {
-                                push(heap, at.distance_squared(q), QuadItem::Point(p), t);
-                            }
-                        }
-                        Some(first) => {
-                            let (b, kids) = self.children_of(first);
-                            let mid = b.center();
-                            for (k, kid) in (0..).zip(kids) {
-                                if kid.len > 0 {
-                                    let d = quadrant_of(b, mid, k).distance_squared(q);
-                                    push(heap, d, QuadItem::Node(NodeId(first + k)), t);
-                                }
-                            }
+                QuadItem::Node(id) => id,
+            };
+            let cell = self.cell(id);
+            match cell.first_child() {
+                None => {
+                    for (p, at) in self.points_of(cell) {
+                        offer(frontier, at.distance_squared(q), QuadItem::Point(p), t);
+                    }
+                }
+                Some(first) => {
+                    let (b, kids) = self.children_of(first);
+                    let mid = b.center();
+                    // Four calls, not `[0, 1, 2, 3].map`, which stayed a call.
+                    let far = |k| quadrant_of(b, mid, k).distance_squared(q);
+                    let far = [far(0), far(1), far(2), far(3)];
+                    for ((k, kid), d) in (0..).zip(kids).zip(far) {
+                        if kid.len > 0 {
+                            offer(frontier, d, QuadItem::Node(NodeId(first + k)), t);
                         }
                     }
                 }
-            }
-            if served.get() {
-                heap.pop();
             }
         }
         None
