@@ -66,8 +66,9 @@ pub struct BspTree {
     pub nodes: Vec<Node>,
     node_frags: Vec<FragId>,
     /// Each node's splitting line, beside the nodes, so that a traversal
-    /// reads 32 bytes per node and not a whole fragment.
-    node_lines: Vec<Segment>,
+    /// reads 32 bytes per node and not a whole fragment (four coordinate
+    /// arrays: see `painter::Lines`).
+    node_lines: painter::Lines,
     /// What the visibility traversal reads at each node, 24 bytes, with one
     /// more entry at the end standing for "no node" (see `painter`).
     walk: Vec<painter::Walk>,
@@ -97,7 +98,7 @@ impl BspTree {
     /// The splitting line of a node.
     #[inline]
     pub fn line(&self, id: NodeId) -> Segment {
-        self.node_lines[id.0 as usize]
+        self.node_lines.get(id.0 as usize)
     }
 
     /// The node's name: its splitter's name.

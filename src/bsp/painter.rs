@@ -15,7 +15,7 @@
 //! the slides' steps one by one, in the slides' order.
 
 use super::{BspStep, BspTree, EyeSide, FragId};
-use crate::geom::{orient, DVec2};
+use crate::geom::{orient, DVec2, Segment};
 use crate::trace::{NoTrace, Tracer};
 use serde::{Deserialize, Serialize};
 
@@ -44,6 +44,36 @@ pub(super) struct Walk {
     first: u32,
     /// How many fragments lie on its line besides the splitter.
     rest: u32,
+}
+
+/// Every node's splitting line, coordinate by coordinate: four arrays, not
+/// one of segments, so that the side pass tests several lines at a time.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(super) struct Lines {
+    ax: Vec<f64>,
+    ay: Vec<f64>,
+    bx: Vec<f64>,
+    by: Vec<f64>,
+}
+
+impl Lines {
+    pub(super) fn reserve(&mut self, n: usize) {
+        for v in [&mut self.ax, &mut self.ay, &mut self.bx, &mut self.by] {
+            v.reserve(n);
+        }
+    }
+
+    pub(super) fn push(&mut self, l: Segment) {
+        self.ax.push(l.a.x);
+        self.ay.push(l.a.y);
+        self.bx.push(l.b.x);
+        self.by.push(l.b.y);
+    }
+
+    #[inline]
+    pub(super) fn get(&self, i: usize) -> Segment {
+        Segment::new(DVec2::new(self.ax[i], self.ay[i]), DVec2::new(self.bx[i], self.by[i]))
+    }
 }
 
 // What the traversal reads at each node: 24 bytes (see docs/architecture.md).
@@ -116,13 +146,12 @@ impl BspTree {
     /// its far side is its back (the eye is in front, or on the line) for
     /// `BackToFront`, and the other way round for `FrontToBack`.
     pub fn eye_sides_into(&self, eye: DVec2, order: Order, sides: &mut Vec<u8>) {
-        let far_first = (order == Order::BackToFront) as u8;
+        let flip = (order == Order::FrontToBack) as u8;
+        let l = &self.node_lines;
+        let a = l.ax.iter().zip(&l.ay).map(|(&x, &y)| DVec2::new(x, y));
+        let b = l.bx.iter().zip(&l.by).map(|(&x, &y)| DVec2::new(x, y));
         sides.clear();
-        sides.extend(
-            self.node_lines
-                .iter()
-                .map(|l| ((orient(l.a, l.b, eye) >= 0.0) as u8) ^ far_first ^ 1),
-        );
+        sides.extend(a.zip(b).map(|(a, b)| ((orient(a, b, eye) >= 0.0) as u8) ^ flip));
     }
 
     /// The traversal itself, reporting each side test, push, pop and emit.
@@ -144,6 +173,9 @@ impl BspTree {
     /// The order, given the eye's side of every line
     /// ([`BspTree::eye_sides_into`]), by placing each node in one pass (see
     /// the module's doc); `eye` is read only for the trace.
+    // Never inlined: inside its caller the walk's loop ran out of registers
+    // and kept five of its values on the stack, a third slower.
+    #[inline(never)]
     pub fn paint_order_by_sides<T: Tracer<BspStep>>(
         &self,
         eye: DVec2,
@@ -153,7 +185,8 @@ impl BspTree {
         scratch: &mut PaintScratch,
         t: &mut T,
     ) {
-        let n = self.nodes.len();
+        // The walk's own length, which the unchecked stores below rely on.
+        let n = self.walk.len().saturating_sub(1);
         assert_eq!(sides.len(), n, "one side per node");
         let far_first = order == Order::BackToFront;
         let starts = &mut scratch.starts;
@@ -164,28 +197,30 @@ impl BspTree {
         let steps = &mut scratch.steps;
         steps.prepare(self, t);
         // Plain slices, so that the loop keeps them in registers.
-        let (starts, out_s, walk) = (&mut starts[..], &mut out[..], &self.walk[..]);
+        let (starts, out_s) = (&mut starts[..n + 1], &mut out[..]);
         // The start of node i's subtree. The next node is mostly a child of
         // this one, whose start is worked out here and passed on in a
         // register; otherwise an ancestor wrote it to `starts` long before.
         let mut start = 0;
-        for i in 0..n {
-            let w = walk[i];
+        for (i, (&w, &side)) in self.walk[..n].iter().zip(sides).enumerate() {
             let written = starts[i + 1];
-            let back_far = sides[i] != 0;
+            let back_far = side != 0;
             let ([front, back], [front_below, back_below]) = (w.kids, w.below);
             let (far, near) = if back_far { (back, front) } else { (front, back) };
             let far_below = if back_far { back_below } else { front_below };
             let own = start + far_below;
-            // From `start`, not `own`: one addition on the path to the next
-            // node's start instead of three.
-            let near_start = start + (far_below + 1 + w.rest);
+            let near_start = own + 1 + w.rest;
             out_s[own as usize] = FragId(w.first);
             if w.rest != 0 {
                 self.save_collinear(i, far_first, own as usize, out_s);
             }
-            starts[far as usize] = start;
-            starts[near as usize] = near_start;
+            // SAFETY: `starts` has n + 1 entries, and every child is at most
+            // n: `walk_copy`, which alone writes the walk, reads the walk's
+            // entry (n + 1 of them) at each child it stores.
+            unsafe {
+                *starts.get_unchecked_mut(far as usize) = start;
+                *starts.get_unchecked_mut(near as usize) = near_start;
+            }
             if T::ENABLED {
                 let saved = &out_s[own as usize..][..1 + w.rest as usize];
                 steps.place(self, eye, i, &w, back_far as usize, saved);
@@ -264,7 +299,7 @@ impl StepPlaces {
     fn place(&mut self, tree: &BspTree, eye: DVec2, i: usize, w: &Walk, far: usize, saved: &[FragId]) {
         let near = far ^ 1;
         let start = self.starts[i] as usize;
-        let l = tree.node_lines[i];
+        let l = tree.node_lines.get(i);
         let value = orient(l.a, l.b, eye);
         let side = if value >= 0.0 { EyeSide::Front } else { EyeSide::Back };
         let node = FragId(w.first);
