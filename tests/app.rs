@@ -441,6 +441,67 @@ fn predict_mode_asks_what_the_step_does_and_ends_with_the_score() {
     assert_eq!(s.score(), sc, "a click after the end is not scored");
 }
 
+/// The camera lesson asks what the next pixel sees: the answer is the shape
+/// its ray hits first, or the background, and both can be clicked in the
+/// frame the student sees.
+#[test]
+fn camera_predictions_are_the_shapes_and_the_background() {
+    use treestep::app::state::{Session, Verdict};
+    use treestep::render::{display::Pt, theme::ThemeName, Style};
+    let name = "aabb-camera";
+    let l = treestep::lesson::parse(treestep::lessons::builtin(name).unwrap(), name).unwrap();
+    let o = treestep::run::run(&l);
+    let mut s = Session::from_run(name.into(), l, o);
+    s.apply(Command::SetPredict(true));
+    let (mut shapes, mut misses, mut k) = (0, 0, 0u32);
+    while let Some((_, want)) = s.next_event() {
+        let list = s.frames().draw(&Style::slide(1280, 800, ThemeName::Light));
+        let name_of = |c: u32| s.frames().item_name(c);
+        // Where a click lands on each target: a grid over the canvas.
+        let clicks: Vec<u32> = (0..64 * 40)
+            .filter_map(|n| list.target_at(Pt::new((n % 64) as f32 * 20.0 + 10.0, (n / 64) as f32 * 20.0 + 10.0)))
+            .collect();
+        assert!(clicks.contains(&want), "the answer {} cannot be clicked", name_of(want));
+        let background = *clicks
+            .iter()
+            .find(|&&c| name_of(c) == "the background")
+            .expect("the background can be clicked");
+        if want == background {
+            misses += 1;
+        } else {
+            shapes += 1;
+        }
+        // Every other answer right; the rest wrong, naming both.
+        let pick = if k % 2 == 0 {
+            want
+        } else if want == background {
+            *clicks.iter().find(|&&c| c != want).unwrap()
+        } else {
+            background
+        };
+        let (picked, answer) = (name_of(pick), name_of(want));
+        s.apply(Command::PredictClick(pick));
+        match s.verdict() {
+            Some(Verdict::Right(_)) => assert_eq!(pick, want),
+            Some(Verdict::Wrong(m, _)) => {
+                assert_ne!(pick, want);
+                assert!(
+                    m.starts_with(&format!("You picked {picked}; the answer was {answer}.")),
+                    "{m}"
+                );
+            }
+            v => panic!("{v:?}"),
+        }
+        k += 1;
+    }
+    assert!(
+        shapes > 0 && misses > 0,
+        "the pixels see {shapes} shapes and {misses} backgrounds"
+    );
+    assert_eq!(s.score().right, k.div_ceil(2));
+    assert_eq!(s.question(), None);
+}
+
 #[test]
 fn jumping_to_the_traversal_skips_the_build() {
     let mut h = harness();
@@ -1025,4 +1086,103 @@ fn predict_mode_asks_its_question_with_the_controls_hidden() {
     h.state_mut().command(Command::SetPredict(false));
     h.run();
     assert!(h.query_by_label_contains(q).is_none());
+}
+
+/// Predict mode asks each question where its answer can be clicked: a piece
+/// before its cut, a cell before its parent splits or a pair before it is
+/// pushed is not yet drawn, so the session moves on to the frame that first
+/// shows it, and no further than the event.
+#[test]
+fn every_predict_answer_can_be_clicked_where_it_is_asked() {
+    use treestep::app::state::{Session, Verdict};
+    use treestep::render::{theme::ThemeName, Style};
+    let mut moved = 0;
+    for (name, json) in treestep::lessons::BUILTIN {
+        let l = treestep::lesson::parse(json, name).unwrap();
+        let o = treestep::run::run(&l);
+        let mut s = Session::from_run((*name).into(), l, o);
+        s.apply(Command::SetPredict(true));
+        let mut last = 0;
+        // Every question of the shorter lessons; the first 150 of the rest.
+        for _ in 0..150 {
+            let Some((at, want)) = s.next_event() else { break };
+            let here = s.player().frame();
+            assert!(here < at, "{name}: asked at frame {here} about frame {at}");
+            moved += usize::from(here > last);
+            let list = s.frames().draw(&Style::slide(1280, 800, ThemeName::Light));
+            let Some(&(_, click)) = list.targets.iter().find(|t| s.frames().accepts(want, t.1)) else {
+                panic!(
+                    "{name}, frame {here}: the answer {} to {:?} cannot be clicked",
+                    s.frames().item_name(want),
+                    s.question()
+                )
+            };
+            s.apply(Command::PredictClick(click));
+            assert!(
+                matches!(s.verdict(), Some(Verdict::Right(_))),
+                "{name}: {:?}",
+                s.verdict()
+            );
+            last = at;
+        }
+    }
+    // Some questions had to wait for their answer (the cut pieces, cells and
+    // pairs above), and so were asked after the event before them.
+    assert!(moved > 0);
+}
+
+/// The collisions lesson asks which two objects are found to collide next,
+/// answered by clicking either of them: a question for each pair the trace
+/// reports, in the traversal's order.
+#[test]
+fn collide_predictions_are_the_colliding_pairs_by_either_object() {
+    use treestep::app::state::{Session, Verdict};
+    use treestep::render::{theme::ThemeName, Style};
+    let name = "aabb-collide-pairs";
+    let l = treestep::lesson::parse(treestep::lessons::builtin(name).unwrap(), name).unwrap();
+    let o = treestep::run::run(&l);
+    let trace: serde_json::Value = serde_json::from_str(&treestep::run::trace_text(&l, &o)).unwrap();
+    let mut want: Vec<[String; 2]> = serde_json::from_value(trace["pairs"].clone()).unwrap();
+    assert!(want.len() >= 2, "{want:?}");
+    let mut s = Session::from_run(name.into(), l, o);
+    s.apply(Command::SetPredict(true));
+    assert_eq!(s.question(), Some("Which two objects are found to collide next?"));
+    let mut asked = Vec::new();
+    while let Some((_, answer)) = s.next_event() {
+        let list = s.frames().draw(&Style::slide(1280, 800, ThemeName::Light));
+        let named = |n: &str| list.targets.iter().map(|t| t.1).find(|&c| s.frames().item_name(c) == n);
+        let pair = s.frames().item_name(answer);
+        let (a, b) = pair.split_once('|').expect("a pair's name");
+        asked.push([a.to_string(), b.to_string()]);
+        let k = asked.len();
+        if k % 2 == 1 {
+            // Its second object, in the scene.
+            s.apply(Command::PredictClick(named(b).expect("the object can be clicked")));
+            assert!(matches!(s.verdict(), Some(Verdict::Right(_))), "{:?}", s.verdict());
+        } else {
+            let other = list
+                .targets
+                .iter()
+                .map(|t| t.1)
+                .find(|&c| !s.frames().accepts(answer, c))
+                .expect("an object outside the pair");
+            let other_name = s.frames().item_name(other);
+            s.apply(Command::PredictClick(other));
+            match s.verdict() {
+                Some(Verdict::Wrong(m, _)) => assert!(
+                    m.starts_with(&format!("You picked {other_name}; the answer was {pair}.")),
+                    "{m}"
+                ),
+                v => panic!("{v:?}"),
+            }
+        }
+    }
+    // Each reported pair once (the trace lists them sorted).
+    for p in asked.iter_mut().chain(want.iter_mut()) {
+        p.sort();
+    }
+    asked.sort();
+    want.sort();
+    assert_eq!(asked, want);
+    assert_eq!(s.score().tried as usize, want.len());
 }

@@ -564,7 +564,7 @@ impl TreestepApp {
         }
         match self.session.question() {
             Some(q) => {
-                ui.label(format!("{q} Click it in the tree or the scene."));
+                ui.label(format!("{q} {}", self.session.answer_hint()));
             }
             None => {
                 ui.label(format!("Done: {} of {} right.", sc.right, sc.tried));

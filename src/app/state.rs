@@ -277,6 +277,9 @@ impl Session {
             Command::SetPredict(on) => {
                 self.predict = on;
                 self.verdict = None;
+                if on {
+                    self.pose();
+                }
             }
             Command::PredictClick(code) => self.predict_click(code),
             Command::ShowError(e) => self.error = Some(e),
@@ -510,7 +513,7 @@ impl Session {
         self.player.seek(frame);
         self.frames.seek(frame);
         let caption = self.frames.caption();
-        if code == want {
+        if self.frames.accepts(want, code) {
             self.score.right += 1;
             self.verdict = Some(Verdict::Right(caption));
         } else {
@@ -519,12 +522,28 @@ impl Session {
                 code,
             ));
         }
+        self.pose();
+    }
+
+    /// Moves on to where the next question's answer is on the screen, if it
+    /// is not yet (a piece about to be cut, a cell about to be made).
+    fn pose(&mut self) {
+        self.frames.seek(self.player.frame());
+        if let Some(q) = self.frames.question_frame().filter(|&q| q > self.player.frame()) {
+            self.player.pause();
+            self.player.seek(q);
+        }
     }
 
     /// What predict mode asks now: the question for the next event, or
     /// none when the traversal is done.
     pub fn question(&self) -> Option<&'static str> {
         self.frames.question()
+    }
+
+    /// How a student answers the questions.
+    pub fn answer_hint(&self) -> &'static str {
+        self.frames.answer_hint()
     }
 
     /// Whether the shown frame is in the query (after the build).

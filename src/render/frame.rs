@@ -212,9 +212,26 @@ impl Frames {
         Some((k, item))
     }
 
+    /// The frame where predict mode asks about the next event: this one, or
+    /// the first that shows its answer.
+    pub fn question_frame(&self) -> Option<usize> {
+        self.source.question_frame().map(|f| self.frame_of(f))
+    }
+
     /// What predict mode asks about the next event.
     pub fn question(&self) -> Option<&'static str> {
         self.source.question()
+    }
+
+    /// How a student answers predict mode's questions.
+    pub fn answer_hint(&self) -> &'static str {
+        self.source.answer_hint()
+    }
+
+    /// Whether clicking the item `code` answers an event whose answer is
+    /// `answer` (a pair, say, by either of its objects).
+    pub fn accepts(&self, answer: u32, code: u32) -> bool {
+        self.source.accepts(answer, code)
     }
 
     /// A replay item's name.

@@ -64,6 +64,9 @@ pub trait FrameSource {
     fn next_event(&self) -> Option<(usize, u32)>;
     /// The last such step before this frame.
     fn prev_event(&self) -> Option<(usize, u32)>;
+    /// Where predict mode asks about the next event: this frame, or the
+    /// first after it that shows the answer (see [`Drawn::shows_first`]).
+    fn question_frame(&self) -> Option<usize>;
     /// The panel that matters most in the frame shown now: what the
     /// projector preset keeps beside the scene and the caption.
     fn main_panel(&self) -> Panel;
@@ -71,6 +74,11 @@ pub trait FrameSource {
     fn caption(&self) -> String;
     /// What predict mode asks about the next event, if there is one.
     fn question(&self) -> Option<&'static str>;
+    /// How a student answers predict mode's questions.
+    fn answer_hint(&self) -> &'static str;
+    /// Whether clicking the item `code` answers an event whose answer is
+    /// `answer`.
+    fn accepts(&self, answer: u32, code: u32) -> bool;
     /// A replay item's name (a node, fragment, point or cell).
     fn item_name(&self, code: u32) -> String;
     /// Draws the structure's panels of the frame shown now.
@@ -139,9 +147,34 @@ pub trait Drawn: Send + Sync + Sized + 'static {
             _ => "Which node is made next?",
         }
     }
+    /// How a student answers the questions, after each one.
+    fn answer_hint(&self) -> &'static str {
+        "Click it in the tree or the scene."
+    }
+    /// Whether predict mode asks about the pops of a phase that has any
+    /// (the depth-first order), rather than about what it emits.
+    fn predicts_pops(&self) -> bool {
+        true
+    }
+    /// Whether clicking the item `code` answers an event whose answer is
+    /// `answer`: by default only the answer itself.
+    fn accepts(&self, answer: u32, code: u32) -> bool {
+        answer == code
+    }
     /// A replay item's name, as captions give it.
     fn item_name(&self, code: u32) -> String {
         format!("#{code}")
+    }
+    /// What a student clicks to predict an event step: by default its item.
+    fn answer(&self, step: &Self::Step) -> Option<u32> {
+        step.item()
+    }
+    /// Whether `step` is what first puts the answer `code` on the screen (a
+    /// piece cut, a cell split off). Predict mode asks about an
+    /// answer no earlier than the frame of that step, so that the student
+    /// can click it. By default answers are on the screen from the start.
+    fn shows_first(&self, _step: &Self::Step, _code: u32) -> bool {
+        false
     }
 }
 
@@ -190,8 +223,9 @@ pub struct Phased<R: Drawn> {
     at: usize,
     build: Replay<R::Step, R::Facts>,
     query: Replay<R::Step, R::Facts>,
-    /// Predict mode's events, (frame, item), in frame order.
-    events: OnceLock<Vec<(usize, u32)>>,
+    /// Predict mode's events in frame order: (frame, item, the first frame
+    /// that shows the item, if after the event before).
+    events: OnceLock<Vec<(usize, u32, usize)>>,
     /// Made at the first frame drawn, and shared with the next run's cursor
     /// when an edit keeps the tree.
     shape: OnceLock<Arc<Shape>>,
@@ -213,23 +247,35 @@ impl<R: Drawn> Phased<R> {
 
     /// Predict mode's events, found on first use: a drag re-runs the lesson
     /// at every move, and predict mode is off while dragging.
-    fn events(&self) -> &[(usize, u32)] {
+    fn events(&self) -> &[(usize, u32, usize)] {
         self.events.get_or_init(|| {
             let b = self.run.build().len();
             let mut events = Vec::new();
             for (offset, steps) in [(0, self.run.build()), (b, self.run.query())] {
-                let pops = steps.iter().any(|s| is_pop(s.effect()));
+                let pops = self.run.predicts_pops() && steps.iter().any(|s| is_pop(s.effect()));
+                let mut after = 0;
                 for (i, s) in steps.iter().enumerate() {
                     let e = s.effect();
                     if if pops { is_pop(e) } else { matches!(e, Effect::Emit(_)) } {
-                        if let Some(it) = s.item() {
-                            events.push((offset + i + 1, it));
+                        if let Some(it) = self.run.answer(s) {
+                            let shown = (after..i)
+                                .rev()
+                                .find(|&j| self.run.shows_first(&steps[j], it))
+                                .map_or(0, |j| offset + j + 1);
+                            events.push((offset + i + 1, it, shown));
                         }
+                        after = i + 1;
                     }
                 }
             }
             events
         })
+    }
+
+    /// The first event after the frame shown now.
+    fn upcoming(&self) -> Option<(usize, u32, usize)> {
+        let (f, events) = (self.frame(), self.events());
+        events.get(events.partition_point(|&(at, ..)| at <= f)).copied()
     }
 
     pub fn run(&self) -> &R {
@@ -318,17 +364,18 @@ impl<R: Drawn> FrameSource for Phased<R> {
     }
 
     fn next_event(&self) -> Option<(usize, u32)> {
-        let f = self.frame();
-        let events = self.events();
-        let i = events.partition_point(|&(at, _)| at <= f);
-        events.get(i).copied()
+        self.upcoming().map(|(at, it, _)| (at, it))
     }
 
     fn prev_event(&self) -> Option<(usize, u32)> {
         let f = self.frame();
         let events = self.events();
-        let i = events.partition_point(|&(at, _)| at < f);
-        i.checked_sub(1).map(|i| events[i])
+        let i = events.partition_point(|&(at, ..)| at < f);
+        i.checked_sub(1).map(|i| (events[i].0, events[i].1))
+    }
+
+    fn question_frame(&self) -> Option<usize> {
+        self.upcoming().map(|(_, _, shown)| shown.max(self.frame()))
     }
 
     fn main_panel(&self) -> Panel {
@@ -343,6 +390,14 @@ impl<R: Drawn> FrameSource for Phased<R> {
         let (frame, _) = self.next_event()?;
         let step = self.step_at(frame).1?;
         Some(self.run.question(step.effect()))
+    }
+
+    fn answer_hint(&self) -> &'static str {
+        self.run.answer_hint()
+    }
+
+    fn accepts(&self, answer: u32, code: u32) -> bool {
+        self.run.accepts(answer, code)
     }
 
     fn item_name(&self, code: u32) -> String {

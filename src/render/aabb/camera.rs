@@ -14,10 +14,14 @@ use crate::aabb::{AabbStep, BoxFrame, NodeId, RayHit, RayStats};
 use crate::geom::{Aabb, DVec2};
 use crate::lesson::Search;
 use crate::run::CameraRun;
-use crate::trace::{Effect, Recorder, Tracer};
+use crate::trace::{Effect, Recorder, TraceStep, Tracer};
 
 /// The most earlier rays a frame draws.
 const MAX_RAYS: usize = 200;
+
+/// The click target of the scene's background, which a pixel whose ray
+/// hits nothing sees: no node or pixel has this code.
+const BACKGROUND: u32 = u32::MAX;
 
 const RENDER: &[&str] = &["Render(camera)", "  For ray in camera", "    image[pixel] = Trace(ray)"];
 
@@ -76,10 +80,25 @@ impl Drawn for CameraRun {
     type Memo = super::WorldPolys;
 
     fn question(&self, _: Effect) -> &'static str {
-        "What does the next pixel see?"
+        "What does the next pixel see: a shape, or the background?"
+    }
+
+    fn answer_hint(&self) -> &'static str {
+        "Click the shape in the scene or the tree, or the background."
+    }
+
+    /// The shape the pixel's ray hits first, or the background.
+    fn answer(&self, step: &AabbStep) -> Option<u32> {
+        match *step {
+            AabbStep::Pixel { hit, .. } => Some(hit.map_or(BACKGROUND, |h| h.0)),
+            _ => step.item(),
+        }
     }
 
     fn item_name(&self, code: u32) -> String {
+        if code == BACKGROUND {
+            return "the background".into();
+        }
         match self.pixel(code) {
             Some(AabbStep::Pixel { pixel, .. }) => format!("pixel {pixel}"),
             _ if (code as usize) < self.tree.nodes.len() => self.tree.name(NodeId(code)).to_string(),
@@ -242,6 +261,8 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CameraRun, cx: &StepCtx<CameraRun>, 
     let view_r = legend::place(c, area, rows, &present, world.size());
     let view = c.scene_view(world, view_r, 0.05);
     c.list.scene = Some(view.map());
+    // Under the shapes' targets, which come after it and so win.
+    c.list.targets.push((view_r, BACKGROUND));
     let sp = |p: DVec2| view.to_screen(p);
     let far = view.world.size().length() * 3.0;
     // Shapes: those some pixel sees, tinted.

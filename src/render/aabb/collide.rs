@@ -106,11 +106,23 @@ impl Drawn for CollideRun {
     type Facts = CollideFacts;
     type Memo = super::WorldPolys;
 
-    fn question(&self, e: Effect) -> &'static str {
-        match e {
-            Effect::Pop(_) => "Which pair is popped next?",
-            _ => "Which pair collides next?",
-        }
+    fn question(&self, _: Effect) -> &'static str {
+        "Which two objects are found to collide next?"
+    }
+
+    fn answer_hint(&self) -> &'static str {
+        "Click either of them, in the scene or the tree."
+    }
+
+    /// A pair's pops only follow the stack, which shows them; which pairs
+    /// collide is the lesson's question.
+    fn predicts_pops(&self) -> bool {
+        false
+    }
+
+    /// The pair, or either of its objects.
+    fn accepts(&self, answer: u32, code: u32) -> bool {
+        code == answer || self.pair(answer).is_some_and(|(a, b)| code == a.0 || code == b.0)
     }
 
     fn item_name(&self, code: u32) -> String {

@@ -173,6 +173,11 @@ impl Drawn for BspRun {
         self.tree.frag(FragId(code)).name.clone()
     }
 
+    /// A piece is drawn once the cut makes it.
+    fn shows_first(&self, step: &BspStep, code: u32) -> bool {
+        matches!(*step, BspStep::Cut { front, back, .. } if front.0 == code || back.0 == code)
+    }
+
     fn build(&self) -> &[BspStep] {
         &self.build
     }

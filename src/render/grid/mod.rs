@@ -94,6 +94,10 @@ impl Drawn for GridRun {
         "Which cell does the ray enter next?"
     }
 
+    fn answer_hint(&self) -> &'static str {
+        "Click it in the scene."
+    }
+
     fn item_name(&self, code: u32) -> String {
         match code.checked_sub(crate::grid::SHAPE_CODE) {
             Some(s) => self.names().get(s as usize).cloned().unwrap_or_default(),

@@ -174,6 +174,18 @@ impl Drawn for PointsRun {
         points::item_name(&self.tree, &self.names, code)
     }
 
+    /// A cell is drawn once its parent splits.
+    fn shows_first(&self, step: &QuadStep, code: u32) -> bool {
+        match *step {
+            QuadStep::Split { node, .. } => self
+                .tree
+                .node(node)
+                .children()
+                .is_some_and(|k| k.contains(&NodeId(code))),
+            _ => false,
+        }
+    }
+
     fn build(&self) -> &[QuadStep] {
         &self.build
     }
