@@ -193,15 +193,11 @@ pub fn rstar_range(rt: &rstar::RTree<[f64; 2]>, rects: &[Aabb]) -> usize {
 }
 
 /// Each query's nearest point, by treestep's best-first search.
-pub fn treestep_nearest(
-    qt: &PointQuadtree,
-    queries: &[DVec2],
-    heap: &mut std::collections::BinaryHeap<treestep::quadtree::Entry>,
-) -> usize {
+pub fn treestep_nearest(qt: &PointQuadtree, queries: &[DVec2], frontier: &mut treestep::quadtree::Frontier) -> usize {
     queries
         .iter()
         .map(|&q| {
-            qt.nearest_with(q, NearestQueue::Contenders, heap, &mut NoTrace)
+            qt.nearest_with(q, NearestQueue::Contenders, frontier, &mut NoTrace)
                 .map_or(0, |h| h.0 as usize)
         })
         .sum()

@@ -151,28 +151,28 @@ fn main() {
             Box::new(|| treestep_range(&qt, &rects, &mut found, &mut stack)),
             Box::new(|| rstar_range(&rt, &rects)),
         );
-        let mut heap = Default::default();
+        let mut frontier = Default::default();
         pair(
             &format!("quadtree_nearest/{n} vs rstar"),
             1.0,
-            Box::new(|| treestep_nearest(&qt, &queries, &mut heap)),
+            Box::new(|| treestep_nearest(&qt, &queries, &mut frontier)),
             Box::new(|| rstar_nearest(&rt, &queries)),
         );
         // The target's row, then one that is not: the same search over
         // leaves of up to 32 points, kiddo's bucket size (the lesson's
         // `capacity`), its answers first checked against the target tree's.
         let qt32 = PointQuadtree::build(bounds, ps.clone(), 32, 16);
-        let mut heap = Default::default();
+        let mut frontier = Default::default();
         assert_eq!(
-            treestep_nearest(&qt32, &queries, &mut heap),
-            treestep_nearest(&qt, &queries, &mut heap),
+            treestep_nearest(&qt32, &queries, &mut frontier),
+            treestep_nearest(&qt, &queries, &mut frontier),
             "the same nearest points"
         );
         for (tree, leaves) in [(&qt, ""), (&qt32, " (capacity 32)")] {
             pair(
                 &format!("quadtree_nearest/{n}{leaves} vs kiddo (f32)"),
                 2.0,
-                Box::new(|| treestep_nearest(tree, &queries, &mut heap)),
+                Box::new(|| treestep_nearest(tree, &queries, &mut frontier)),
                 Box::new(|| kiddo_nearest(&kd32, &queries)),
             );
         }

@@ -201,10 +201,10 @@ fn quadtree(c: &mut Criterion) {
         let kd32: kiddo::ImmutableKdTree<f32, 2> = kiddo::ImmutableKdTree::new_from_slice(&arr32).expect("points");
         // The same nearest point as rstar for every query (kiddo's f32 may
         // pick another at a near tie, so it is checked by distance).
-        let mut heap = Default::default();
+        let mut frontier = Default::default();
         for q in &queries {
             let ours = qt
-                .nearest_with(*q, NearestQueue::Contenders, &mut heap, &mut NoTrace)
+                .nearest_with(*q, NearestQueue::Contenders, &mut frontier, &mut NoTrace)
                 .map(|h| h.1);
             let theirs = rt
                 .nearest_neighbor([q.x, q.y])
@@ -222,8 +222,8 @@ fn quadtree(c: &mut Criterion) {
         }
         // The id names the queue: only the contenders are queued.
         near.bench_function(BenchmarkId::new("treestep", n), |b| {
-            let mut heap = Default::default();
-            b.iter(|| treestep_nearest(qt, &queries, &mut heap))
+            let mut frontier = Default::default();
+            b.iter(|| treestep_nearest(qt, &queries, &mut frontier))
         });
         near.bench_function(BenchmarkId::new("rstar", n), |b| b.iter(|| rstar_nearest(rt, &queries)));
         near.bench_function(BenchmarkId::new("kiddo", n), |b| {
