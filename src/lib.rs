@@ -23,6 +23,7 @@ pub mod grid;
 pub mod lesson;
 pub mod lessons;
 pub mod link;
+mod prefetch;
 pub mod progress;
 pub mod quadtree;
 pub mod render;

@@ -2,10 +2,11 @@
 //! list of shapes by median split ("sort (or quickselect) and split on one
 //! axis, repeat for the other").
 
-use super::packed::{prefetch, NONE};
+use super::packed::NONE;
 use super::select::{select_nth, Select};
 use super::{AabbStep, AabbTree, Axis, BoxMethod, Node, NodeFrame, NodeId, Shape, ShapeId};
 use crate::geom::{is_identity, Aabb, DAffine2, DVec2};
+use crate::prefetch::prefetch;
 use crate::trace::{NoTrace, Tracer};
 use serde::{Deserialize, Serialize};
 

@@ -193,20 +193,6 @@ fn is_box_outline(polygon: &[DVec2], bx: &Aabb) -> bool {
     polygon.len() == 4 && (0..4).any(|r| (0..4).all(|i| same(polygon[i], c[(i + r) % 4])))
 }
 
-/// Asks the CPU to start loading `x` into the cache, so that a node's
-/// children (or its polygon) arrive while its siblings are tested. A hint
-/// only: it changes no result.
-#[inline(always)]
-pub(super) fn prefetch<T>(x: &T) {
-    #[cfg(target_arch = "x86_64")]
-    // SAFETY: a prefetch reads nothing the program sees and cannot fault.
-    unsafe {
-        std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>((x as *const T).cast());
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    let _ = x;
-}
-
 // The query's memory traffic is these sizes: a change that grows them must
 // be a decision, not an accident (see docs/architecture.md).
 const _: () = assert!(std::mem::size_of::<Slot>() == 8);

@@ -26,9 +26,9 @@
 //! trace records that as a `cull` step, and a traced run and an untraced
 //! run make the same moves.
 
-use super::packed::prefetch;
 use super::{AabbStep, AabbTree, BoxFrame, NodeId, ShapeId};
 use crate::geom::Ray;
+use crate::prefetch::prefetch;
 use crate::trace::{NoTrace, Tracer};
 use serde::Serialize;
 

@@ -241,6 +241,17 @@ impl PointQuadtree {
         quads
     }
 
+    /// Asks for `lines` quads from the one holding cell `first` (a hint).
+    #[inline]
+    pub(super) fn prefetch_quads(&self, first: u32, lines: usize) {
+        let q = quad_slot(first as usize).0;
+        self.cells
+            .iter()
+            .skip(q)
+            .take(lines)
+            .for_each(crate::prefetch::prefetch);
+    }
+
     /// A cell's links.
     #[inline]
     pub(super) fn cell(&self, id: NodeId) -> Cell {

@@ -339,11 +339,20 @@ impl PointQuadtree {
             return None;
         }
         let mut cell = self.cell(id);
+        // The build lays a subtree's quads out depth first, one after the
+        // other, so below the first cell of at most `small` points the rest of
+        // the way down mostly lies in the few lines after its children's quad:
+        // ask for them all at once, rather than each when the last arrives.
+        let small = u32::try_from(self.capacity.saturating_mul(8)).unwrap_or(u32::MAX);
         while let Some(first) = cell.first_child() {
             let (b, kids) = self.children_of(first);
             let k = quadrant(b.center(), p);
             id = NodeId(first + k);
+            let above = cell.len;
             cell = kids[k as usize];
+            if let (Some(first), true) = (cell.first_child(), above > small && cell.len <= small) {
+                self.prefetch_quads(first, 6);
+            }
             t.step(QuadStep::Descend { node: id });
         }
         Some((id, cell))
