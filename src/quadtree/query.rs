@@ -350,8 +350,10 @@ impl PointQuadtree {
             id = NodeId(first + k);
             let above = cell.len;
             cell = kids[k as usize];
-            if let (Some(first), true) = (cell.first_child(), above > small && cell.len <= small) {
-                self.prefetch_quads(first, 6);
+            if above > small && cell.len <= small {
+                if let Some(below) = cell.first_child() {
+                    self.prefetch_quads(below, 6);
+                }
             }
             t.step(QuadStep::Descend { node: id });
         }
