@@ -31,6 +31,11 @@ enum Command {
         /// A lesson file, or the name of a shipped lesson (see `treestep
         /// lessons`). Default: the built-in bsp-front-to-back lesson.
         lesson: Option<String>,
+        /// Write the trace to this file, atomically (the old file or the new
+        /// one, whole, at every moment), instead of to standard output. A
+        /// file there is replaced only if it is an earlier trace.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Validate lesson files, reporting every problem.
     Check {
@@ -163,7 +168,7 @@ fn main() -> ExitCode {
         return open(None, budget);
     };
     match command {
-        Command::Trace { lesson } => trace(lesson.as_deref(), budget),
+        Command::Trace { lesson, out } => trace(lesson.as_deref(), out.as_deref(), budget),
         Command::Check { lessons } => check(&lessons, budget),
         Command::Export(args) => export_lesson(&args, budget),
         Command::Link {
@@ -176,14 +181,35 @@ fn main() -> ExitCode {
         Command::Open { lesson } => open(Some(&lesson), budget),
         Command::Lessons => {
             let mut out = std::io::stdout().lock();
-            for (name, json) in lessons::BUILTIN {
+            let listed = lessons::BUILTIN.iter().try_for_each(|(name, json)| {
                 let title = lesson::parse(json, name).map(|l| l.title).unwrap_or_default();
-                if writeln!(out, "{name:22} {title}").is_err() {
-                    break;
-                }
-            }
-            ExitCode::SUCCESS
+                writeln!(out, "{name:22} {title}")
+            });
+            wrote(listed.and_then(|()| out.flush()), "the list of lessons")
         }
+    }
+}
+
+/// The end of a command that wrote to standard output: exit 0 if it was
+/// all written; else exit 2 with one line (a full disk, `> /dev/full`). A
+/// closed pipe (`| head`) ends the process quietly before this, by SIGPIPE.
+fn wrote(r: std::io::Result<()>, what: &str) -> ExitCode {
+    match to_stdout(r, what) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(BAD_INPUT)
+        }
+    }
+}
+
+/// A write to standard output as a one-line error, a closed pipe aside.
+fn to_stdout(r: std::io::Result<()>, what: &str) -> Result<(), String> {
+    match r {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(format!("standard output: cannot write {what}: {e}"))
+        }
+        _ => Ok(()),
     }
 }
 
@@ -209,25 +235,46 @@ fn link(name: &str, frame: Option<usize>, predict: bool, scene: bool, page: &str
     };
     match place.fragment() {
         Ok(f) => {
-            println!("{page}#{f}");
-            ExitCode::SUCCESS
+            let mut out = std::io::stdout().lock();
+            wrote(writeln!(out, "{page}#{f}").and_then(|()| out.flush()), "the link")
         }
         Err(e) => fail(format!("{name}: {e}")),
     }
 }
 
-fn trace(arg: Option<&str>, budget: run::Budget) -> ExitCode {
+fn trace(arg: Option<&str>, to: Option<&std::path::Path>, budget: run::Budget) -> ExitCode {
+    if let Some(e) = to.and_then(|p| export::file::check_target(p).err()) {
+        eprintln!("error: {e}");
+        return ExitCode::from(BAD_INPUT);
+    }
     let bar = progress::slow_spinner("building and tracing");
     let opened = lessons::open(arg, budget);
     match opened {
         Ok((l, outcome)) => {
             bar.set_message(format!("writing the trace of {} steps", outcome.step_count()));
-            let out = progress::Counted::new(std::io::stdout().lock(), bar.clone(), "writing the trace");
-            // Streamed as it is written. A closed pipe (`| head`) is not an
-            // error worth reporting.
-            let _ = run::write_trace(&l, &outcome, out);
+            // Streamed as it is written.
+            let done = match to {
+                Some(p) => export::file::write_with(p, |w| {
+                    run::write_trace(
+                        &l,
+                        &outcome,
+                        progress::Counted::new(w, bar.clone(), "writing the trace"),
+                    )
+                })
+                .map_err(|e| e.to_string()),
+                None => {
+                    let out = progress::Counted::new(std::io::stdout().lock(), bar.clone(), "writing the trace");
+                    to_stdout(run::write_trace(&l, &outcome, out), "the trace")
+                }
+            };
             bar.finish_and_clear();
-            ExitCode::SUCCESS
+            match done {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(BAD_INPUT)
+                }
+            }
         }
         Err(e) => {
             bar.finish_and_clear();
@@ -244,8 +291,9 @@ fn check(paths: &[PathBuf], budget: run::Budget) -> ExitCode {
         let arg = p.to_string_lossy();
         match lessons::open(Some(&arg), budget) {
             Ok((l, _)) => {
-                if writeln!(out, "ok: {} ({}: {})", p.display(), l.scene.kind(), l.title).is_err() {
-                    break;
+                let said = writeln!(out, "ok: {} ({}: {})", p.display(), l.scene.kind(), l.title);
+                if let Err(e) = said.and_then(|()| out.flush()) {
+                    return wrote(Err(e), "the check's results");
                 }
             }
             Err(e) => {
@@ -380,6 +428,9 @@ fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {
                 s.dir.display(),
                 started.elapsed().as_secs_f64()
             );
+            for n in s.kept_notes() {
+                eprintln!("note: {n}");
+            }
             ExitCode::SUCCESS
         }
         Err(e) => fail(e.to_string()),

@@ -359,7 +359,7 @@ fn a_deck_file_replaces_only_a_deck_it_wrote() {
         let a = args(&p, fmt);
         refused(
             &a.iter().map(String::as_str).collect::<Vec<_>>(),
-            "not written by treestep export",
+            "not, whole, an earlier treestep export",
         );
         assert_eq!(std::fs::read_to_string(&p).unwrap(), "my own slides");
         // Once it is gone, the deck is written, and a re-export replaces it.
@@ -581,4 +581,264 @@ fn lecturers_notes_are_speaker_notes_in_the_index() {
     }
     let with = frames.iter().filter(|f| f.get("note").is_some()).count();
     assert_eq!(with, notes.len(), "no other frame has a note");
+}
+
+/// A file that merely mentions treestep is not an export: a deck replaces
+/// only a file that is, whole, an earlier export, as its own format's
+/// metadata says (issue 32, item 1).
+#[test]
+fn a_deck_never_replaces_a_file_that_only_mentions_treestep() {
+    let d = tmp("mentions");
+    let deck = |fmt: &str, out: &Path| {
+        export(&[
+            "bsp-painter",
+            "--frames",
+            "1-3",
+            "--size",
+            "320x180",
+            "--format",
+            fmt,
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    // The issue's repro: a build script that names an export.
+    let script = d.join("build.sh");
+    let text = "treestep export bsp-painter --format pdf --out lecture.pdf\n";
+    std::fs::write(&script, text).unwrap();
+    for fmt in ["pdf", "handout", "gif", "apng", "html"] {
+        let o = deck(fmt, &script);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{fmt}: {err}");
+        assert!(err.contains("build.sh") && err.lines().count() == 1, "{fmt}: {err}");
+        assert_eq!(std::fs::read_to_string(&script).unwrap(), text, "{fmt}");
+    }
+    // Files that carry the words, even where a format keeps its marks, but
+    // not as that format's own metadata, or not whole.
+    let good = |fmt: &str| {
+        let p = d.join(format!("good.{fmt}"));
+        assert!(deck(fmt, &p).status.success());
+        std::fs::read(&p).unwrap()
+    };
+    let (pdf, gif, apng, html) = (good("pdf"), good("gif"), good("apng"), good("html"));
+    let fakes: Vec<(&str, Vec<u8>)> = vec![
+        ("README.md", b"# Slides\nMade with `treestep export`.\n".to_vec()),
+        ("notes.txt", b"Lecture 4: run treestep export before class".to_vec()),
+        ("fake.pdf", b"%PDF-1.7\n% treestep export\n/Creator(treestep export)\n%%EOF\n".to_vec()),
+        ("cut.pdf", pdf[..pdf.len() - 200].to_vec()),
+        ("cut.gif", gif[..gif.len() - 1].to_vec()),
+        ("fake.gif", [b"GIF89a".as_slice(), b"treestep export"].concat()),
+        ("cut.png", apng[..apng.len() - 12].to_vec()),
+        ("fake.png", [b"\x89PNG\r\n\x1a\n".as_slice(), b"treestep export"].concat()),
+        (
+            "body.html",
+            b"<!DOCTYPE html>\n<html><head><title>mine</title></head><body><meta name=\"generator\" content=\"treestep export 0.1\"></body></html>\n".to_vec(),
+        ),
+        ("cut.html", html[..html.len() / 2].to_vec()),
+    ];
+    for (name, bytes) in &fakes {
+        let p = d.join(name);
+        std::fs::write(&p, bytes).unwrap();
+        for fmt in ["pdf", "gif", "html"] {
+            let o = deck(fmt, &p);
+            assert_eq!(o.status.code(), Some(2), "{name} as {fmt}");
+            assert_eq!(&std::fs::read(&p).unwrap(), bytes, "{name} as {fmt}: untouched");
+        }
+    }
+    // Each whole export is replaced, by a deck of any format.
+    for (fmt, bytes) in [("pdf", &pdf), ("gif", &gif), ("apng", &apng), ("html", &html)] {
+        let p = d.join(format!("again.{fmt}"));
+        std::fs::write(&p, bytes).unwrap();
+        let o = deck("html", &p);
+        assert!(o.status.success(), "{fmt}: {}", String::from_utf8_lossy(&o.stderr));
+    }
+}
+
+/// A re-export that finds a file added to the old export keeps the old
+/// export, with the file, under a name no sweep matches, and every later
+/// export names it again (issue 32, item 2). A temporary folder of a
+/// process that is gone is swept only if it holds only an export's files.
+#[cfg(target_os = "linux")]
+#[test]
+fn an_old_export_that_was_kept_is_never_swept() {
+    let d = tmp("kept");
+    let out = d.join("slides");
+    let o = out.to_str().unwrap();
+    let args = ["bsp-painter", "--out", o, "--size", "320x180", "--frames", "1-30"];
+    assert!(export(&args).status.success());
+    // Add a file to the export while a re-export runs.
+    let mut child = bin().arg("export").args(args).spawn().unwrap();
+    let added = out.join("my-notes.txt");
+    let t = std::time::Instant::now();
+    let mut put = false;
+    while child.try_wait().unwrap().is_none() && t.elapsed().as_secs() < 60 {
+        if !put
+            && std::fs::read_dir(&d)
+                .unwrap()
+                .flatten()
+                .any(|e| e.file_name().to_string_lossy().contains(".tmp-"))
+        {
+            std::fs::write(&added, "mine").unwrap();
+            put = true;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(1));
+    }
+    let status = child.wait().unwrap();
+    assert!(status.success());
+    let kept: Vec<String> = files(&d)
+        .into_iter()
+        .filter(|n| n.starts_with("slides.kept-"))
+        .collect();
+    // The file was put in the old export (then kept aside) or after the
+    // swap, into the new one (then the next re-export refuses to replace it).
+    let kept_dir = match kept.as_slice() {
+        [k] => d.join(k),
+        [] => {
+            assert!(added.exists(), "the file is in the new export");
+            std::fs::remove_file(&added).unwrap();
+            // Put it in the old export by hand, and kept aside as a race would.
+            let k = d.join("slides.kept-20261224T000000Z");
+            std::fs::create_dir(&k).unwrap();
+            std::fs::write(k.join("my-notes.txt"), "mine").unwrap();
+            k
+        }
+        more => panic!("{more:?}"),
+    };
+    assert_eq!(std::fs::read_to_string(kept_dir.join("my-notes.txt")).unwrap(), "mine");
+    // Later exports into the same parent leave it, and say where it is.
+    for _ in 0..2 {
+        let o = export(&args);
+        assert!(o.status.success());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains(&kept_dir.display().to_string()) && err.contains("kept"),
+            "{err}"
+        );
+        assert_eq!(std::fs::read_to_string(kept_dir.join("my-notes.txt")).unwrap(), "mine");
+    }
+    // A temporary folder of a process that is gone, stamped, but holding a
+    // file no export writes, is not swept; one holding only frames is.
+    let mut gone = bin().arg("--version").spawn().unwrap();
+    let dead = gone.id();
+    gone.wait().unwrap();
+    let theirs = d.join(format!(".slides.tmp-{dead}"));
+    std::fs::create_dir(&theirs).unwrap();
+    std::fs::write(theirs.join(".treestep-export"), "treestep export\n").unwrap();
+    std::fs::write(theirs.join("frame-0001.png"), "x").unwrap();
+    std::fs::write(theirs.join("thesis.tex"), "mine").unwrap();
+    let ours = d.join(format!(".other.tmp-{dead}"));
+    std::fs::create_dir(&ours).unwrap();
+    std::fs::write(ours.join(".treestep-export"), "treestep export\n").unwrap();
+    std::fs::write(ours.join("frame-0001.png"), "x").unwrap();
+    assert!(export(&args).status.success());
+    assert!(
+        theirs.join("thesis.tex").exists(),
+        "a folder with a file of someone else's stays"
+    );
+    assert!(!ours.exists(), "a killed export's folder is swept");
+}
+
+/// A write that fails is an error, with exit 2 and one line, on every
+/// subcommand: standard output to a full device (issue 32, item 6).
+#[cfg(target_os = "linux")]
+#[test]
+fn a_write_that_fails_exits_2_with_one_line() {
+    let lesson = concat!(env!("CARGO_MANIFEST_DIR"), "/lessons/bsp-painter.json");
+    for args in [
+        vec!["trace", "bsp-painter"],
+        vec!["check", lesson],
+        vec!["lessons"],
+        vec!["link", "bsp-painter"],
+        vec!["link", lesson],
+    ] {
+        let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+        let o = bin().args(&args).stdout(full).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(
+            err.contains("standard output") && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+    // A closed pipe stays quiet.
+    let mut child = bin()
+        .args(["trace", "bsp-least-splits"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    assert!(o.stderr.is_empty(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// `trace --out` writes the trace atomically, as the exports do: the same
+/// bytes as standard output, an earlier trace replaced, anything else kept.
+#[test]
+fn a_trace_to_a_file_replaces_only_an_earlier_trace() {
+    let d = tmp("trace-out");
+    let out = d.join("t.json");
+    let o = out.to_str().unwrap();
+    let to_stdout = bin().args(["trace", "bsp-painter"]).output().unwrap();
+    assert!(to_stdout.status.success());
+    for _ in 0..2 {
+        let r = bin().args(["trace", "bsp-painter", "--out", o]).output().unwrap();
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        assert_eq!(std::fs::read(&out).unwrap(), to_stdout.stdout);
+    }
+    // A lesson file is not a trace, though it too has a title and a kind.
+    let lesson = d.join("lesson.json");
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/lessons/bsp-painter.json")).unwrap();
+    std::fs::write(&lesson, &text).unwrap();
+    let r = bin()
+        .args(["trace", lesson.to_str().unwrap(), "--out", lesson.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(r.status.code(), Some(2));
+    assert_eq!(std::fs::read_to_string(&lesson).unwrap(), text);
+    assert_eq!(files(&d), vec!["lesson.json".to_string(), "t.json".to_string()]);
+}
+
+/// Ctrl-C or SIGTERM during an export removes what it was writing; the
+/// old export stays whole (issue 32, item 10).
+#[cfg(target_os = "linux")]
+#[test]
+fn a_signal_during_an_export_leaves_no_temporary_folder() {
+    let d = tmp("signal");
+    let out = d.join("slides");
+    let o = out.to_str().unwrap();
+    assert!(
+        export(&["bsp-painter", "--out", o, "--size", "320x180", "--frames", "1-3"])
+            .status
+            .success()
+    );
+    for sig in ["TERM", "INT"] {
+        let mut child = bin()
+            .arg("export")
+            .args(["bsp-least-splits", "--out", o, "--size", "1920x1080"])
+            .spawn()
+            .unwrap();
+        let tmp_of = |d: &Path| {
+            std::fs::read_dir(d)
+                .unwrap()
+                .flatten()
+                .find(|e| e.file_name().to_string_lossy().contains(".tmp-"))
+        };
+        let t = std::time::Instant::now();
+        while tmp_of(&d).is_none() && t.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        let was = tmp_of(&d).expect("the export started writing").path();
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        let k = Command::new("kill")
+            .args([format!("-{sig}"), child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(k.success());
+        let status = child.wait().unwrap();
+        assert!(!status.success(), "{sig}: ended by the signal");
+        assert!(!was.exists(), "{sig}: {} was removed", was.display());
+        assert_eq!(whole_export(&out), Ok(3), "{sig}: the old export is whole");
+    }
 }

@@ -230,3 +230,108 @@ proptest! {
         }
     }
 }
+
+/// Wall `k` of `n` on axis `a` as the grid places its cells' walls.
+fn wall(g: &UniformGrid, a: usize, k: u32) -> f64 {
+    let n = [g.nx, g.ny][a];
+    let w = g.bounds.size()[a] / n as f64;
+    g.bounds.min[a] + k as f64 * w
+}
+
+/// An independent walk, for any ray: the cells in whose interior the ray
+/// spends a positive length, by order of entry, where a ray running along
+/// a wall (no motion on an axis) counts as inside the cells above or right
+/// of that wall, and not at all along the bounds' top or right wall.
+fn cells_by_intervals(g: &UniformGrid, ray: &Ray) -> Vec<[u32; 2]> {
+    let (o, d) = (ray.origin, ray.dir);
+    let Some((lo, hi)) = ray.hit_box(&g.bounds, ray.max_t) else {
+        return Vec::new();
+    };
+    let n = [g.nx, g.ny];
+    let mut found: Vec<(f64, [u32; 2])> = Vec::new();
+    for j in 0..g.ny {
+        'cell: for i in 0..g.nx {
+            let c = [i, j];
+            let (mut t0, mut t1) = (lo, hi);
+            for a in 0..2 {
+                let (w0, w1) = (wall(g, a, c[a]), wall(g, a, c[a] + 1));
+                if d[a] == 0.0 {
+                    let top = if c[a] + 1 == n[a] { w1.min(g.bounds.max[a]) } else { w1 };
+                    if !(w0 <= o[a] && o[a] < top) {
+                        continue 'cell;
+                    }
+                } else {
+                    let (ta, tb) = ((w0 - o[a]) / d[a], (w1 - o[a]) / d[a]);
+                    t0 = t0.max(ta.min(tb));
+                    t1 = t1.min(ta.max(tb));
+                }
+            }
+            if t0 < t1 {
+                found.push((t0, c));
+            }
+        }
+    }
+    found.sort_by(|x, y| x.0.total_cmp(&y.0));
+    found.into_iter().map(|(_, c)| c).collect()
+}
+
+proptest! {
+    #![proptest_config(common::seeded(0x3A11, 600))]
+
+    /// Rays along every wall of random grids, the bounds' own four among
+    /// them, each way, and rays through every kind of corner, against the
+    /// independent walk, exactly (issue 32, item 11).
+    #[test]
+    fn rays_along_walls_and_through_corners_walk_as_the_contract_says(
+        (x0, y0, w, h) in (-20.0..20.0f64, -20.0..20.0f64, 0.5..30.0f64, 0.5..30.0f64),
+        (nx, ny) in (1..16u32, 1..16u32),
+        axis in 0..2usize,
+        k in 0..=16u32,
+        (along, speed) in (-40.0..60.0f64, prop_oneof![-3.0..-0.1f64, 0.1..3.0f64]),
+        (cx, cy) in (0..=16u32, 0..=16u32),
+        (fx, fy) in (0.0..1.0f64, 0.0..1.0f64),
+        max_t in prop_oneof![Just(f64::INFINITY), 0.1..60.0f64],
+    ) {
+        let g = UniformGrid::new(Aabb::new(DVec2::new(x0, y0), DVec2::new(x0 + w, y0 + h)), nx, ny);
+        let n = [nx, ny];
+        let k = k.min(n[axis]);
+        // Along wall k of `axis`: the bounds' own at 0 and n.
+        let at = if k == n[axis] { g.bounds.max[axis] } else { wall(&g, axis, k) };
+        let mut o = DVec2::ZERO;
+        let mut d = DVec2::ZERO;
+        o[axis] = at;
+        o[1 - axis] = g.bounds.min[1 - axis] + along / 20.0 * g.bounds.size()[1 - axis];
+        d[1 - axis] = speed;
+        let ray = Ray::with_max_t(o, d, max_t);
+        let got = g.cast_ray(&ray);
+        prop_assert_eq!(&got, &cells_by_intervals(&g, &ray), "along {:?} {:?}", o, d);
+        if k == n[axis] {
+            prop_assert!(got.is_empty(), "a ray along the top or right wall only touches the bounds");
+        }
+        // Through a corner: from a point inside, aimed at the corner.
+        let corner = DVec2::new(wall(&g, 0, cx.min(nx)), wall(&g, 1, cy.min(ny)));
+        let from = g.bounds.min + g.bounds.size() * DVec2::new(fx, fy);
+        let d = corner - from;
+        prop_assume!(d.x != 0.0 && d.y != 0.0);
+        for ray in [Ray::with_max_t(from, d, max_t), Ray::with_max_t(corner, -d, max_t)] {
+            let got = g.cast_ray(&ray);
+            prop_assert_eq!(&got, &cells_by_intervals(&g, &ray), "through {:?}", corner);
+        }
+    }
+}
+
+/// The issue's case: a 1 × 1 grid and rays along each of its four walls.
+#[test]
+fn a_ray_along_the_top_or_right_wall_visits_nothing() {
+    let g = UniformGrid::new(Aabb::new(DVec2::ZERO, DVec2::ONE), 1, 1);
+    let walk = |o: [f64; 2], d: [f64; 2]| g.cast_ray(&Ray::new(DVec2::from(o), DVec2::from(d)));
+    assert_eq!(walk([0.0, 1.0], [1.0, 0.0]), Vec::<[u32; 2]>::new(), "top wall");
+    assert_eq!(walk([1.0, 0.0], [0.0, 1.0]), Vec::<[u32; 2]>::new(), "right wall");
+    assert_eq!(walk([0.0, 0.0], [1.0, 0.0]), vec![[0, 0]], "bottom wall");
+    assert_eq!(walk([0.0, 0.0], [0.0, 1.0]), vec![[0, 0]], "left wall");
+    assert_eq!(
+        walk([1.0, 1.0], [-1.0, 0.0]),
+        Vec::<[u32; 2]>::new(),
+        "top wall, leftwards"
+    );
+}

@@ -824,11 +824,15 @@ impl TreestepApp {
         std::thread::spawn(move || {
             let r = export::export(&lesson, &outcome, &job)
                 .map(|s| {
-                    format!(
+                    let mut said = format!(
                         "wrote {} to {}",
                         crate::render::text::count(s.frames, "frame"),
                         s.dir.display()
-                    )
+                    );
+                    for n in s.kept_notes() {
+                        said += &format!("; {n}");
+                    }
+                    said
                 })
                 .map_err(|e| e.to_string());
             if let Ok(mut slot) = r2.lock() {

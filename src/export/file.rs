@@ -1,15 +1,16 @@
 //! One output file, written atomically: to a temporary file beside it,
 //! then renamed over it, so that the target holds the old file or the new
-//! one, whole, at every moment. A file already there is replaced only if an
-//! earlier export wrote it (it carries [`MARK`]); anything else is named and
+//! one, whole, at every moment. A file already there is replaced only if it
+//! is, whole, an earlier export ([`super::ours`]); anything else is named and
 //! left alone.
 
-use super::{ExportError, MARK};
+use super::ExportError;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// Whether `bytes` is a file some treestep export wrote.
+/// Whether `bytes` is, whole, a file some treestep export wrote.
 pub fn is_ours(bytes: &[u8]) -> bool {
-    bytes.windows(MARK.len()).any(|w| w == MARK.as_bytes())
+    super::ours::export_kind(bytes).is_some()
 }
 
 /// Checks that `path` may be written: absent, or a file an earlier export
@@ -33,7 +34,7 @@ pub fn check_target(path: &Path) -> Result<(), ExportError> {
                 Ok(())
             } else {
                 Err(ExportError(format!(
-                    "{}: the file exists and was not written by treestep export; move it away or choose another --out",
+                    "{}: the file exists and is not, whole, an earlier treestep export (a PDF, GIF, APNG, HTML deck or trace it wrote); move it away or choose another --out",
                     path.display()
                 )))
             }
@@ -78,6 +79,12 @@ fn sweep(path: &Path) {
 
 /// Writes `bytes` to `path` atomically (see the module's doc).
 pub fn write(path: &Path, bytes: &[u8]) -> Result<(), ExportError> {
+    write_with(path, |f| f.write_all(bytes))
+}
+
+/// Writes what `fill` writes to `path` atomically, streamed to the
+/// temporary file as it comes (see the module's doc).
+pub fn write_with(path: &Path, fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), ExportError> {
     check_target(path)?;
     if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(parent)
@@ -85,8 +92,16 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<(), ExportError> {
     }
     sweep(path);
     let tmp = temp_of(path, std::process::id());
-    let done = std::fs::write(&tmp, bytes)
-        .and_then(|()| std::fs::File::open(&tmp)?.sync_all())
+    #[cfg(not(target_arch = "wasm32"))]
+    let _cleanup = super::signals::Guard::file(&tmp);
+    let done = std::fs::File::create(&tmp)
+        .and_then(|mut f| {
+            let mut w = std::io::BufWriter::new(&mut f);
+            fill(&mut w)?;
+            w.flush()?;
+            drop(w);
+            f.sync_all()
+        })
         .and_then(|()| std::fs::rename(&tmp, path));
     done.map_err(|e| {
         let _ = std::fs::remove_file(&tmp);

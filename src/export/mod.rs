@@ -12,9 +12,12 @@ pub mod file;
 #[cfg(feature = "pdf")]
 pub mod handout;
 pub mod html;
+pub mod ours;
 pub mod paper;
 #[cfg(feature = "pdf")]
 pub mod pdf;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod signals;
 
 pub use deck::{Deck, Part};
 pub use paper::Paper;
@@ -291,6 +294,24 @@ impl Job {
 pub struct Summary {
     pub frames: usize,
     pub dir: PathBuf,
+    /// Old exports of this folder kept aside, because a file was added to
+    /// them while a re-export ran (`slides.kept-DATE`); never swept.
+    pub kept: Vec<PathBuf>,
+}
+
+impl Summary {
+    /// A line for each old export kept aside, to say after the export's own.
+    pub fn kept_notes(&self) -> Vec<String> {
+        self.kept
+            .iter()
+            .map(|k| {
+                format!(
+                    "an earlier export, with a file that was added to it while it was replaced, is kept at {}; it is yours to keep or delete",
+                    k.display()
+                )
+            })
+            .collect()
+    }
 }
 
 /// The file name of a 0-based frame.
@@ -315,10 +336,6 @@ pub(crate) const MARK: &str = "treestep export";
 /// killed export can be told from anything else before it is removed.
 const STAMP: &str = ".treestep-export";
 
-/// Whether `dir` holds an earlier export to replace (false: it is absent
-/// or empty). A folder may be replaced only if every entry in it is one
-/// that earlier export wrote, as its `index.json` lists; anything else
-/// the user put there is named, and nothing is touched.
 /// The bytes free to this user on the file system holding `dir`.
 #[cfg(target_os = "linux")]
 fn free_space(dir: &Path) -> Option<u64> {
@@ -341,6 +358,10 @@ fn free_space(_: &Path) -> Option<u64> {
     None
 }
 
+/// Whether `dir` holds an earlier export to replace (false: it is absent
+/// or empty). A folder may be replaced only if every entry in it is one
+/// that earlier export wrote, as its `index.json` lists; anything else
+/// the user put there is named, and nothing is touched.
 fn replaceable(dir: &Path) -> Result<bool, ExportError> {
     let cannot = |e: std::io::Error| ExportError(format!("{}: cannot read the output folder: {e}", dir.display()));
     let entries = match std::fs::read_dir(dir) {
@@ -439,11 +460,24 @@ fn sweep(parent: &Path) {
         let path = e.path();
         let stamped = std::fs::read_to_string(path.join(STAMP)).is_ok_and(|s| s.trim() == MARK)
             || std::fs::read_dir(&path).is_ok_and(|mut d| d.next().is_none());
+        let only_ours = std::fs::read_dir(&path).is_ok_and(|d| {
+            d.flatten()
+                .all(|e| e.file_type().is_ok_and(|t| t.is_file()) && export_writes(&e.file_name().to_string_lossy()))
+        });
         let is_dir = std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_dir());
-        if pid != std::process::id() && is_dir && stamped && !alive(pid) {
+        if pid != std::process::id() && is_dir && stamped && only_ours && !alive(pid) {
             let _ = std::fs::remove_dir_all(&path);
         }
     }
+}
+
+/// Whether an export writes a file of this name into its folder.
+fn export_writes(name: &str) -> bool {
+    let frame = name
+        .strip_prefix("frame-")
+        .and_then(|r| r.strip_suffix(".png").or_else(|| r.strip_suffix(".svg")))
+        .is_some_and(|n| n.len() >= 4 && n.bytes().all(|c| c.is_ascii_digit()));
+    frame || [STAMP, "index.json", "contact-sheet.png"].contains(&name)
 }
 
 /// Exports the frames of one run of a lesson.
@@ -508,11 +542,17 @@ pub fn export(lesson: &Lesson, outcome: &Outcome, job: &Job) -> Result<Summary, 
     std::fs::create_dir_all(&tmp)
         .and_then(|()| std::fs::write(tmp.join(STAMP), format!("{MARK}\n")))
         .map_err(|e| ExportError(format!("{}: cannot create the output folder: {e}", dir.display())))?;
+    #[cfg(not(target_arch = "wasm32"))]
+    let guard = signals::Guard::dir(&tmp);
     let result = write_all(lesson, outcome, job, &wanted, &tmp);
     if let Err(e) = result {
         let _ = std::fs::remove_dir_all(&tmp);
         return Err(e);
     }
+    // From the swap on, `tmp` may hold the old export, which is not the
+    // signal's to remove; a signal now leaves a stamped folder, swept later.
+    #[cfg(not(target_arch = "wasm32"))]
+    guard.disarm();
     // Swap the new folder in: in one step where the system can, so that the
     // target holds the old export or the new one, whole, at every moment.
     if exists {
@@ -534,11 +574,21 @@ pub fn export(lesson: &Lesson, outcome: &Outcome, job: &Job) -> Result<Summary, 
                 if replaceable(&gone).is_ok() {
                     let _ = std::fs::remove_dir_all(&gone);
                 } else {
-                    return Err(ExportError(format!(
-                        "{}: written, but a file was added to the old export while it ran; the old export, with that file, is kept at {}",
-                        dir.display(),
-                        gone.display()
-                    )));
+                    // A file was put into the old export while this one ran:
+                    // the old folder, with it, is kept under a name no sweep
+                    // matches, and every later export names it again.
+                    let kept = keep_aside(&gone, parent, &name).map_err(|e| {
+                        ExportError(format!(
+                            "{}: written, but a file was added to the old export while it ran; the old export, with that file, is at {} and could not be renamed: {e}",
+                            dir.display(),
+                            gone.display()
+                        ))
+                    })?;
+                    return Ok(Summary {
+                        frames: wanted.len(),
+                        dir,
+                        kept: vec![kept],
+                    });
                 }
             }
             Err(e) => {
@@ -556,10 +606,66 @@ pub fn export(lesson: &Lesson, outcome: &Outcome, job: &Job) -> Result<Summary, 
             dir.display()
         )));
     }
+    let kept = kept_beside(parent, &name);
     Ok(Summary {
         frames: wanted.len(),
         dir,
+        kept,
     })
+}
+
+/// The suffix of an old export kept aside: `slides.kept-20261224T003300Z`.
+const KEPT: &str = ".kept-";
+
+/// Renames the old export `gone` to `NAME.kept-DATE` in `parent` (with
+/// `-2`, `-3`… if that is taken), and returns the new path.
+fn keep_aside(gone: &Path, parent: &Path, name: &str) -> std::io::Result<PathBuf> {
+    let stamp = utc_stamp(std::time::SystemTime::now());
+    for n in 1.. {
+        let suffix = if n == 1 { String::new() } else { format!("-{n}") };
+        let to = parent.join(format!("{name}{KEPT}{stamp}{suffix}"));
+        if std::fs::symlink_metadata(&to).is_err() {
+            std::fs::rename(gone, &to)?;
+            return Ok(to);
+        }
+    }
+    unreachable!("some suffix is free")
+}
+
+/// The old exports of `NAME` kept aside in `parent`, by name.
+fn kept_beside(parent: &Path, name: &str) -> Vec<PathBuf> {
+    let prefix = format!("{name}{KEPT}");
+    let mut kept: Vec<PathBuf> = std::fs::read_dir(parent)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with(&prefix))
+        .map(|e| e.path())
+        .collect();
+    kept.sort();
+    kept
+}
+
+/// A moment as `YYYYMMDDTHHMMSSZ`, in UTC (days to a civil date by Howard
+/// Hinnant's algorithm).
+pub(crate) fn utc_stamp(t: std::time::SystemTime) -> String {
+    let secs = t.duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs()) as i64;
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}{m:02}{d:02}T{:02}{:02}{:02}Z",
+        rem / 3600,
+        rem / 60 % 60,
+        rem % 60
+    )
 }
 
 fn io_err(p: &Path, e: std::io::Error) -> ExportError {

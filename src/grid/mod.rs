@@ -82,22 +82,15 @@ impl UniformGrid {
         let n = [self.nx, self.ny];
         let w = self.bounds.size() / glam::DVec2::new(self.nx as f64, self.ny as f64);
         let p = if t_start == 0.0 { ray.origin } else { ray.at(t_start) };
-        let mut cell = [0i64; 2];
-        let mut step = [0i64; 2];
-        let mut next = [f64::INFINITY; 2];
-        for a in 0..2 {
-            let (o, d, lo) = (ray.origin[a], ray.dir[a], self.bounds.min[a]);
-            let u = (p[a] - lo) / w[a];
-            let mut i = u.floor();
-            if u == i && d < 0.0 {
-                i -= 1.0;
-            }
-            cell[a] = (i as i64).clamp(0, n[a] as i64 - 1);
-            if d != 0.0 {
-                step[a] = if d > 0.0 { 1 } else { -1 };
-            }
-            next[a] = wall_t(o, d, lo, w[a], cell[a], step[a]);
-        }
+        let Some((mut cell, step, mut next)) = self.start_cell(ray, p) else {
+            // Along the top or right wall of the bounds: there is no cell
+            // above or right of it, so the ray only touches the bounds.
+            t.step(GridStep::Exit {
+                t: 0.0,
+                why: Exit::Missed,
+            });
+            return;
+        };
         let mut t_cur = t_start;
         let mut how = Stepped::Start;
         loop {
@@ -140,6 +133,41 @@ impl UniformGrid {
                 return;
             }
         }
+    }
+
+    /// The cell the walk starts in from `p`, the ray's first point in the
+    /// bounds, with each axis's step and the ray parameter of its next
+    /// wall; `None` for a ray along the top or right wall of the bounds.
+    #[allow(clippy::type_complexity)]
+    fn start_cell(&self, ray: &Ray, p: glam::DVec2) -> Option<([i64; 2], [i64; 2], [f64; 2])> {
+        let n = [self.nx, self.ny];
+        let w = self.bounds.size() / glam::DVec2::new(self.nx as f64, self.ny as f64);
+        let mut cell = [0i64; 2];
+        let mut step = [0i64; 2];
+        let mut next = [f64::INFINITY; 2];
+        for a in 0..2 {
+            let (o, d, lo) = (ray.origin[a], ray.dir[a], self.bounds.min[a]);
+            // The cell between the walls that hold p, the walls placed as
+            // `cell_box` places them (the division alone may round across).
+            let mut i = ((p[a] - lo) / w[a]).floor();
+            if p[a] >= lo + (i + 1.0) * w[a] {
+                i += 1.0;
+            } else if p[a] < lo + i * w[a] {
+                i -= 1.0;
+            }
+            if p[a] == lo + i * w[a] && d < 0.0 {
+                i -= 1.0;
+            }
+            if d == 0.0 && (i >= n[a] as f64 || p[a] >= self.bounds.max[a]) {
+                return None;
+            }
+            cell[a] = (i as i64).clamp(0, n[a] as i64 - 1);
+            if d != 0.0 {
+                step[a] = if d > 0.0 { 1 } else { -1 };
+            }
+            next[a] = wall_t(o, d, lo, w[a], cell[a], step[a]);
+        }
+        Some((cell, step, next))
     }
 }
 
