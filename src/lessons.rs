@@ -72,12 +72,24 @@ pub fn open(
     use std::path::Path;
     let name = arg.unwrap_or(DEFAULT);
     let file = source_of(name);
-    let l = match builtin(name).filter(|_| !Path::new(name).is_file()) {
+    let shipped = builtin(name).filter(|_| !Path::new(name).is_file());
+    let l = match shipped {
         Some(json) => crate::lesson::parse(json, &file),
         None => crate::lesson::load(Path::new(name)),
     }
     .map_err(|e| e.to_string())?;
-    let outcome = crate::run::try_run(&l, budget).map_err(|e| format!("{file}: {e}"))?;
+    let outcome = crate::run::try_run(&l, budget).map_err(|e| {
+        // Refused by the budget: at the field's place in the file, as a
+        // bad value would be.
+        let text = shipped.map_or_else(|| std::fs::read_to_string(name).unwrap_or_default(), String::from);
+        crate::lesson::LessonError {
+            file: file.clone(),
+            field: Some(e.field.to_string()),
+            position: crate::lesson::find_key(&text, e.field),
+            message: e.message,
+        }
+        .to_string()
+    })?;
     crate::run::place_notes(&l, &outcome, &file).map_err(|e| e.to_string())?;
     Ok((l, outcome))
 }

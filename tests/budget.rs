@@ -116,7 +116,11 @@ fn the_command_line_refuses_with_one_line_and_max_steps_raises_the_limit() {
     assert!(out.stdout.is_empty());
     let err = String::from_utf8(out.stderr).unwrap();
     assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(err.contains("parallel.json: field `segments`: 1500 segments"), "{err}");
+    // At the field's line:column, as any bad value is (issue 32, item 9).
+    assert!(
+        err.contains("parallel.json:1:38: field `segments`: 1500 segments"),
+        "{err}"
+    );
     let out = bin()
         .args(["check", "--max-steps", "2000000"])
         .arg(&p)
@@ -254,4 +258,55 @@ fn an_export_that_cannot_fit_on_the_disk_is_refused_before_writing() {
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(err.contains("MB free"), "{err}");
     assert!(!dir.exists(), "nothing written");
+}
+
+/// A grid whose shapes' listing would take more memory than a machine has
+/// is refused before any is allocated, at its field, whatever the step
+/// budget; one just under the step budget stays small (issue 32, item 7).
+#[cfg(target_os = "linux")]
+#[test]
+fn a_grids_listing_is_bounded_in_memory_before_the_work() {
+    let lesson = |cells: u32| {
+        let shapes: Vec<String> = (0..8700)
+            .map(|i| {
+                let (x, y) = ((i * 37 % 1000) as f64, (i * 91 % 1000) as f64);
+                let s = 100.0 + (i * 13 % 300) as f64;
+                format!(
+                    r#"{{"name": "S{i}", "polygon": [[{x}, {y}], [{}, {y}], [{x}, {}]]}}"#,
+                    x + s,
+                    y + s
+                )
+            })
+            .collect();
+        format!(
+            r#"{{"title": "many", "kind": "grid", "bounds": {{"min": [0, 0], "max": [1400, 1400]}},
+  "cells": [{cells}, {cells}], "ray": {{"origin": [0, 3], "dir": [1, 0.001]}},
+  "shapes": [{}]}}"#,
+            shapes.join(",")
+        )
+    };
+    let big = write("grid-big.json", &lesson(1000));
+    // Under a 2 GB address space, as the issue's machine had, and with the
+    // step budget raised far beyond it.
+    let run = |p: &std::path::Path, steps: &str| {
+        Command::new("sh")
+            .arg("-c")
+            .arg(format!(
+                "ulimit -v 2000000; exec \"$0\" --max-steps {steps} trace \"$1\" > /dev/null"
+            ))
+            .arg(env!("CARGO_BIN_EXE_treestep"))
+            .arg(p)
+            .output()
+            .unwrap()
+    };
+    let out = run(&big, "1000000000");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("grid-big.json:3:3: field `shapes`") && err.contains("MB") && err.lines().count() == 1,
+        "{err}"
+    );
+    let small = write("grid-small.json", &lesson(150));
+    let out = run(&small, "10000000");
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
 }

@@ -389,7 +389,7 @@ fn end_of(text: &str) -> Option<(usize, usize)> {
 
 /// The line:column of the first `"key":` in the text, for errors found after
 /// reading.
-pub(super) fn find_key(text: &str, key: &str) -> Option<(usize, usize)> {
+pub fn find_key(text: &str, key: &str) -> Option<(usize, usize)> {
     let needle = format!("\"{key}\"");
     let mut from = 0;
     while let Some(i) = text[from..].find(&needle) {

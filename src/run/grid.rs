@@ -35,6 +35,18 @@ pub struct Objects {
     pub tree_tests: (u32, u32),
 }
 
+/// The most memory listing a grid's objects may take, whatever the step
+/// budget: a student's laptop, or the browser's tab, has room for it.
+pub const MAX_REGISTRATION_BYTES: u64 = 1 << 30;
+
+/// About the bytes the listing of `entries` takes at its peak: an entry
+/// (cell, object) of 8 bytes while they are sorted, 4 in its cell's list
+/// after, and each listing cell's own list (32 bytes) and key.
+pub fn registration_bytes(grid: &UniformGrid, entries: u64) -> u64 {
+    let cells = entries.min(grid.nx as u64 * grid.ny as u64);
+    entries * 12 + cells * 36
+}
+
 fn run(g: &GridScene, limit: usize) -> Result<GridRun, Overflow> {
     let grid = UniformGrid::new(g.bounds.0, g.cells.0, g.cells.1);
     let ray = g.ray.ray();
@@ -87,6 +99,17 @@ impl Runs for GridScene {
             .map(|p| crate::geom::Aabb::from_points(p.iter().copied()))
             .collect();
         let n = grid.registrations(&boxes);
+        let bytes = registration_bytes(&grid, n);
+        if bytes > MAX_REGISTRATION_BYTES {
+            return Err(TooBig {
+                field: "shapes",
+                message: format!(
+                    "the shapes' boxes cover {n} cells in all, about {} MB, over the {} MB a grid may use; use fewer or smaller shapes, or fewer cells",
+                    bytes >> 20,
+                    MAX_REGISTRATION_BYTES >> 20
+                ),
+            });
+        }
         if n > budget.max_steps as u64 {
             return Err(TooBig {
                 field: "shapes",
@@ -122,16 +145,7 @@ impl TraceFields for GridRun {
             w.field("tree_box_tests", &o.tree_tests.0)?;
             w.field("tree_shape_tests", &o.tree_tests.1)?;
             w.field("brute_force_shape_tests", &o.names.len())?;
-            let registered: serde_json::Map<String, serde_json::Value> = o
-                .held
-                .cells
-                .iter()
-                .map(|(code, list)| {
-                    let names: Vec<&str> = list.iter().map(|&s| o.names[s as usize].as_str()).collect();
-                    (format!("{},{}", code % 65536, code / 65536), json!(names))
-                })
-                .collect();
-            w.field("registered", &registered)?;
+            w.field("registered", &Registered(o))?;
         }
         w.lines("cells", &self.cells)?;
         let names = self.names();
@@ -140,5 +154,29 @@ impl TraceFields for GridRun {
 
     fn step_json(&self, k: usize) -> Option<serde_json::Value> {
         self.steps.get(k).map(|s| s.to_json(self.names()))
+    }
+}
+
+/// Each cell's list of object names, as a JSON object (`"i,j": [names]`),
+/// serialized as it is written: a grid may list millions of entries, and a
+/// JSON value of each would take a hundred bytes or more apiece.
+struct Registered<'a>(&'a Objects);
+
+impl serde::Serialize for Registered<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let o = self.0;
+        s.collect_map(o.held.cells.iter().map(|(code, list)| {
+            let names = Names(list, &o.names);
+            (format!("{},{}", code % 65536, code / 65536), names)
+        }))
+    }
+}
+
+/// A cell's objects by name.
+struct Names<'a>(&'a [u32], &'a [String]);
+
+impl serde::Serialize for Names<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.0.iter().map(|&k| &self.1[k as usize]))
     }
 }
