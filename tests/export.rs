@@ -50,6 +50,21 @@ fn exports_every_frame_with_an_index_and_a_contact_sheet() {
     let png = std::fs::read(out.join("frame-0001.png")).unwrap();
     let (w, h, _) = treestep::render::skia::decode_png(&png).unwrap();
     assert_eq!((w, h), (1280, 720));
+    // The contact sheet, streamed a row of thumbnails at a time, decodes
+    // whole: 15 frames in 4 columns of 320 x 180 thumbnails, and the first
+    // thumbnail is the first frame, shrunk (its background, top left).
+    let sheet = std::fs::read(out.join("contact-sheet.png")).unwrap();
+    let (sw, sh, rgb) = treestep::render::skia::decode_png(&sheet).unwrap();
+    let cols = ((steps + 1) as f64 * 0.75).sqrt().ceil() as u32;
+    let rows = (steps as u32 + 1).div_ceil(cols);
+    assert_eq!((sw, sh), (cols * 332 + 12, 44 + rows * 212 + 12));
+    let (_, _, first) = treestep::render::skia::decode_png(&png).unwrap();
+    let at = |x: u32, y: u32| &rgb[((y * sw + x) * 3) as usize..][..3];
+    assert_eq!(
+        at(12 + 2, 44 + 2),
+        &first[6..9],
+        "the first thumbnail starts below the title"
+    );
     // Nothing else is left beside the output.
     assert_eq!(files(&d), vec!["slides".to_string()]);
 }

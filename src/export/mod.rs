@@ -760,9 +760,14 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
     let text = serde_json::to_string_pretty(&index).expect("JSON values serialize") + "\n";
     let p = tmp.join("index.json");
     std::fs::write(&p, text).map_err(|e| io_err(&p, e))?;
-    let sheet = contact_sheet(lesson, outcome, wanted, job.theme);
     let p = tmp.join("contact-sheet.png");
-    std::fs::write(&p, sheet).map_err(|e| io_err(&p, e))?;
+    std::fs::File::create(&p)
+        .and_then(|f| {
+            let mut w = std::io::BufWriter::new(f);
+            contact_sheet(lesson, outcome, wanted, job.theme, &mut w)?;
+            std::io::Write::flush(&mut w)
+        })
+        .map_err(|e| io_err(&p, e))?;
     Ok(())
 }
 
@@ -974,8 +979,16 @@ pub fn estimate(deck: &Deck, job: &Job, style: &Style) -> Result<u64, ExportErro
     Ok(one + per * (n as u64 - 1))
 }
 
-/// Every frame as a numbered thumbnail on one page.
-pub fn contact_sheet(lesson: &Lesson, outcome: &Outcome, wanted: &[usize], theme: ThemeName) -> Vec<u8> {
+/// Every frame as a numbered thumbnail on one page, written to `out` as a
+/// PNG one row of thumbnails at a time: a sheet of 8,000 frames is a tall
+/// picture, but no more than a row of it is ever held in memory.
+pub fn contact_sheet(
+    lesson: &Lesson,
+    outcome: &Outcome,
+    wanted: &[usize],
+    theme: ThemeName,
+    out: &mut dyn std::io::Write,
+) -> std::io::Result<()> {
     // Thumbnails shrink for long lessons, so that the sheet stays one page.
     let (tw, th) = if wanted.len() <= 100 {
         (320u32, 180u32)
@@ -984,59 +997,68 @@ pub fn contact_sheet(lesson: &Lesson, outcome: &Outcome, wanted: &[usize], theme
     };
     let cols = (wanted.len() as f64 * 0.75).sqrt().ceil().clamp(1.0, 32.0) as u32;
     let rows = (wanted.len() as u32).div_ceil(cols).max(1);
-    let (gap, label) = (12u32, 20u32);
+    let (gap, label, head) = (12u32, 20u32, 44u32);
+    let band = th + label + gap;
     let w = cols * (tw + gap) + gap;
-    let h = 44 + rows * (th + label + gap) + gap;
+    let h = head + rows * band + gap;
     let style = Style::slide(tw, th, theme);
-    let th_ = style.theme.clone();
-    let mut sheet = crate::render::DisplayList::new(w, h, th_.background);
-    sheet.push(Item::Text(Text {
+    let colors = style.theme.clone();
+    let mut enc = png::Encoder::new(out, w, h);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Fast);
+    let mut writer = enc.write_header().map_err(std::io::Error::other)?;
+    let mut png = writer.stream_writer()?;
+    let mut rgb = Vec::new();
+    let mut put = |pm: &tiny_skia::Pixmap, png: &mut png::StreamWriter<'_, _>| {
+        rgb.clear();
+        rgb.extend(pm.data().chunks_exact(4).flat_map(|px| [px[0], px[1], px[2]]));
+        png.write_all(&rgb)
+    };
+    use std::io::Write as _;
+    let mut top = crate::render::DisplayList::new(w, head, colors.background);
+    top.push(Item::Text(Text {
         pos: Pt::new(gap as f32, 14.0),
         text: format!("{} — {} frames", lesson.title, wanted.len()),
         size: 20.0,
         anchor: Anchor::TopLeft,
         font: Font::Sans,
-        color: th_.text,
+        color: colors.text,
     }));
-    let mut pm = skia::render(&sheet);
+    put(&skia::render(&top), &mut png)?;
     let mut frames = Frames::new(lesson, outcome);
-    for (k, &i) in wanted.iter().enumerate() {
-        let (c, r) = (k as u32 % cols, k as u32 / cols);
-        let x = gap + c * (tw + gap);
-        let y = 44 + r * (th + label + gap);
-        frames.seek(i);
-        let thumb = skia::render(&frames.draw(&style));
-        pm.draw_pixmap(
-            x as i32,
-            y as i32,
-            thumb.as_ref(),
-            &tiny_skia::PixmapPaint::default(),
-            tiny_skia::Transform::identity(),
-            None,
-        );
-        let mut lab = crate::render::DisplayList::new(tw, label, th_.background);
-        lab.push(Item::Rect {
-            rect: Rect::new(0.0, 0.0, tw as f32, label as f32),
-            fill: Some(th_.background),
-            stroke: None,
-        });
-        lab.push(Item::Text(Text {
-            pos: Pt::new(0.0, 3.0),
-            text: format!("{}", i + 1),
-            size: 13.0,
-            anchor: Anchor::TopLeft,
-            font: Font::Mono,
-            color: th_.muted,
-        }));
-        let l = skia::render(&lab);
-        pm.draw_pixmap(
-            x as i32,
-            (y + th) as i32,
-            l.as_ref(),
-            &tiny_skia::PixmapPaint::default(),
-            tiny_skia::Transform::identity(),
-            None,
-        );
+    for row in wanted.chunks(cols as usize) {
+        let mut pm = skia::render(&crate::render::DisplayList::new(w, band, colors.background));
+        for (c, &i) in row.iter().enumerate() {
+            let x = (gap + c as u32 * (tw + gap)) as i32;
+            frames.seek(i);
+            let thumb = skia::render(&frames.draw(&style));
+            let paint = tiny_skia::PixmapPaint::default();
+            pm.draw_pixmap(x, 0, thumb.as_ref(), &paint, tiny_skia::Transform::identity(), None);
+            let mut lab = crate::render::DisplayList::new(tw, label, colors.background);
+            lab.push(Item::Rect {
+                rect: Rect::new(0.0, 0.0, tw as f32, label as f32),
+                fill: Some(colors.background),
+                stroke: None,
+            });
+            lab.push(Item::Text(Text {
+                pos: Pt::new(0.0, 3.0),
+                text: format!("{}", i + 1),
+                size: 13.0,
+                anchor: Anchor::TopLeft,
+                font: Font::Mono,
+                color: colors.muted,
+            }));
+            let l = skia::render(&lab);
+            pm.draw_pixmap(x, th as i32, l.as_ref(), &paint, tiny_skia::Transform::identity(), None);
+        }
+        put(&pm, &mut png)?;
     }
-    skia::encode_png(&pm)
+    // Rows short of a full sheet (none here) and the bottom margin.
+    put(
+        &skia::render(&crate::render::DisplayList::new(w, gap, colors.background)),
+        &mut png,
+    )?;
+    png.finish().map_err(std::io::Error::other)?;
+    writer.finish().map_err(std::io::Error::other)
 }
