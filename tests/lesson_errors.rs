@@ -43,17 +43,17 @@ fn an_unknown_kind_or_field_is_an_error() {
     expect(
         r#"{"title": "t", "kind": "octree"}"#,
         Some("kind"),
-        "unknown variant `octree`",
+        "must be one of \"bsp\", \"aabb\", \"quadtree\", \"grid\"; found \"octree\"",
     );
     expect(
         &format!(r#"{{{BSP}, "segments": [], "colour": 1}}"#),
         Some("colour"),
-        "unknown field `colour`",
+        "unknown field; this object takes",
     );
     expect(
         &format!(r#"{{{BSP}, "segments": [{{"name": "A", "a": [0, 0], "b": [1, 0], "c": 1}}]}}"#),
         Some("segments[0].c"),
-        "unknown field `c`",
+        "unknown field; this object takes name, a, b",
     );
     expect(r#"{"title": "t"}"#, None, "missing field `kind`");
 }
@@ -77,7 +77,7 @@ fn wrong_types_and_coordinate_counts_are_errors() {
     expect(
         &format!(r#"{{{BSP}, "segments": "none"}}"#),
         Some("segments"),
-        "invalid type",
+        "takes a list; found \"none\"",
     );
     expect(
         &format!(r#"{{{BSP}, "segments": [{{"name": "A", "a": [0, 0, 0], "b": [1, 0]}}]}}"#),
@@ -92,7 +92,7 @@ fn wrong_types_and_coordinate_counts_are_errors() {
     expect(
         &format!(r#"{{{GRID}, "ray": {{"origin": ["x", 0], "dir": [1, 0]}}}}"#),
         Some("ray.origin[0]"),
-        "invalid type",
+        "takes a number; found \"x\"",
     );
 }
 
@@ -111,7 +111,7 @@ fn numbers_out_of_range_are_errors() {
     expect(
         r#"{"title": "t", "kind": "quadtree", "bounds": {"min": [0, 0], "max": [4, 4]}, "points": [], "query": {"locate": [1, 1]}, "capacity": -1}"#,
         Some("capacity"),
-        "invalid value",
+        "takes a whole number from 1 to 1000000 (default 1); found -1",
     );
     expect(
         r#"{"title": "t", "kind": "quadtree", "bounds": {"min": [0, 0], "max": [4, 4]}, "points": [], "query": {"locate": [1, 1]}, "max_depth": 40}"#,
@@ -464,7 +464,7 @@ fn a_malformed_note_is_an_error_at_its_field() {
     expect(
         &format!(r#"{{{NOTES_BSP}, "notes": [{{"at": {{"op": "pop"}}, "text": "x", "frame": 3}}]}}"#),
         Some("notes[0].frame"),
-        "unknown field `frame`",
+        "unknown field; this object takes at, text",
     );
 }
 
@@ -536,12 +536,12 @@ fn a_bad_select_or_slabs_value_is_an_error_at_its_field() {
     expect(
         &format!(r#"{{{SHAPES}, "build": {{"select": "bubble"}}}}"#),
         Some("build.select"),
-        "unknown variant `bubble`",
+        "must be one of \"quickselect\", \"sort\"; found \"bubble\"",
     );
     expect(
         &format!(r#"{{{SHAPES}, "slabs": 3}}"#),
         Some("slabs"),
-        "expected a boolean",
+        "takes true or false; found 3",
     );
 }
 
@@ -558,7 +558,7 @@ fn a_bound_needs_the_ray_tracer_loop_and_a_known_kind() {
     expect(
         &format!(r#"{{{SHAPES}, "search": "brute_force", "bound": "sphere"}}"#),
         Some("bound"),
-        "unknown variant `sphere`",
+        "must be one of \"none\", \"circle\", \"box\"; found \"sphere\"",
     );
 }
 
@@ -627,7 +627,7 @@ fn a_camera_is_checked_at_its_fields() {
     expect(
         &cam(r#""eye": [0, 0], "look": [1, 0], "fov_deg": 60, "pixels": 8, "zoom": 2"#),
         Some("camera.zoom"),
-        "unknown field `zoom`",
+        "unknown field; this object takes",
     );
     let both = format!(
         r#"{{{SHAPES}, "ray": {{"origin": [0, 0], "dir": [1, 0]}}, "camera": {{"eye": [0, 0], "look": [1, 0], "fov_deg": 60, "pixels": 8}}}}"#
@@ -688,6 +688,117 @@ fn show_steps_names_the_kinds_steps() {
     expect(
         &format!(r#"{{{GRID}, "ray": {{"origin": [0, 0], "dir": [1, 1]}}, "show_steps": "visit"}}"#),
         Some("show_steps"),
-        "a sequence",
+        "takes a list; found \"visit\"",
     );
+}
+
+/// One bad lesson per kind of field, through the binary: one line under
+/// 200 characters with the file, line:column, the field, what it takes in
+/// the format's words and what was found (issue 32, items 12 to 16).
+#[test]
+fn each_kind_of_field_is_explained_in_one_short_line() {
+    let quad = r#""title": "t", "kind": "quadtree", "bounds": {"min": [0, 0], "max": [4, 4]}, "points": [], "query": {"locate": [1, 1]}"#;
+    let long = "y".repeat(300);
+    let cases: Vec<(String, &str, Vec<&str>)> = vec![
+        // An enum given a number, a list, an object, null and a bad name.
+        (
+            format!(r#"{{{BSP}, "segments": [], "order": 3}}"#),
+            "1:71: field `order`",
+            vec!["must be one of \"back_to_front\", \"front_to_back\"", "found 3"],
+        ),
+        (
+            format!(r#"{{{BSP}, "segments": [], "splitter": {{"rule": [1, 2]}}}}"#),
+            "field `splitter.rule`",
+            vec!["must be one of \"first\", \"random\", \"least_splits\"", "found [1,2]"],
+        ),
+        (
+            r#"{"title": "t", "kind": {}}"#.to_string(),
+            "1:24: field `kind`",
+            vec!["must be one of \"bsp\", \"aabb\", \"quadtree\", \"grid\"", "found {}"],
+        ),
+        (
+            format!(r#"{{{BSP}, "segments": [], "order": "sideways"}}"#),
+            "field `order`",
+            vec!["must be one of", "found \"sideways\""],
+        ),
+        // Numbers with a documented range.
+        (
+            format!(r#"{{{quad}, "capacity": true}}"#),
+            "field `capacity`",
+            vec!["takes a whole number from 1 to 1000000", "found true"],
+        ),
+        (
+            format!(r#"{{{quad}, "max_depth": "deep"}}"#),
+            "field `max_depth`",
+            vec!["takes a whole number from 0 to 16", "found \"deep\""],
+        ),
+        (
+            r#"{"title": "t", "kind": "grid", "bounds": {"min": [0, 0], "max": [4, 4]}, "cells": [4, -1], "ray": {"origin": [0, 0], "dir": [1, 1]}}"#.to_string(),
+            "field `cells[1]`",
+            vec!["takes a whole number of cells from 1 to 4096", "found -1"],
+        ),
+        (
+            format!(r#"{{{BSP}, "segments": [], "splitter": {{"rule": "random", "seed": 1.5}}}}"#),
+            "field `splitter.seed`",
+            vec!["takes a whole number, 0 or more", "found 1.5"],
+        ),
+        // A list, an object and a string given the wrong thing.
+        (
+            format!(r#"{{{BSP}, "segments": {{}}}}"#),
+            "field `segments`",
+            vec!["takes a list; found an object"],
+        ),
+        (
+            format!(r#"{{{GRID}, "ray": "east"}}"#),
+            "field `ray`",
+            vec!["takes an object; found \"east\""],
+        ),
+        (
+            format!(r#"{{{BSP}, "segments": [], "intro": 5}}"#),
+            "field `intro`",
+            vec!["takes a string; found 5"],
+        ),
+        // A long value is cut; a line separator in a name is escaped.
+        (
+            format!(r#"{{"title": "t", "kind": "bsp", "segments": [], "eye": "{long}"}}"#),
+            "field `eye`",
+            vec!["takes a point [x, y] of two numbers; found \"yyyy", "…"],
+        ),
+        (
+            format!("{{{BSP}, \"segments\": [], \"order\": \"a\u{2028}b\u{2029}\"}}"),
+            "field `order`",
+            vec!["found \"a\\u{2028}b\\u{2029}\""],
+        ),
+    ];
+    let banned = [
+        "sequence",
+        "map,",
+        "expected value",
+        "18446744073709551615",
+        "4294967295",
+        "u64",
+        "u32",
+    ];
+    for (json, place, words) in &cases {
+        let p = temp_lesson("field.json", json);
+        let (code, _, err) = treestep(&["check", p.to_str().unwrap()]);
+        assert_eq!(code, 2, "{json}");
+        assert_eq!(err.lines().count(), 1, "one line: {err:?}");
+        let line = err.trim_end();
+        assert!(
+            line.chars().count() < 200,
+            "{} characters: {line}",
+            line.chars().count()
+        );
+        assert!(
+            line.contains("field.json:") && line.contains(place),
+            "{line} should hold {place}"
+        );
+        for w in words {
+            assert!(line.contains(w), "{line} should say {w:?}");
+        }
+        for b in banned {
+            assert!(!line.contains(b), "{line} says {b:?}");
+        }
+    }
 }

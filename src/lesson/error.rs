@@ -29,7 +29,7 @@ impl fmt::Display for LessonError {
 impl std::error::Error for LessonError {}
 
 /// The longest quoted value a message shows whole.
-const LONGEST: usize = 64;
+const LONGEST: usize = 40;
 
 /// A message fit for one line of a terminal, in the lesson's terms: control
 /// characters escaped, a long quoted value cut with "…", a long number
@@ -37,7 +37,7 @@ const LONGEST: usize = 64;
 pub fn tidy(message: &str) -> String {
     let mut s = message.to_string();
     for (rust, json) in [
-        ("a sequence", "an array"),
+        ("a sequence", "a list"),
         ("a map", "an object"),
         ("u8", "a whole number from 0 to 255"),
         ("u16", "a whole number from 0 to 65535"),
@@ -85,7 +85,7 @@ pub fn tidy(message: &str) -> String {
             }
             None => {}
         }
-        if c.is_control() {
+        if breaks_a_line(c) {
             out.extend(c.escape_default());
         } else if quoted.is_none_or(|(_, n)| n <= LONGEST - 4) {
             out.push(c);
@@ -93,6 +93,15 @@ pub fn tidy(message: &str) -> String {
         i += 1;
     }
     out
+}
+
+/// Whether a terminal or a log may take `c` as a line break or a control:
+/// the C0 and C1 controls, the line and paragraph separators, and the
+/// invisible marks that reorder or hide text (bidirectional overrides and
+/// isolates, zero-width characters, the byte-order mark).
+fn breaks_a_line(c: char) -> bool {
+    c.is_control()
+        || matches!(c, '\u{2028}' | '\u{2029}' | '\u{200B}'..='\u{200F}' | '\u{202A}'..='\u{202E}' | '\u{2060}'..='\u{2069}' | '\u{FEFF}')
 }
 
 /// serde names the Rust type it expected (`struct RawBox`, `enum RuleName`);
@@ -147,6 +156,8 @@ mod tests {
         assert_eq!(tidy("unknown variant `grid\n`"), "unknown variant `grid\\n`");
         assert_eq!(tidy("unknown field `x\ny`"), "unknown field `x\\ny`");
         assert!(!tidy("`\u{1b}[31m`").contains('\u{1b}'));
+        assert_eq!(tidy("name `a\u{2028}b\u{2029}`"), "name `a\\u{2028}b\\u{2029}`");
+        assert_eq!(tidy("`\u{202E}evil`"), "`\\u{202e}evil`");
         let long = format!("the name \"{}\" is too long", "a".repeat(100_000));
         let t = tidy(&long);
         assert!(

@@ -345,14 +345,86 @@ pub(super) fn read<T: for<'de> Deserialize<'de>>(text: &str, file: &str) -> Resu
     let mut de = serde_json::Deserializer::from_str(text);
     let value = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
-        let mut err = json_error(file, (path != ".").then_some(path), e.into_inner());
+        let mut err = json_error(file, (path != ".").then(|| path.clone()), e.into_inner());
         if let Some(word) = err.position.and_then(|p| not_a_number(text, p)) {
             err.message = format!("{word} is not a number in JSON; write a finite number");
+            return err;
         }
+        // An enum field given a number, a list or an object: serde says
+        // only "expected value"; the names it takes are asked of serde by
+        // reading the lesson again with a name no field takes put there.
+        let names = (err.message == "expected value")
+            .then(|| err.position.and_then(|p| enum_names::<T>(text, p, &path)))
+            .flatten();
+        let (names, value) = match names {
+            Some((n, v, at)) => {
+                err.position = Some(at);
+                (Some(n), Some(v))
+            }
+            None => (None, None),
+        };
+        err.message = super::explain::explain(err.field.as_deref(), &err.message, names.as_deref(), value.as_deref());
         err
     })?;
     de.end().map_err(|e| json_error(file, None, e))?;
     Ok(value)
+}
+
+/// The names the enum field at `path` takes, the JSON text found there
+/// (cut short) and where it starts, for a value serde stopped in at
+/// `(line, column)`.
+fn enum_names<T: for<'de> Deserialize<'de>>(
+    text: &str,
+    (line, column): (usize, usize),
+    path: &str,
+) -> Option<(Vec<String>, String, (usize, usize))> {
+    let line_start = if line == 1 {
+        0
+    } else {
+        text.match_indices('\n').nth(line - 2)?.0 + 1
+    };
+    let from = line_start + column.checked_sub(1)?;
+    let rest = text.get(from..)?;
+    let mut start = from + (rest.len() - rest.trim_start().len());
+    // Inside an empty object or list, serde stops at its end.
+    if text[start..].starts_with(['}', ']']) {
+        let before = text[..start].trim_end();
+        if before.ends_with(['{', '[']) {
+            start = before.len() - 1;
+        }
+    }
+    let rest = &text[start..];
+    let mut values = serde_json::Deserializer::from_str(rest).into_iter::<serde::de::IgnoredAny>();
+    values.next()?.ok()?;
+    let len = values.byte_offset();
+    let probe = format!("{}\"\\u0001\"{}", &text[..start], &text[start + len..]);
+    let mut de = serde_json::Deserializer::from_str(&probe);
+    let e = serde_path_to_error::deserialize::<_, T>(&mut de).err()?;
+    if e.path().to_string() != path {
+        return None;
+    }
+    let message = e.into_inner().to_string();
+    let (_, expected) = message.split_once("unknown variant `\u{1}`, expected ")?;
+    let expected = expected.rsplit_once(" at line ").map_or(expected, |(m, _)| m);
+    let names: Vec<String> = expected
+        .trim_start_matches("one of ")
+        .split([',', ' '])
+        .filter(|w| w.len() >= 2 && w.starts_with('`') && w.ends_with('`'))
+        .map(|w| format!("\"{}\"", &w[1..w.len() - 1]))
+        .collect();
+    let raw = &rest[..len];
+    let found = match serde_json::from_str::<serde_json::Value>(raw) {
+        Ok(v) if raw.len() <= 4096 => v.to_string(),
+        _ => raw.split_whitespace().collect::<Vec<_>>().join(" "),
+    };
+    let found = if found.chars().count() > 40 {
+        found.chars().take(39).collect::<String>() + "…"
+    } else {
+        found
+    };
+    let line = text[..start].matches('\n').count() + 1;
+    let column = start - text[..start].rfind('\n').map_or(0, |n| n + 1) + 1;
+    (!names.is_empty()).then_some((names, found, (line, column)))
 }
 
 /// A NaN or infinity just before `(line, column)`, where serde stops at it.

@@ -13,6 +13,7 @@ use serde::Serialize;
 
 mod error;
 pub use error::*;
+mod explain;
 mod load;
 pub use load::*;
 mod values;
