@@ -61,6 +61,23 @@ pub fn source_of(name: &str) -> String {
     }
 }
 
+/// The lesson in an autosave the sandbox set aside (`{"source", "lesson",
+/// "frame"}`, the lesson as JSON text), so that `treestep --max-steps N
+/// open autosave.json.over-budget-DATE` opens the scene it kept.
+fn autosaved(path: &std::path::Path) -> Option<String> {
+    #[derive(serde::Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct Saved {
+        #[allow(dead_code)]
+        source: String,
+        lesson: String,
+        #[allow(dead_code)]
+        frame: usize,
+    }
+    let text = std::fs::read_to_string(path).ok()?;
+    serde_json::from_str::<Saved>(&text).ok().map(|s| s.lesson)
+}
+
 /// Loads a lesson from a path, or a shipped lesson by name, and runs it. A
 /// file of that name wins; a folder never does (an export folder is often
 /// named like its lesson), so `grid-ray-walk/` beside you still leaves
@@ -73,9 +90,10 @@ pub fn open(
     let name = arg.unwrap_or(DEFAULT);
     let file = source_of(name);
     let shipped = builtin(name).filter(|_| !Path::new(name).is_file());
-    let l = match shipped {
-        Some(json) => crate::lesson::parse(json, &file),
-        None => crate::lesson::load(Path::new(name)),
+    let l = match (shipped, autosaved(Path::new(name))) {
+        (Some(json), _) => crate::lesson::parse(json, &file),
+        (None, Some(json)) => crate::lesson::parse(&json, &file),
+        (None, None) => crate::lesson::load(Path::new(name)),
     }
     .map_err(|e| e.to_string())?;
     let outcome = crate::run::try_run(&l, budget).map_err(|e| {

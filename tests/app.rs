@@ -541,6 +541,98 @@ fn edits_are_autosaved_and_come_back() {
     assert_eq!(fresh.session.source(), treestep::lessons::DEFAULT);
 }
 
+/// The files beside the autosave whose names start with `prefix`.
+fn beside(dir: &std::path::Path, prefix: &str) -> Vec<std::path::PathBuf> {
+    let mut v: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with(prefix))
+        .map(|e| e.path())
+        .collect();
+    v.sort();
+    v
+}
+
+/// An autosave the app cannot restore is never dropped: a truncated one is
+/// moved aside and the window says why and where, and the next edit's
+/// save does not touch it (issue 32, item 3).
+#[test]
+fn an_unreadable_autosave_is_kept_aside_and_named() {
+    let dir = common::Scratch::new("autosave-broken");
+    let path = dir.join("autosave.json");
+    let mut app = TreestepApp::new(Some(path.clone()));
+    app.session.apply(Command::OpenBuiltin("quadtree-range".into()));
+    app.session.apply(Command::AddAt(glam::DVec2::new(1.0, 1.0), 10.0));
+    let whole = std::fs::read(&path).unwrap();
+    drop(app);
+    std::fs::write(&path, &whole[..whole.len() / 2]).unwrap();
+    let mut back = TreestepApp::new(Some(path.clone()));
+    assert_eq!(back.session.source(), treestep::lessons::DEFAULT);
+    let kept = beside(&dir, "autosave.json.broken-");
+    assert_eq!(kept.len(), 1, "{kept:?}");
+    assert_eq!(
+        std::fs::read(&kept[0]).unwrap(),
+        &whole[..whole.len() / 2],
+        "kept whole"
+    );
+    let said = back.session.error().expect("the window says so").to_string();
+    assert!(
+        said.contains(&kept[0].display().to_string()) && said.contains("not a whole autosave"),
+        "{said}"
+    );
+    // The first edit saves the new session; the kept one stays.
+    back.session.apply(Command::AddSegment(
+        glam::DVec2::new(1.0, 1.0),
+        glam::DVec2::new(2.0, 3.0),
+    ));
+    assert!(path.exists());
+    assert_eq!(std::fs::read(&kept[0]).unwrap(), &whole[..whole.len() / 2]);
+}
+
+/// `--max-steps` applies to the restore as to a file; a scene over the
+/// budget is kept aside with the refusal a file gets, and `treestep
+/// --max-steps N open` (here `check`, the same loader) takes the kept file.
+#[test]
+fn an_autosave_over_the_budget_is_refused_as_a_file_is_and_kept() {
+    use treestep::run::Budget;
+    let dir = common::Scratch::new("autosave-budget");
+    let path = dir.join("autosave.json");
+    let mut app = TreestepApp::new(Some(path.clone()));
+    app.session.apply(Command::OpenBuiltin("bsp-least-splits".into()));
+    app.session.apply(Command::AddSegment(
+        glam::DVec2::new(1.0, 1.0),
+        glam::DVec2::new(2.0, 3.0),
+    ));
+    let edited = app.session.lesson().clone();
+    let steps = app.session.outcome().step_count();
+    let saved = std::fs::read(&path).unwrap();
+    drop(app);
+    // Within a budget that is large enough, it comes back.
+    let back = TreestepApp::with_budget(Some(path.clone()), Budget { max_steps: steps });
+    assert_eq!(back.session.lesson(), &edited);
+    assert!(back.session.error().is_none());
+    drop(back);
+    // Under a smaller one, it is set aside, whole, and the refusal named.
+    let small = TreestepApp::with_budget(Some(path.clone()), Budget { max_steps: steps / 2 });
+    assert_eq!(small.session.source(), treestep::lessons::DEFAULT);
+    let kept = beside(&dir, "autosave.json.over-budget-");
+    assert_eq!(kept.len(), 1, "{kept:?}");
+    assert_eq!(std::fs::read(&kept[0]).unwrap(), saved);
+    let said = small.session.error().unwrap();
+    assert!(
+        said.contains("bsp-least-splits: field `")
+            && said.contains("--max-steps")
+            && said.contains(&kept[0].display().to_string()),
+        "{said}"
+    );
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_treestep"))
+        .args(["--max-steps", &steps.to_string(), "check"])
+        .arg(&kept[0])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
 #[test]
 fn without_a_display_the_app_points_to_export() {
     // Bare `treestep` and `treestep open` say the same, with the same code.

@@ -109,20 +109,29 @@ impl TreestepApp {
     /// The app on the autosaved session if there is one, else on the default
     /// lesson.
     pub fn new(autosave: Option<PathBuf>) -> Self {
-        Self::with_store(autosave.map(|p| Box::new(state::FileStore(p)) as Box<dyn state::Store>))
+        Self::with_budget(autosave, crate::run::Budget::default())
+    }
+
+    /// As [`TreestepApp::new`], the autosave restored within `budget`
+    /// (`--max-steps`), as a file would be opened.
+    pub fn with_budget(autosave: Option<PathBuf>, budget: crate::run::Budget) -> Self {
+        Self::with_store(
+            autosave.map(|p| Box::new(state::FileStore(p)) as Box<dyn state::Store>),
+            budget,
+        )
     }
 
     /// The app on the store's autosave if it holds a good one, else on the
-    /// default lesson; the session is kept in the store from then on.
-    pub fn with_store(store: Option<Box<dyn state::Store>>) -> Self {
-        let session = match store.map(Session::restore_store) {
-            Some(Ok(s)) => s,
-            Some(Err(store)) => {
+    /// default lesson (an autosave it cannot use is set aside, and the
+    /// window says where); the session is kept in the store from then on.
+    pub fn with_store(store: Option<Box<dyn state::Store>>, budget: crate::run::Budget) -> Self {
+        let session = match store {
+            Some(store) => Session::reopen(store, budget),
+            None => {
                 let mut s = Session::builtin(crate::lessons::DEFAULT).expect("the default lesson runs");
-                s.autosave_into(store);
+                s.set_budget(budget);
                 s
             }
-            None => Session::builtin(crate::lessons::DEFAULT).expect("the default lesson runs"),
         };
         TreestepApp {
             session,
@@ -157,7 +166,7 @@ impl TreestepApp {
     /// window's settings from eframe's storage, then the place the address
     /// names.
     pub fn on_web(cc: &eframe::CreationContext) -> Self {
-        let mut app = TreestepApp::with_store(platform::Host::autosave());
+        let mut app = TreestepApp::with_store(platform::Host::autosave(), crate::run::Budget::default());
         app.host = platform::Host::new(Some(&cc.egui_ctx));
         app.settings_from(cc.storage);
         if let Some(f) = app.host.address() {

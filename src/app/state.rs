@@ -122,6 +122,8 @@ pub struct Session {
     /// What an open or an edit may cost; one over it is refused, and the
     /// scene stays as it was.
     budget: Budget,
+    /// Whether this session came back from its autosave.
+    restored: bool,
 }
 
 impl Session {
@@ -155,6 +157,7 @@ impl Session {
             autosave: None,
             revision: 0,
             budget: Budget::default(),
+            restored: false,
         }
     }
 
@@ -584,22 +587,72 @@ impl Session {
         Session::restore_store(Box::new(FileStore(path.to_path_buf()))).ok()
     }
 
-    /// The session from a store's autosave, if it holds a good one; it
-    /// goes on saving there. Without one, the store comes back.
+    /// The session from a store's autosave, if it holds a good one that
+    /// runs within the default budget; it goes on saving there. Without
+    /// one, the store comes back untouched.
     pub fn restore_store(store: Box<dyn Store>) -> Result<Session, Box<dyn Store>> {
-        let read = || {
-            let s: Saved = serde_json::from_str(&store.load()?).ok()?;
-            let l = lesson::parse(&s.lesson, &s.source).ok()?;
-            let o = run::try_run(&l, Budget::default()).ok()?;
-            Some((s, l, o))
+        let s = Session::reopen(store, Budget::default());
+        if s.restored {
+            Ok(s)
+        } else {
+            Err(s.autosave.expect("restore keeps the store"))
+        }
+    }
+
+    /// The session the app opens on: the store's autosave, run within
+    /// `budget` (`--max-steps`), or else the default lesson. Nothing the
+    /// student saved is dropped: an autosave that cannot be read is moved
+    /// aside (`autosave.json.broken-DATE`), one whose scene is over the
+    /// budget too (`autosave.json.over-budget-DATE`, which `treestep
+    /// --max-steps N open` opens), and the window says why and where.
+    pub fn reopen(store: Box<dyn Store>, budget: Budget) -> Session {
+        let fresh = |store: Box<dyn Store>, said: Option<String>| {
+            let mut s = Session::builtin(crate::lessons::DEFAULT).expect("the default lesson runs");
+            s.budget = budget;
+            s.autosave = Some(store);
+            s.error = said;
+            s
         };
-        let Some((s, l, o)) = read() else {
-            return Err(store);
+        let Some(text) = store.load() else {
+            return fresh(store, None);
         };
-        let mut sess = Session::with(s.source, l, o);
-        sess.apply(Command::Seek(s.frame));
-        sess.autosave = Some(store);
-        Ok(sess)
+        let read = serde_json::from_str::<Saved>(&text)
+            .map_err(|e| format!("it is not a whole autosave ({e})"))
+            .and_then(|s| {
+                lesson::parse(&s.lesson, &s.source)
+                    .map(|l| (s, l))
+                    .map_err(|e| e.to_string())
+            });
+        let (saved, l) = match read {
+            Ok(x) => x,
+            Err(why) => {
+                let said = match store.set_aside("broken") {
+                    Ok(at) => format!("Your last session could not be restored: {why}. It is kept at {at}."),
+                    Err(e) => format!("Your last session could not be restored: {why}; nor set aside: {e}."),
+                };
+                return fresh(store, Some(said));
+            }
+        };
+        match run::try_run(&l, budget) {
+            Ok(o) => {
+                let mut sess = Session::with(saved.source, l, o);
+                sess.budget = budget;
+                sess.apply(Command::Seek(saved.frame));
+                sess.autosave = Some(store);
+                sess.restored = true;
+                sess
+            }
+            Err(e) => {
+                let refusal = format!("{}: {e}", saved.source);
+                let said = match store.set_aside("over-budget") {
+                    Ok(at) => format!(
+                        "Your last session is over the step limit ({refusal}). It is kept at {at}: `treestep --max-steps N open` it, with N above the limit."
+                    ),
+                    Err(err) => format!("Your last session is over the step limit ({refusal}); it could not be set aside: {err}."),
+                };
+                fresh(store, Some(said))
+            }
+        }
     }
 }
 
@@ -610,6 +663,10 @@ pub trait Store {
     fn load(&self) -> Option<String>;
     /// Replaces the stored text whole, or leaves the old.
     fn store(&self, text: &str) -> Result<(), String>;
+    /// Moves the stored text aside, whole, under a name of its own that
+    /// says `why` (`broken`, `over-budget`) and when, so that the next
+    /// save cannot overwrite it; says where it now is.
+    fn set_aside(&self, why: &str) -> Result<String, String>;
 }
 
 /// An autosave in a file, replaced atomically.
@@ -625,6 +682,24 @@ impl Store for FileStore {
             let _ = std::fs::create_dir_all(dir);
         }
         write_atomic(&self.0, text.as_bytes()).map_err(|e| format!("{}: {e}", self.0.display()))
+    }
+
+    fn set_aside(&self, why: &str) -> Result<String, String> {
+        let name = self
+            .0
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let stamp = crate::export::utc_stamp(std::time::SystemTime::now());
+        let mut to = self.0.with_file_name(format!("{name}.{why}-{stamp}"));
+        for n in 2.. {
+            if std::fs::symlink_metadata(&to).is_err() {
+                break;
+            }
+            to = self.0.with_file_name(format!("{name}.{why}-{stamp}-{n}"));
+        }
+        std::fs::rename(&self.0, &to).map_err(|e| format!("{}: {e}", self.0.display()))?;
+        Ok(to.display().to_string())
     }
 }
 

@@ -154,7 +154,7 @@ pub fn run(lesson: Option<&str>, budget: crate::run::Budget) -> Result<(), Strin
         "treestep",
         options,
         Box::new(move |cc| {
-            let mut app = TreestepApp::new(autosave.clone());
+            let mut app = TreestepApp::with_budget(autosave.clone(), budget);
             app.settings_from(cc.storage);
             if let Some((name, l, o)) = opened {
                 app.session = Session::from_run(name, l, o);

@@ -268,6 +268,22 @@ impl Store for LocalStore {
         s.set_item(AUTOSAVE_KEY, text)
             .map_err(|_| "the browser's storage is full: the autosave is the last one that fitted".to_string())
     }
+
+    fn set_aside(&self, why: &str) -> Result<String, String> {
+        let s = window()
+            .and_then(|w| w.local_storage().ok().flatten())
+            .ok_or("no local storage")?;
+        let text = s.get_item(AUTOSAVE_KEY).ok().flatten().unwrap_or_default();
+        let stamp: String = String::from(js_sys::Date::new_0().to_iso_string())
+            .chars()
+            .filter(|c| c.is_ascii_alphanumeric())
+            .collect();
+        let key = format!("{AUTOSAVE_KEY}.{why}-{stamp}");
+        s.set_item(&key, &text)
+            .map_err(|_| "the browser's storage is full, so it is still in the autosave".to_string())?;
+        let _ = s.remove_item(AUTOSAVE_KEY);
+        Ok(format!("this browser's storage for the site, under the key {key}"))
+    }
 }
 
 /// The id of the page's canvas (web/index.html).
