@@ -66,7 +66,6 @@ pub fn source_of(name: &str) -> String {
 /// open autosave.json.over-budget-DATE` opens the scene it kept.
 fn autosaved(path: &std::path::Path) -> Option<String> {
     #[derive(serde::Deserialize)]
-    #[serde(deny_unknown_fields)]
     struct Saved {
         #[allow(dead_code)]
         source: String,

@@ -1278,3 +1278,64 @@ fn collide_predictions_are_the_colliding_pairs_by_either_object() {
     assert_eq!(asked, want);
     assert_eq!(s.score().tried as usize, want.len());
 }
+
+/// Every delete says what it deleted, with Undo at hand (issue 32, item 4).
+#[test]
+fn a_delete_says_what_it_deleted_and_undo_brings_it_back() {
+    use treestep::app::edit::Handle;
+    let mut app = TreestepApp::new(None);
+    let before = app.session.lesson().clone();
+    let name = match &before.scene {
+        Scene::Bsp(b) => b.segments.0[0].name.0.clone(),
+        _ => unreachable!("the default lesson is a BSP scene"),
+    };
+    app.session.apply(Command::Delete(Handle::SegA(0)));
+    assert_ne!(app.session.lesson(), &before);
+    let (_, said) = app.session.notice().expect("a notice");
+    assert_eq!(said, format!("Deleted segment {name}. Undo brings it back."));
+    app.session.apply(Command::Undo);
+    assert_eq!(app.session.lesson(), &before);
+}
+
+/// Switching lessons keeps the edits of the lesson left, says so, and
+/// opening it again brings them back, one Undo from the lesson as shipped;
+/// the kept edits survive a restart (issue 32, item 5).
+#[test]
+fn edits_left_by_a_switch_are_kept_said_and_come_back() {
+    let dir = common::Scratch::new("kept-edits");
+    let path = dir.join("autosave.json");
+    let mut app = TreestepApp::new(Some(path.clone()));
+    app.session.apply(Command::OpenBuiltin("bsp-front-to-back".into()));
+    let shipped = app.session.lesson().clone();
+    app.session.apply(Command::AddSegment(
+        glam::DVec2::new(1.0, 1.0),
+        glam::DVec2::new(2.0, 3.0),
+    ));
+    let edited = app.session.lesson().clone();
+    assert_ne!(edited, shipped);
+    app.session.apply(Command::OpenBuiltin("quadtree-range".into()));
+    let (_, said) = app.session.notice().expect("the switch says so");
+    assert_eq!(
+        said,
+        "Your edits to bsp-front-to-back are kept: Undo, or open bsp-front-to-back again, to get them back."
+    );
+    // A restart in between loses nothing.
+    drop(app);
+    let mut app = TreestepApp::new(Some(path));
+    assert_eq!(app.session.source(), "quadtree-range");
+    app.session.apply(Command::OpenBuiltin("bsp-front-to-back".into()));
+    assert_eq!(app.session.lesson(), &edited, "the edited scene is back");
+    assert!(app
+        .session
+        .notice()
+        .unwrap()
+        .1
+        .contains("Undo shows it as it was opened"));
+    app.session.apply(Command::Undo);
+    assert_eq!(app.session.lesson(), &shipped, "one Undo gives the lesson as shipped");
+    // An unedited lesson switched away from says nothing.
+    let n = app.session.notice().map(|(n, _)| n);
+    app.session.apply(Command::OpenBuiltin("grid-ray-walk".into()));
+    app.session.apply(Command::OpenBuiltin("quadtree-range".into()));
+    assert_eq!(app.session.notice().map(|(n, _)| n), n);
+}

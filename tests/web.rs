@@ -351,10 +351,19 @@ fn the_site_works_in_chromium_as_a_student_meets_it() {
     let (x0, y0) = (v.0 as f32 + at.x, v.1 as f32 + at.y);
     let (x1, y1) = (x0 + 60.0, y0 - 40.0);
     let target = m.to_world(treestep::render::display::Pt::new(x1 - v.0 as f32, y1 - v.1 as f32));
+    // A segment's end, held still and then rested on before a drag.
+    let end = match &dl.scene {
+        treestep::lesson::Scene::Bsp(b) => b.segments.0[0].a.0,
+        _ => unreachable!(),
+    };
+    let at = m.to_screen(end);
+    let (hx, hy) = (v.0 as f32 + at.x, v.1 as f32 + at.y);
+    let (tx, ty) = (hx + 50.0, hy + 30.0);
+    let end_to = m.to_world(treestep::render::display::Pt::new(tx - v.0 as f32, ty - v.1 as f32));
     let t = browser(
         &base,
         out,
-        &serde_json::json!({"only": ["touch"], "drag": [x0, y0, x1, y1]}),
+        &serde_json::json!({"only": ["touch"], "drag": [x0, y0, x1, y1], "hold": [hx, hy, tx, ty]}),
     );
     let t = &t["touch"];
     assert_eq!(t["tapped"]["frame"], "2", "a tap on Forward did not step");
@@ -369,4 +378,36 @@ fn the_site_works_in_chromium_as_a_student_meets_it() {
         px < 3.0,
         "the eye went to {now:?}, {px:.1} px from where the finger let go ({target:?})"
     );
+    // A finger held still for 1.2 s deletes nothing (issue 32, item 4): no
+    // edit, so nothing autosaved and the scene as it was.
+    let segments = |saved: &Value| match lesson::parse(saved["lesson"].as_str().unwrap(), "autosave")
+        .unwrap()
+        .scene
+    {
+        treestep::lesson::Scene::Bsp(b) => b.segments.0,
+        _ => unreachable!(),
+    };
+    let held = &t["held"];
+    assert_eq!(held["scene"], t["st"]["scene"], "a held finger changed the scene");
+    if let Some(a) = held["autosave"].as_str() {
+        let kept = segments(&serde_json::from_str(a).unwrap());
+        assert_eq!(kept.len(), dl_segments(&dl), "a held finger deleted a segment");
+    }
+    // A finger that rests, then drags, moves the end it rests on.
+    let rested: Value = serde_json::from_str(t["rested"]["autosave"].as_str().expect("the drag autosaved")).unwrap();
+    let segs = segments(&rested);
+    assert_eq!(segs.len(), dl_segments(&dl), "a resting finger deleted a segment");
+    let px = m.to_screen(segs[0].a.0).distance(m.to_screen(end_to));
+    assert!(
+        px < 3.0,
+        "the end went to {:?}, {px:.1} px from where the finger let go",
+        segs[0].a.0
+    );
+}
+
+fn dl_segments(l: &Lesson) -> usize {
+    match &l.scene {
+        treestep::lesson::Scene::Bsp(b) => b.segments.0.len(),
+        _ => unreachable!(),
+    }
 }

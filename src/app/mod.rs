@@ -94,7 +94,12 @@ pub struct TreestepApp {
     buttons: Vec<(&'static str, egui::Rect)>,
     /// The last frame's work in milliseconds: drawing, then the address.
     work_ms: (f64, f64),
+    /// The notice shown, by its number, and since when (egui's clock).
+    toast: Option<(u64, f64)>,
 }
+
+/// How long a notice stays under the canvas.
+const NOTICE_SECONDS: f64 = 10.0;
 
 /// A gap between canvas panels that can be dragged.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -157,6 +162,7 @@ impl TreestepApp {
             shared: None,
             scene_place: None,
             first_frame: None,
+            toast: None,
             buttons: Vec::new(),
             work_ms: (0.0, 0.0),
         }
@@ -559,6 +565,37 @@ impl TreestepApp {
 
     /// Predict mode's score, the verdict on the last answer, and the
     /// question: in the side panel, or under the timeline while it is hidden.
+    /// The session's newest notice (a delete, edits set aside), with Undo
+    /// beside it, for [`NOTICE_SECONDS`] after it is first shown.
+    fn notice(&mut self, ui: &mut egui::Ui, now: f64) {
+        let Some((id, text)) = self.session.notice() else {
+            return;
+        };
+        let since = match self.toast {
+            Some((shown, at)) if shown == id => at,
+            _ => {
+                self.toast = Some((id, now));
+                now
+            }
+        };
+        let left = NOTICE_SECONDS - (now - since);
+        if left <= 0.0 {
+            return;
+        }
+        let text = text.to_string();
+        ui.ctx().request_repaint_after(std::time::Duration::from_secs_f64(left));
+        ui.horizontal_wrapped(|ui| {
+            ui.strong(text);
+            if self.session.can_undo() && ui.button("Undo").clicked() {
+                self.command(Command::Undo);
+                self.toast = Some((id, f64::NEG_INFINITY));
+            }
+            if ui.small_button("Hide").clicked() {
+                self.toast = Some((id, f64::NEG_INFINITY));
+            }
+        });
+    }
+
     fn predict_status(&self, ui: &mut egui::Ui) {
         let sc = self.session.score();
         ui.label(format!("Score: {} of {}", sc.right, sc.tried));
@@ -1086,7 +1123,10 @@ impl TreestepApp {
                 }
             }
         }
-        if resp.secondary_clicked() {
+        // The right button only: egui counts a long touch as a secondary
+        // click too, and a finger held still, or resting before a drag,
+        // must never delete.
+        if resp.clicked_by(egui::PointerButton::Secondary) {
             if let Some(h) = resp
                 .interact_pointer_pos()
                 .and_then(|p| element_under(self.session.lesson(), p).or_else(|| near_handle(local(p))))
@@ -1261,6 +1301,7 @@ impl TreestepApp {
             if let Some(e) = self.session.error() {
                 ui.colored_label(egui::Color32::from_rgb(0xD5, 0x5E, 0x00), format!("Error: {e}"));
             }
+            self.notice(ui, now);
             if self.session.predict() && !self.show_controls {
                 ui.horizontal_wrapped(|ui| {
                     ui.strong("Predict mode.");

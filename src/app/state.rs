@@ -17,6 +17,12 @@ struct Saved {
     source: String,
     lesson: String,
     frame: usize,
+    /// The lesson as it was opened, when the scene is an edit of it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    opened: Option<String>,
+    /// Edited scenes of other lessons, kept by a switch: (source, lesson).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    kept: Vec<(String, String)>,
 }
 
 /// Predict mode's running score.
@@ -124,6 +130,15 @@ pub struct Session {
     budget: Budget,
     /// Whether this session came back from its autosave.
     restored: bool,
+    /// What just happened that the student may not have seen (a delete, a
+    /// switch that set edits aside), with Undo at hand; and its number, so
+    /// that the window shows each notice once, for a while.
+    notice: Option<(u64, String)>,
+    /// Each lesson as it was opened, by source, to tell an edited scene.
+    opened: Vec<(String, Lesson)>,
+    /// Edited scenes of lessons switched away from, by source: opening
+    /// that lesson again brings its edits back.
+    kept_edits: Vec<(String, Lesson)>,
 }
 
 impl Session {
@@ -140,6 +155,7 @@ impl Session {
 
     fn with(source: String, lesson: Lesson, outcome: Outcome) -> Session {
         let frames = Frames::new(&lesson, &outcome);
+        let opened = vec![(source.clone(), lesson.clone())];
         Session {
             source,
             player: Player::new(frames.len()),
@@ -158,6 +174,9 @@ impl Session {
             revision: 0,
             budget: Budget::default(),
             restored: false,
+            notice: None,
+            opened,
+            kept_edits: Vec::new(),
         }
     }
 
@@ -271,7 +290,11 @@ impl Session {
                 self.edit(|l| edit::toggle_pixel(l, at));
             }
             Command::Delete(h) => {
-                self.edit(|l| edit::delete(l, h));
+                let what = edit::key_of(&self.lesson, h).map(|k| k.describe());
+                if self.edit(|l| edit::delete(l, h)) {
+                    let what = what.unwrap_or_else(|| "the element".into());
+                    self.say(format!("Deleted {what}. Undo brings it back."));
+                }
             }
             Command::BeginDrag(h) => self.begin_drag(h),
             Command::DragTo(to) => self.drag_to(to),
@@ -300,20 +323,64 @@ impl Session {
         prev
     }
 
-    /// Switches to another lesson (kept in the undo history).
+    /// Switches to another lesson (kept in the undo history). Edits to the
+    /// lesson left are kept, and said so; a lesson opened again comes back
+    /// with its kept edits, one Undo from the lesson as opened.
     fn switch(&mut self, source: String, l: Lesson) -> Result<(), String> {
         let o = run::try_run(&l, self.budget).map_err(|e| format!("{source}: {e}"))?;
         self.end_drag();
+        let left = self.source.clone();
+        let edited = self.opened_as(&left).is_some_and(|was| *was != self.lesson);
+        if edited {
+            self.kept_edits.retain(|(s, _)| *s != left);
+            self.kept_edits.push((left.clone(), self.lesson.clone()));
+        }
+        self.remember_opened(&source, &l);
         let prev = self.set_run(l, o);
-        let was = std::mem::replace(&mut self.source, source);
+        let was = std::mem::replace(&mut self.source, source.clone());
         self.undo.push((was, prev));
         self.redo.clear();
         self.player = Player::new(self.frames.len());
         self.score = Score::default();
         self.verdict = None;
         self.error = None;
+        if edited {
+            self.say(format!(
+                "Your edits to {left} are kept: Undo, or open {left} again, to get them back."
+            ));
+        }
+        if let Some(k) = self.kept_edits.iter().position(|(s, _)| *s == source) {
+            let (_, mine) = self.kept_edits.remove(k);
+            if self.try_edit_checked(|l| std::mem::replace(l, mine) != *l, Ok) {
+                let opened = self.opened_as(&source).cloned().unwrap_or_else(|| self.lesson.clone());
+                self.undo.push((source.clone(), opened));
+                self.say(format!("Your edited {source} is back; Undo shows it as it was opened."));
+            }
+        }
         self.save();
         Ok(())
+    }
+
+    /// The lesson `source` was as it was last opened.
+    fn opened_as(&self, source: &str) -> Option<&Lesson> {
+        self.opened.iter().find(|(s, _)| s == source).map(|(_, l)| l)
+    }
+
+    fn remember_opened(&mut self, source: &str, l: &Lesson) {
+        self.opened.retain(|(s, _)| s != source);
+        self.opened.push((source.to_string(), l.clone()));
+    }
+
+    /// Shows `text` as the newest notice.
+    fn say(&mut self, text: String) {
+        let id = self.notice.as_ref().map_or(1, |(n, _)| n + 1);
+        self.notice = Some((id, text));
+    }
+
+    /// The newest notice and its number: what just happened, with Undo at
+    /// hand (a delete, edits set aside by a switch).
+    pub fn notice(&self) -> Option<(u64, &str)> {
+        self.notice.as_ref().map(|(n, t)| (*n, t.as_str()))
     }
 
     fn open_builtin(&mut self, name: &str) {
@@ -345,6 +412,7 @@ impl Session {
     /// The lesson was saved to this path (by a dialog): it is its source now.
     pub fn saved_as(&mut self, path: &str) {
         self.source = path.to_string();
+        self.remember_opened(path, &self.lesson.clone());
         self.error = None;
     }
 
@@ -355,6 +423,7 @@ impl Session {
         match &r {
             Ok(()) => {
                 self.source = path.display().to_string();
+                self.remember_opened(&self.source.clone(), &self.lesson.clone());
                 self.error = None;
             }
             Err(e) => self.error = Some(e.clone()),
@@ -570,6 +639,15 @@ impl Session {
                 source: self.source.clone(),
                 lesson: edit::to_json(&self.lesson),
                 frame: self.player.frame(),
+                opened: self
+                    .opened_as(&self.source)
+                    .filter(|l| **l != self.lesson)
+                    .map(edit::to_json),
+                kept: self
+                    .kept_edits
+                    .iter()
+                    .map(|(s, l)| (s.clone(), edit::to_json(l)))
+                    .collect(),
             };
             if let Ok(text) = serde_json::to_string(&s) {
                 let _ = store.store(&text);
@@ -635,8 +713,17 @@ impl Session {
         };
         match run::try_run(&l, budget) {
             Ok(o) => {
-                let mut sess = Session::with(saved.source, l, o);
+                let mut sess = Session::with(saved.source.clone(), l, o);
                 sess.budget = budget;
+                let parse = |text: &str| lesson::parse(text, &saved.source).ok();
+                if let Some(was) = saved.opened.as_deref().and_then(parse) {
+                    sess.opened = vec![(saved.source.clone(), was)];
+                }
+                sess.kept_edits = saved
+                    .kept
+                    .iter()
+                    .filter_map(|(src, text)| Some((src.clone(), lesson::parse(text, src).ok()?)))
+                    .collect();
                 sess.apply(Command::Seek(saved.frame));
                 sess.autosave = Some(store);
                 sess.restored = true;

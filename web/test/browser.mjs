@@ -210,7 +210,37 @@ await run("touch", async () => {
     dragged.autosave = await page.evaluate(() => localStorage.getItem("treestep.autosave"));
   }
   await ctx.close();
-  return { st, tapped, dragged };
+  // A finger held still on a segment's end, then one that rests before
+  // it drags, on a fresh page: neither may delete.
+  let held = null;
+  let rested = null;
+  if (plan.hold) {
+    const c2 = await browser.newContext({ viewport: VIEW, hasTouch: true });
+    const p2 = await open(c2, base);
+    const cdp = await c2.newCDPSession(p2);
+    const touch = (type, x, y) => cdp.send("Input.dispatchTouchEvent", {
+      type, touchPoints: type === "touchEnd" ? [] : [{ x, y, id: 1 }],
+    });
+    const [hx, hy, tx, ty] = plan.hold;
+    await touch("touchStart", hx, hy);
+    await p2.waitForTimeout(1200);
+    await touch("touchEnd");
+    await p2.waitForTimeout(800);
+    held = await state(p2);
+    held.autosave = await p2.evaluate(() => localStorage.getItem("treestep.autosave"));
+    await touch("touchStart", hx, hy);
+    await p2.waitForTimeout(1000);
+    for (let i = 1; i <= 10; i++) {
+      await touch("touchMove", hx + (tx - hx) * i / 10, hy + (ty - hy) * i / 10);
+      await p2.waitForTimeout(30);
+    }
+    await touch("touchEnd");
+    await p2.waitForTimeout(800);
+    rested = await state(p2);
+    rested.autosave = await p2.evaluate(() => localStorage.getItem("treestep.autosave"));
+    await c2.close();
+  }
+  return { st, tapped, dragged, held, rested };
 });
 
 // 8. A tablet: the canvas gets the whole width, the side panel waits behind

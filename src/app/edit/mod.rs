@@ -161,6 +161,21 @@ pub enum HandleKey {
     Single(Handle),
 }
 
+impl HandleKey {
+    /// The element in words, for a notice: `segment B`, `point Oslo`.
+    pub fn describe(&self) -> String {
+        match self {
+            HandleKey::SegA(n) | HandleKey::SegB(n) => format!("segment {n}"),
+            HandleKey::Point(n) => format!("point {n}"),
+            HandleKey::Shape(n) | HandleKey::Part(n) => format!("shape {n}"),
+            HandleKey::Turn(n) => format!("group {n}"),
+            HandleKey::Single(Handle::Eye) => "the eye".into(),
+            HandleKey::Single(Handle::RayOrigin | Handle::RayDir) => "the ray".into(),
+            HandleKey::Single(_) => "the query".into(),
+        }
+    }
+}
+
 /// The names of a lesson's elements that indexed handles count through.
 fn names_for(l: &Lesson, h: Handle) -> Vec<&str> {
     with_scene!(&l.scene, s => s.names(h))
