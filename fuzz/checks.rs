@@ -38,11 +38,21 @@ pub fn lesson(data: &[u8]) -> Fate {
             let line = e.to_string();
             assert!(!line.contains('\n') && !line.contains('\u{1b}'), "{line:?}");
             // One short line in the format's words (issue 32, items 12-16).
-            assert!(line.chars().count() < 200, "{} characters: {line}", line.chars().count());
+            assert!(
+                line.chars().count() < 200,
+                "{} characters: {line}",
+                line.chars().count()
+            );
             for c in ['\u{2028}', '\u{2029}', '\u{85}', '\u{202e}'] {
                 assert!(!line.contains(c), "{line:?}");
             }
-            for w in ["sequence", " map", "expected value", "18446744073709551615", "4294967295"] {
+            for w in [
+                "sequence",
+                " map",
+                "expected value",
+                "18446744073709551615",
+                "4294967295",
+            ] {
                 assert!(!line.contains(w), "says {w:?}: {line}");
             }
             // Where a field is named, its place is given.

@@ -1339,3 +1339,20 @@ fn edits_left_by_a_switch_are_kept_said_and_come_back() {
     app.session.apply(Command::OpenBuiltin("quadtree-range".into()));
     assert_eq!(app.session.notice().map(|(n, _)| n), n);
 }
+
+/// An autosave that cannot be written is said in the window, not dropped
+/// without a word (issue 32, item 6).
+#[test]
+fn a_failed_autosave_is_said() {
+    use treestep::app::state::{FileStore, Session};
+    let dir = common::Scratch::new("autosave-fails");
+    std::fs::write(dir.join("blocker"), "a file where the folder should be").unwrap();
+    let mut s = Session::builtin("bsp-painter").unwrap();
+    s.autosave_into(Box::new(FileStore(dir.join("blocker/autosave.json"))));
+    s.apply(Command::AddSegment(
+        glam::DVec2::new(1.0, 1.0),
+        glam::DVec2::new(2.0, 3.0),
+    ));
+    let e = s.save_failed().expect("the failure is kept");
+    assert!(e.contains("blocker/autosave.json"), "{e}");
+}

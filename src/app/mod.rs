@@ -1301,6 +1301,12 @@ impl TreestepApp {
             if let Some(e) = self.session.error() {
                 ui.colored_label(egui::Color32::from_rgb(0xD5, 0x5E, 0x00), format!("Error: {e}"));
             }
+            if let Some(e) = self.session.save_failed() {
+                ui.colored_label(
+                    egui::Color32::from_rgb(0xD5, 0x5E, 0x00),
+                    format!("The autosave failed: {e}. Your edits since are not saved; Save them to a file."),
+                );
+            }
             self.notice(ui, now);
             if self.session.predict() && !self.show_controls {
                 ui.horizontal_wrapped(|ui| {

@@ -130,6 +130,8 @@ pub struct Session {
     budget: Budget,
     /// Whether this session came back from its autosave.
     restored: bool,
+    /// Why the last autosave failed, until one succeeds.
+    save_failed: std::cell::RefCell<Option<String>>,
     /// What just happened that the student may not have seen (a delete, a
     /// switch that set edits aside), with Undo at hand; and its number, so
     /// that the window shows each notice once, for a while.
@@ -174,6 +176,7 @@ impl Session {
             revision: 0,
             budget: Budget::default(),
             restored: false,
+            save_failed: Default::default(),
             notice: None,
             opened,
             kept_edits: Vec::new(),
@@ -650,9 +653,18 @@ impl Session {
                     .collect(),
             };
             if let Ok(text) = serde_json::to_string(&s) {
-                let _ = store.store(&text);
+                // A failed save (a full disk, a full browser storage) is
+                // said in the window until a save succeeds.
+                self.save_failed.replace(store.store(&text).err());
             }
         }
+    }
+
+    /// Why the last autosave could not be written, if it could not.
+    pub fn save_failed(&self) -> Option<String> {
+        let said = self.save_failed.take();
+        self.save_failed.replace(said.clone());
+        said
     }
 
     /// Saves the frame too (called now and then, and on exit).
