@@ -43,6 +43,10 @@ enum Gesture {
     /// Dragging a handle (the session knows which), with the scene view
     /// pinned to this world box until the button is let go.
     Dragging(crate::geom::Aabb),
+    /// Dragging a handle that a finger rested on before it moved: egui
+    /// ends its own drag at a long touch, so this one follows the finger
+    /// until it lifts.
+    Held(crate::geom::Aabb),
     /// Drawing a new segment from this world point.
     Drawing(crate::geom::DVec2),
 }
@@ -456,7 +460,7 @@ impl TreestepApp {
     /// (undo, redo, open) ends the drag, and the gesture with it.
     pub fn command(&mut self, c: Command) {
         self.session.apply(c);
-        if matches!(self.gesture, Some(Gesture::Dragging(_))) && !self.session.dragging() {
+        if matches!(self.gesture, Some(Gesture::Dragging(_) | Gesture::Held(_))) && !self.session.dragging() {
             self.gesture = None;
         }
     }
@@ -927,7 +931,7 @@ impl TreestepApp {
             }),
             split: self.split,
             pin: match self.gesture {
-                Some(Gesture::Dragging(w)) => Some(w),
+                Some(Gesture::Dragging(w) | Gesture::Held(w)) => Some(w),
                 _ => None,
             },
             min_scale: CANVAS_MIN_SCALE,
@@ -1071,6 +1075,35 @@ impl TreestepApp {
                 }
             }
         }
+        // A finger that rests on a handle, then moves: the handle follows.
+        if resp.long_touched() && matches!(self.session.tool(), Tool::Move | Tool::Add) && !self.session.predict() {
+            let start = ui.input(|i| i.pointer.press_origin());
+            if let Some(h) = start.and_then(|p| near_handle(local(p))) {
+                if self.session.tool() == Tool::Move || h != Handle::Eye {
+                    self.command(Command::BeginDrag(h));
+                    self.gesture = Some(Gesture::Held(world_box));
+                }
+            }
+        }
+        if let Some(Gesture::Held(_)) = self.gesture {
+            let (down, at, from) = ui.input(|i| {
+                (
+                    i.pointer.primary_down(),
+                    i.pointer.latest_pos(),
+                    i.pointer.press_origin(),
+                )
+            });
+            // A finger held still moves nothing: only once it has moved.
+            let moved = |p: Pos2| from.is_none_or(|o| o.distance(p) > 3.0) || self.session.lesson_moved_by_drag();
+            match (down, at) {
+                (true, Some(p)) if moved(p) => self.command(Command::DragTo(to_world(p))),
+                (true, _) => {}
+                (false, _) => {
+                    self.gesture = None;
+                    self.command(Command::EndDrag);
+                }
+            }
+        }
         if resp.dragged() {
             if let (Some(Gesture::Dragging(_)), Some(p)) = (self.gesture, resp.interact_pointer_pos()) {
                 self.command(Command::DragTo(to_world(p)));
@@ -1086,6 +1119,8 @@ impl TreestepApp {
         if resp.drag_stopped() {
             match self.gesture.take() {
                 Some(Gesture::Dragging(..)) => self.command(Command::EndDrag),
+                // egui ended its drag at the long touch; this one goes on.
+                Some(held @ Gesture::Held(_)) => self.gesture = Some(held),
                 Some(Gesture::Drawing(a)) => {
                     if let Some(p) = resp.interact_pointer_pos() {
                         let b = to_world(p);

@@ -525,6 +525,11 @@ impl Session {
         }
     }
 
+    /// Whether a drag in progress has moved its element yet.
+    pub fn lesson_moved_by_drag(&self) -> bool {
+        self.drag.as_ref().is_some_and(|d| d.start != self.lesson)
+    }
+
     pub fn can_undo(&self) -> bool {
         !self.undo.is_empty() || self.drag.as_ref().is_some_and(|d| d.start != self.lesson)
     }

@@ -238,6 +238,7 @@ await run("touch", async () => {
     await p2.waitForTimeout(800);
     rested = await state(p2);
     rested.autosave = await p2.evaluate(() => localStorage.getItem("treestep.autosave"));
+    await p2.screenshot({ path: path.join(out, "rested.png") });
     await c2.close();
   }
   return { st, tapped, dragged, held, rested };
