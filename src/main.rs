@@ -121,6 +121,15 @@ struct ExportArgs {
     max_frames: usize,
 }
 
+/// A line on stderr, as `eprintln!` writes it, but never a panic: with
+/// stderr itself full or closed there is no one to tell, and the exit
+/// code still says what happened.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
 /// Bad input: exit 2 with one message on stderr.
 const BAD_INPUT: u8 = 2;
 
@@ -135,7 +144,7 @@ fn open(lesson: Option<&str>, budget: run::Budget) -> ExitCode {
     match treestep::app::platform::run(lesson, budget) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            say!("error: {e}");
             ExitCode::from(BAD_INPUT)
         }
     }
@@ -144,7 +153,7 @@ fn open(lesson: Option<&str>, budget: run::Budget) -> ExitCode {
 /// A build without the window says so, and what it can do instead.
 #[cfg(not(feature = "app"))]
 fn open(_lesson: Option<&str>, _budget: run::Budget) -> ExitCode {
-    eprintln!("error: this treestep was built without the sandbox (the `app` feature); `treestep trace`, `check`, `link` and `export` work, or build it with the default features");
+    say!("error: this treestep was built without the sandbox (the `app` feature); `treestep trace`, `check`, `link` and `export` work, or build it with the default features");
     ExitCode::from(BAD_INPUT)
 }
 
@@ -197,7 +206,7 @@ fn wrote(r: std::io::Result<()>, what: &str) -> ExitCode {
     match to_stdout(r, what) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            say!("error: {e}");
             ExitCode::from(BAD_INPUT)
         }
     }
@@ -215,7 +224,7 @@ fn to_stdout(r: std::io::Result<()>, what: &str) -> Result<(), String> {
 
 fn link(name: &str, frame: Option<usize>, predict: bool, scene: bool, page: &str, budget: run::Budget) -> ExitCode {
     let fail = |e: String| {
-        eprintln!("error: {e}");
+        say!("error: {e}");
         ExitCode::from(BAD_INPUT)
     };
     let (l, outcome) = match lessons::open(Some(name), budget) {
@@ -244,7 +253,7 @@ fn link(name: &str, frame: Option<usize>, predict: bool, scene: bool, page: &str
 
 fn trace(arg: Option<&str>, to: Option<&std::path::Path>, budget: run::Budget) -> ExitCode {
     if let Some(e) = to.and_then(|p| export::file::check_target(p).err()) {
-        eprintln!("error: {e}");
+        say!("error: {e}");
         return ExitCode::from(BAD_INPUT);
     }
     let bar = progress::slow_spinner("building and tracing");
@@ -271,14 +280,14 @@ fn trace(arg: Option<&str>, to: Option<&std::path::Path>, budget: run::Budget) -
             match done {
                 Ok(()) => ExitCode::SUCCESS,
                 Err(e) => {
-                    eprintln!("error: {e}");
+                    say!("error: {e}");
                     ExitCode::from(BAD_INPUT)
                 }
             }
         }
         Err(e) => {
             bar.finish_and_clear();
-            eprintln!("error: {e}");
+            say!("error: {e}");
             ExitCode::from(BAD_INPUT)
         }
     }
@@ -297,7 +306,7 @@ fn check(paths: &[PathBuf], budget: run::Budget) -> ExitCode {
                 }
             }
             Err(e) => {
-                eprintln!("error: {e}");
+                say!("error: {e}");
                 bad += 1;
             }
         }
@@ -311,7 +320,7 @@ fn check(paths: &[PathBuf], budget: run::Budget) -> ExitCode {
 
 fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {
     let fail = |e: String| {
-        eprintln!("error: {e}");
+        say!("error: {e}");
         ExitCode::from(BAD_INPUT)
     };
     let format = Format::parse(&args.format).expect("clap checks the format");
@@ -396,7 +405,7 @@ fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {
                 } else {
                     format!("{} lessons", args.lessons.len())
                 };
-                eprintln!(
+                say!(
                     "wrote {} of {what} as {} ({:.1} MB) to {} in {:.1} s",
                     treestep::render::text::count(s.frames, "frame"),
                     format.name(),
@@ -417,7 +426,7 @@ fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {
     };
     match export::export(&l, &outcome, &job) {
         Ok(s) => {
-            eprintln!(
+            say!(
                 "wrote {} of {}, with index.json and contact-sheet.png, to {} in {:.1} s",
                 if s.frames == 1 {
                     "1 frame".to_string()
@@ -429,7 +438,7 @@ fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {
                 started.elapsed().as_secs_f64()
             );
             for n in s.kept_notes() {
-                eprintln!("note: {n}");
+                say!("note: {n}");
             }
             ExitCode::SUCCESS
         }

@@ -776,6 +776,15 @@ fn a_write_that_fails_exits_2_with_one_line() {
             "{args:?}: {err}"
         );
     }
+    // With stderr itself full there is no one to tell, but no panic either:
+    // the exit code still says it.
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let o = bin()
+        .args(["check", "/no/such/lesson.json"])
+        .stderr(full)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
     // A closed pipe stays quiet.
     let mut child = bin()
         .args(["trace", "bsp-least-splits"])

@@ -712,7 +712,13 @@ impl Session {
             return fresh(store, None);
         };
         let read = serde_json::from_str::<Saved>(&text)
-            .map_err(|e| format!("it is not a whole autosave ({e})"))
+            .map_err(|e| {
+                let at = format!("line {}, column {}", e.line(), e.column());
+                match e.classify() {
+                    serde_json::error::Category::Eof => format!("it is not a whole autosave: it ends early, at {at}"),
+                    _ => format!("it is not a whole autosave: it is damaged at {at}"),
+                }
+            })
             .and_then(|s| {
                 lesson::parse(&s.lesson, &s.source)
                     .map(|l| (s, l))
