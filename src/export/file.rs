@@ -20,7 +20,7 @@ pub fn check_target(path: &Path) -> Result<(), ExportError> {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
         Err(e) => Err(ExportError(format!("{}: cannot read it: {e}", path.display()))),
         Ok(m) if m.is_dir() => Err(ExportError(format!(
-            "{}: is a folder; this format writes one file, so give a file name such as lecture.pdf",
+            "{}: is a folder; give the name of a file to write (lecture.pdf, say)",
             path.display()
         ))),
         Ok(m) if !m.is_file() => Err(ExportError(format!(
