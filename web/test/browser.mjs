@@ -184,6 +184,22 @@ await run("drop", async () => {
 });
 
 // 7. Touch: a tap is a click (Forward), and a drag moves a handle.
+// One finger on the page, by the browser's own touch events.
+async function finger(ctx, page) {
+  const cdp = await ctx.newCDPSession(page);
+  return (type, x, y) => cdp.send("Input.dispatchTouchEvent", {
+    type, touchPoints: type === "touchEnd" ? [] : [{ x, y, id: 1 }],
+  });
+}
+
+// The finger moves from (x0, y0) to (x1, y1) in ten steps, 30 ms apart.
+async function slide(page, touch, x0, y0, x1, y1) {
+  for (let i = 1; i <= 10; i++) {
+    await touch("touchMove", x0 + (x1 - x0) * i / 10, y0 + (y1 - y0) * i / 10);
+    await page.waitForTimeout(30);
+  }
+}
+
 await run("touch", async () => {
   const ctx = await browser.newContext({ viewport: VIEW, hasTouch: true });
   const page = await open(ctx, base);
@@ -195,15 +211,9 @@ await run("touch", async () => {
   let dragged = null;
   if (plan.drag) {
     const [x0, y0, x1, y1] = plan.drag;
-    const cdp = await ctx.newCDPSession(page);
-    const touch = (type, x, y) => cdp.send("Input.dispatchTouchEvent", {
-      type, touchPoints: type === "touchEnd" ? [] : [{ x, y, id: 1 }],
-    });
+    const touch = await finger(ctx, page);
     await touch("touchStart", x0, y0);
-    for (let i = 1; i <= 10; i++) {
-      await touch("touchMove", x0 + (x1 - x0) * i / 10, y0 + (y1 - y0) * i / 10);
-      await page.waitForTimeout(30);
-    }
+    await slide(page, touch, x0, y0, x1, y1);
     await touch("touchEnd");
     await page.waitForTimeout(800);
     dragged = await state(page);
@@ -217,10 +227,7 @@ await run("touch", async () => {
   if (plan.hold) {
     const c2 = await browser.newContext({ viewport: VIEW, hasTouch: true });
     const p2 = await open(c2, base);
-    const cdp = await c2.newCDPSession(p2);
-    const touch = (type, x, y) => cdp.send("Input.dispatchTouchEvent", {
-      type, touchPoints: type === "touchEnd" ? [] : [{ x, y, id: 1 }],
-    });
+    const touch = await finger(c2, p2);
     const [hx, hy, tx, ty] = plan.hold;
     await touch("touchStart", hx, hy);
     await p2.waitForTimeout(1200);
@@ -230,10 +237,7 @@ await run("touch", async () => {
     held.autosave = await p2.evaluate(() => localStorage.getItem("treestep.autosave"));
     await touch("touchStart", hx, hy);
     await p2.waitForTimeout(1000);
-    for (let i = 1; i <= 10; i++) {
-      await touch("touchMove", hx + (tx - hx) * i / 10, hy + (ty - hy) * i / 10);
-      await p2.waitForTimeout(30);
-    }
+    await slide(p2, touch, hx, hy, tx, ty);
     await touch("touchEnd");
     await p2.waitForTimeout(800);
     rested = await state(p2);
