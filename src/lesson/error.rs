@@ -20,13 +20,26 @@ impl fmt::Display for LessonError {
             write!(f, ":{l}:{c}")?;
         }
         if let Some(field) = &self.field {
-            write!(f, ": field `{}`", tidy(field))?;
+            write!(f, ": field `{}`", short_path(&tidy(field)))?;
         }
         write!(f, ": {}", tidy(&self.message))
     }
 }
 
 impl std::error::Error for LessonError {}
+
+/// A field's path cut to fit the line: its start and its end, which name
+/// the object and the value, with "…" between.
+fn short_path(path: &str) -> String {
+    const MOST: usize = 60;
+    let chars: Vec<char> = path.chars().collect();
+    if chars.len() <= MOST {
+        return path.to_string();
+    }
+    let head: String = chars[..24].iter().collect();
+    let tail: String = chars[chars.len() - 32..].iter().collect();
+    format!("{head}…{tail}")
+}
 
 /// The longest quoted value a message shows whole.
 const LONGEST: usize = 40;

@@ -131,6 +131,9 @@ pub fn explain(field: Option<&str>, message: &str, names: Option<&[String]>, val
             return format!("takes {}; found a list of {n} {items}", takes(expected));
         }
     }
+    if message == "expected ident" {
+        return "this is not JSON: the words JSON knows are true, false and null".into();
+    }
     if message == "expected value" {
         return "expected a value here: a number, a string, a list or an object".into();
     }
