@@ -31,13 +31,13 @@ impl std::error::Error for LessonError {}
 /// A field's path cut to fit the line: its start and its end, which name
 /// the object and the value, with "…" between.
 fn short_path(path: &str) -> String {
-    const MOST: usize = 60;
+    const MOST: usize = 48;
     let chars: Vec<char> = path.chars().collect();
     if chars.len() <= MOST {
         return path.to_string();
     }
-    let head: String = chars[..24].iter().collect();
-    let tail: String = chars[chars.len() - 32..].iter().collect();
+    let head: String = chars[..20].iter().collect();
+    let tail: String = chars[chars.len() - 27..].iter().collect();
     format!("{head}…{tail}")
 }
 

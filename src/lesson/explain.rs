@@ -115,7 +115,16 @@ pub fn explain(field: Option<&str>, message: &str, names: Option<&[String]>, val
             if let Some(near) = near.min_by_key(|n| edits(n, found)) {
                 return format!("unknown field; did you mean \"{near}\"?");
             }
-            return format!("unknown field; this object takes {}", names.join(", "));
+            // As many of the fields as fit the line, in the format's order.
+            let mut list = String::new();
+            for (k, n) in names.iter().enumerate() {
+                if list.len() + n.len() > 56 {
+                    list += &format!(" and {} more", names.len() - k);
+                    break;
+                }
+                list += &format!("{}{n}", if k == 0 { "" } else { ", " });
+            }
+            return format!("unknown field; this object takes {list}");
         }
     }
     for lead in ["invalid type: ", "invalid value: "] {
