@@ -26,6 +26,21 @@ pub enum Fate {
     Ran,
 }
 
+/// `text` without its quoted parts ("..." and `...`).
+fn unquoted(text: &str) -> String {
+    let mut out = String::new();
+    let mut quote = None;
+    for c in text.chars() {
+        match quote {
+            Some(q) if c == q => quote = None,
+            Some(_) => {}
+            None if c == '"' || c == '`' => quote = Some(c),
+            None => out.push(c),
+        }
+    }
+    out
+}
+
 /// Lesson text: refused with one line, or run with finite numbers, every
 /// push popped, and its first and last frames drawn.
 pub fn lesson(data: &[u8]) -> Fate {
@@ -46,6 +61,9 @@ pub fn lesson(data: &[u8]) -> Fate {
             for c in ['\u{2028}', '\u{2029}', '\u{85}', '\u{202e}'] {
                 assert!(!line.contains(c), "{line:?}");
             }
+            // serde's words, outside what the lesson itself said (its keys
+            // and quoted values may say anything).
+            let said = unquoted(&treestep::lesson::tidy(&e.message));
             for w in [
                 "sequence",
                 " map",
@@ -53,7 +71,7 @@ pub fn lesson(data: &[u8]) -> Fate {
                 "18446744073709551615",
                 "4294967295",
             ] {
-                assert!(!line.contains(w), "says {w:?}: {line}");
+                assert!(!said.contains(w), "says {w:?}: {line}");
             }
             // Where a field is named, its place is given.
             assert!(e.field.is_none() || e.position.is_some(), "no line:column: {line}");
