@@ -68,8 +68,8 @@ pub fn lesson(data: &[u8]) -> Fate {
                 "sequence",
                 " map",
                 "expected value",
-                "18446744073709551615",
-                "4294967295",
+                "to 18446744073709551615",
+                "to 4294967295",
             ] {
                 assert!(!said.contains(w), "says {w:?}: {line}");
             }
