@@ -73,6 +73,11 @@ fn autosaved(path: &std::path::Path) -> Option<String> {
         #[allow(dead_code)]
         frame: usize,
     }
+    // Only a regular file is read here: a FIFO or a device would block
+    // (the loader refuses those with its own line).
+    if !std::fs::metadata(path).is_ok_and(|m| m.is_file()) {
+        return None;
+    }
     let text = std::fs::read_to_string(path).ok()?;
     serde_json::from_str::<Saved>(&text).ok().map(|s| s.lesson)
 }
