@@ -83,8 +83,10 @@ struct ExportArgs {
     #[arg(long)]
     out: PathBuf,
     /// png or svg (a folder of frames), pdf, handout, gif, apng or html.
-    #[arg(long, default_value = "png", value_parser = Format::NAMES)]
-    format: String,
+    /// Default: what --out's name says (lecture.pdf a PDF, loop.gif a GIF,
+    /// walk.png an APNG, deck.html an HTML deck), else a folder of PNGs.
+    #[arg(long, value_parser = Format::NAMES)]
+    format: Option<String>,
     /// WIDTHxHEIGHT, from 320x180 to 7680x4320.
     #[arg(long, default_value = "1280x720", value_parser = export::parse_size)]
     size: (u32, u32),
@@ -323,7 +325,14 @@ fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {
         say!("error: {e}");
         ExitCode::from(BAD_INPUT)
     };
-    let format = Format::parse(&args.format).expect("clap checks the format");
+    let given = args
+        .format
+        .as_deref()
+        .map(|f| Format::parse(f).expect("clap checks the format"));
+    let format = match Format::for_out(given, &args.out) {
+        Ok(f) => f,
+        Err(e) => return fail(e),
+    };
     if args.paper.is_some() && format != Format::Handout {
         return fail("--paper is for --format handout".into());
     }

@@ -660,13 +660,71 @@ fn a_deck_never_replaces_a_file_that_only_mentions_treestep() {
             assert_eq!(&std::fs::read(&p).unwrap(), bytes, "{name} as {fmt}: untouched");
         }
     }
-    // Each whole export is replaced, by a deck of any format.
+    // Each whole export is replaced by the next.
     for (fmt, bytes) in [("pdf", &pdf), ("gif", &gif), ("apng", &apng), ("html", &html)] {
         let p = d.join(format!("again.{fmt}"));
         std::fs::write(&p, bytes).unwrap();
-        let o = deck("html", &p);
+        let o = deck(fmt, &p);
         assert!(o.status.success(), "{fmt}: {}", String::from_utf8_lossy(&o.stderr));
     }
+}
+
+/// The format follows the name: `--out lecture.pdf` alone writes a PDF,
+/// and a name that says another format than `--format` is refused in one
+/// line, before any work (issue 33, item 8).
+#[test]
+fn the_format_follows_the_name() {
+    let d = tmp("named");
+    let run = |out: &str, format: Option<&str>| {
+        let p = d.join(out);
+        let mut args = vec![
+            "bsp-painter",
+            "--frames",
+            "1-3",
+            "--size",
+            "320x180",
+            "--out",
+            p.to_str().unwrap(),
+        ];
+        if let Some(f) = format {
+            args.extend(["--format", f]);
+        }
+        export(&args)
+    };
+    for (name, starts) in [
+        ("lecture.pdf", b"%PDF-".as_slice()),
+        ("loop.gif", b"GIF89a"),
+        ("walk.png", b"\x89PNG"),
+        ("deck.html", b"<!DOCTYPE html>"),
+    ] {
+        let o = run(name, None);
+        assert!(o.status.success(), "{name}: {}", String::from_utf8_lossy(&o.stderr));
+        let bytes = std::fs::read(d.join(name)).expect("one file, not a folder");
+        assert!(bytes.starts_with(starts), "{name}");
+    }
+    let o = run("frames", None);
+    assert!(o.status.success());
+    assert!(
+        d.join("frames/frame-0001.png").exists(),
+        "no extension: a folder of PNGs"
+    );
+    for (name, format, says) in [
+        ("y.png", "pdf", "--format pdf writes a PDF, but"),
+        ("y.pdf", "gif", "ends in .pdf; end it in .gif"),
+        ("y.pdf", "png", "writes a folder of frames, but"),
+        ("y.svg", "svg", "writes a folder of frames, but"),
+    ] {
+        let o = run(name, Some(format));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{name} {format}: {err}");
+        assert!(err.contains(says) && err.lines().count() == 1, "{name} {format}: {err}");
+        assert!(!d.join(name).exists(), "{name}: nothing written");
+    }
+    let o = run("one.svg", None);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--format svg writes a folder"));
+    // A handout is a PDF too.
+    assert!(run("handout.pdf", Some("handout")).status.success());
 }
 
 /// A re-export that finds a file added to the old export keeps the old

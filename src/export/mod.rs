@@ -110,6 +110,43 @@ impl Format {
     pub fn takes_several(self) -> bool {
         matches!(self, Format::Pdf | Format::Handout | Format::Html)
     }
+
+    /// The format to write to `out`: the one given, if the file's name does
+    /// not say another; else the one its extension names (`lecture.pdf` a
+    /// PDF, `loop.gif` a GIF, `deck.html` an HTML deck, `walk.png` an
+    /// APNG); else a folder of PNG frames. A name that says another format
+    /// than the one given is refused, in one line.
+    pub fn for_out(given: Option<Format>, out: &Path) -> Result<Format, String> {
+        let ext = out
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase())
+            .unwrap_or_default();
+        let named: &[Format] = match ext.as_str() {
+            "pdf" => &[Format::Pdf, Format::Handout],
+            "gif" => &[Format::Gif],
+            "png" | "apng" => &[Format::Apng],
+            "html" | "htm" => &[Format::Html],
+            "svg" => &[],
+            _ => return Ok(given.unwrap_or(Format::Png)),
+        };
+        let shown = out.display();
+        match given {
+            Some(f) if named.contains(&f) => Ok(f),
+            Some(f) if f.is_folder() => Err(format!(
+                "--format {} writes a folder of frames, but {shown} names a .{ext} file; give a folder name such as slides/",
+                f.name()
+            )),
+            Some(f) => Err(format!(
+                "--format {} writes {}, but {shown} ends in .{ext}; end it in .{}, or leave out --format to write what the name says",
+                f.name(),
+                f.noun(),
+                f.ext()
+            )),
+            None => named.first().copied().ok_or_else(|| {
+                format!("{shown}: one SVG file is not an export; --format svg writes a folder of SVG frames, so give a folder name")
+            }),
+        }
+    }
 }
 
 /// Why an export could not be done.
