@@ -924,3 +924,28 @@ fn a_signal_during_an_export_leaves_no_temporary_folder() {
         assert_eq!(whole_export(&out), Ok(3), "{sig}: the old export is whole");
     }
 }
+
+/// The contact sheet's thumbnails are the export's own slides, shrunk: its
+/// shape, preset and theme (issue 33, item 6).
+#[test]
+fn the_contact_sheet_follows_the_export() {
+    let d = tmp("sheet");
+    let sheet = |name: &str, extra: &[&str]| {
+        let out = d.join(name);
+        let mut args = vec!["bsp-front-to-back", "--frames", "1-12", "--out", out.to_str().unwrap()];
+        args.extend(extra);
+        assert!(export(&args).status.success());
+        treestep::render::skia::decode_png(&std::fs::read(out.join("contact-sheet.png")).unwrap()).unwrap()
+    };
+    // 12 frames in 3 columns of 240 x 180 thumbnails at 4:3.
+    let (w, h, _) = sheet("four-three", &["--size", "1024x768"]);
+    assert_eq!((w, h), (3 * 252 + 12, 44 + 4 * 212 + 12));
+    // The dark theme's background, and a projector thumbnail unlike the
+    // screen one.
+    let (w, _, dark) = sheet("dark", &["--theme", "dark"]);
+    let (_, _, light) = sheet("light", &[]);
+    assert!(dark[..3].iter().map(|&c| c as u32).sum::<u32>() < light[..3].iter().map(|&c| c as u32).sum::<u32>());
+    let (_, _, hall) = sheet("hall", &["--preset", "projector"]);
+    let row = |rgb: &[u8]| rgb[(60 * w * 3) as usize..(61 * w * 3) as usize].to_vec();
+    assert_ne!(row(&hall), row(&light), "the projector's thumbnails are its own");
+}

@@ -801,7 +801,7 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
     std::fs::File::create(&p)
         .and_then(|f| {
             let mut w = std::io::BufWriter::new(f);
-            contact_sheet(lesson, outcome, wanted, job.theme, &mut w)?;
+            contact_sheet(lesson, outcome, wanted, &style, &mut w)?;
             std::io::Write::flush(&mut w)
         })
         .map_err(|e| io_err(&p, e))?;
@@ -1019,26 +1019,30 @@ pub fn estimate(deck: &Deck, job: &Job, style: &Style) -> Result<u64, ExportErro
 /// Every frame as a numbered thumbnail on one page, written to `out` as a
 /// PNG one row of thumbnails at a time: a sheet of 8,000 frames is a tall
 /// picture, but no more than a row of it is ever held in memory.
+/// The thumbnails are the export's own slides, shrunk: drawn in its preset,
+/// panels and theme (`slide`), at its frames' shape.
 pub fn contact_sheet(
     lesson: &Lesson,
     outcome: &Outcome,
     wanted: &[usize],
-    theme: ThemeName,
+    slide: &Style,
     out: &mut dyn std::io::Write,
 ) -> std::io::Result<()> {
     // Thumbnails shrink for long lessons, so that the sheet stays one page.
-    let (tw, th) = if wanted.len() <= 100 {
-        (320u32, 180u32)
-    } else {
-        (192, 108)
-    };
+    let th: u32 = if wanted.len() <= 100 { 180 } else { 108 };
+    let aspect = slide.width as f64 / slide.height.max(1) as f64;
+    let tw = ((th as f64 * aspect).round() as u32).clamp(th / 2, th * 3);
     let cols = (wanted.len() as f64 * 0.75).sqrt().ceil().clamp(1.0, 32.0) as u32;
     let rows = (wanted.len() as u32).div_ceil(cols).max(1);
     let (gap, label, head) = (12u32, 20u32, 44u32);
     let band = th + label + gap;
     let w = cols * (tw + gap) + gap;
     let h = head + rows * band + gap;
-    let style = Style::slide(tw, th, theme);
+    let style = Style {
+        width: tw,
+        height: th,
+        ..slide.clone()
+    };
     let colors = style.theme.clone();
     let mut enc = png::Encoder::new(out, w, h);
     enc.set_color(png::ColorType::Rgb);
