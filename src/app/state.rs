@@ -531,7 +531,7 @@ impl Session {
     }
 
     pub fn can_undo(&self) -> bool {
-        !self.undo.is_empty() || self.drag.as_ref().is_some_and(|d| d.start != self.lesson)
+        !self.undo.is_empty() || self.lesson_moved_by_drag()
     }
 
     pub fn can_redo(&self) -> bool {
@@ -667,9 +667,7 @@ impl Session {
 
     /// Why the last autosave could not be written, if it could not.
     pub fn save_failed(&self) -> Option<String> {
-        let said = self.save_failed.take();
-        self.save_failed.replace(said.clone());
-        said
+        self.save_failed.borrow().clone()
     }
 
     /// Saves the frame too (called now and then, and on exit).
@@ -800,15 +798,9 @@ impl Store for FileStore {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let stamp = crate::export::utc_stamp(std::time::SystemTime::now());
-        let mut to = self.0.with_file_name(format!("{name}.{why}-{stamp}"));
-        for n in 2.. {
-            if std::fs::symlink_metadata(&to).is_err() {
-                break;
-            }
-            to = self.0.with_file_name(format!("{name}.{why}-{stamp}-{n}"));
-        }
-        std::fs::rename(&self.0, &to).map_err(|e| format!("{}: {e}", self.0.display()))?;
+        let dir = self.0.parent().unwrap_or(Path::new("."));
+        let to = crate::export::file::rename_aside(&self.0, dir, &name, &format!(".{why}-"))
+            .map_err(|e| format!("{}: {e}", self.0.display()))?;
         Ok(to.display().to_string())
     }
 }

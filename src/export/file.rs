@@ -108,3 +108,19 @@ pub fn write_with(path: &Path, fill: impl FnOnce(&mut dyn Write) -> std::io::Res
         ExportError(format!("{}: cannot write it: {e}", path.display()))
     })
 }
+
+/// Renames `from` to `dir/{name}{tag}{DATE}` (`slides.kept-20261224T003300Z`),
+/// with `-2`, `-3`… if that is taken: a name of its own, which no export
+/// overwrites or sweeps. Returns the new path.
+pub fn rename_aside(from: &Path, dir: &Path, name: &str, tag: &str) -> std::io::Result<PathBuf> {
+    let stamp = super::utc_stamp(std::time::SystemTime::now());
+    for n in 1.. {
+        let suffix = if n == 1 { String::new() } else { format!("-{n}") };
+        let to = dir.join(format!("{name}{tag}{stamp}{suffix}"));
+        if std::fs::symlink_metadata(&to).is_err() {
+            std::fs::rename(from, &to)?;
+            return Ok(to);
+        }
+    }
+    unreachable!("some suffix is free")
+}

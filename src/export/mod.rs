@@ -495,12 +495,15 @@ fn sweep(parent: &Path) {
             .and_then(|(_, pid)| pid.parse::<u32>().ok());
         let Some(pid) = pid else { continue };
         let path = e.path();
-        let stamped = std::fs::read_to_string(path.join(STAMP)).is_ok_and(|s| s.trim() == MARK)
-            || std::fs::read_dir(&path).is_ok_and(|mut d| d.next().is_none());
-        let only_ours = std::fs::read_dir(&path).is_ok_and(|d| {
-            d.flatten()
-                .all(|e| e.file_type().is_ok_and(|t| t.is_file()) && export_writes(&e.file_name().to_string_lossy()))
-        });
+        let Ok(inside) = std::fs::read_dir(&path).map(|d| d.flatten().collect::<Vec<_>>()) else {
+            continue;
+        };
+        // Stamped, or killed before the stamp was written; and holding only
+        // what an export writes.
+        let stamped = inside.is_empty() || std::fs::read_to_string(path.join(STAMP)).is_ok_and(|s| s.trim() == MARK);
+        let only_ours = inside
+            .iter()
+            .all(|e| e.file_type().is_ok_and(|t| t.is_file()) && export_writes(&e.file_name().to_string_lossy()));
         let is_dir = std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_dir());
         if pid != std::process::id() && is_dir && stamped && only_ours && !alive(pid) {
             let _ = std::fs::remove_dir_all(&path);
@@ -614,7 +617,7 @@ pub fn export(lesson: &Lesson, outcome: &Outcome, job: &Job) -> Result<Summary, 
                     // A file was put into the old export while this one ran:
                     // the old folder, with it, is kept under a name no sweep
                     // matches, and every later export names it again.
-                    let kept = keep_aside(&gone, parent, &name).map_err(|e| {
+                    let kept = file::rename_aside(&gone, parent, &name, KEPT).map_err(|e| {
                         ExportError(format!(
                             "{}: written, but a file was added to the old export while it ran; the old export, with that file, is at {} and could not be renamed: {e}",
                             dir.display(),
@@ -653,21 +656,6 @@ pub fn export(lesson: &Lesson, outcome: &Outcome, job: &Job) -> Result<Summary, 
 
 /// The suffix of an old export kept aside: `slides.kept-20261224T003300Z`.
 const KEPT: &str = ".kept-";
-
-/// Renames the old export `gone` to `NAME.kept-DATE` in `parent` (with
-/// `-2`, `-3`… if that is taken), and returns the new path.
-fn keep_aside(gone: &Path, parent: &Path, name: &str) -> std::io::Result<PathBuf> {
-    let stamp = utc_stamp(std::time::SystemTime::now());
-    for n in 1.. {
-        let suffix = if n == 1 { String::new() } else { format!("-{n}") };
-        let to = parent.join(format!("{name}{KEPT}{stamp}{suffix}"));
-        if std::fs::symlink_metadata(&to).is_err() {
-            std::fs::rename(gone, &to)?;
-            return Ok(to);
-        }
-    }
-    unreachable!("some suffix is free")
-}
 
 /// The old exports of `NAME` kept aside in `parent`, by name.
 fn kept_beside(parent: &Path, name: &str) -> Vec<PathBuf> {

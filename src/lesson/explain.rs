@@ -57,18 +57,25 @@ fn found_words(found: &str) -> String {
     }
 }
 
-/// `expected `a` or `b`` / `expected one of `a`, `b`, `c`` as the names
-/// a field takes.
-fn names_of(expected: &str) -> Option<Vec<String>> {
-    let list = expected
-        .strip_prefix("one of ")
-        .or_else(|| expected.contains(" or ").then_some(expected))?;
-    let names: Vec<String> = list
+/// The backticked names in serde's `expected `a` or `b`` or `expected one
+/// of `a`, `b`, `c``, in order.
+fn backticked(list: &str) -> Vec<&str> {
+    list.trim_start_matches("one of ")
         .split([',', ' '])
-        .filter(|w| w.starts_with('`') && w.ends_with('`') && w.len() >= 2)
-        .map(|w| format!("\"{}\"", &w[1..w.len() - 1]))
-        .collect();
+        .filter_map(|w| w.strip_prefix('`')?.strip_suffix('`'))
+        .collect()
+}
+
+/// The names in serde's list, quoted as JSON writes them; `None` if none.
+pub(super) fn quoted_names(expected: &str) -> Option<Vec<String>> {
+    let names: Vec<String> = backticked(expected).iter().map(|n| format!("\"{n}\"")).collect();
     (!names.is_empty()).then_some(names)
+}
+
+/// The names a field takes, from a list of two or more (`one of`, `or`).
+fn names_of(expected: &str) -> Option<Vec<String>> {
+    let several = expected.starts_with("one of ") || expected.contains(" or ");
+    several.then(|| quoted_names(expected)).flatten()
 }
 
 /// The message in the lesson's terms, for the error at `field`. `names`
@@ -101,11 +108,7 @@ pub fn explain(field: Option<&str>, message: &str, names: Option<&[String]>, val
     if let Some(rest) = message.strip_prefix("unknown field ") {
         if let Some((found, expected)) = rest.split_once(", expected ") {
             let found = found.trim_matches('`');
-            let names: Vec<&str> = expected
-                .trim_start_matches("one of ")
-                .split([',', ' '])
-                .filter_map(|w| w.strip_prefix('`')?.strip_suffix('`'))
-                .collect();
+            let names = backticked(expected);
             // A slip of a letter or two; short names need a closer match.
             let near_enough = if found.chars().count() <= 5 { 1 } else { 2 };
             let near = names.iter().filter(|n| {

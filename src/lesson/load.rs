@@ -406,12 +406,7 @@ fn enum_names<T: for<'de> Deserialize<'de>>(
     let message = e.into_inner().to_string();
     let (_, expected) = message.split_once("unknown variant `\u{1}`, expected ")?;
     let expected = expected.rsplit_once(" at line ").map_or(expected, |(m, _)| m);
-    let names: Vec<String> = expected
-        .trim_start_matches("one of ")
-        .split([',', ' '])
-        .filter(|w| w.len() >= 2 && w.starts_with('`') && w.ends_with('`'))
-        .map(|w| format!("\"{}\"", &w[1..w.len() - 1]))
-        .collect();
+    let names = super::explain::quoted_names(expected)?;
     let raw = &rest[..len];
     let found = match serde_json::from_str::<serde_json::Value>(raw) {
         Ok(v) if raw.len() <= 4096 => v.to_string(),
@@ -424,7 +419,7 @@ fn enum_names<T: for<'de> Deserialize<'de>>(
     };
     let line = text[..start].matches('\n').count() + 1;
     let column = start - text[..start].rfind('\n').map_or(0, |n| n + 1) + 1;
-    (!names.is_empty()).then_some((names, found, (line, column)))
+    Some((names, found, (line, column)))
 }
 
 /// A NaN or infinity just before `(line, column)`, where serde stops at it.
