@@ -1107,17 +1107,13 @@ fn the_bsp_tree_has_a_legend_of_its_node_states() {
 #[test]
 fn a_scene_alone_takes_the_frame_width() {
     use treestep::render::layout::{FrameTexts, Layout};
-    let (lay, _) = Layout::for_frame(
-        1280,
-        720,
-        Default::default(),
-        0.0,
-        Preset::Screen,
-        Panels::parse("scene,caption").unwrap(),
-        &FrameTexts::default(),
-    );
-    assert!(lay.scene.width() > 1200.0, "{:?}", lay.scene);
-    assert!(lay.stack.is_none() && lay.tree.is_none() && lay.code.is_none() && lay.output.is_none());
+    let panels = Panels::parse("scene,caption").unwrap();
+    let (lay, _) = Layout::for_frame(1280, 720, Default::default(), 0.0, panels, &FrameTexts::default());
+    let (hall, s) = treestep::render::hall::layout(1280, 720, panels, &FrameTexts::default());
+    for (lay, s) in [(lay, 1.0), (hall, s)] {
+        assert!(lay.scene.width() * s > 1200.0, "{:?}", lay.scene);
+        assert!(lay.stack.is_none() && lay.tree.is_none() && lay.code.is_none() && lay.output.is_none());
+    }
 }
 
 /// The median splits worked out here by sorting centroids: for each split

@@ -63,6 +63,8 @@ pub struct Canvas<'t> {
     pub hot: Option<u32>,
     /// The scene view's world box, if pinned (see [`Canvas::scene_view`]).
     pub pin: Option<Aabb>,
+    /// Drawn for a hall (the projector): a panel's title keeps to one line.
+    pub hall: bool,
     placed: Placed,
 }
 
@@ -73,6 +75,7 @@ impl<'t> Canvas<'t> {
             theme,
             hot: None,
             pin: None,
+            hall: false,
             placed: Placed::default(),
         }
     }

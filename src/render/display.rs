@@ -218,6 +218,8 @@ pub struct DisplayList {
     /// How the scene's world maps to this list's pixels, for views that let
     /// the user point at the scene.
     pub scene: Option<SceneMap>,
+    /// The scene panel, in this list's pixels.
+    pub scene_panel: Option<Rect>,
     /// Text drawn heavier than the font's light weight (the projector).
     pub heavy: bool,
 }
@@ -255,6 +257,7 @@ impl DisplayList {
             items: Vec::new(),
             targets: Vec::new(),
             scene: None,
+            scene_panel: None,
             heavy: false,
         }
     }
@@ -337,6 +340,10 @@ impl DisplayList {
             }
         }
         for (r, _) in &mut self.targets {
+            sp(&mut r.min);
+            sp(&mut r.max);
+        }
+        if let Some(r) = &mut self.scene_panel {
             sp(&mut r.min);
             sp(&mut r.max);
         }

@@ -302,30 +302,36 @@ impl Frames {
             Phase::Query => "query",
         };
         let counter = format!("{} · frame {} of {}", phase, self.frame() + 1, self.len());
-        let note = self.note();
+        let hall = style.preset == Preset::Projector;
+        // A note stays with the lecturer: a hall does not see it.
+        let note = self.note().filter(|_| !hall);
         let texts = layout::FrameTexts {
             title: &self.title,
             counter: &counter,
             caption: &caption,
             note,
         };
-        let (lay, s) = Layout::for_frame(
-            style.width,
-            style.height,
-            style.split,
-            style.min_scale,
-            style.preset,
-            panels,
-            &texts,
-        );
+        let (lay, s) = if hall {
+            super::hall::layout(style.width, style.height, panels, &texts)
+        } else {
+            Layout::for_frame(style.width, style.height, style.split, style.min_scale, panels, &texts)
+        };
         let mut c = Canvas::new(lay.width.ceil() as u32, lay.height.ceil() as u32, &style.theme);
         c.hot = style.hot;
         c.pin = style.pin;
-        layout::header(&mut c, lay.header, &self.title, &counter);
-        if let Some(r) = lay.caption {
-            layout::caption(&mut c, r, &caption, note);
+        c.hall = hall;
+        match (hall, lay.caption) {
+            (true, r) => {
+                super::hall::header(&mut c, lay.header, &self.title, &counter);
+                r.into_iter().for_each(|r| super::hall::caption(&mut c, r, &caption));
+            }
+            (false, r) => {
+                layout::header(&mut c, lay.header, &self.title, &counter);
+                r.into_iter().for_each(|r| layout::caption(&mut c, r, &caption, note));
+            }
         }
         self.source.draw(&mut c, &lay, style.hot);
+        c.list.scene_panel = Some(lay.scene);
         let mut list = c.finish().scaled(s, style.width, style.height);
         list.thicken(style.preset.min_line() * s);
         if style.preset == Preset::Projector {

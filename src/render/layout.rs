@@ -5,7 +5,7 @@
 
 use super::canvas::Canvas;
 use super::display::{Anchor, Font, Pt, Rect, Stroke};
-use super::preset::{Panel, Panels, Preset};
+use super::preset::{Panel, Panels};
 use super::text;
 
 /// The logical size that the layout is designed at.
@@ -52,37 +52,25 @@ impl Layout {
     /// [`MIN_LOGICAL`]: the frame is then laid out smaller than [`BASE`]
     /// rather than drawn smaller. (See [`Layout::canvas_size`].)
     pub fn with_split(w: u32, h: u32, split: super::frame::Split, min_scale: f32) -> (Layout, f32) {
-        Self::for_frame(
-            w,
-            h,
-            split,
-            min_scale,
-            Preset::Screen,
-            Panels::ALL,
-            &FrameTexts::default(),
-        )
+        Self::for_frame(w, h, split, min_scale, Panels::ALL, &FrameTexts::default())
     }
 
-    /// As [`Layout::with_split`], for `preset`, with only `panels`. The
-    /// projector's scale comes from [`Preset::scale`]; its smaller logical
-    /// frame has room for the few panels it keeps, and its caption box is
-    /// as tall as the caption needs. A title too long for one line gets a
-    /// header of two.
+    /// As [`Layout::with_split`], with only `panels`. A title too long for
+    /// one line gets a header of two. (The projector's layout is
+    /// [`super::hall::layout`].)
     pub fn for_frame(
         w: u32,
         h: u32,
         split: super::frame::Split,
         min_scale: f32,
-        preset: Preset,
         panels: Panels,
         texts: &FrameTexts,
     ) -> (Layout, f32) {
-        let caption = texts.caption;
         let split = split.clamped();
         let (wf, hf) = (w as f32, h as f32);
         let fit = (wf / BASE.0).min(hf / BASE.1);
         let room = (wf / MIN_LOGICAL.0).min(hf / MIN_LOGICAL.1);
-        let s = preset.scale(w, h).unwrap_or_else(|| fit.max(min_scale.min(room)));
+        let s = fit.max(min_scale.min(room));
         let (lw, lh) = (w as f32 / s, h as f32 / s);
         let header_w = lw - 2.0 * M;
         let header_h = match title_lines(header_w, texts.title, texts.counter) {
@@ -92,19 +80,7 @@ impl Layout {
         let header = Rect::new(M, M, header_w, header_h);
         // A note takes the lines it needs under the caption.
         let note_h = texts.note.map_or(0.0, |n| note_room(n, lw - 2.0 * M - 20.0) + 6.0);
-        let caption_h = note_h
-            + match preset {
-                Preset::Screen => 62.0,
-                // As tall as the caption needs at its full size, up to three
-                // lines (a longer one steps down in size): the scene keeps the
-                // rest of a small logical frame.
-                // A long one (an intro) may take up to 40% of the frame, where
-                // it steps down in size to fit.
-                Preset::Projector => {
-                    let lines = text::wrap(Font::Sans, 18.0, caption, lw - 2.0 * M - 20.0).len().max(1);
-                    (20.0 + lines as f32 * text::line_height(Font::Sans, 18.0)).min(lh * 0.4)
-                }
-            };
+        let caption_h = note_h + 62.0;
         let caption = panels
             .has(Panel::Caption)
             .then(|| Rect::new(M, lh - M - caption_h, lw - 2.0 * M, caption_h));
@@ -122,7 +98,7 @@ impl Layout {
             code: None,
             caption,
         };
-        if preset == Preset::Screen && panels == Panels::ALL {
+        if panels == Panels::ALL {
             // A narrow frame keeps room for the pseudo-code beside the tree.
             let mid_w = 150.0;
             let scene_w = (lw * split.scene)
@@ -194,7 +170,7 @@ impl Layout {
         (lay, s)
     }
 
-    fn set(&mut self, p: Panel, r: Rect) {
+    pub(super) fn set(&mut self, p: Panel, r: Rect) {
         let slot = match p {
             Panel::Scene => {
                 self.scene = r;
@@ -227,6 +203,21 @@ pub fn panel(c: &mut Canvas, r: Rect, title: &str) -> Rect {
     let th = c.theme.clone();
     c.rect(r, Some(th.panel), Some(Stroke::new(th.panel_edge, 1.0)));
     let room = r.width() - 16.0;
+    if c.hall {
+        let (t, size) = one_line_title(title, room);
+        c.text(
+            r.min + Pt::new(8.0, 6.0),
+            &t,
+            size,
+            Anchor::TopLeft,
+            Font::Sans,
+            th.muted,
+        );
+        return Rect::from_min_max(
+            r.min + Pt::new(8.0, 26.0),
+            Pt::new(r.max.x - 8.0, (r.max.y - 8.0).max(r.min.y + 26.0)),
+        );
+    }
     let mut lines = if text::width(Font::Sans, TITLE, title) <= room {
         vec![title.to_string()]
     } else {
@@ -255,6 +246,124 @@ pub fn panel(c: &mut Canvas, r: Rect, title: &str) -> Rect {
         r.min + Pt::new(8.0, 26.0 + extra),
         Pt::new(r.max.x - 8.0, (r.max.y - 8.0).max(r.min.y + 26.0 + extra)),
     )
+}
+
+/// A panel whose title comes with a counter (the tests so far, against
+/// brute force); returns the area left for its content. `forms` are the
+/// counter's words, the screen's first and shorter ones after. On a screen
+/// the first takes its lines under the title. In a hall the counter is
+/// small, on the title's line at the right (the title keeps only its words
+/// before any brackets, if need be), or on a line of its own under it where
+/// even the shortest form is too wide for that; the longest form that fits
+/// is shown. The choice is made with each form at its widest in a lesson of
+/// `frames` frames (no count can pass the number of steps), so that the
+/// content keeps its place on every frame.
+pub fn counted_panel(c: &mut Canvas, r: Rect, title: &str, forms: &[String], frames: usize) -> Rect {
+    let Some(full) = forms.first() else {
+        return panel(c, r, title);
+    };
+    if !c.hall {
+        let inner = panel(c, r, title);
+        return c.counter(inner, full);
+    }
+    let th = c.theme.clone();
+    c.rect(r, Some(th.panel), Some(Stroke::new(th.panel_edge, 1.0)));
+    let room = r.width() - 16.0;
+    let digits = frames.max(1).ilog10() as usize + 1;
+    let wide = |s: &String| text::width(Font::Sans, SMALLEST_TEXT, &widest_count(s, digits));
+    let head = title.split(" (").next().unwrap_or(title).trim_end();
+    let beside = [title, head].into_iter().find_map(|t| {
+        let left = room - text::width(Font::Sans, TITLE, t) - 12.0;
+        forms.iter().find(|f| wide(f) <= left).map(|f| (t, f))
+    });
+    let top = match beside {
+        Some((t, form)) => {
+            c.text(
+                r.min + Pt::new(8.0, 6.0),
+                t,
+                TITLE,
+                Anchor::TopLeft,
+                Font::Sans,
+                th.muted,
+            );
+            let at = Pt::new(r.max.x - 8.0, r.min.y + 6.0 + text::ascent(Font::Sans, TITLE));
+            let asc = text::ascent(Font::Sans, SMALLEST_TEXT);
+            c.text(
+                at - Pt::new(0.0, asc),
+                form,
+                SMALLEST_TEXT,
+                Anchor::TopRight,
+                Font::Sans,
+                th.text,
+            );
+            26.0
+        }
+        None => {
+            let (t, size) = one_line_title(title, room);
+            c.text(
+                r.min + Pt::new(8.0, 6.0),
+                &t,
+                size,
+                Anchor::TopLeft,
+                Font::Sans,
+                th.muted,
+            );
+            let form = forms
+                .iter()
+                .find(|f| wide(f) <= room)
+                .unwrap_or(&forms[forms.len() - 1]);
+            let shown = text::ellipsize(Font::Sans, SMALLEST_TEXT, form, room);
+            c.text(
+                r.min + Pt::new(8.0, 24.0),
+                &shown,
+                SMALLEST_TEXT,
+                Anchor::TopLeft,
+                Font::Sans,
+                th.text,
+            );
+            26.0 + text::line_height(Font::Sans, SMALLEST_TEXT) + 2.0
+        }
+    };
+    Rect::from_min_max(
+        r.min + Pt::new(8.0, top),
+        Pt::new(r.max.x - 8.0, (r.max.y - 8.0).max(r.min.y + top)),
+    )
+}
+
+/// `s` with every number written as zeros, at least `digits` of them: as
+/// wide as it can be when its counts have grown.
+fn widest_count(s: &str, digits: usize) -> String {
+    let mut out = String::new();
+    let mut run = 0;
+    let flush = |out: &mut String, run: &mut usize| {
+        if *run > 0 {
+            out.extend(std::iter::repeat_n('0', (*run).max(digits)));
+            *run = 0;
+        }
+    };
+    for ch in s.chars() {
+        if ch.is_ascii_digit() {
+            run += 1;
+        } else {
+            flush(&mut out, &mut run);
+            out.push(ch);
+        }
+    }
+    flush(&mut out, &mut run);
+    out
+}
+
+/// A panel's title on one line `room` wide, for a hall: whole, smaller if
+/// need be (down to [`SMALLEST_TEXT`]), or without its explanation in
+/// brackets (the screen's frames give it).
+fn one_line_title(title: &str, room: f32) -> (String, f32) {
+    let head = title.split(" (").next().unwrap_or(title).trim_end();
+    [title, head]
+        .into_iter()
+        .flat_map(|t| [TITLE, 11.5, SMALLEST_TEXT].map(|size| (t, size)))
+        .find(|&(t, size)| text::width(Font::Sans, size, t) <= room)
+        .map(|(t, size)| (t.to_string(), size))
+        .unwrap_or_else(|| (text::ellipsize(Font::Sans, SMALLEST_TEXT, head, room), SMALLEST_TEXT))
 }
 
 /// The texts around a frame's panels, which the layout makes room for.

@@ -3,11 +3,13 @@
 
 use super::canvas::{Canvas, Marker};
 use super::display::{Anchor, Font, Pt, Rect, Rgba, Stroke};
+use super::layout::Layout;
 use super::text;
 use crate::geom::DVec2;
 
 /// A legend row's swatch: a stroke with an optional marker, a fill, or a
 /// marker alone.
+#[derive(Clone, Copy, Debug)]
 pub enum Swatch {
     Line(Stroke, Option<Marker>),
     Fill(Rgba),
@@ -91,13 +93,7 @@ pub fn draw_flow(c: &mut Canvas, origin: Pt, width: f32, rows: &[(Swatch, &str)]
 /// it has without one (a projector's short panel), only the rows `present`
 /// in this frame are shown (asked only then: it may cost a pass over the
 /// scene).
-pub fn place(
-    c: &mut Canvas,
-    area: Rect,
-    rows: Vec<(Swatch, &str)>,
-    present: &dyn Fn() -> Vec<bool>,
-    size: DVec2,
-) -> Rect {
+fn place(c: &mut Canvas, area: Rect, rows: Vec<(Swatch, &str)>, present: &dyn Fn() -> Vec<bool>, size: DVec2) -> Rect {
     const KEEP: f64 = 0.7;
     let size = size.max(DVec2::splat(1e-12));
     let scale = |r: &Rect| (r.width() as f64 / size.x).min(r.height() as f64 / size.y);
@@ -115,6 +111,99 @@ pub fn place(
     let (view, drawn) = arrange(&rows, area, &scale);
     drawn.draw(c, &rows);
     view
+}
+
+/// A legend beside or under a view, or in a key beside the scene: on a
+/// screen as [`place`] lays it out, in a hall as [`place_held`] does with
+/// the one legend the lesson shows. Returns the view's area and the layout
+/// the frame's other panels are drawn in.
+pub fn place_in(
+    c: &mut Canvas,
+    lay: &Layout,
+    area: Rect,
+    rows: Vec<(Swatch, &str)>,
+    present: &dyn Fn() -> Vec<bool>,
+    size: DVec2,
+) -> (Rect, Layout) {
+    if c.hall {
+        place_held(c, lay, area, std::slice::from_ref(&rows), &rows, size)
+    } else {
+        (place(c, area, rows, present, size), *lay)
+    }
+}
+
+/// As [`place`], for a hall, where the view keeps its place and scale from
+/// the first frame to the last. The legend's room is laid out once for its
+/// lesson, for the most demanding of the legends its frames can show
+/// (`sets`; where one would not fit in the room laid out for another, the
+/// room holds them all), and this frame's `rows` are drawn in it. The room
+/// is beside or under the view in `area`, or, where that leaves the view
+/// much smaller, a key under the panel beside the scene (which is then that
+/// much shorter, on every frame). Returns the view's area and the layout
+/// the frame's other panels are drawn in.
+pub fn place_held(
+    c: &mut Canvas,
+    lay: &Layout,
+    area: Rect,
+    sets: &[Vec<(Swatch, &str)>],
+    rows: &[(Swatch, &str)],
+    size: DVec2,
+) -> (Rect, Layout) {
+    let size = size.max(DVec2::splat(1e-12));
+    let scale = |r: &Rect| (r.width() as f64 / size.x).min(r.height() as f64 / size.y);
+    let holds = |(_, p): &(Rect, Placed), set: &[(Swatch, &str)]| {
+        set.is_empty() || flow_height(set, p.width) <= area.max.y - p.origin.y + 0.5
+    };
+    let worst = sets
+        .iter()
+        .map(|set| arrange(set, area, &scale))
+        .min_by(|a, b| scale(&a.0).total_cmp(&scale(&b.0)));
+    let (view, drawn) = match worst {
+        Some(w) if sets.iter().all(|s| holds(&w, s)) && holds(&w, rows) => w,
+        _ => {
+            let mut all: Vec<(Swatch, &str)> = Vec::new();
+            for &(sw, s) in sets.iter().flatten().chain(rows) {
+                if !all.iter().any(|&(_, t)| t == s) {
+                    all.push((sw, s));
+                }
+            }
+            arrange(&all, area, &scale)
+        }
+    };
+    if let Some((key, lay)) = key_beside(lay, sets, rows).filter(|_| scale(&area) > 1.2 * scale(&view)) {
+        let th = c.theme.clone();
+        c.rect(key, Some(th.panel), Some(Stroke::new(th.panel_edge, 1.0)));
+        draw_flow(c, key.min + Pt::new(8.0, 6.0), key.width() - 16.0, rows);
+        return (area, lay);
+    }
+    drawn.draw(c, rows);
+    (view, *lay)
+}
+
+/// A key under the lowest panel beside the scene, as tall as the longest
+/// legend needs, and the layout with that panel shortened to make room;
+/// none where the panel would keep less than 40% of its height.
+fn key_beside(lay: &Layout, sets: &[Vec<(Swatch, &str)>], rows: &[(Swatch, &str)]) -> Option<(Rect, Layout)> {
+    let mut out = *lay;
+    let slot = [&mut out.stack, &mut out.output, &mut out.tree, &mut out.code]
+        .into_iter()
+        .filter(|p| p.is_some())
+        .max_by(|a, b| a.unwrap().max.y.total_cmp(&b.unwrap().max.y))?;
+    let p = slot.unwrap();
+    let need = sets
+        .iter()
+        .map(Vec::as_slice)
+        .chain([rows])
+        .map(|set| flow_height(set, p.width() - 16.0))
+        .fold(0.0, f32::max)
+        + 10.0;
+    const GAP: f32 = 6.0;
+    if p.height() - need - GAP < p.height() * 0.4 {
+        return None;
+    }
+    let key = Rect::from_min_max(Pt::new(p.min.x, p.max.y - need), p.max);
+    *slot = Some(Rect::from_min_max(p.min, Pt::new(p.max.x, key.min.y - GAP)));
+    Some((key, out))
 }
 
 /// Where a legend goes: its top left and the width it flows in.

@@ -15,6 +15,7 @@ pub mod display;
 pub mod egui;
 pub mod frame;
 mod grid;
+pub mod hall;
 pub mod layout;
 pub mod legend;
 #[cfg(feature = "pdf")]

@@ -108,13 +108,18 @@ impl Preset {
 
     /// How many frame pixels a logical pixel takes in a frame `w × h`, at
     /// least: the smallest text, [`super::layout::SMALLEST_TEXT`], comes
-    /// out at 24 px or more at 1280×720 (and in proportion at other sizes).
+    /// out at 24 px or more at 1280×720 and larger (in proportion), and
+    /// at a 4:3 projector's 1024×768 too: a frame narrower than 16:9 keeps
+    /// the scale of its height's 16:9 frame, up to 1280×720's. Only a frame
+    /// smaller than 1024×720 scales down.
     pub fn scale(self, w: u32, h: u32) -> Option<f32> {
         match self {
             Preset::Screen => None,
             Preset::Projector => {
-                let fit = (w as f32 / super::layout::BASE.0).min(h as f32 / super::layout::BASE.1);
-                Some(fit * PROJECTOR_SCALE)
+                let (w, h) = (w as f32, h as f32);
+                let fit = (w / super::layout::BASE.0).min(h / super::layout::BASE.1);
+                let narrow = (w / 1024.0).min(h / super::layout::BASE.1).min(1.0);
+                Some(fit.max(narrow) * PROJECTOR_SCALE)
             }
         }
     }
@@ -163,5 +168,9 @@ mod tests {
         assert!(super::super::layout::SMALLEST_TEXT * s >= 24.0, "{s}");
         assert!(Preset::Projector.min_line() * s >= 2.5);
         assert_eq!(Preset::Screen.scale(1280, 720), None);
+        for (w, h) in [(1024, 768), (1920, 1080), (1280, 1024), (1400, 1050)] {
+            let s = Preset::Projector.scale(w, h).unwrap();
+            assert!(super::super::layout::SMALLEST_TEXT * s >= 24.0, "{w}x{h}: {s}");
+        }
     }
 }

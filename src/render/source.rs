@@ -68,7 +68,9 @@ pub trait FrameSource {
     /// first after it that shows the answer (see [`Drawn::shows_first`]).
     fn question_frame(&self) -> Option<usize>;
     /// The panel that matters most in the frame shown now: what the
-    /// projector preset keeps beside the scene and the caption.
+    /// projector preset keeps beside the scene and the caption. The last
+    /// frame of a query shows its answer (the output) rather than the
+    /// stack, then empty.
     fn main_panel(&self) -> Panel;
     /// The caption of a frame after the first (frame 0 shows the intro).
     fn caption(&self) -> String;
@@ -379,7 +381,12 @@ impl<R: Drawn> FrameSource for Phased<R> {
     }
 
     fn main_panel(&self) -> Panel {
-        self.run.main_panel(self.step_at(self.frame()).0)
+        let phase = self.step_at(self.frame()).0;
+        match self.run.main_panel(phase) {
+            // A query ends on its answer, not on the empty stack.
+            Panel::Stack if phase == Phase::Query && self.frame() + 1 == self.len() => Panel::Output,
+            p => p,
+        }
     }
 
     fn caption(&self) -> String {

@@ -205,7 +205,6 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CameraRun, cx: &StepCtx<CameraRun>, 
     let th = c.theme.clone();
     let tree = &run.tree;
     let cam = &run.camera;
-    let inner = layout::panel(c, lay.scene, "Scene (world frame)");
     let done = &cx.query_facts.pixels;
     let total: u64 = done.iter().map(|p| p.3 as u64).sum();
     let counter = format!(
@@ -214,7 +213,7 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CameraRun, cx: &StepCtx<CameraRun>, 
         cam.pixels,
         brute(run) as u64 * done.len() as u64
     );
-    let area = c.counter(inner, &counter);
+    let area = layout::counted_panel(c, lay.scene, "Scene (world frame)", &[counter], cx.frames);
     let polys = super::world_polys(cx.memo, tree);
     let mut world = polys
         .iter()
@@ -258,7 +257,8 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CameraRun, cx: &StepCtx<CameraRun>, 
     let present = || vec![current.is_some(), done.len() > 1, has_boxes, has_boxes, true, true];
     // A panel too short for a legend and a view keeps the view.
     let rows = if area.height() < 150.0 { Vec::new() } else { rows };
-    let view_r = legend::place(c, area, rows, &present, world.size());
+    let (view_r, lay) = legend::place_in(c, lay, area, rows, &present, world.size());
+    let lay = &lay;
     let view = c.scene_view(world, view_r, 0.05);
     c.list.scene = Some(view.map());
     // Under the shapes' targets, which come after it and so win.

@@ -243,13 +243,12 @@ fn leaves_under(run: &CollideRun, id: NodeId, out: &mut Vec<NodeId>) {
 fn draw(c: &mut Canvas, lay: &Layout, run: &CollideRun, cx: &StepCtx<CollideRun>, hot: Option<u32>) {
     let th = c.theme.clone();
     let tree = &run.tree;
-    let inner = layout::panel(c, lay.scene, "Scene (world frame)");
     let (box_tests, shape_tests) = cx.query_facts.counts();
     let counter = format!(
         "box pair tests {box_tests} · shape pair tests {shape_tests} · all pairs: {}",
         run.brute_force_pair_tests()
     );
-    let area = c.counter(inner, &counter);
+    let area = layout::counted_panel(c, lay.scene, "Scene (world frame)", &[counter], cx.frames);
     let pair = pair_of(cx.step);
     // (Colours that keep 3:1 on the panel, as lines must.)
     let a_st = Stroke::new(th.active, 2.6);
@@ -284,7 +283,8 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CollideRun, cx: &StepCtx<CollideRun>
             !cx.query_facts.found().is_empty(),
         ]
     };
-    let view_r = legend::place(c, area, rows, &present, world.size());
+    let (view_r, lay) = legend::place_in(c, lay, area, rows, &present, world.size());
+    let lay = &lay;
     let view = c.scene_view(world, view_r, 0.05);
     c.list.scene = Some(view.map());
     let sp = |p: DVec2| view.to_screen(p);

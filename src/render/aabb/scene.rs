@@ -4,7 +4,7 @@
 use super::super::canvas::{clamp_to, Canvas, Marker, View};
 use super::super::display::{Anchor, Dash, Font, Pt, Rect, Rgba, Stroke};
 use super::super::layout::{self, fmt_num, Layout};
-use super::super::legend::{draw_flow, flow_height, legend, Swatch};
+use super::super::legend::{self, draw_flow, flow_height, legend, Swatch};
 use super::super::source::{Phase, StepCtx};
 use super::super::text;
 use super::super::theme::Theme;
@@ -22,36 +22,29 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     let (tree, ray) = (&run.tree, &run.ray);
     let brute = run.scene.search == Search::BruteForce;
     let bounded = brute && run.scene.bound != Bound::None;
-    let inner = layout::panel(c, lay.scene, "Scene (world frame)");
     // Counters against brute force: on one line, or wrapped in a narrow view.
-    let (boxes, shapes) = cx.query_facts.counts();
-    let counter = if bounded {
-        format!(
-            "{} tested, {shapes} of {} objects tested",
-            match cx.query_facts.bounds().len() {
-                1 => format!("1 {}", run.scene.bound.name()),
-                k => format!("{k} {}", run.scene.bound.plural()),
-            },
-            tree.shapes.len()
-        )
-    } else if brute {
-        format!("the ray tracer loop: {shapes} of {} objects tested", tree.shapes.len())
+    let forms = counter_forms(run, cx);
+    let hall = c.hall;
+    const TITLE: &str = "Scene (world frame)";
+    let (inner, counter_lines) = if hall {
+        let inner = layout::counted_panel(c, lay.scene, TITLE, &forms, cx.frames);
+        (inner, Vec::new())
     } else {
-        format!(
-            "box tests {boxes} · shape tests {shapes} · brute force: {} · {}",
-            text::count(tree.shapes.len(), "shape test"),
-            match tree.method() {
-                BoxMethod::Refit => "method (1)",
-                BoxMethod::TransformBox => "method (2)",
-            }
-        )
+        let inner = layout::panel(c, lay.scene, TITLE);
+        let counter = &forms[0];
+        let lines = if text::width(Font::Sans, 13.0, counter) <= inner.width() {
+            vec![counter.clone()]
+        } else {
+            text::wrap(Font::Sans, 13.0, counter, inner.width())
+        };
+        (inner, lines)
     };
-    let counter_lines = if text::width(Font::Sans, 13.0, &counter) <= inner.width() {
-        vec![counter]
+    // (A hall's counter is on the panel's title line.)
+    let counter_h = if hall {
+        0.0
     } else {
-        text::wrap(Font::Sans, 13.0, &counter, inner.width())
+        18.0 * counter_lines.len().max(1) as f32 + 4.0
     };
-    let counter_h = 18.0 * counter_lines.len().max(1) as f32;
     let counter_r = Rect::from_min_max(inner.min, Pt::new(inner.max.x, inner.min.y + counter_h));
     // The legend's rows: what this frame draws.
     let rows = if bounded {
@@ -80,35 +73,21 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
             .iter()
             .fold(world, |w, b| w.union(&bounds::extent(b, run.scene.bound)));
     }
-    // A side column for the legend and the current node's own frame, or,
-    // where that leaves the view at a larger scale (a short, wide panel),
-    // the legend flows under the view.
-    let top = inner.min.y + counter_h + 4.0;
-    // (A loop with bounds has no inset: its column is as wide as its legend.)
-    let side_w = if bounded {
-        rows.iter()
-            .map(|(_, l)| 46.0 + text::width(Font::Sans, 12.0, l))
-            .fold(0.0f32, f32::max)
-            .min(186.0)
-    } else if brute {
-        0.0
+    let top = inner.min.y + counter_h;
+    let below = Rect::from_min_max(Pt::new(inner.min.x, top), inner.max);
+    let mut held = *lay;
+    let (view_r, side_w, narrow) = if hall {
+        // A hall lays its legend out once for the lesson, for the most
+        // demanding of its phases' legends, so that the view keeps its place
+        // and scale on every frame; it has no room for an inset.
+        let sets = lesson_row_sets(&th, run, cx.has_build);
+        let (view_r, lay) = legend::place_held(c, lay, below, &sets, &rows, world.size());
+        held = lay;
+        (view_r, 0.0, true)
     } else {
-        186.0
+        screen_areas(below, &rows, bounded, brute, world)
     };
-    let beside = Rect::from_min_max(Pt::new(inner.min.x, top), Pt::new(inner.max.x - side_w, inner.max.y));
-    let flow_h = flow_height(&rows, inner.width());
-    let under = Rect::from_min_max(Pt::new(inner.min.x, top), Pt::new(inner.max.x, inner.max.y - flow_h));
-    let size = world.size().max(DVec2::splat(1e-9));
-    let scale = |r: &Rect| (r.width() as f64 / size.x).min(r.height() as f64 / size.y);
-    let narrow = side_w > 0.0 && under.height() > 40.0 && scale(&under) > 1.15 * scale(&beside);
-    let view_r = if narrow {
-        under
-    } else {
-        Rect::from_min_max(
-            beside.min,
-            Pt::new(beside.max.x - if side_w == 0.0 { 0.0 } else { 10.0 }, beside.max.y),
-        )
-    };
+    let lay = &held;
     let side_r = Rect::from_min_max(Pt::new(view_r.max.x + 10.0, view_r.min.y), inner.max);
 
     let view = c.scene_view(world, view_r, 0.05);
@@ -390,8 +369,8 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
         if narrow {
             draw_flow(c, Pt::new(inner.min.x, view_r.max.y), inner.width(), &rows);
         } else {
-            // A column too short for every row (a projector's) keeps the
-            // rows of what this frame draws.
+            // A column too short for every row keeps the rows of what this
+            // frame draws.
             let rows = if 8.0 + rows.len() as f32 * 22.0 > legend_r.height() {
                 let splits = cx.build_facts.splits().len();
                 let marked = |m: Mark| (0..tree.nodes.len() as u32).any(|k| cx.query.mark(k) == m);
@@ -611,6 +590,98 @@ impl Geometry {
         }
         k
     }
+}
+
+/// The counter of tests against brute force, and its shorter forms for a
+/// hall's small counter.
+fn counter_forms(run: &AabbRun, cx: &StepCtx<AabbRun>) -> Vec<String> {
+    let tree = &run.tree;
+    let (boxes, shapes) = cx.query_facts.counts();
+    let n = tree.shapes.len();
+    match (run.scene.search == Search::BruteForce, run.scene.bound) {
+        (true, Bound::None) => vec![
+            format!("the ray tracer loop: {shapes} of {n} objects tested"),
+            format!("{shapes} of {n} objects tested"),
+        ],
+        (true, bound) => {
+            let tested = match cx.query_facts.bounds().len() {
+                1 => format!("1 {}", bound.name()),
+                k => format!("{k} {}", bound.plural()),
+            };
+            vec![
+                format!("{tested} tested, {shapes} of {n} objects tested"),
+                format!("{tested}, {shapes} of {n} objects tested"),
+            ]
+        }
+        (false, _) => {
+            let method = match tree.method() {
+                BoxMethod::Refit => "method (1)",
+                BoxMethod::TransformBox => "method (2)",
+            };
+            vec![
+                format!(
+                    "box tests {boxes} · shape tests {shapes} · brute force: {} · {method}",
+                    text::count(n, "shape test"),
+                ),
+                format!("box tests {boxes} · shape tests {shapes} · brute force {n} · {method}"),
+                format!("{boxes} box, {shapes} shape tests · brute force {n} · {method}"),
+            ]
+        }
+    }
+}
+
+/// The legends a lesson's frames can show: its build's (if the frames show
+/// one: the splits', then the fits') and its query's.
+fn lesson_row_sets(th: &Theme, run: &AabbRun, has_build: bool) -> Vec<Vec<(Swatch, &'static str)>> {
+    let brute = run.scene.search == Search::BruteForce;
+    if brute && run.scene.bound != Bound::None {
+        return vec![bounds::rows(th, run.scene.bound)];
+    }
+    if brute {
+        return Vec::new();
+    }
+    let mut sets = Vec::new();
+    if has_build {
+        sets.push(split_rows(th));
+        sets.push(fit_rows(th));
+    }
+    let mut query = if run.scene.slabs { slab_rows(th) } else { Vec::new() };
+    query.extend(query_rows(th));
+    sets.push(query);
+    sets
+}
+
+/// On a screen: a side column for the legend and the current node's own
+/// frame, or, where that leaves the view at a larger scale (a short, wide
+/// panel), the legend flowing under the view. Returns the view's area, the
+/// column's width and whether the legend flows under.
+fn screen_areas(below: Rect, rows: &[(Swatch, &str)], bounded: bool, brute: bool, world: Aabb) -> (Rect, f32, bool) {
+    // (A loop with bounds has no inset: its column is as wide as its legend.)
+    let side_w = if bounded {
+        rows.iter()
+            .map(|(_, l)| 46.0 + text::width(Font::Sans, 12.0, l))
+            .fold(0.0f32, f32::max)
+            .min(186.0)
+    } else if brute {
+        0.0
+    } else {
+        186.0
+    };
+    let beside = Rect::from_min_max(below.min, Pt::new(below.max.x - side_w, below.max.y));
+    let flow_h = flow_height(rows, below.width());
+    let under = Rect::from_min_max(below.min, Pt::new(below.max.x, below.max.y - flow_h));
+    let size = world.size().max(DVec2::splat(1e-9));
+    let scale = |r: &Rect| (r.width() as f64 / size.x).min(r.height() as f64 / size.y);
+    let narrow = side_w > 0.0 && under.height() > 40.0 && scale(&under) > 1.15 * scale(&beside);
+    let view_r = if narrow {
+        under
+    } else {
+        Rect::from_min_max(
+            beside.min,
+            Pt::new(beside.max.x - if side_w == 0.0 { 0.0 } else { 10.0 }, beside.max.y),
+        )
+    };
+    (view_r, side_w, narrow)
 }
 
 /// What the query's box styles mean.

@@ -137,23 +137,28 @@ fn next_walls(g: &UniformGrid, ray: &Ray, i: u32, j: u32) -> (Option<f64>, Optio
 pub fn draw(c: &mut Canvas, lay: &Layout, run: &GridRun, cx: &StepCtx<GridRun>, hot: Option<u32>) {
     let th = c.theme.clone();
     let (g, ray) = (&run.grid, &run.ray);
-    let inner = layout::panel(c, lay.scene, "Scene");
+    let counter = run.objects.as_ref().map(|o| {
+        format!(
+            "shape tests {} · AABB tree: {} tests · every object: {}",
+            cx.query_facts.tests(),
+            o.tree_tests.0 + o.tree_tests.1,
+            o.names.len()
+        )
+    });
+    let inner = match &counter {
+        Some(counter) => layout::counted_panel(c, lay.scene, "Scene", std::slice::from_ref(counter), cx.frames),
+        None => layout::panel(c, lay.scene, "Scene"),
+    };
     let mut world = g.bounds.grown(ray.origin);
     if ray.max_t.is_finite() {
         world = world.grown(ray.at(ray.max_t));
     }
     // With objects: the tests so far against the tree and the loop, and a
     // legend of the objects' states.
-    let view_area = match &run.objects {
-        None => inner,
-        Some(o) => {
-            let counter = format!(
-                "shape tests {} · AABB tree: {} tests · every object: {}",
-                cx.query_facts.tests(),
-                o.tree_tests.0 + o.tree_tests.1,
-                o.names.len()
-            );
-            let area = c.counter(inner, &counter);
+    let (view_area, lay) = match &run.objects {
+        None => (inner, *lay),
+        Some(_) => {
+            let area = inner;
             let rows = vec![
                 (Swatch::Line(Stroke::new(th.active, 2.2), None), "listed in this cell"),
                 (Swatch::Line(Stroke::new(th.hit, 2.2), None), "tested: hit"),
@@ -169,9 +174,10 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &GridRun, cx: &StepCtx<GridRun>, 
             let present = || vec![true, true, true, cx.query_facts.closest().is_some()];
             // A panel too short for a legend and a view keeps the view.
             let rows = if area.height() < 150.0 { Vec::new() } else { rows };
-            legend::place(c, area, rows, &present, world.size())
+            legend::place_in(c, lay, area, rows, &present, world.size())
         }
     };
+    let lay = &lay;
     let view = c.scene_view(world, view_area, 0.04);
     c.list.scene = Some(view.map());
     let sp = |p: DVec2| view.to_screen(p);

@@ -87,7 +87,8 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
             cx.step.is_some(),
         ]
     };
-    let inner = legend::place(c, inner, rows, &present, root.size());
+    let (inner, lay) = legend::place_in(c, lay, inner, rows, &present, root.size());
+    let lay = &lay;
     let view = c.scene_view(root, inner, 0.03);
     c.list.scene = Some(view.map());
     let side = tree.side;

@@ -205,7 +205,19 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
             .collect()
     };
     let rows: Vec<(Swatch, &str)> = rows.into_iter().map(|(sw, s, _)| (sw, s)).collect();
-    let inner = legend::place(c, inner, rows, &present, root.size());
+    let (inner, lay) = if c.hall {
+        // (Laid out for the build's legend and the query's.)
+        let sets = [Phase::Build, Phase::Query].map(|ph| {
+            legend_rows(&th, p.query, ph)
+                .into_iter()
+                .map(|(sw, s, _)| (sw, s))
+                .collect()
+        });
+        legend::place_held(c, lay, inner, &sets, &rows, root.size())
+    } else {
+        legend::place_in(c, lay, inner, rows, &present, root.size())
+    };
+    let lay = &lay;
     let view = c.scene_view(root, inner, 0.03);
     c.list.scene = Some(view.map());
     let sp = |q: DVec2| view.to_screen(q);
