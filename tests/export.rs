@@ -949,3 +949,154 @@ fn the_contact_sheet_follows_the_export() {
     let row = |rgb: &[u8]| rgb[(60 * w * 3) as usize..(61 * w * 3) as usize].to_vec();
     assert_ne!(row(&hall), row(&light), "the projector's thumbnails are its own");
 }
+
+/// Every coordinate pair an SVG frame draws: line ends, circle centres,
+/// rectangle corners and the points of paths.
+fn drawn_points(svg: &str) -> Vec<(f64, f64)> {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    let num = |n: &roxmltree::Node, a: &str| n.attribute(a).and_then(|v| v.parse::<f64>().ok());
+    let mut pts = Vec::new();
+    for n in doc.descendants() {
+        match n.tag_name().name() {
+            "line" => {
+                for (x, y) in [("x1", "y1"), ("x2", "y2")] {
+                    if let (Some(x), Some(y)) = (num(&n, x), num(&n, y)) {
+                        pts.push((x, y));
+                    }
+                }
+            }
+            "circle" => {
+                if let (Some(x), Some(y)) = (num(&n, "cx"), num(&n, "cy")) {
+                    pts.push((x, y));
+                }
+            }
+            "rect" => {
+                if let (Some(x), Some(y), Some(w), Some(h)) =
+                    (num(&n, "x"), num(&n, "y"), num(&n, "width"), num(&n, "height"))
+                {
+                    pts.extend([(x, y), (x + w, y), (x, y + h), (x + w, y + h)]);
+                }
+            }
+            "path" | "polygon" | "polyline" => {
+                let d = n.attribute("d").or(n.attribute("points")).unwrap_or("");
+                let nums: Vec<f64> = d
+                    .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-'))
+                    .filter_map(|s| s.parse().ok())
+                    .collect();
+                pts.extend(nums.chunks_exact(2).map(|p| (p[0], p[1])));
+            }
+            _ => {}
+        }
+    }
+    pts
+}
+
+/// The points of a lesson's own geometry, in the world: a BSP lesson's
+/// segment ends and eye, a quadtree's points, a grid's corners and ray
+/// origin, an AABB lesson's ray origin and its shapes' corners.
+fn lesson_points(lesson: &serde_json::Value) -> Vec<(f64, f64)> {
+    let xy = |v: &serde_json::Value| (v[0].as_f64().unwrap(), v[1].as_f64().unwrap());
+    let mut pts = Vec::new();
+    for s in lesson["segments"].as_array().into_iter().flatten() {
+        pts.extend([xy(&s["a"]), xy(&s["b"])]);
+    }
+    if lesson["eye"].is_array() {
+        pts.push(xy(&lesson["eye"]));
+    }
+    for p in lesson["points"].as_array().into_iter().flatten() {
+        pts.push(xy(&p["at"]));
+    }
+    if lesson["kind"] == "grid" {
+        let (lo, hi) = (xy(&lesson["bounds"]["min"]), xy(&lesson["bounds"]["max"]));
+        pts.extend([lo, hi, (lo.0, hi.1), (hi.0, lo.1)]);
+    }
+    if lesson["ray"]["origin"].is_array() {
+        pts.push(xy(&lesson["ray"]["origin"]));
+    }
+    // A shape's corners in the world: scaled, turned, then moved.
+    for sh in lesson["shapes"].as_array().into_iter().flatten() {
+        let t = &sh["transform"];
+        let (sx, sy) = if t["scale"].is_array() {
+            xy(&t["scale"])
+        } else {
+            (1.0, 1.0)
+        };
+        let a = t["rotate_deg"].as_f64().unwrap_or(0.0).to_radians();
+        let (tx, ty) = if t["translate"].is_array() {
+            xy(&t["translate"])
+        } else {
+            (0.0, 0.0)
+        };
+        for v in sh["polygon"].as_array().into_iter().flatten() {
+            let (x, y) = xy(v);
+            let (x, y) = (x * sx, y * sy);
+            pts.push((x * a.cos() - y * a.sin() + tx, x * a.sin() + y * a.cos() + ty));
+        }
+    }
+    pts
+}
+
+/// index.json tells each frame's picture: the scene panel in pixels and the
+/// world rectangle mapped onto it. Projected through it, every point of the
+/// lesson's own geometry is found drawn in the frame's SVG, in both presets,
+/// on a lesson of each kind.
+#[test]
+fn the_index_tells_where_the_world_is_drawn() {
+    for name in ["bsp-front-to-back", "quadtree-range", "grid-ray-walk", "aabb-tree-ray"] {
+        let lesson: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(format!("{}/lessons/{name}.json", env!("CARGO_MANIFEST_DIR"))).unwrap(),
+        )
+        .unwrap();
+        let want = lesson_points(&lesson);
+        assert!(want.len() >= 2, "{name}");
+        for preset in ["screen", "projector"] {
+            let dir = tmp("view");
+            let out = dir.join("f");
+            let o = export(&[
+                name,
+                "--format",
+                "svg",
+                "--preset",
+                preset,
+                "--frames",
+                "1,3",
+                "--out",
+                out.to_str().unwrap(),
+            ]);
+            assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            let index: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(out.join("index.json")).unwrap()).unwrap();
+            for e in index["frames"].as_array().unwrap() {
+                let v = &e["view"];
+                let p: Vec<f64> = v["panel"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect();
+                let w: Vec<f64> = v["world"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect();
+                assert!(p[2] > 0.0 && p[3] > 0.0 && w[2] > w[0] && w[3] > w[1], "{name}: {v}");
+                // One scale on both axes: the world keeps its shape.
+                let (sx, sy) = (p[2] / (w[2] - w[0]), p[3] / (w[3] - w[1]));
+                assert!((sx - sy).abs() < 1e-3 * sx, "{name}: {sx} against {sy}");
+                let svg = std::fs::read_to_string(out.join(e["file"].as_str().unwrap())).unwrap();
+                let drawn = drawn_points(&svg);
+                for &(x, y) in &want {
+                    let (px, py) = (p[0] + (x - w[0]) * sx, p[1] + (w[3] - y) * sy);
+                    assert!(
+                        drawn
+                            .iter()
+                            .any(|&(dx, dy)| (dx - px).abs() <= 1.0 && (dy - py).abs() <= 1.0),
+                        "{name} ({preset}) frame {}: ({x}, {y}) should be drawn at ({px:.1}, {py:.1})",
+                        e["frame"]
+                    );
+                }
+            }
+        }
+    }
+}

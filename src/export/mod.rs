@@ -23,7 +23,7 @@ pub use deck::{Deck, Part};
 pub use paper::Paper;
 
 use crate::lesson::Lesson;
-use crate::render::display::{Anchor, Font, Item, Pt, Rect, Text};
+use crate::render::display::{Anchor, Font, Item, Pt, Rect, SceneView, Text};
 use crate::render::{skia, svg, Frames, Panels, Preset, Style, ThemeName};
 use crate::run::Outcome;
 use serde_json::json;
@@ -357,15 +357,16 @@ pub fn frame_file(i: usize, f: Format) -> String {
 }
 
 /// Renders one frame in the job's format.
-pub fn render_frame(frames: &mut Frames, i: usize, style: &Style, format: Format) -> Vec<u8> {
+pub fn render_frame(frames: &mut Frames, i: usize, style: &Style, format: Format) -> (Vec<u8>, Option<SceneView>) {
     frames.seek(i);
     let list = frames.draw(style);
     // A folder holds PNG or SVG frames.
-    if format == Format::Svg {
+    let bytes = if format == Format::Svg {
         svg::render(&list).into_bytes()
     } else {
         skia::encode_png(&skia::render(&list))
-    }
+    };
+    (bytes, list.scene_view())
 }
 
 pub(crate) const MARK: &str = "treestep export";
@@ -709,8 +710,8 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
         .min(wanted.len().max(1));
     let next = AtomicUsize::new(0);
     let failure: Mutex<Option<ExportError>> = Mutex::new(None);
-    // Each frame's number, phase, caption and note, for index.json.
-    type Entry<'p> = (usize, &'p str, String, Option<String>);
+    // Each frame's number, phase, caption, note and view, for index.json.
+    type Entry<'p> = (usize, &'p str, String, Option<String>, Option<SceneView>);
     let captions: Mutex<Vec<Entry>> = Mutex::new(Vec::new());
     const CHUNK: usize = 8;
     std::thread::scope(|s| {
@@ -723,7 +724,7 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
                         break;
                     }
                     for &i in &wanted[start..(start + CHUNK).min(wanted.len())] {
-                        let bytes = render_frame(&mut frames, i, &style, job.format);
+                        let (bytes, view) = render_frame(&mut frames, i, &style, job.format);
                         let p = tmp.join(frame_file(i, job.format));
                         if let Err(e) = std::fs::write(&p, bytes) {
                             if let Ok(mut f) = failure.lock() {
@@ -737,6 +738,7 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
                                 frames.phase().name(),
                                 frames.caption(),
                                 frames.note().map(String::from),
+                                view,
                             ));
                         }
                         bar.inc(1);
@@ -753,10 +755,10 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
         return Err(e);
     }
     let mut captions = captions.into_inner().unwrap_or_default();
-    captions.sort();
+    captions.sort_by_key(|c| c.0);
     let entries: Vec<serde_json::Value> = captions
         .iter()
-        .map(|(i, phase, cap, note)| {
+        .map(|(i, phase, cap, note, view)| {
             let mut e = json!({
                 "frame": i + 1,
                 "file": frame_file(*i, job.format),
@@ -766,6 +768,10 @@ fn write_all(lesson: &Lesson, outcome: &Outcome, job: &Job, wanted: &[usize], tm
             // The lecturer's note: the frame's speaker note.
             if let Some(n) = note {
                 e["note"] = json!(n);
+            }
+            // Where the scene is drawn, and what part of the world it shows.
+            if let Some(v) = view {
+                e["view"] = json!(v);
             }
             e
         })

@@ -232,6 +232,15 @@ pub struct SceneMap {
     pub area: Rect,
 }
 
+/// The scene as a frame shows it: the scene panel, in the frame's pixels,
+/// and the world rectangle that the view maps onto that panel (x0, y0 at
+/// the panel's bottom left, x1, y1 at its top right).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SceneView {
+    pub panel: [f32; 4],
+    pub world: [f64; 4],
+}
+
 impl SceneMap {
     pub fn to_screen(&self, p: glam::DVec2) -> Pt {
         Pt::new(
@@ -249,6 +258,17 @@ impl SceneMap {
 }
 
 impl DisplayList {
+    /// Where the scene panel is and what part of the world it shows.
+    pub fn scene_view(&self) -> Option<SceneView> {
+        let (p, m) = (self.scene_panel?, self.scene?);
+        let lo = m.to_world(Pt::new(p.min.x, p.max.y));
+        let hi = m.to_world(Pt::new(p.max.x, p.min.y));
+        Some(SceneView {
+            panel: [p.min.x, p.min.y, p.width(), p.height()],
+            world: [lo.x, lo.y, hi.x, hi.y],
+        })
+    }
+
     pub fn new(width: u32, height: u32, background: Rgba) -> Self {
         DisplayList {
             width,
