@@ -557,11 +557,11 @@ fn the_default_lesson_animates_within_its_size_budget() {
 }
 
 /// resvg draws the same glyph outlines and shapes as tiny-skia with its own
-/// anti-aliasing; a heavy (projector) text's overprinted copies come out a
-/// shade darker than tiny-skia's widened coverage. Measured: at most 0.92
-/// mean and 0.03% of blocks far off; the frame a step away, 0.37% far at
-/// the least (mostly 2% or more).
-const SVG_MEAN: f64 = 1.0;
+/// anti-aliasing; a heavy (projector) text, outlined where tiny-skia widens
+/// its coverage to the right, comes out a shade different. Measured: at
+/// most 1.01 mean and 0.13% of blocks far off; the frame a step away, 0.37%
+/// far at the least (mostly 2% or more).
+const SVG_MEAN: f64 = 1.1;
 const SVG_FAR: f64 = 0.002;
 
 fn resvg_render(doc: &str, w: u32, h: u32) -> Vec<u8> {

@@ -898,7 +898,8 @@ fn a_signal_during_an_export_leaves_no_temporary_folder() {
     for sig in ["TERM", "INT"] {
         let mut child = bin()
             .arg("export")
-            .args(["bsp-least-splits", "--out", o, "--size", "1920x1080"])
+            // (661 frames: seconds of work, long after the signal.)
+            .args(["quadtree-image", "--out", o, "--size", "1920x1080"])
             .spawn()
             .unwrap();
         let tmp_of = |d: &Path| {

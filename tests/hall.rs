@@ -159,3 +159,35 @@ fn a_query_ends_on_its_answer() {
         );
     }
 }
+
+/// The eye's strip says the same share painted over (or already covered)
+/// on a screen and in a hall: its columns are rays from the eye, not the
+/// pixels of one preset's strip.
+#[test]
+fn the_strip_tells_the_same_share_in_both_presets() {
+    let share = |list: &DisplayList| -> Option<String> {
+        list.items.iter().find_map(|it| match it {
+            Item::Text(t)
+                if (t.text.starts_with("painted over: ") || t.text.starts_with("already covered: "))
+                    && t.text.ends_with('%') =>
+            {
+                Some(t.text.clone())
+            }
+            _ => None,
+        })
+    };
+    let mut compared = 0;
+    for (name, l, o) in shipped().into_iter().filter(|(n, ..)| n.starts_with("bsp-")) {
+        let mut f = Frames::new(&l, &o);
+        for i in 0..f.len() {
+            f.seek(i);
+            let screen = share(&f.draw(&Style::slide(1280, 720, ThemeName::Light)));
+            let hall = share(&f.draw(&projector(1280, 720)));
+            let small = share(&f.draw(&Style::slide(640, 360, ThemeName::Light)));
+            assert_eq!(screen, hall, "{name} frame {}", i + 1);
+            assert_eq!(screen, small, "{name} frame {}", i + 1);
+            compared += screen.is_some() as usize;
+        }
+    }
+    assert!(compared > 100, "{compared} frames compared");
+}

@@ -285,19 +285,28 @@ fn body(list: &DisplayList, glyphs: &mut Glyphs) -> String {
 }
 
 /// A text item: its glyphs, then the same text, invisible, over them. A
-/// heavy text, which the PNG widens to the right by its smear, has its
-/// glyphs drawn again at steps of at most a pixel up to the smear, covering
-/// the same ink.
+/// heavy text, which the PNG widens to the right by its smear, has each
+/// glyph drawn once, moved right by half the smear, with an outline 0.7 of
+/// it wide: about the same ink (an outline as wide as the smear would also
+/// thicken the glyphs upwards and downwards, which the PNG does not).
 fn text_item(o: &mut String, t: &Text, heavy: bool, glyphs: &mut Glyphs) {
     let run = text::run(t);
     let smear = text::smear(t, heavy);
-    let copies = smear.ceil() as usize;
     let x0 = run.glyphs.first().map_or(0.0, |g| g.x);
     // Glyphs are placed in units of the em, 1/UNITS of the size each.
     let per_px = UNITS / t.size.max(f32::MIN_POSITIVE);
+    let outline = if smear > 0.0 {
+        format!(
+            r#"{} stroke-width="{}" stroke-linejoin="round""#,
+            color_attr("stroke", t.color),
+            (smear * 0.7 * per_px).round() as i64
+        )
+    } else {
+        String::new()
+    };
     let _ = write!(
         o,
-        r#"<g{} transform="matrix({s} 0 0 {s} {} {})">"#,
+        r#"<g{}{outline} transform="matrix({s} 0 0 {s} {} {})">"#,
         color_attr("fill", t.color),
         fine(x0),
         fine(run.baseline),
@@ -308,15 +317,8 @@ fn text_item(o: &mut String, t: &Text, heavy: bool, glyphs: &mut Glyphs) {
             continue;
         }
         let id = glyphs.note(g.face, g.id);
-        for c in 0..=copies {
-            let dx = if copies == 0 {
-                0.0
-            } else {
-                smear * c as f32 / copies as f32
-            };
-            let x = ((g.x + dx - x0) * per_px).round() as i64;
-            let _ = write!(o, r##"<use href="#{id}" x="{x}"/>"##);
-        }
+        let x = ((g.x + smear / 2.0 - x0) * per_px).round() as i64;
+        let _ = write!(o, r##"<use href="#{id}" x="{x}"/>"##);
     }
     o.push_str("</g>\n");
     let b = text::text_box(t);

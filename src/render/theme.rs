@@ -152,13 +152,15 @@ impl Theme {
             done: Rgba::rgb(0, 0, 0),
             ray: Rgba::rgb(0, 0, 0),
             code_highlight: Rgba::rgb(0xDD, 0xDD, 0xDD),
+            // Greys far apart from one to the next (black text keeps 5:1
+            // on the darkest); the strip also outlines each span.
             cycle: [
-                Rgba::rgb(0xE8, 0xE8, 0xE8),
-                Rgba::rgb(0xB0, 0xB0, 0xB0),
-                Rgba::rgb(0xD0, 0xD0, 0xD0),
-                Rgba::rgb(0x90, 0x90, 0x90),
-                Rgba::rgb(0xC0, 0xC0, 0xC0),
-                Rgba::rgb(0xA0, 0xA0, 0xA0),
+                Rgba::rgb(0xF0, 0xF0, 0xF0),
+                Rgba::rgb(0x98, 0x98, 0x98),
+                Rgba::rgb(0xD2, 0xD2, 0xD2),
+                Rgba::rgb(0x80, 0x80, 0x80),
+                Rgba::rgb(0xB8, 0xB8, 0xB8),
+                Rgba::rgb(0xE0, 0xE0, 0xE0),
             ],
         }
     }

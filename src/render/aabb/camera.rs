@@ -100,7 +100,8 @@ impl Drawn for CameraRun {
             return "the background".into();
         }
         match self.pixel(code) {
-            Some(AabbStep::Pixel { pixel, .. }) => format!("pixel {pixel}"),
+            // Counted from 1, as the image's list numbers them.
+            Some(AabbStep::Pixel { pixel, .. }) => format!("pixel {}", pixel + 1),
             _ if (code as usize) < self.tree.nodes.len() => self.tree.name(NodeId(code)).to_string(),
             _ => format!("#{code}"),
         }
@@ -180,7 +181,8 @@ fn caption(run: &CameraRun, cx: &StepCtx<CameraRun>) -> String {
     }
     tests.push(text::count(shape_tests as usize, "shape test"));
     let mut s = format!(
-        "Pixel {pixel} of {}, at {:.1}°: {} {seen}, with {}",
+        "Pixel {} of {}, at {:.1}°: {} {seen}, with {}",
+        pixel + 1,
         run.camera.pixels,
         deg,
         search_words(run),
@@ -392,10 +394,8 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CameraRun, cx: &StepCtx<CameraRun>, 
         lay.output,
         "Image so far",
         done.len(),
-        &|k| {
-            let (p, hit, ..) = done[k];
-            format!("{p}: {}", run.hit_name(hit).unwrap_or("-"))
-        },
+        // (Row k is pixel k, numbered from 1 as the captions count.)
+        &|k| run.hit_name(done[k].1).unwrap_or("-").to_string(),
         &|_| None,
         current.is_some(),
     );

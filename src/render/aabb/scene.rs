@@ -104,6 +104,13 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     // slop shaded.
     let fitting = matches!(cx.step, Some(AabbStep::Fit { .. })) && cx.phase == Phase::Build;
     let slab_frame = run.scene.slabs && matches!(cx.step, Some(AabbStep::TestBox { .. }));
+    // A box test axis by axis: the two slabs, under the boxes, which stay
+    // in sight where the slabs cross them.
+    if run.scene.slabs && cx.phase == Phase::Query {
+        if let Some(&AabbStep::TestBox { node, frame, .. }) = cx.step {
+            slab_bands(c, &view, tree, node, frame, &view_r);
+        }
+    }
     let mut area_labels: Vec<(Vec<Pt>, String, Rgba)> = Vec::new();
     if let Some(id) = step_node.filter(|&id| fitted(id) && !brute) {
         let b = tree.boxes(id);
@@ -251,7 +258,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     if cx.phase == Phase::Build && cx.build_facts.fits().is_empty() {
         draw_splits(c, &view, geo, tree, cx.build_facts.splits(), split_now, &view_r);
     }
-    // A box test axis by axis: the two slabs and where the ray is in each.
+    // A box test axis by axis: where the ray is in each slab.
     if run.scene.slabs && cx.phase == Phase::Query {
         if let Some(&AabbStep::TestBox { node, frame, .. }) = cx.step {
             draw_slabs(c, &view, tree, ray, node, frame, &view_r);
@@ -859,23 +866,20 @@ fn quad(m: &DAffine2, b: &Aabb) -> [DVec2; 4] {
 /// The slab test of `node`'s `frame` box, axis by axis: the x slab and the
 /// y slab as bands (in the box's own frame, so slanted under a rotation),
 /// where the ray is inside each as a bar beside it, and tin and tout.
-fn draw_slabs(
-    c: &mut Canvas,
-    view: &View,
-    tree: &AabbTree,
-    ray: &Ray,
-    node: NodeId,
-    frame: crate::aabb::BoxFrame,
-    within: &Rect,
-) {
-    use crate::aabb::BoxFrame;
-    use crate::geom::Slab;
-    let th = c.theme.clone();
+/// The box a slab test tests, and the map from its frame to the world.
+fn slab_box(tree: &AabbTree, node: NodeId, frame: crate::aabb::BoxFrame) -> (Aabb, DAffine2) {
     let boxes = tree.boxes(node);
-    let (bx, m) = match frame {
-        BoxFrame::XfBb => (boxes.xf_bb, tree.parent_to_world(node)),
-        BoxFrame::Bb => (boxes.bb, tree.to_world(node)),
-    };
+    match frame {
+        crate::aabb::BoxFrame::XfBb => (boxes.xf_bb, tree.parent_to_world(node)),
+        crate::aabb::BoxFrame::Bb => (boxes.bb, tree.to_world(node)),
+    }
+}
+
+/// The x slab and the y slab of the box a slab test tests, as bands
+/// across the view.
+fn slab_bands(c: &mut Canvas, view: &View, tree: &AabbTree, node: NodeId, frame: crate::aabb::BoxFrame, within: &Rect) {
+    let th = c.theme.clone();
+    let (bx, m) = slab_box(tree, node, frame);
     if bx.is_empty() {
         return;
     }
@@ -902,7 +906,23 @@ fn draw_slabs(
         th.tint(th.back, 0.3),
         c,
     );
-    // The bars: the ray's points keep their t under the frame's map.
+}
+
+fn draw_slabs(
+    c: &mut Canvas,
+    view: &View,
+    tree: &AabbTree,
+    ray: &Ray,
+    node: NodeId,
+    frame: crate::aabb::BoxFrame,
+    within: &Rect,
+) {
+    use crate::geom::Slab;
+    let th = c.theme.clone();
+    let (bx, _) = slab_box(tree, node, frame);
+    if bx.is_empty() {
+        return;
+    }
     let slabs = tree.ray_for(ray, node, frame).slabs(&bx);
     let a = view.to_screen(ray.origin);
     let b = view.to_screen(ray.at(1.0));

@@ -307,8 +307,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
     // The eye's field of view, as the strip below sweeps it: a fan from its
     // left end clockwise to its right end (none when it sees all round).
     if strip_h > 0.0 {
-        let cols = (strip_r.width().max(1.0)) as usize;
-        let (right, span) = cx.memo.with_strip(tree, eye, cols, &painted, |s| s.fan());
+        let (right, span) = cx.memo.with_strip(tree, eye, STRIP_COLUMNS, &painted, |s| s.fan());
         if span < std::f64::consts::TAU - 1e-9 {
             let e = sp(eye);
             let reach = (view_r.width() + view_r.height()) as f64;
@@ -430,15 +429,19 @@ fn draw_strip(
         let row = Rect::from_min_max(Pt::new(r.min.x, r.max.y - 10.0), Pt::new(r.max.x, r.max.y + 4.0));
         strip_legend(c, row, order);
     }
-    let cols = bar.width().max(1.0) as usize;
     if painted.is_empty() {
         return;
     }
     let later_wins = order == Order::BackToFront;
-    memo.with_strip(tree, eye, cols, painted, |strip| {
+    memo.with_strip(tree, eye, STRIP_COLUMNS, painted, |strip| {
         draw_strip_columns(c, r, bar, tree, &strip.columns, later_wins, cur)
     });
 }
+
+/// The strip's columns, whatever its width: each a ray from the eye, so
+/// that a frame's strip, and the share already covered, are the same in
+/// every preset and at every size.
+const STRIP_COLUMNS: usize = 480;
 
 /// The strip's height, and its legend row's.
 const STRIP: f32 = 58.0;
@@ -463,11 +466,14 @@ fn strip_legend(c: &mut Canvas, r: Rect, order: Order) {
         }
         let sw = Rect::new(x, y - 5.0, 16.0, 10.0);
         match i {
-            0 => c.rect(
-                sw,
-                Some(th.tint(th.cycle[0], 0.8)),
-                Some(Stroke::new(th.background, 1.0)),
-            ),
+            0 => {
+                let edge = if th.name == super::super::ThemeName::Print {
+                    th.ink
+                } else {
+                    th.background
+                };
+                c.rect(sw, Some(th.tint(th.cycle[0], 0.8)), Some(Stroke::new(edge, 1.0)))
+            }
             1 => c.rect(sw, Some(th.tint(th.cycle[1], 0.8)), Some(Stroke::new(th.current, 2.5))),
             _ => {
                 for k in 0..4 {
@@ -493,6 +499,7 @@ fn draw_strip_columns(
     let th = c.theme.clone();
     let cols = columns.last.len();
     let owners = if later_wins { &columns.last } else { &columns.first };
+    let col_w = bar.width() / cols.max(1) as f32;
     // Overdraw: columns that more than one painted fragment covers.
     let mut i = 0;
     while i < cols {
@@ -502,13 +509,16 @@ fn draw_strip_columns(
             j += 1;
         }
         if let Some(f) = o {
-            let x0 = bar.min.x + i as f32;
-            let x1 = bar.min.x + j as f32;
+            let x0 = bar.min.x + i as f32 * col_w;
+            let x1 = bar.min.x + j as f32 * col_w;
             let span = Rect::from_min_max(Pt::new(x0, bar.min.y), Pt::new(x1, bar.max.y));
             let fr = tree.frag(f);
             let fill = th.cycle[fr.source as usize % th.cycle.len()];
             let stroke = if cur == Some(f) {
                 Some(Stroke::new(th.current, 2.5))
+            } else if th.name == super::super::ThemeName::Print {
+                // (Greys alone do not tell neighbours apart on paper.)
+                Some(Stroke::new(th.ink, 1.0))
             } else {
                 Some(Stroke::new(th.background, 1.0))
             };
@@ -525,7 +535,7 @@ fn draw_strip_columns(
     for (k, &n) in columns.count.iter().enumerate() {
         if n > 1 {
             over += 1;
-            let x = bar.min.x + k as f32 + 0.5;
+            let x = bar.min.x + (k as f32 + 0.5) * col_w;
             c.line(
                 Pt::new(x, bar.max.y + 3.0),
                 Pt::new(x, bar.max.y + 8.0),

@@ -46,10 +46,10 @@ pub fn caption(run: &GridRun, cx: &StepCtx<GridRun>) -> String {
     let tally = || {
         run.objects.as_ref().map_or(String::new(), |o| {
             format!(
-                " {} in {k} cells; the AABB tree makes {} box and {} shape tests, the loop over every object {}.",
+                " {} in {k} cells; the AABB tree makes {} and {}, the loop over every object {}.",
                 text::count(cx.query_facts.tests(), "shape test"),
-                o.tree_tests.0,
-                o.tree_tests.1,
+                text::count(o.tree_tests.0 as usize, "box test"),
+                text::count(o.tree_tests.1 as usize, "shape test"),
                 o.names.len()
             )
         })

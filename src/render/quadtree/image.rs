@@ -24,27 +24,36 @@ pub(super) const IMAGE: &[&str] = &[
 
 pub fn caption(run: &ImageRun, cx: &StepCtx<ImageRun>) -> String {
     let tree = &run.tree;
-    let n = |id: NodeId| tree.node(id).name();
+    // "the root square", "square NW.SE": never "square root".
+    let n = |id: NodeId| match tree.node(id).name() {
+        root if id == NodeId(0) => format!("the {root} square"),
+        name => format!("square {name}"),
+    };
+    let cap = |s: String| {
+        let mut ch = s.chars();
+        ch.next()
+            .map_or(String::new(), |f| f.to_uppercase().chain(ch).collect())
+    };
     let Some(step) = cx.step else {
         return String::new();
     };
     let mut s = match *step {
-        RegionStep::Push { node } => format!("Push square {}.", n(node)),
-        RegionStep::Pop { node } => format!("Pop square {}.", n(node)),
+        RegionStep::Push { node } => format!("Push {}.", n(node)),
+        RegionStep::Pop { node } => format!("Pop {}.", n(node)),
         RegionStep::Count { node, filled, total } => {
             format!(
-                "Square {} has {filled} of its {} set.",
-                n(node),
+                "{} has {filled} of its {} set.",
+                cap(n(node)),
                 text::count(total as usize, "pixel")
             )
         }
         RegionStep::Split { node } => format!(
-            "Square {} is mixed, neither all set nor all clear: split it into four quadrants.",
-            n(node)
+            "{} is mixed, neither all set nor all clear: split it into four quadrants.",
+            cap(n(node))
         ),
         RegionStep::Leaf { node, value } => format!(
-            "Square {} is uniform ({}): one leaf stands for {}.",
-            n(node),
+            "{} is uniform ({}): one leaf stands for {}.",
+            cap(n(node)),
             if value { "all set" } else { "all clear" },
             match tree.node(node).size {
                 1 => "its one pixel".to_string(),
