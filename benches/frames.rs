@@ -192,6 +192,7 @@ fn decks(c: &mut Criterion) {
         source: "bsp-least-splits".into(),
         counter: None,
         max_frames: export::DEFAULT_MAX_FRAMES,
+        max_bytes: None,
         paper: Default::default(),
         fps: export::anim::DEFAULT_FPS,
     };

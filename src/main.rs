@@ -385,6 +385,7 @@ fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {
         source: args.lessons.join(" "),
         counter: None,
         max_frames: args.max_frames,
+        max_bytes: None,
         paper: args.paper.as_deref().and_then(export::Paper::parse).unwrap_or_default(),
         fps: args.fps.unwrap_or(export::anim::DEFAULT_FPS),
     };

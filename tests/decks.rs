@@ -54,6 +54,7 @@ fn job(out: &Path, format: Format, size: (u32, u32)) -> Job {
         source: "test".into(),
         counter: None,
         max_frames: export::DEFAULT_MAX_FRAMES,
+        max_bytes: None,
         paper: Paper::A4,
         fps: 2.0,
     }
@@ -684,7 +685,8 @@ fn the_html_deck_opens_at_its_address_in_a_real_browser() {
         chromium_shot(&url(k), &png, (1280, 1000));
         shots.push(top_rows(&decode_png(&png), 1280, 720));
     }
-    let frame = |i: usize| png_frame(&l, &o, i, &style, true);
+    // The same slides as the PDF: the caption in the frame.
+    let frame = |i: usize| png_frame(&l, &o, i, &style, false);
     for (shot, k) in shots.iter().zip([1usize, 12]) {
         let (mean, far) = distance(shot, &frame(k - 1), 1280);
         eprintln!("deck.html#{k}: mean {mean:.3}, far {far:.4}");
@@ -728,7 +730,7 @@ const key = (k, shift) => {
   log.push(k.replace(' ', 'Space') + (shift ? '+Shift' : '') + '=' + where());
 };
 const click = (side) => {
-  document.querySelector('.slide:not([hidden]) svg').dispatchEvent(
+  document.querySelector('.slide:not([hidden]) .frame').dispatchEvent(
     new MouseEvent('click', { clientX: side === 'left' ? 5 : innerWidth - 5, clientY: 50, bubbles: true }));
   log.push('click-' + side + '=' + where());
 };
@@ -796,4 +798,109 @@ setTimeout(() => { log.push('address=' + where()); log.push('bar=' + Math.round(
     .collect();
     let got: Vec<String> = got.iter().map(|s| s.to_string()).collect();
     assert_eq!(got, want);
+}
+
+/// A whole course in one HTML deck: every shipped lesson (2,780 frames
+/// today) and a title slide each. Chromium opens it at #2000 within 5 s, as a lecturer
+/// who jumps there would: the slides are decoded when shown (that one and
+/// those on either side), not all at load, and the next one is ready when
+/// the lecturer steps on.
+#[test]
+fn a_whole_course_deck_opens_at_slide_2000_within_5_s() {
+    let dir = common::Scratch::new("deck-course");
+    let out = dir.join("course.html");
+    let names: Vec<&str> = treestep::lessons::BUILTIN.iter().map(|(n, _)| *n).collect();
+    let o = Command::new(env!("CARGO_BIN_EXE_treestep"))
+        .arg("export")
+        .args(&names)
+        .args(["--format", "html", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let size = std::fs::metadata(&out).unwrap().len();
+    eprintln!("{}", String::from_utf8_lossy(&o.stdout).trim());
+    assert!(size < export::max_deck_bytes(Format::Html), "{size} bytes");
+    let tools = Path::new(env!("CARGO_MANIFEST_DIR")).join("web/node_modules/playwright-core");
+    if !have("chromium", "chromium") || !have("node", "nodejs") {
+        return;
+    }
+    if !tools.exists() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "no playwright-core: .ci/run's web/build.sh installs it"
+        );
+        eprintln!("SKIPPED: no web/node_modules/playwright-core (run web/build.sh)");
+        return;
+    }
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("web/test/deck.mjs");
+    let run = Command::new("node")
+        .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("web"))
+        .arg(&script)
+        .arg(&out)
+        .arg("2000")
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&run.stdout);
+    eprintln!("{text}");
+    let r: serde_json::Value = serde_json::from_str(text.trim())
+        .unwrap_or_else(|e| panic!("{e}: {text} {}", String::from_utf8_lossy(&run.stderr)));
+    assert!(r["failed"].is_null(), "{}", r["failed"]);
+    assert_eq!(r["errors"], serde_json::json!([]));
+    let frames: usize = names
+        .iter()
+        .map(|n| {
+            let (l, o) = open(n);
+            Frames::new(&l, &o).len()
+        })
+        .sum();
+    assert!(frames >= 2000, "{frames} frames");
+    let slides = r["slides"].as_u64().unwrap();
+    assert_eq!(
+        slides,
+        (frames + names.len()) as u64,
+        "every frame and a title slide per lesson"
+    );
+    assert_eq!(r["shown"], serde_json::json!(["slide-2000"]));
+    assert!(r["ms"].as_u64().unwrap() < 5000, "opened at #2000 in {} ms", r["ms"]);
+    // Decoded when shown: that slide and its neighbours, not the deck.
+    assert_eq!(
+        r["decoded"],
+        serde_json::json!(["slide-1999", "slide-2000", "slide-2001"])
+    );
+    assert_eq!(r["hash"], "#2001");
+}
+
+/// The size guard refuses what it says it refuses: its estimate is a
+/// sample of the deck, so a finished deck over the limit is refused too,
+/// with its size, and nothing is written. (The deck here is one the
+/// estimate puts under its real size, so that the finished deck's check is
+/// the one that refuses it.)
+#[test]
+fn a_deck_over_the_limit_is_never_written() {
+    let dir = common::Scratch::new("deck-limit");
+    for name in ["bsp-front-to-back", "quadtree-range", "aabb-tree-ray", "grid-objects"] {
+        let (l, o) = open(name);
+        let n = Frames::new(&l, &o).len();
+        for fmt in [Format::Html, Format::Gif] {
+            let out = dir.join(format!("{name}.{}", fmt.ext()));
+            let deck = deck_of(&l, &o, (0..n).collect(), fmt);
+            let mut j = job(&out, fmt, (640, 360));
+            let size = export::export_deck(&deck, &j).unwrap().bytes as u64;
+            let guess = export::estimate(&deck, &j, &j.style()).unwrap();
+            std::fs::remove_file(&out).unwrap();
+            if guess >= size {
+                continue;
+            }
+            j.max_bytes = Some(size - 1);
+            let e = export::export_deck(&deck, &j).unwrap_err().to_string();
+            eprintln!("{name} {}: estimate {guess}, deck {size}: {e}", fmt.ext());
+            assert!(e.contains("came to") && e.contains("over the"), "{e}");
+            assert!(!out.exists(), "{name}: a deck over the limit was written");
+            j.max_bytes = Some(size);
+            export::export_deck(&deck, &j).unwrap();
+            assert_eq!(std::fs::metadata(&out).unwrap().len(), size);
+            return;
+        }
+    }
+    panic!("no deck here that the estimate puts under its size");
 }

@@ -866,6 +866,7 @@ impl TreestepApp {
             source: self.session.source().to_string(),
             counter: Some(done.clone()),
             max_frames: export::DEFAULT_MAX_FRAMES,
+            max_bytes: None,
             paper: Default::default(),
             fps: export::anim::DEFAULT_FPS,
         };

@@ -49,12 +49,13 @@ pub struct Deck<'a> {
 }
 
 impl<'a> Deck<'a> {
-    /// The deck of `parts` for `format`: a handout and an HTML deck show
-    /// each caption under its frame, so their frames leave theirs out.
+    /// The deck of `parts` for `format`: a handout shows each caption under
+    /// its frame, so its frames leave theirs out. (An HTML deck shows the
+    /// same slides as the PDF of the same export.)
     pub fn new(parts: Vec<Part<'a>>, format: super::Format) -> Deck<'a> {
         Deck {
             parts,
-            captions_beneath: matches!(format, super::Format::Handout | super::Format::Html),
+            captions_beneath: format == super::Format::Handout,
         }
     }
 

@@ -1,7 +1,13 @@
-//! A deck as one self-contained HTML file: every slide inline as SVG, its
-//! text drawn with glyph outlines defined once for the whole deck (and kept
-//! as invisible text for search and copy), so it opens from `file://` with
-//! no network and no other files and looks the same in every browser.
+//! A deck as one self-contained HTML file: the same slides as the PDF of
+//! the same export, each an SVG whose text is drawn with glyph outlines
+//! defined once for the whole deck (and kept as invisible text for copy),
+//! so it opens from `file://` with no network and no other files and looks
+//! the same in every browser.
+//!
+//! Each slide is kept deflated, in base64, in a `<script>` block that the
+//! browser reads past without building anything, and is decoded only when
+//! it is shown (with the slides on either side, ahead of time): a deck of
+//! thousands of slides opens at any of them at once.
 //!
 //! Arrow keys, Space, Page Up/Down, Home and End move through it, as do
 //! clicks (the left third of the window goes back); N shows the lecturer's
@@ -9,10 +15,8 @@
 
 use super::deck::{Deck, Drawn};
 use super::{ExportError, Job, MARK};
-use crate::render::display::{Anchor, DisplayList, Font, Item, Pt, Text};
-use crate::render::layout::BASE;
 use crate::render::svg::{self, Glyphs};
-use crate::render::{text, Preset, Style};
+use crate::render::Style;
 use std::fmt::Write;
 
 fn escape(s: &str) -> String {
@@ -22,40 +26,43 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// The caption under a frame, as a strip the frame's width, at the size a
-/// hall can read (22 px at 1280 wide; 26 on the projector preset).
-pub fn caption_strip(caption: &str, style: &Style) -> DisplayList {
-    let s = style.width as f32 / BASE.0;
-    let size = if style.preset == Preset::Projector { 26.0 } else { 22.0 } * s;
-    let margin = 24.0 * s;
-    let width = style.width as f32 - 2.0 * margin;
-    let lines = text::wrap(Font::Sans, size, caption, width);
-    let lh = text::line_height(Font::Sans, size) * 1.1;
-    let h = (2.0 * 12.0 * s + lines.len().max(1) as f32 * lh).ceil();
-    let mut list = DisplayList::new(style.width, h as u32, style.theme.background);
-    list.heavy = style.preset.heavy_text();
-    for (k, l) in lines.iter().enumerate() {
-        list.push(Item::Text(Text {
-            pos: Pt::new(margin, 12.0 * s + k as f32 * lh),
-            text: l.clone(),
-            size,
-            anchor: Anchor::TopLeft,
-            font: Font::Sans,
-            color: style.theme.text,
-        }));
-    }
-    list
+/// A slide's SVG, deflated (raw, as the browser's `DecompressionStream`
+/// reads it) and in base64, and the glyphs its text uses.
+fn pack(d: &Drawn) -> (String, Glyphs) {
+    use base64::Engine;
+    let mut glyphs = Glyphs::default();
+    let (w, h) = (d.list.width, d.list.height);
+    let doc = format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {w} {h}" preserveAspectRatio="xMidYMin meet" role="img">{}</svg>"#,
+        svg::render_sharing(&d.list, &mut glyphs, 0.0)
+    );
+    let packed = miniz_oxide::deflate::compress_to_vec(doc.as_bytes(), 6);
+    (base64::engine::general_purpose::STANDARD.encode(packed), glyphs)
 }
 
 const SCRIPT: &str = r#"
 const slides = Array.from(document.querySelectorAll('.slide'));
 const fill = document.getElementById('fill');
+const decoding = new Map();
+// A slide's SVG, inflated from its script block the first time it is needed.
+function decode(k) {
+  if (k < 0 || k >= slides.length) return Promise.resolve();
+  if (!decoding.has(k)) {
+    const s = slides[k];
+    const data = s.querySelector('script.data');
+    const bytes = Uint8Array.from(atob(data.textContent.trim()), (c) => c.charCodeAt(0));
+    const text = new Response(new Blob([bytes]).stream().pipeThrough(new DecompressionStream('deflate-raw'))).text();
+    decoding.set(k, text.then((svg) => { s.querySelector('.frame').innerHTML = svg; data.remove(); }));
+  }
+  return decoding.get(k);
+}
 let at = 0;
 function show(k) {
   k = Math.max(0, Math.min(slides.length - 1, k));
   slides[at].hidden = true;
   at = k;
   slides[at].hidden = false;
+  decode(at).then(() => { decode(at + 1); decode(at - 1); });
   fill.style.width = ((at + 1) / slides.length * 100) + '%';
   document.getElementById('bar').setAttribute('aria-valuenow', at + 1);
   const want = '#' + (at + 1);
@@ -91,36 +98,28 @@ pub fn write(deck: &Deck, job: &Job, style: &Style, tick: &dyn Fn()) -> Result<V
     let mut glyphs = Glyphs::default();
     let mut slides = String::new();
     let mut k = 0usize;
-    deck.each(
-        style,
-        job.workers(),
-        |d: &Drawn| caption_strip(&d.caption, style),
-        |d, strip| {
-            k += 1;
-            let (w, h) = (d.list.width, d.list.height);
-            let total = h + strip.height;
-            let note = match &d.note {
-                Some(n) => format!(r#"<div class="note">{}</div>"#, escape(n)),
-                None => r#"<div class="note none">No note on this frame.</div>"#.to_string(),
-            };
-            let _ = write!(
-                slides,
-                r#"<section class="slide" id="slide-{k}" data-phase="{}" aria-label="{}"{}>
-<svg class="frame" xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {w} {total}" preserveAspectRatio="xMidYMin meet" role="img">
-{}{}</svg>
+    deck.each(style, job.workers(), pack, |d: Drawn, (packed, used)| {
+        glyphs.absorb(used);
+        k += 1;
+        let note = match &d.note {
+            Some(n) => format!(r#"<div class="note">{}</div>"#, escape(n)),
+            None => r#"<div class="note none">No note on this frame.</div>"#.to_string(),
+        };
+        let _ = write!(
+            slides,
+            r#"<section class="slide" id="slide-{k}" data-phase="{}" aria-label="{}"{}>
+<div class="frame"></div>
+<script class="data" type="application/x-treestep-slide">{packed}</script>
 {note}
 </section>
 "#,
-                d.phase,
-                escape(&d.caption),
-                if k == 1 { "" } else { " hidden" },
-                svg::render_sharing(&d.list, &mut glyphs, 0.0),
-                svg::render_sharing(&strip, &mut glyphs, h as f32),
-            );
-            tick();
-            Ok(())
-        },
-    )?;
+            d.phase,
+            escape(&d.caption),
+            if k == 1 { "" } else { " hidden" },
+        );
+        tick();
+        Ok(())
+    })?;
     let mut o = String::new();
     let _ = write!(
         o,
@@ -137,6 +136,7 @@ body {{ font-family: Ubuntu, "DejaVu Sans", "Segoe UI", sans-serif; }}
 .slide {{ position: absolute; left: 0; right: 0; top: 0; bottom: 6px; display: flex; flex-direction: column; }}
 .slide[hidden] {{ display: none; }}
 .frame {{ flex: 1 1 auto; min-height: 0; width: 100%; display: block; }}
+.frame > svg {{ width: 100%; height: 100%; display: block; }}
 .note {{ display: none; flex: 0 0 auto; max-height: 30vh; overflow: auto; padding: 10px 24px; font-size: 20px; line-height: 1.35; border-top: 1px solid {edge}; background: {panel}; }}
 .note.none {{ color: {muted}; }}
 body.notes .note {{ display: block; }}

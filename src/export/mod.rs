@@ -304,6 +304,9 @@ pub struct Job {
     pub counter: Option<std::sync::Arc<AtomicUsize>>,
     /// The most frames this export may write.
     pub max_frames: usize,
+    /// The largest deck file it may write; `None`: the format's own limit
+    /// ([`max_deck_bytes`]).
+    pub max_bytes: Option<u64>,
     /// The handout's paper.
     pub paper: Paper,
     /// An animation's frames a second.
@@ -869,17 +872,24 @@ pub fn export_deck(deck: &Deck, job: &Job) -> Result<DeckSummary, ExportError> {
     }
     file::check_target(&job.out)?;
     let style = job.style();
-    let (estimate, limit) = (estimate(deck, job, &style)?, max_deck_bytes(fmt));
-    if estimate > limit {
-        return Err(ExportError(format!(
-            "{}: {} of these {} frames would come to about {} MB, over the {} MB one may be; choose fewer with --frames, --steps or --phase{}",
+    let limit = job.max_bytes.unwrap_or_else(|| max_deck_bytes(fmt));
+    let too_big = |size: u64, about: &str| {
+        // (In bytes where megabytes would print the same two numbers.)
+        let (a, b) = match (megabytes(size), megabytes(limit)) {
+            (a, b) if a == b => (format!("{size} bytes"), format!("{limit} bytes")),
+            ab => ab,
+        };
+        ExportError(format!(
+            "{}: {} of these {} frames {about} {a}, over the {b} one may be; choose fewer with --frames, --steps or --phase{}",
             job.out.display(),
             fmt.noun(),
             deck.frame_count(),
-            estimate >> 20,
-            limit >> 20,
             if deck.parts.len() == 1 { ", or export a folder with --format png" } else { "" }
-        )));
+        ))
+    };
+    let estimate = estimate(deck, job, &style)?;
+    if estimate > limit {
+        return Err(too_big(estimate, "would come to about"));
     }
     let bar = if job.progress {
         crate::progress::frames_bar(slides)
@@ -906,6 +916,11 @@ pub fn export_deck(deck: &Deck, job: &Job) -> Result<DeckSummary, ExportError> {
     };
     bar.finish_and_clear();
     let bytes = bytes?;
+    // The estimate was a sample: the finished deck is held to the limit too,
+    // and nothing is written.
+    if bytes.len() as u64 > limit {
+        return Err(too_big(bytes.len() as u64, "came to"));
+    }
     if let Some(free) = job
         .out
         .parent()
@@ -935,6 +950,16 @@ fn no_pdf() -> ExportError {
     ExportError(
         "this treestep was built without PDF support: build it with the default features (or `--features pdf`)".into(),
     )
+}
+
+/// A size in MB, to a tenth where that says more: "271.5 MB", "512 MB".
+fn megabytes(bytes: u64) -> String {
+    let mb = bytes as f64 / (1u64 << 20) as f64;
+    if mb >= 10.0 && (mb - mb.round()).abs() < 0.05 {
+        format!("{} MB", mb.round())
+    } else {
+        format!("{:.1} MB", mb)
+    }
 }
 
 /// The largest deck of each format: what a PDF viewer, a browser or a

@@ -105,6 +105,12 @@ impl Glyphs {
         self.used.is_empty()
     }
 
+    /// Takes in the glyphs another document's text used (a slide drawn on
+    /// another thread): a glyph's id is the same in every set.
+    pub fn absorb(&mut self, other: Glyphs) {
+        self.used.extend(other.used);
+    }
+
     /// `<defs>` with a path per glyph used, in [`UNITS`] to the em with y down.
     pub fn defs(&self) -> String {
         let mut o = String::from("<defs>\n");
