@@ -193,6 +193,7 @@ fn decks(c: &mut Criterion) {
         counter: None,
         max_frames: export::DEFAULT_MAX_FRAMES,
         max_bytes: None,
+        notes: Default::default(),
         paper: Default::default(),
         fps: export::anim::DEFAULT_FPS,
     };

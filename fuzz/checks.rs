@@ -104,6 +104,7 @@ pub fn lesson(data: &[u8]) -> Fate {
         min_scale: 0.0,
         preset: Default::default(),
         panels: None,
+        notes: true,
     };
     for k in [0, f.len() - 1] {
         f.seek(k);

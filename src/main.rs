@@ -121,6 +121,24 @@ struct ExportArgs {
     /// The most frames one export may write.
     #[arg(long, default_value_t = export::DEFAULT_MAX_FRAMES)]
     max_frames: usize,
+    /// Where the lecturer's notes go. off (the default): never on a slide
+    /// the hall sees, nor in a handout; in index.json and the HTML deck's
+    /// notes (N) and presenter view (P). slide: on each slide, under the
+    /// caption. pages (pdf): a notes page after each slide. pdfpc (pdf): a
+    /// .pdfpc file beside the PDF, for the pdfpc presenter console.
+    #[arg(long, value_parser = export::Notes::NAMES)]
+    notes: Option<String>,
+    /// A lecture title page first, with this title, which is also the
+    /// document's (pdf, html, handout).
+    #[arg(long)]
+    title: Option<String>,
+    /// The title page's subtitle (with --title).
+    #[arg(long, requires = "title")]
+    subtitle: Option<String>,
+    /// The title page's date, as it should read: "24 December 2026" (with
+    /// --title).
+    #[arg(long, requires = "title")]
+    date: Option<String>,
 }
 
 /// A line on stderr, as `eprintln!` writes it, but never a panic: with
@@ -339,6 +357,16 @@ fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {
     if args.fps.is_some() && !matches!(format, Format::Gif | Format::Apng) {
         return fail("--fps is for --format gif or apng".into());
     }
+    if matches!(args.notes.as_deref(), Some("pages" | "pdfpc")) && format != Format::Pdf {
+        return fail(format!(
+            "--notes {} is for --format pdf; a {} takes --notes off or slide",
+            args.notes.as_deref().unwrap_or_default(),
+            format.name()
+        ));
+    }
+    if args.title.is_some() && !matches!(format, Format::Pdf | Format::Html | Format::Handout) {
+        return fail("--title is for a deck: --format pdf, html or handout".into());
+    }
     if args.lessons.len() > 1 && !format.takes_several() {
         return fail(format!(
             "--format {} takes one lesson; several lessons go into one deck with --format pdf, handout or html",
@@ -386,6 +414,7 @@ fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {
         counter: None,
         max_frames: args.max_frames,
         max_bytes: None,
+        notes: args.notes.as_deref().and_then(export::Notes::parse).unwrap_or_default(),
         paper: args.paper.as_deref().and_then(export::Paper::parse).unwrap_or_default(),
         fps: args.fps.unwrap_or(export::anim::DEFAULT_FPS),
     };
@@ -407,7 +436,12 @@ fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {
                 frames: frames.clone().unwrap_or_else(|| (0..Frames::new(l, o).len()).collect()),
             })
             .collect();
-        let deck = export::Deck::new(parts, format);
+        let cover = args.title.as_ref().map(|t| export::Cover {
+            title: t.clone(),
+            subtitle: args.subtitle.clone(),
+            date: args.date.clone(),
+        });
+        let deck = export::Deck::new(parts, format).with_cover(cover);
         return match export::export_deck(&deck, &job) {
             Ok(s) => {
                 let what = if args.lessons.len() == 1 {
@@ -423,6 +457,12 @@ fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {
                     s.file.display(),
                     started.elapsed().as_secs_f64()
                 );
+                if let Some(p) = &s.pdfpc {
+                    say!("wrote the lecturer's notes for pdfpc to {}", p.display());
+                }
+                if let Some(k) = &s.kept {
+                    say!("note: the .pdfpc that was there is kept as {}", k.display());
+                }
                 ExitCode::SUCCESS
             }
             Err(e) => fail(e.to_string()),

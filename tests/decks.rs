@@ -55,6 +55,7 @@ fn job(out: &Path, format: Format, size: (u32, u32)) -> Job {
         counter: None,
         max_frames: export::DEFAULT_MAX_FRAMES,
         max_bytes: None,
+        notes: Default::default(),
         paper: Paper::A4,
         fps: 2.0,
     }
@@ -903,4 +904,310 @@ fn a_deck_over_the_limit_is_never_written() {
         }
     }
     panic!("no deck here that the estimate puts under its size");
+}
+
+/// The page labels a PDF gives its pages, read from its `/PageLabels`
+/// number tree as a viewer does: a number from `/St` in decimal (`/S /D`),
+/// or the prefix `/P` alone.
+fn page_labels(pdf: &Path) -> Vec<String> {
+    let bytes = std::fs::read(pdf).unwrap();
+    let text = String::from_utf8_lossy(&bytes);
+    let object = |n: &str| -> String {
+        let at = text
+            .find(&format!("\n{n} 0 obj"))
+            .unwrap_or_else(|| panic!("no object {n}"));
+        let body = &text[at..];
+        body[..body.find("endobj").unwrap()].to_string()
+    };
+    let root = text.split("/PageLabels ").nth(1).expect("a /PageLabels tree");
+    let tree = object(root.split_whitespace().next().unwrap());
+    let nums = tree.split("/Nums[").nth(1).unwrap().split(']').next().unwrap();
+    let words: Vec<&str> = nums.split_whitespace().collect();
+    let mut starts: Vec<(usize, String)> = Vec::new();
+    for w in words.chunks(4) {
+        let (page, obj) = (w[0].parse::<usize>().unwrap(), object(w[1]));
+        let label = if obj.contains("/S/D") {
+            let st = obj.split("/St ").nth(1).map_or(1, |r| {
+                r.trim_start()
+                    .split(|c: char| !c.is_ascii_digit())
+                    .next()
+                    .unwrap()
+                    .parse()
+                    .unwrap()
+            });
+            st.to_string()
+        } else {
+            let p = obj.split("/P(").nth(1).unwrap();
+            p[..p.find(')').unwrap()].to_string()
+        };
+        starts.push((page, label));
+    }
+    // (Each entry here starts a range of one page, as this writer makes them.)
+    let n = page_count(pdf);
+    assert_eq!(starts.len(), n, "a label for every page");
+    starts
+        .into_iter()
+        .enumerate()
+        .map(|(i, (p, l))| {
+            assert_eq!(p, i);
+            l
+        })
+        .collect()
+}
+
+/// The outline as poppler reads it: (depth, title, page from 1).
+fn outline(pdf: &Path) -> Vec<(usize, String, usize)> {
+    let out = Command::new("pdftohtml")
+        .args(["-stdout", "-xml", "-i", "-q"])
+        .arg(pdf)
+        .output()
+        .unwrap();
+    let xml = String::from_utf8_lossy(&out.stdout);
+    let mut depth = 0usize;
+    let mut marks = Vec::new();
+    let mut rest: &str = &xml;
+    while let Some(i) = rest.find('<') {
+        rest = &rest[i..];
+        if rest.starts_with("<outline") {
+            depth += 1;
+        } else if rest.starts_with("</outline") {
+            depth -= 1;
+        } else if let Some(item) = rest.strip_prefix("<item page=\"") {
+            let page: usize = item[..item.find('"').unwrap()].parse().unwrap();
+            let t = &item[item.find('>').unwrap() + 1..];
+            marks.push((depth, t[..t.find("</item>").unwrap()].replace("&#39;", "'"), page));
+        }
+        rest = &rest[1..];
+    }
+    marks
+}
+
+/// A PDF deck a lecturer can navigate and hand on: a lecture title page
+/// (`--title`, `--subtitle`, `--date`), which titles the document; a
+/// bookmark per lesson, at its title slide, and per phase, at its first
+/// frame; page labels that are the slide numbers; and "48 / 161" in each
+/// frame's counter. Read back by poppler.
+#[test]
+fn a_pdf_deck_has_a_title_page_an_outline_and_slide_numbers() {
+    if !have("pdftohtml", "poppler-utils") {
+        return;
+    }
+    let dir = common::Scratch::new("deck-nav");
+    let out = dir.join("talk.pdf");
+    let o = Command::new(env!("CARGO_BIN_EXE_treestep"))
+        .args([
+            "export",
+            "bsp-front-to-back",
+            "aabb-tree-ray",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .args([
+            "--title",
+            "Lecture 7: hierarchies",
+            "--subtitle",
+            "BSP and AABB trees",
+            "--date",
+            "24 December 2026",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(info_field(&pdfinfo(&out), "Title"), "Lecture 7: hierarchies");
+    let cover = pdftotext(&out, 1);
+    for s in ["Lecture 7: hierarchies", "BSP and AABB trees", "24 December 2026"] {
+        assert!(cover.contains(s), "{s} not on the title page: {cover}");
+    }
+    // The slides: the cover, then each lesson's title slide and frames.
+    let lessons: Vec<(Lesson, Outcome)> = ["bsp-front-to-back", "aabb-tree-ray"].map(open).into();
+    let mut want = Vec::new();
+    let mut page = 2;
+    for (l, o) in &lessons {
+        want.push((1, l.title.clone(), page));
+        let mut f = Frames::new(l, o);
+        let mut last = "";
+        for i in 0..f.len() {
+            f.seek(i);
+            let ph = f.phase().name();
+            if ph != last {
+                let name = match ph {
+                    "scene" => "The scene",
+                    "build" => "Build",
+                    _ => "Query",
+                };
+                want.push((2, name.to_string(), page + 1 + i));
+                last = ph;
+            }
+        }
+        page += 1 + f.len();
+    }
+    let n = page - 1;
+    assert_eq!(page_count(&out), n);
+    assert_eq!(outline(&out), want);
+    let labels = page_labels(&out);
+    assert_eq!(labels, (1..=n).map(|k| k.to_string()).collect::<Vec<_>>());
+    let p48 = pdftotext(&out, 48);
+    assert!(p48.contains(&format!("48 / {n}")), "{p48}");
+}
+
+/// Notes stay with the lecturer: no slide shows one (in any frame of any
+/// shipped lesson with notes, in either preset), nor does the handout,
+/// unless `--notes slide` asks; `--notes pages` puts a notes page after
+/// each slide; `--notes pdfpc` writes the notes for pdfpc beside the PDF,
+/// in its format (version 2: 0-based page indexes, labels as the PDF's),
+/// and keeps aside a `.pdfpc` that is not this export's.
+#[test]
+fn notes_stay_with_the_lecturer_and_go_where_asked() {
+    for (name, json) in treestep::lessons::BUILTIN {
+        let l = lesson::parse(json, name).unwrap();
+        if l.notes.is_empty() {
+            continue;
+        }
+        let o = run::run(&l);
+        let mut f = Frames::new(&l, &o);
+        for i in 0..f.len() {
+            f.seek(i);
+            let Some(note) = f.note().map(String::from) else {
+                continue;
+            };
+            for preset in [Preset::Screen, Preset::Projector] {
+                for on in [false, true] {
+                    let st = Style {
+                        preset,
+                        notes: on,
+                        ..Style::slide(1280, 720, ThemeName::Light)
+                    };
+                    let words: String = f
+                        .draw(&st)
+                        .items
+                        .iter()
+                        .filter_map(|it| match it {
+                            treestep::render::display::Item::Text(t) => Some(t.text.clone()),
+                            _ => None,
+                        })
+                        .collect::<Vec<_>>()
+                        .join(" ");
+                    let first = note.split_whitespace().take(3).collect::<Vec<_>>().join(" ");
+                    assert_eq!(
+                        words.contains(&first),
+                        on,
+                        "{name} frame {} ({preset:?}, notes {on})",
+                        i + 1
+                    );
+                }
+            }
+        }
+    }
+    if !have("pdftotext", "poppler-utils") {
+        return;
+    }
+    let dir = common::Scratch::new("deck-notes");
+    let bin = || Command::new(env!("CARGO_BIN_EXE_treestep"));
+    let export = |args: &[&str]| {
+        let o = bin()
+            .arg("export")
+            .arg("bsp-front-to-back")
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let (l, o) = open("bsp-front-to-back");
+    let mut f = Frames::new(&l, &o);
+    let n = f.len();
+    let notes: Vec<(usize, String)> = (0..n)
+        .filter_map(|i| {
+            f.seek(i);
+            f.note().map(|t| (i, t.to_string()))
+        })
+        .collect();
+    assert!(!notes.is_empty());
+    let phrase = |t: &str| t.split_whitespace().take(4).collect::<Vec<_>>().join(" ");
+    let all_text = |p: &Path| {
+        let out = Command::new("pdftotext").arg(p).arg("-").output().unwrap();
+        String::from_utf8_lossy(&out.stdout)
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    for (fmt, file) in [("pdf", "a.pdf"), ("handout", "a-handout.pdf")] {
+        let p = dir.join(file);
+        export(&["--format", fmt, "--out", p.to_str().unwrap()]);
+        assert!(!all_text(&p).contains(&phrase(&notes[0].1)), "{fmt}: a note is shown");
+        export(&["--format", fmt, "--out", p.to_str().unwrap(), "--notes", "slide"]);
+        assert!(
+            all_text(&p).contains(&phrase(&notes[0].1)),
+            "{fmt}: --notes slide shows no note"
+        );
+    }
+    // Notes pages: one after each slide, labelled after it.
+    let p = dir.join("pages.pdf");
+    export(&["--out", p.to_str().unwrap(), "--notes", "pages"]);
+    assert_eq!(page_count(&p), 2 * n);
+    let labels = page_labels(&p);
+    for k in 1..=n {
+        assert_eq!(labels[2 * k - 2], k.to_string());
+        assert_eq!(labels[2 * k - 1], format!("{k} notes"));
+    }
+    for (i, t) in &notes {
+        let page = pdftotext(&p, 2 * i + 2)
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ");
+        assert!(
+            page.contains(&phrase(t)),
+            "the notes page of slide {} lacks its note: {page}",
+            i + 1
+        );
+    }
+    let bare = (0..n).find(|i| notes.iter().all(|(k, _)| k != i)).unwrap();
+    assert!(pdftotext(&p, 2 * bare + 2).contains("No note on this slide."));
+    // pdfpc, as its schema (pdfpc/pdfpc schema/pdfpc.json, format 2) says.
+    let p = dir.join("talk.pdf");
+    let said = export(&["--out", p.to_str().unwrap(), "--notes", "pdfpc"]);
+    let side = dir.join("talk.pdfpc");
+    assert!(said.contains("talk.pdfpc"), "{said}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&side).unwrap()).unwrap();
+    let keys = |o: &serde_json::Value| o.as_object().unwrap().keys().cloned().collect::<Vec<_>>();
+    assert_eq!(keys(&v), ["pdfpcFormat", "disableMarkdown", "pages"]);
+    assert_eq!(v["pdfpcFormat"], 2);
+    let pages = v["pages"].as_array().unwrap();
+    assert_eq!(pages.len(), n);
+    let labels = page_labels(&p);
+    for (k, pg) in pages.iter().enumerate() {
+        assert!(keys(pg)
+            .iter()
+            .all(|k| ["idx", "label", "overlay", "note"].contains(&k.as_str())));
+        assert_eq!(pg["idx"], k);
+        assert_eq!(pg["label"], labels[k].as_str());
+        assert_eq!(pg["overlay"], 0);
+        let want = notes.iter().find(|(i, _)| *i == k).map(|(_, t)| t.as_str());
+        assert_eq!(pg["note"].as_str(), want, "page {k}");
+    }
+    // The same export again leaves it; a .pdfpc that pdfpc (or the
+    // lecturer) changed is kept aside, never lost.
+    let said = export(&["--out", p.to_str().unwrap(), "--notes", "pdfpc"]);
+    assert!(!said.contains("kept"), "{said}");
+    std::fs::write(&side, "{\"pdfpcFormat\": 2, \"duration\": 50}\n").unwrap();
+    let said = export(&["--out", p.to_str().unwrap(), "--notes", "pdfpc"]);
+    assert!(said.contains("kept as"), "{said}");
+    let kept: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with("talk.pdfpc.kept-"))
+        .collect();
+    assert_eq!(kept.len(), 1);
+    assert_eq!(
+        std::fs::read_to_string(kept[0].path()).unwrap(),
+        "{\"pdfpcFormat\": 2, \"duration\": 50}\n"
+    );
+    // Pages and pdfpc are a PDF's.
+    let o = bin()
+        .args(["export", "bsp-front-to-back", "--notes", "pdfpc", "--out"])
+        .arg(dir.join("d.html"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--notes pdfpc is for --format pdf"));
 }

@@ -19,6 +19,7 @@ fn style() -> Style {
         min_scale: 0.0,
         preset: Default::default(),
         panels: None,
+        notes: false,
     }
 }
 

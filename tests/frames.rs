@@ -36,6 +36,7 @@ fn style(w: u32, h: u32, theme: ThemeName) -> Style {
         min_scale: 0.0,
         preset: Default::default(),
         panels: None,
+        notes: false,
     }
 }
 

@@ -19,6 +19,7 @@ fn style(width: u32, height: u32) -> Style {
         min_scale: 0.0,
         preset: Default::default(),
         panels: None,
+        notes: false,
         pin: None,
     }
 }

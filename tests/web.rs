@@ -154,6 +154,7 @@ fn canvas_style(w: u32, h: u32, theme: &str) -> Style {
         min_scale: CANVAS_MIN_SCALE,
         preset: Preset::Screen,
         panels: None,
+        notes: false,
     }
 }
 

@@ -756,6 +756,7 @@ impl TreestepApp {
             min_scale: 0.0,
             preset: self.preset,
             panels: self.panels,
+            notes: true,
         }
     }
 
@@ -829,6 +830,7 @@ impl TreestepApp {
             min_scale: 0.0,
             preset: self.preset,
             panels: self.panels,
+            notes: false,
         });
         // The app saves single frames, as PNG or SVG.
         let bytes = if format == Format::Svg {
@@ -867,6 +869,7 @@ impl TreestepApp {
             counter: Some(done.clone()),
             max_frames: export::DEFAULT_MAX_FRAMES,
             max_bytes: None,
+            notes: Default::default(),
             paper: Default::default(),
             fps: export::anim::DEFAULT_FPS,
         };
@@ -938,6 +941,7 @@ impl TreestepApp {
             min_scale: CANVAS_MIN_SCALE,
             preset: self.preset,
             panels: self.panels,
+            notes: true,
         };
         let list = self.session.frames().draw(&style);
         crate::render::egui::paint(&painter, &list, origin);

@@ -21,8 +21,19 @@ pub struct Part<'a> {
     pub frames: Vec<usize>,
 }
 
+/// A lecture's own title page, first in its deck (`--title`,
+/// `--subtitle`, `--date`); its title is the document's.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Cover {
+    pub title: String,
+    pub subtitle: Option<String>,
+    pub date: Option<String>,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Slide {
+    /// The lecture's title page.
+    Cover,
     /// The title slide of part `.0`.
     Title(usize),
     /// Frame `frame` (0-based) of part `part`.
@@ -32,6 +43,8 @@ pub enum Slide {
 /// A slide, drawn.
 pub struct Drawn {
     pub slide: Slide,
+    /// Its place in the deck, from 0.
+    pub index: usize,
     pub list: DisplayList,
     /// The frame's caption (a title slide's is the lesson's title).
     pub caption: String,
@@ -46,6 +59,11 @@ pub struct Deck<'a> {
     /// Whether the frames leave out their caption panel, because the page
     /// shows the caption under them.
     pub captions_beneath: bool,
+    /// The lecture's title page, if it has one.
+    pub cover: Option<Cover>,
+    /// Whether each frame carries its slide number, "48 / 239" (a deck to
+    /// present from: PDF and HTML).
+    pub numbered: bool,
 }
 
 impl<'a> Deck<'a> {
@@ -56,7 +74,15 @@ impl<'a> Deck<'a> {
         Deck {
             parts,
             captions_beneath: format == super::Format::Handout,
+            cover: None,
+            numbered: matches!(format, super::Format::Pdf | super::Format::Html),
         }
+    }
+
+    /// The deck opened by a lecture's title page.
+    pub fn with_cover(mut self, cover: Option<Cover>) -> Deck<'a> {
+        self.cover = cover;
+        self
     }
 
     /// Whether each lesson is opened by a title slide: when there are several.
@@ -66,6 +92,9 @@ impl<'a> Deck<'a> {
 
     pub fn slides(&self) -> Vec<Slide> {
         let mut out = Vec::new();
+        if self.cover.is_some() {
+            out.push(Slide::Cover);
+        }
         for (k, p) in self.parts.iter().enumerate() {
             if self.has_titles() {
                 out.push(Slide::Title(k));
@@ -80,8 +109,12 @@ impl<'a> Deck<'a> {
         self.parts.iter().map(|p| p.frames.len()).sum()
     }
 
-    /// The document's title: the lesson's, or each lesson's in turn.
+    /// The document's title: the lecture's, or the lesson's, or each
+    /// lesson's in turn.
     pub fn title(&self) -> String {
+        if let Some(c) = &self.cover {
+            return c.title.clone();
+        }
         self.parts
             .iter()
             .map(|p| p.lesson.title.as_str())
@@ -112,8 +145,8 @@ impl<'a> Deck<'a> {
                 let (slides, prepare) = (&slides, &prepare);
                 s.spawn(move || {
                     let mut cursors: Vec<Option<Frames>> = self.parts.iter().map(|_| None).collect();
-                    for &slide in slides.iter().skip(w).step_by(workers) {
-                        let d = self.draw(slide, style, &mut cursors);
+                    for (i, &slide) in slides.iter().enumerate().skip(w).step_by(workers) {
+                        let d = self.draw(i, slide, slides.len(), style, &mut cursors);
                         let t = prepare(&d);
                         if tx.send((d, t)).is_err() {
                             return;
@@ -131,8 +164,19 @@ impl<'a> Deck<'a> {
         })
     }
 
-    fn draw(&self, slide: Slide, style: &Style, cursors: &mut [Option<Frames>]) -> Drawn {
+    fn draw(&self, index: usize, slide: Slide, of: usize, style: &Style, cursors: &mut [Option<Frames>]) -> Drawn {
         match slide {
+            Slide::Cover => {
+                let c = self.cover.as_ref().expect("a deck with a cover slide has a cover");
+                Drawn {
+                    slide,
+                    index,
+                    list: title::cover(&c.title, c.subtitle.as_deref(), c.date.as_deref(), style),
+                    caption: c.title.clone(),
+                    note: None,
+                    phase: "title",
+                }
+            }
             Slide::Title(k) => {
                 let p = &self.parts[k];
                 let list = title::draw(
@@ -148,6 +192,7 @@ impl<'a> Deck<'a> {
                 );
                 Drawn {
                     slide,
+                    index,
                     list,
                     caption: p.lesson.title.clone(),
                     note: None,
@@ -158,13 +203,11 @@ impl<'a> Deck<'a> {
                 let p = &self.parts[part];
                 let f = cursors[part].get_or_insert_with(|| Frames::new(p.lesson, p.outcome));
                 f.seek(frame);
+                let number = self.numbered.then_some((index + 1, of));
                 Drawn {
                     slide,
-                    list: if self.captions_beneath {
-                        f.draw_without(style, Panel::Caption)
-                    } else {
-                        f.draw(style)
-                    },
+                    index,
+                    list: f.draw_slide(style, self.captions_beneath.then_some(Panel::Caption), number),
                     caption: f.caption(),
                     note: f.note().map(String::from),
                     phase: f.phase().name(),

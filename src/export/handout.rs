@@ -1,5 +1,6 @@
 //! A handout to print: six frames a page in two columns, each with its
-//! caption and the lecturer's note beneath, on A4 or Letter. In a deck of
+//! caption beneath (and the lecturer's note, with `--notes slide`: students
+//! get the handout), on A4 or Letter. In a deck of
 //! several lessons each lesson starts a page, headed by its title and intro.
 
 use super::deck::{Deck, Drawn, Slide};
@@ -266,8 +267,20 @@ pub fn write(deck: &Deck, job: &Job, style: &Style, tick: &dyn Fn()) -> Result<V
         style,
         job.workers(),
         |_| (),
-        |d, ()| {
+        |mut d, ()| {
+            // Students get the handout: a note only where the lecturer asks.
+            if job.notes != super::Notes::Slide {
+                d.note = None;
+            }
             match d.slide {
+                Slide::Cover => {
+                    let c = deck.cover.as_ref().expect("a cover slide comes with its cover");
+                    let under: Vec<&str> = [c.subtitle.as_deref(), c.date.as_deref()]
+                        .into_iter()
+                        .flatten()
+                        .collect();
+                    w.lesson_head(&c.title, &under.join(" · "));
+                }
                 Slide::Title(k) => {
                     let l = deck.parts[k].lesson;
                     w.lesson_head(&l.title, &l.intro);

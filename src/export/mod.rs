@@ -19,7 +19,7 @@ pub mod pdf;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod signals;
 
-pub use deck::{Deck, Part};
+pub use deck::{Cover, Deck, Part};
 pub use paper::Paper;
 
 use crate::lesson::Lesson;
@@ -307,6 +307,8 @@ pub struct Job {
     /// The largest deck file it may write; `None`: the format's own limit
     /// ([`max_deck_bytes`]).
     pub max_bytes: Option<u64>,
+    /// Where the lecturer's notes go.
+    pub notes: Notes,
     /// The handout's paper.
     pub paper: Paper,
     /// An animation's frames a second.
@@ -324,8 +326,40 @@ impl Job {
         Style {
             preset: self.preset,
             panels: self.panels,
+            notes: self.notes == Notes::Slide,
             ..Style::slide(self.size.0, self.size.1, self.theme)
         }
+    }
+}
+
+/// Where an export puts the lecturer's notes. Whatever it says, every note
+/// is in a folder's `index.json`, and in an HTML deck's notes (N) and
+/// presenter view (P), which the lecturer's own screen shows.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Notes {
+    /// Never on a slide the hall sees, nor in the handout students get.
+    #[default]
+    Off,
+    /// On each slide, under its caption (and in the handout).
+    Slide,
+    /// A PDF's notes pages: after each slide, a page with the slide small
+    /// and its note, as Beamer's notes pages are.
+    Pages,
+    /// A `.pdfpc` file beside the PDF, for the pdfpc presenter console.
+    Pdfpc,
+}
+
+impl Notes {
+    pub const NAMES: [&'static str; 4] = ["off", "slide", "pages", "pdfpc"];
+
+    pub fn parse(s: &str) -> Option<Notes> {
+        Some(match s {
+            "off" => Notes::Off,
+            "slide" => Notes::Slide,
+            "pages" => Notes::Pages,
+            "pdfpc" => Notes::Pdfpc,
+            _ => return None,
+        })
     }
 }
 
@@ -814,6 +848,10 @@ pub struct DeckSummary {
     pub slides: usize,
     pub bytes: usize,
     pub file: PathBuf,
+    /// The `.pdfpc` file written beside a PDF (`--notes pdfpc`).
+    pub pdfpc: Option<PathBuf>,
+    /// An earlier `.pdfpc` there that was not this export's, kept aside.
+    pub kept: Option<PathBuf>,
 }
 
 /// Exports `deck` as one file in `job.format` (a deck format), to `job.out`.
@@ -902,9 +940,14 @@ pub fn export_deck(deck: &Deck, job: &Job) -> Result<DeckSummary, ExportError> {
             c.fetch_add(1, Ordering::Relaxed);
         }
     };
+    #[cfg_attr(not(feature = "pdf"), allow(unused_mut))]
+    let mut sidecar: Option<String> = None;
     let bytes = match fmt {
         #[cfg(feature = "pdf")]
-        Format::Pdf => pdf::write(deck, job, &style, &tick),
+        Format::Pdf => pdf::write(deck, job, &style, &tick).map(|(b, s)| {
+            sidecar = s;
+            b
+        }),
         #[cfg(feature = "pdf")]
         Format::Handout => handout::write(deck, job, &style, &tick),
         #[cfg(not(feature = "pdf"))]
@@ -936,12 +979,48 @@ pub fn export_deck(deck: &Deck, job: &Job) -> Result<DeckSummary, ExportError> {
         }
     }
     file::write(&job.out, &bytes)?;
+    let (pdfpc, kept) = match sidecar {
+        Some(text) => {
+            let (path, kept) = write_pdfpc(&job.out, &text)?;
+            (Some(path), kept)
+        }
+        None => (None, None),
+    };
     Ok(DeckSummary {
         frames: deck.frame_count(),
         slides,
         bytes: bytes.len(),
         file: job.out.clone(),
+        pdfpc,
+        kept,
     })
+}
+
+/// Writes a PDF's `.pdfpc` notes beside it (`talk.pdf`, `talk.pdfpc`). Its
+/// format has no room for a mark of ours, so a file there that is not
+/// already the same is kept aside (`talk.pdfpc.kept-DATE`), never lost: it
+/// may be pdfpc's own, with what the lecturer set in it. Returns the path
+/// written and the one kept.
+fn write_pdfpc(pdf: &Path, text: &str) -> Result<(PathBuf, Option<PathBuf>), ExportError> {
+    let path = pdf.with_extension("pdfpc");
+    let kept = match std::fs::read(&path) {
+        Ok(old) if old == text.as_bytes() => return Ok((path, None)),
+        Ok(_) => {
+            let dir = path
+                .parent()
+                .filter(|p| !p.as_os_str().is_empty())
+                .unwrap_or(Path::new("."));
+            let name = path
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            Some(file::rename_aside(&path, dir, &name, ".kept-").map_err(|e| io_err(&path, e))?)
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+        Err(e) => return Err(io_err(&path, e)),
+    };
+    file::write(&path, text.as_bytes())?;
+    Ok((path, kept))
 }
 
 /// The refusal of a PDF deck by a build without the `pdf` feature.
@@ -975,7 +1054,7 @@ fn write_deck(deck: &Deck, job: &Job, style: &Style) -> Result<Vec<u8>, ExportEr
     let tick = || {};
     match job.format {
         #[cfg(feature = "pdf")]
-        Format::Pdf => pdf::write(deck, job, style, &tick),
+        Format::Pdf => pdf::write(deck, job, style, &tick).map(|(b, _)| b),
         #[cfg(feature = "pdf")]
         Format::Handout => handout::write(deck, job, style, &tick),
         #[cfg(not(feature = "pdf"))]
@@ -1020,6 +1099,8 @@ pub fn estimate(deck: &Deck, job: &Job, style: &Style) -> Result<u64, ExportErro
         let d = Deck {
             parts,
             captions_beneath: deck.captions_beneath,
+            cover: deck.cover.clone(),
+            numbered: deck.numbered,
         };
         Ok(write_deck(&d, job, style)?.len() as u64)
     };

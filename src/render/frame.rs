@@ -35,6 +35,10 @@ pub struct Style {
     /// on a screen; on a projector the scene, the caption and the panel
     /// that matters in the frame's phase).
     pub panels: Option<Panels>,
+    /// Whether the lecturer's note is drawn on the frame, under the caption
+    /// (the sandbox, and `export --notes slide`). A note stays with the
+    /// lecturer otherwise: a slide the hall sees never shows it.
+    pub notes: bool,
 }
 
 impl Style {
@@ -51,6 +55,7 @@ impl Style {
             min_scale: 0.0,
             preset: Preset::Screen,
             panels: None,
+            notes: false,
         }
     }
 }
@@ -285,31 +290,44 @@ impl Frames {
     }
 
     pub fn draw(&self, style: &Style) -> DisplayList {
-        self.draw_panels(style, self.panels(style))
+        self.draw_panels(style, self.panels(style), None)
     }
 
-    /// As [`Frames::draw`], without the panel `p` (a handout or an HTML
-    /// deck prints the caption under the frame instead).
+    /// As [`Frames::draw`], without the panel `p` (a handout prints the
+    /// caption under the frame instead).
     pub fn draw_without(&self, style: &Style, p: Panel) -> DisplayList {
-        self.draw_panels(style, self.panels(style).without(p))
+        self.draw_panels(style, self.panels(style).without(p), None)
     }
 
-    fn draw_panels(&self, style: &Style, panels: Panels) -> DisplayList {
+    /// The frame as a deck's slide: without the panel `without`, if any,
+    /// and with its slide `number` of the deck's, "48 / 239", after the
+    /// frame counter where it differs from the frame's own.
+    pub fn draw_slide(&self, style: &Style, without: Option<Panel>, number: Option<(usize, usize)>) -> DisplayList {
+        let panels = self.panels(style);
+        let panels = without.map_or(panels, |p| panels.without(p));
+        self.draw_panels(style, panels, number)
+    }
+
+    fn draw_panels(&self, style: &Style, panels: Panels, number: Option<(usize, usize)>) -> DisplayList {
         let caption = self.caption();
         let phase = match self.phase() {
             Phase::Intro => "the scene",
             Phase::Build => "build",
             Phase::Query => "query",
         };
-        let counter = format!("{} · frame {} of {}", phase, self.frame() + 1, self.len());
+        let mut counter = format!("{} · frame {} of {}", phase, self.frame() + 1, self.len());
+        // (Not where it would only say the frame's number again.)
+        if let Some((k, n)) = number.filter(|&kn| kn != (self.frame() + 1, self.len())) {
+            counter.push_str(&format!(" · {k} / {n}"));
+        }
         let hall = style.preset == Preset::Projector;
-        // A note stays with the lecturer: a hall does not see it.
-        let note = self.note().filter(|_| !hall);
+        let note = self.note().filter(|_| style.notes);
         let texts = layout::FrameTexts {
             title: &self.title,
             counter: &counter,
             caption: &caption,
             note,
+            notes_shown: style.notes && !self.notes.is_empty(),
         };
         let (lay, s) = if hall {
             super::hall::layout(style.width, style.height, panels, &texts)
@@ -323,7 +341,8 @@ impl Frames {
         match (hall, lay.caption) {
             (true, r) => {
                 super::hall::header(&mut c, lay.header, &self.title, &counter);
-                r.into_iter().for_each(|r| super::hall::caption(&mut c, r, &caption));
+                r.into_iter()
+                    .for_each(|r| super::hall::caption(&mut c, r, &caption, note));
             }
             (false, r) => {
                 layout::header(&mut c, lay.header, &self.title, &counter);

@@ -45,7 +45,7 @@ pub fn layout(w: u32, h: u32, panels: Panels, texts: &FrameTexts) -> (Layout, f3
         lw - 2.0 * M,
         header_height(lw - 2.0 * M, texts.title, texts.counter),
     );
-    let cap_h = caption_height();
+    let cap_h = caption_height() + if texts.notes_shown { note_height() } else { 0.0 };
     let caption = panels
         .has(Panel::Caption)
         .then(|| Rect::new(M, lh - M - cap_h, lw - 2.0 * M, cap_h));
@@ -85,6 +85,14 @@ pub fn layout(w: u32, h: u32, panels: Panels, texts: &FrameTexts) -> (Layout, f3
 pub fn caption_height() -> f32 {
     CAPTION_LINES as f32 * text::line_height(Font::Sans, CAPTION) + 2.0 * PAD
 }
+
+/// The note's line under the caption, where notes are shown on slides.
+fn note_height() -> f32 {
+    text::line_height(Font::Sans, NOTE) + 4.0
+}
+
+/// A note's size on a hall's slide: 24 px at 1280×720.
+const NOTE: f32 = super::layout::SMALLEST_TEXT;
 
 /// The counter as wide as it can grow in this lesson: every number as
 /// zeros, as many as the widest number has (the frame count), and its phase
@@ -153,11 +161,30 @@ pub fn header(c: &mut Canvas, r: Rect, title: &str, counter: &str) {
     }
 }
 
-/// The caption in its box, in its short form if the whole does not fit.
-pub fn caption(c: &mut Canvas, r: Rect, s: &str) {
+/// The caption in its box, in its short form if the whole does not fit,
+/// and the note (`--notes slide`) on a line of its own under it.
+pub fn caption(c: &mut Canvas, r: Rect, s: &str, note: Option<&str>) {
     let th = c.theme.clone();
     c.rect(r, Some(th.panel), Some(Stroke::new(th.panel_edge, 1.0)));
     let inner = r.inset(PAD);
+    if let Some(n) = note {
+        let room = inner.width() - 4.0;
+        let words = format!("Note: {n}");
+        let first = sentence_ends(&words).into_iter().rev().map(|e| words[..e].to_string());
+        let line = std::iter::once(words.clone())
+            .chain(first)
+            .find(|t| text::width(Font::Sans, NOTE, t) <= room)
+            .unwrap_or_else(|| text::ellipsize(Font::Sans, NOTE, &words, room));
+        let y = inner.max.y - text::line_height(Font::Sans, NOTE);
+        c.text(
+            Pt::new(inner.min.x + 2.0, y),
+            &line,
+            NOTE,
+            Anchor::TopLeft,
+            Font::Sans,
+            th.muted,
+        );
+    }
     let lh = text::line_height(Font::Sans, CAPTION);
     for (i, l) in caption_lines(s, inner.width() - 4.0).iter().enumerate() {
         c.text(

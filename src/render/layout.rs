@@ -374,6 +374,9 @@ pub struct FrameTexts<'a> {
     pub caption: &'a str,
     /// The lecturer's note, shown under the caption.
     pub note: Option<&'a str>,
+    /// Whether some frame of the lesson shows a note: a hall's caption box
+    /// then keeps a line for it on every frame.
+    pub notes_shown: bool,
 }
 
 /// The size of a header's title and its lines: one line, stepping down from

@@ -29,6 +29,37 @@ pub const CREATOR: &str = "treestep export";
 pub struct Pdf {
     doc: Document,
     fonts: [Font; 2],
+    /// The pages written so far.
+    pages: usize,
+}
+
+/// A bookmark of the document's outline: its words, the page it opens
+/// (from 0), and the bookmarks under it.
+pub struct Bookmark {
+    pub text: String,
+    pub page: usize,
+    pub children: Vec<Bookmark>,
+}
+
+impl Bookmark {
+    fn node(self) -> krilla::outline::OutlineNode {
+        let to = krilla::destination::XyzDestination::new(self.page, krilla::geom::Point::from_xy(0.0, 0.0));
+        let mut n = krilla::outline::OutlineNode::new(self.text, to);
+        for c in self.children {
+            n.push_child(c.node());
+        }
+        n
+    }
+}
+
+/// A page label as a viewer shows it in its page box: "48" as a number,
+/// anything else ("48 notes", "title") as it is.
+fn page_label(label: &str) -> krilla::page::PageLabel {
+    use krilla::page::{NumberingStyle, PageLabel};
+    match label.parse::<u32>().ok().and_then(std::num::NonZeroU32::new) {
+        Some(n) => PageLabel::new(Some(NumberingStyle::Arabic), None, Some(n)),
+        None => PageLabel::new(None, Some(label.to_string()), None),
+    }
 }
 
 impl Pdf {
@@ -41,12 +72,21 @@ impl Pdf {
                 .producer(format!("treestep {}", env!("CARGO_PKG_VERSION"))),
         );
         let fonts = Face::ALL.map(|f| Font::new(f.data().into(), 0).expect("an embedded font parses"));
-        Pdf { doc, fonts }
+        Pdf { doc, fonts, pages: 0 }
     }
 
     /// A page of `w × h` points, drawn by `draw`.
     pub fn page(&mut self, w: f32, h: f32, draw: impl FnOnce(&mut Painter)) {
-        let settings = PageSettings::from_wh(w.max(1.0), h.max(1.0)).expect("a positive page size");
+        self.page_labelled(w, h, None, draw);
+    }
+
+    /// As [`Pdf::page`], with the label a viewer shows for it ("48"); returns
+    /// its index, from 0.
+    pub fn page_labelled(&mut self, w: f32, h: f32, label: Option<&str>, draw: impl FnOnce(&mut Painter)) -> usize {
+        let mut settings = PageSettings::from_wh(w.max(1.0), h.max(1.0)).expect("a positive page size");
+        if let Some(l) = label {
+            settings = settings.with_page_label(page_label(l));
+        }
         let mut page = self.doc.start_page_with(settings);
         let mut surface = page.surface();
         draw(&mut Painter {
@@ -55,12 +95,29 @@ impl Pdf {
         });
         surface.finish();
         page.finish();
+        self.pages += 1;
+        self.pages - 1
+    }
+
+    /// The document's outline: a bookmark per lesson, and under each its
+    /// phases.
+    pub fn outline(&mut self, marks: Vec<Bookmark>) {
+        let mut o = krilla::outline::Outline::new();
+        for m in marks {
+            o.push_child(m.node());
+        }
+        self.doc.set_outline(o);
     }
 
     /// A page the size of `list` (in pixels, at [`PT_PER_PX`]) showing it.
     pub fn list_page(&mut self, list: &DisplayList) {
+        self.list_page_labelled(list, None);
+    }
+
+    /// As [`Pdf::list_page`], labelled; returns the page's index, from 0.
+    pub fn list_page_labelled(&mut self, list: &DisplayList, label: Option<&str>) -> usize {
         let (w, h) = (list.width as f32 * PT_PER_PX, list.height as f32 * PT_PER_PX);
-        self.page(w, h, |p| p.list(list, PT_PER_PX, Pt::ZERO));
+        self.page_labelled(w, h, label, |p| p.list(list, PT_PER_PX, Pt::ZERO))
     }
 
     pub fn finish(self) -> Result<Vec<u8>, String> {

@@ -98,3 +98,58 @@ pub fn draw(t: &TitleSlide, style: &Style) -> DisplayList {
     }
     list
 }
+
+/// A lecture's own title page, first in its deck: its title, and under it
+/// the subtitle and the date, as the lecturer gave them.
+pub fn cover(title: &str, subtitle: Option<&str>, date: Option<&str>, style: &Style) -> DisplayList {
+    let th = &style.theme;
+    let mut list = DisplayList::new(style.width, style.height, th.background);
+    list.heavy = style.preset.heavy_text();
+    let s = (style.width as f32 / BASE.0).min(style.height as f32 / BASE.1);
+    let (lw, lh) = (style.width as f32 / s, style.height as f32 / s);
+    let big = style.preset == Preset::Projector;
+    let (title_size, body_size) = if big { (56.0, 30.0) } else { (52.0, 26.0) };
+    let margin = 80.0;
+    let width = lw - 2.0 * margin;
+    let mut blocks: Vec<(Vec<String>, f32, super::display::Rgba)> =
+        vec![(text::wrap(Font::Sans, title_size, title, width), title_size, th.text)];
+    for (t, color) in [(subtitle, th.text), (date, th.muted)] {
+        if let Some(t) = t {
+            blocks.push((text::wrap(Font::Sans, body_size, t, width), body_size, color));
+        }
+    }
+    let gap = 28.0;
+    let total: f32 = blocks
+        .iter()
+        .map(|(l, size, _)| l.len() as f32 * text::line_height(Font::Sans, *size))
+        .sum::<f32>()
+        + gap * (blocks.len() as f32 - 1.0)
+        + 4.0
+        + gap;
+    let mut y = ((lh - total) * 0.45).max(40.0);
+    for (k, (lines, size, color)) in blocks.iter().enumerate() {
+        for l in lines {
+            list.items.push(Item::Text(Text {
+                pos: Pt::new(margin, y),
+                text: l.clone(),
+                size: *size,
+                anchor: Anchor::TopLeft,
+                font: Font::Sans,
+                color: *color,
+            }));
+            y += text::line_height(Font::Sans, *size);
+        }
+        y += gap;
+        if k == 0 {
+            list.items.push(Item::Rect {
+                rect: Rect::new(margin, y - gap / 2.0 - 2.0, 160.0, 4.0),
+                fill: Some(th.current),
+                stroke: None,
+            });
+        }
+    }
+    if (s - 1.0).abs() > f32::EPSILON {
+        list = list.scaled(s, style.width, style.height);
+    }
+    list
+}
