@@ -1211,3 +1211,82 @@ fn notes_stay_with_the_lecturer_and_go_where_asked() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--notes pdfpc is for --format pdf"));
 }
+
+/// The HTML deck's presenter view, in headless Chromium: P opens a second
+/// window with the slide, the next one, the notes and a running timer;
+/// stepping in the deck moves the presenter view, and stepping in the
+/// presenter view moves the deck.
+#[test]
+fn the_presenter_view_keeps_in_step_with_the_deck() {
+    let dir = common::Scratch::new("deck-presenter");
+    let out = dir.join("deck.html");
+    let (l, o) = open("bsp-front-to-back");
+    let n = Frames::new(&l, &o).len();
+    let deck = deck_of(&l, &o, (0..n).collect(), Format::Html);
+    export::export_deck(&deck, &job(&out, Format::Html, (1280, 720))).unwrap();
+    let tools = Path::new(env!("CARGO_MANIFEST_DIR")).join("web/node_modules/playwright-core");
+    if !have("chromium", "chromium") || !have("node", "nodejs") {
+        return;
+    }
+    if !tools.exists() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "no playwright-core: .ci/run's web/build.sh installs it"
+        );
+        eprintln!("SKIPPED: no web/node_modules/playwright-core (run web/build.sh)");
+        return;
+    }
+    // Slide 39, then 40 (which has a note) and 41.
+    let mut f = Frames::new(&l, &o);
+    let note = |f: &mut Frames, k: usize| {
+        f.seek(k - 1);
+        f.note().unwrap_or("No note on this frame.").to_string()
+    };
+    assert!(Frames::new(&l, &o).len() > 42);
+    let run = Command::new("node")
+        .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("web"))
+        .arg("test/presenter.mjs")
+        .arg(&out)
+        .arg("39")
+        .arg(dir.join("presenter.png"))
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&run.stdout);
+    eprintln!("{text}");
+    let r: serde_json::Value = serde_json::from_str(text.trim())
+        .unwrap_or_else(|e| panic!("{e}: {text} {}", String::from_utf8_lossy(&run.stderr)));
+    assert!(r["failed"].is_null(), "{}", r["failed"]);
+    assert_eq!(r["errors"], serde_json::json!([]));
+    let check = |v: &serde_json::Value, k: usize, f: &mut Frames| {
+        assert_eq!(v["presenting"], true);
+        assert_eq!(v["now"], k.to_string(), "{v}");
+        assert_eq!(v["next"], (k + 1).to_string(), "{v}");
+        assert!(
+            v["nowDrawn"].as_bool().unwrap() && v["nextDrawn"].as_bool().unwrap(),
+            "{v}"
+        );
+        assert_eq!(v["note"], note(f, k).as_str(), "{v}");
+        assert_eq!(v["place"], format!("{k} / {n}"));
+        assert_eq!(
+            v["shown"],
+            serde_json::json!([]),
+            "the presenter shows no slide of the deck's own"
+        );
+    };
+    check(&r["opened"], 39, &mut f);
+    check(&r["afterDeck"], 40, &mut f);
+    assert_ne!(note(&mut f, 40), "No note on this frame.", "slide 40 has a note");
+    check(&r["presenterAfterPresenter"], 41, &mut f);
+    assert_eq!(r["deckAfterPresenter"]["hash"], "#41");
+    assert_eq!(r["deckAfterPresenter"]["shown"], serde_json::json!(["slide-41"]));
+    assert_eq!(r["deckAfterPresenter"]["presenting"], false);
+    let secs = |t: &str| -> u64 {
+        let (m, s) = t.split_once(':').unwrap();
+        m.parse::<u64>().unwrap() * 60 + s.parse::<u64>().unwrap()
+    };
+    assert!(
+        secs(r["timerLater"].as_str().unwrap()) >= 2,
+        "the timer runs: {}",
+        r["timerLater"]
+    );
+}
