@@ -90,6 +90,18 @@ pub fn open(
     arg: Option<&str>,
     budget: crate::run::Budget,
 ) -> Result<(crate::lesson::Lesson, crate::run::Outcome), String> {
+    let (l, outcome, notes) = open_run(arg, budget)?;
+    notes?;
+    Ok((l, outcome))
+}
+
+/// As [`open`], with a note whose step the run never takes said apart
+/// (the third value) rather than refusing the lesson: its trace shows the
+/// steps a note can name, which the lecturer needs to mend it.
+pub fn open_run(
+    arg: Option<&str>,
+    budget: crate::run::Budget,
+) -> Result<(crate::lesson::Lesson, crate::run::Outcome, Result<(), String>), String> {
     use std::path::Path;
     let name = arg.unwrap_or(DEFAULT);
     let file = source_of(name);
@@ -112,6 +124,8 @@ pub fn open(
         }
         .to_string()
     })?;
-    crate::run::place_notes(&l, &outcome, &file).map_err(|e| e.to_string())?;
-    Ok((l, outcome))
+    let notes = crate::run::place_notes(&l, &outcome, &file)
+        .map(|_| ())
+        .map_err(|e| e.to_string());
+    Ok((l, outcome, notes))
 }

@@ -41,6 +41,11 @@ enum Command {
     Check {
         #[arg(required = true)]
         lessons: Vec<PathBuf>,
+        /// Also list every step, one a line, as a note's `at` names it
+        /// (its op and its fields), even for a lesson whose note matches
+        /// none.
+        #[arg(long)]
+        steps: bool,
     },
     /// List the shipped lessons.
     Lessons,
@@ -198,7 +203,7 @@ fn main() -> ExitCode {
     };
     match command {
         Command::Trace { lesson, out } => trace(lesson.as_deref(), out.as_deref(), budget),
-        Command::Check { lessons } => check(&lessons, budget),
+        Command::Check { lessons, steps } => check(&lessons, steps, budget),
         Command::Export(args) => export_lesson(&args, budget),
         Command::Link {
             lesson,
@@ -277,9 +282,9 @@ fn trace(arg: Option<&str>, to: Option<&std::path::Path>, budget: run::Budget) -
         return ExitCode::from(BAD_INPUT);
     }
     let bar = progress::slow_spinner("building and tracing");
-    let opened = lessons::open(arg, budget);
+    let opened = lessons::open_run(arg, budget);
     match opened {
-        Ok((l, outcome)) => {
+        Ok((l, outcome, notes)) => {
             bar.set_message(format!("writing the trace of {} steps", outcome.step_count()));
             // Streamed as it is written.
             let done = match to {
@@ -297,9 +302,15 @@ fn trace(arg: Option<&str>, to: Option<&std::path::Path>, budget: run::Budget) -
                 }
             };
             bar.finish_and_clear();
-            match done {
-                Ok(()) => ExitCode::SUCCESS,
-                Err(e) => {
+            match (done, notes) {
+                (Ok(()), Ok(())) => ExitCode::SUCCESS,
+                // The whole trace is written: it shows the steps a note can
+                // name. The lesson is still refused, as `check` refuses it.
+                (Ok(()), Err(e)) => {
+                    say!("error: {e} (the trace is written whole)");
+                    ExitCode::from(BAD_INPUT)
+                }
+                (Err(e), _) => {
                     say!("error: {e}");
                     ExitCode::from(BAD_INPUT)
                 }
@@ -313,15 +324,23 @@ fn trace(arg: Option<&str>, to: Option<&std::path::Path>, budget: run::Budget) -
     }
 }
 
-fn check(paths: &[PathBuf], budget: run::Budget) -> ExitCode {
+fn check(paths: &[PathBuf], steps: bool, budget: run::Budget) -> ExitCode {
     let mut bad = 0;
     let mut out = std::io::stdout().lock();
     for p in paths {
         let arg = p.to_string_lossy();
-        match lessons::open(Some(&arg), budget) {
-            Ok((l, _)) => {
-                let said = writeln!(out, "ok: {} ({}: {})", p.display(), l.scene.kind(), l.title);
-                if let Err(e) = said.and_then(|()| out.flush()) {
+        match lessons::open_run(Some(&arg), budget) {
+            Ok((l, outcome, notes)) => {
+                let said = match notes {
+                    Ok(()) => writeln!(out, "ok: {} ({}: {})", p.display(), l.scene.kind(), l.title),
+                    Err(e) => {
+                        say!("error: {e}");
+                        bad += 1;
+                        Ok(())
+                    }
+                };
+                let listed = said.and_then(|()| if steps { list_steps(&mut out, &outcome) } else { Ok(()) });
+                if let Err(e) = listed.and_then(|()| out.flush()) {
                     return wrote(Err(e), "the check's results");
                 }
             }
@@ -336,6 +355,23 @@ fn check(paths: &[PathBuf], budget: run::Budget) -> ExitCode {
     } else {
         ExitCode::SUCCESS
     }
+}
+
+/// Every step of a run, one a line, as a note's `at` names it: its number
+/// (step 1 is frame 2; frame 1 is the scene) and the step as the trace
+/// writes it.
+fn list_steps(out: &mut impl Write, outcome: &run::Outcome) -> std::io::Result<()> {
+    for k in 0..outcome.step_count() {
+        if let Some(s) = outcome.step_json(k) {
+            writeln!(
+                out,
+                "  step {}: {}",
+                k + 1,
+                serde_json::to_string(&s).unwrap_or_default()
+            )?;
+        }
+    }
+    Ok(())
 }
 
 fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {

@@ -1101,3 +1101,72 @@ fn the_index_tells_where_the_world_is_drawn() {
         }
     }
 }
+
+/// A note may go on the frame before its step (`"show": "before"`), for an
+/// "ask the room" prompt that the step's own caption would answer; and a
+/// note that names no step of the run still lets the lecturer see the steps
+/// it could name: `check --steps` lists them and `trace` writes the whole
+/// trace, both with the note's error and exit 2.
+#[test]
+fn a_note_can_come_before_its_step_and_a_wrong_one_shows_the_steps() {
+    let d = tmp("note-before");
+    let mut l: serde_json::Value =
+        serde_json::from_str(treestep::lessons::builtin("bsp-front-to-back").unwrap()).unwrap();
+    l["notes"] = serde_json::json!([
+        {"at": {"op": "emit", "node": "A"}, "text": "Ask the room: does A show?", "show": "before"},
+        {"at": {"op": "emit", "node": "F"}, "text": "F is nearest."}
+    ]);
+    let file = d.join("before.json");
+    std::fs::write(&file, serde_json::to_string_pretty(&l).unwrap()).unwrap();
+    let trace = bin().arg("trace").arg(&file).output().unwrap();
+    assert!(trace.status.success(), "{}", String::from_utf8_lossy(&trace.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&trace.stdout).unwrap();
+    let steps = v["steps"].as_array().unwrap();
+    let step_of = |node: &str| {
+        steps
+            .iter()
+            .position(|s| s["op"] == "emit" && s["node"] == node)
+            .unwrap()
+    };
+    let out = d.join("f");
+    let o = export(&[
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--format",
+        "svg",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let index: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("index.json")).unwrap()).unwrap();
+    let note_at = |frame: usize| index["frames"][frame - 1]["note"].as_str().map(String::from);
+    // Step k is frame k + 2; "before" puts the note on frame k + 1.
+    let (a, f) = (step_of("A"), step_of("F"));
+    assert_eq!(note_at(a + 1).as_deref(), Some("Ask the room: does A show?"));
+    assert_eq!(note_at(a + 2), None);
+    assert_eq!(note_at(f + 2).as_deref(), Some("F is nearest."));
+    // A note that names no step.
+    l["notes"] = serde_json::json!([{"at": {"op": "pop", "node": "Z"}, "text": "Which?"}]);
+    std::fs::write(&file, serde_json::to_string_pretty(&l).unwrap()).unwrap();
+    let c = bin().args(["check", "--steps"]).arg(&file).output().unwrap();
+    assert_eq!(c.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&c.stderr);
+    assert!(
+        err.contains("notes[0].at") && err.contains("no `pop` step has node \"Z\""),
+        "{err}"
+    );
+    let listed = String::from_utf8_lossy(&c.stdout);
+    let pops: Vec<&str> = listed.lines().filter(|l| l.contains(r#""op":"pop""#)).collect();
+    assert_eq!(
+        pops.len(),
+        steps.iter().filter(|s| s["op"] == "pop").count(),
+        "{listed}"
+    );
+    assert!(listed.lines().count() == steps.len(), "every step is listed");
+    assert!(listed.starts_with("  step 1: {\"op\":"), "{listed}");
+    let t = bin().arg("trace").arg(&file).output().unwrap();
+    assert_eq!(t.status.code(), Some(2));
+    let whole: serde_json::Value = serde_json::from_slice(&t.stdout).expect("the whole trace");
+    assert_eq!(whole["steps"].as_array().unwrap().len(), steps.len());
+    assert!(String::from_utf8_lossy(&t.stderr).contains("notes[0].at"));
+}

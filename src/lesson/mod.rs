@@ -27,7 +27,7 @@ pub use quadtree::*;
 mod grid;
 pub use grid::*;
 mod notes;
-pub use notes::{Note, MAX_NOTE, MAX_NOTES};
+pub use notes::{Note, Show, MAX_NOTE, MAX_NOTES};
 
 /// The largest coordinate magnitude a lesson may use. Far beyond any scene,
 /// and small enough that products of coordinates stay exact enough.

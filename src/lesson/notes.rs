@@ -12,14 +12,33 @@ pub const MAX_NOTE: usize = 300;
 /// The most notes a lesson may carry.
 pub const MAX_NOTES: usize = 1000;
 
+/// Which frame a note goes to: its step's, or the one before it, for an
+/// "ask the room" prompt that the step's own caption would answer.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Show {
+    #[default]
+    Step,
+    Before,
+}
+
+impl Show {
+    fn is_step(&self) -> bool {
+        *self == Show::Step
+    }
+}
+
 /// A note, shown under the caption of the first frame whose step matches
-/// `at`, and written into `index.json` as that frame's speaker note.
+/// `at` (or of the frame before it, with `"show": "before"`), and written
+/// into `index.json` as that frame's speaker note.
 #[derive(Clone, Debug, Serialize)]
 pub struct Note {
     /// The step: its `op`, and any other fields of the step as the trace
     /// writes them.
     pub at: Map<String, Value>,
     pub text: String,
+    #[serde(skip_serializing_if = "Show::is_step")]
+    pub show: Show,
     /// Where the note's `at` is in the lesson file, for errors.
     #[serde(skip)]
     pub position: Option<(usize, usize)>,
@@ -28,7 +47,7 @@ pub struct Note {
 /// Two notes are the same note wherever they sit in their files.
 impl PartialEq for Note {
     fn eq(&self, other: &Note) -> bool {
-        self.at == other.at && self.text == other.text
+        self.at == other.at && self.text == other.text && self.show == other.show
     }
 }
 
@@ -39,6 +58,8 @@ pub(super) struct NoteIn {
     at: Map<String, Value>,
     #[serde(deserialize_with = "text")]
     text: String,
+    #[serde(default)]
+    show: Show,
 }
 
 /// The notes of a lesson, read apart from its kind's fields.
@@ -101,6 +122,7 @@ impl NoteIn {
         Note {
             at: self.at,
             text: self.text,
+            show: self.show,
             position,
         }
     }

@@ -31,7 +31,7 @@ pub fn place_notes(lesson: &Lesson, outcome: &Outcome, file: &str) -> Result<Vec
             let kinds = frames.ops();
             let message = if kinds.contains(&op) {
                 format!(
-                    "no `{op}` step has {}: the trace (`treestep trace`) shows each step's fields",
+                    "no `{op}` step has {}: `treestep check --steps` lists each step's fields",
                     note.at
                         .iter()
                         .filter(|(k, _)| *k != "op")
@@ -52,6 +52,11 @@ pub fn place_notes(lesson: &Lesson, outcome: &Outcome, file: &str) -> Result<Vec
                 position: note.position,
                 message,
             });
+        };
+        // (A prompt before its step: on the frame that leads up to it.)
+        let f = match note.show {
+            crate::lesson::Show::Step => f,
+            crate::lesson::Show::Before => f - 1,
         };
         placed.push((f, note.text.clone()));
     }
