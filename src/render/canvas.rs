@@ -65,6 +65,11 @@ pub struct Canvas<'t> {
     pub pin: Option<Aabb>,
     /// Drawn for a hall (the projector): a panel's title keeps to one line.
     pub hall: bool,
+    /// The words of the frame's caption: an element it names is labelled
+    /// before the rest, and listed as not labelled where it cannot be.
+    pub named: std::collections::HashSet<String>,
+    /// The named elements whose label found no room, in order.
+    pub unlabelled: Vec<String>,
     placed: Placed,
 }
 
@@ -76,6 +81,8 @@ impl<'t> Canvas<'t> {
             hot: None,
             pin: None,
             hall: false,
+            named: Default::default(),
+            unlabelled: Vec::new(),
             placed: Placed::default(),
         }
     }
@@ -206,19 +213,69 @@ impl<'t> Canvas<'t> {
         None
     }
 
+    /// Whether the frame's caption names `name`.
+    pub fn is_named(&self, name: &str) -> bool {
+        self.named.contains(name)
+    }
+
+    /// As [`Canvas::label`], for the element `name` (whose label `s` may
+    /// say more, "E (3)"): a named element whose label finds no room is
+    /// listed as not labelled.
+    pub fn label_for(
+        &mut self,
+        name: &str,
+        spots: &[(Pt, Anchor)],
+        s: &str,
+        size: f32,
+        color: Rgba,
+        within: &Rect,
+    ) -> Option<Rect> {
+        let r = self.label(spots, s, size, color, within);
+        if r.is_none() && self.is_named(name) && !self.unlabelled.iter().any(|u| u == name) {
+            self.unlabelled.push(name.to_string());
+        }
+        r
+    }
+
     /// Names a polygon (its points on the screen) at its centre, or near
     /// it, only where the name fits inside: over a small shape a name would
-    /// hide it.
+    /// hide it. A shape the caption names is labelled beside it instead.
     pub fn label_inside(&mut self, poly: &[Pt], name: &str, size: f32, color: Rgba, within: &Rect) {
         let Some(&first) = poly.first() else { return };
         let (lo, hi) = poly.iter().fold((first, first), |(a, b), &p| (a.min(p), b.max(p)));
+        let cen = poly.iter().fold(Pt::ZERO, |a, &p| a + p) / poly.len() as f32;
         if hi.x - lo.x < text::width(Font::Sans, size, name) + 4.0 || hi.y - lo.y < 16.0 {
+            if self.is_named(name) {
+                let d = ((hi - lo).length() / 2.0).max(6.0);
+                self.label_for(name, &Canvas::spots_around(cen, d), name, size, color, within);
+            }
             return;
         }
-        let cen = poly.iter().fold(Pt::ZERO, |a, &p| a + p) / poly.len() as f32;
         let mut spots = vec![(cen, Anchor::Center)];
         spots.extend(Canvas::spots_around(cen, 10.0));
-        self.label(&spots, name, size, color, within);
+        self.label_for(name, &spots, name, size, color, within);
+    }
+
+    /// The named elements that found no room, in a line of their own in a
+    /// free corner of the view: "not labelled: G+, D-".
+    pub fn list_unlabelled(&mut self, view: Rect) {
+        if self.unlabelled.is_empty() {
+            return;
+        }
+        let s = format!("not labelled: {}", self.unlabelled.join(", "));
+        let m = 3.0;
+        let h = text::line_height(Font::Sans, 11.0);
+        let spots = [
+            (Pt::new(view.min.x + m, view.max.y - m - h), Anchor::TopLeft),
+            (Pt::new(view.max.x - m, view.max.y - m - h), Anchor::TopRight),
+            (Pt::new(view.min.x + m, view.min.y + m), Anchor::TopLeft),
+            (Pt::new(view.max.x - m, view.min.y + m), Anchor::TopRight),
+        ];
+        let color = self.theme.text;
+        if self.label(&spots, &s, 11.0, color, &view.inset(-2.0)).is_none() {
+            let (p, a) = spots[0];
+            self.text(p, &s, 11.0, a, Font::Sans, color);
+        }
     }
 
     /// The closest hit so far on a ray: a diamond at `p`, kept clear, and

@@ -338,6 +338,7 @@ impl Frames {
         c.hot = style.hot;
         c.pin = style.pin;
         c.hall = hall;
+        c.named = words(&caption);
         match (hall, lay.caption) {
             (true, r) => {
                 super::hall::header(&mut c, lay.header, &self.title, &counter);
@@ -350,6 +351,9 @@ impl Frames {
             }
         }
         self.source.draw(&mut c, &lay, style.hot);
+        if let Some(view) = c.list.scene.map(|m| m.area) {
+            c.list_unlabelled(view);
+        }
         c.list.scene_panel = Some(lay.scene);
         let mut list = c.finish().scaled(s, style.width, style.height);
         list.thicken(style.preset.min_line() * s);
@@ -359,4 +363,14 @@ impl Frames {
         list.heavy = style.preset.heavy_text();
         list
     }
+}
+
+/// The words of a caption, as elements are named: letters and digits with
+/// the `+`, `-` and `#` that pieces and nodes carry ("C+-", "#12").
+fn words(caption: &str) -> std::collections::HashSet<String> {
+    caption
+        .split(|c: char| !(c.is_alphanumeric() || c == '+' || c == '-' || c == '#'))
+        .filter(|w| !w.is_empty())
+        .map(String::from)
+        .collect()
 }

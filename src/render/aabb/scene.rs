@@ -310,9 +310,12 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     // of the rest (node ids follow the build's split, so a stride spreads).
     let mut order: Vec<&(NodeId, Vec<DVec2>)> = shapes_world.iter().collect();
     let stride = (order.len() / LABELS).max(1) as u32;
+    // (The caption's names come right after the step's own shape.)
+    let captioned = c.named.clone();
     let key = |e: &&(NodeId, Vec<DVec2>)| {
         let untested = cx.query.mark(e.0 .0) == Mark::Untested;
-        (step_node != Some(e.0), untested, e.0 .0 % stride, e.0 .0)
+        let unnamed = !captioned.contains(tree.name(e.0));
+        (step_node != Some(e.0), unnamed, untested, e.0 .0 % stride, e.0 .0)
     };
     if order.len() > LABELS {
         order.select_nth_unstable_by_key(LABELS, key);
@@ -322,7 +325,8 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     for (node, poly) in order {
         // In a crowded view a label would hide its shape and the ray: only
         // shapes big enough to carry one, and those the step and query name.
-        let named = step_node == Some(*node) || cx.query.mark(node.0) != Mark::Untested;
+        let named =
+            step_node == Some(*node) || cx.query.mark(node.0) != Mark::Untested || captioned.contains(tree.name(*node));
         let (lo, hi) = poly.iter().fold((poly[0], poly[0]), |(a, b), &p| (a.min(p), b.max(p)));
         if !named && ((hi - lo) * view.scale).max_element() < MIN_LABELLED as f64 {
             continue;
@@ -332,7 +336,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
         let mut spots = vec![(p, Anchor::Center)];
         spots.extend(Canvas::spots_around(p, 10.0));
         let col = if step_node == Some(*node) { th.current } else { th.text };
-        c.label(&spots, tree.name(*node), 13.0, col, &view_r);
+        c.label_for(tree.name(*node), &spots, tree.name(*node), 13.0, col, &view_r);
     }
 
     // Counters against brute force, drawn above the view.

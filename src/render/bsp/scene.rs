@@ -334,7 +334,16 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
     // costs time, so the current, the painted and the first others go first.
     // (Keys are distinct, so picking the first 400 and sorting them is the
     // same as sorting all.)
-    let key = |f: &FragId| (cur_frag != Some(*f), painted_at(*f).is_none(), f.0);
+    // The step's fragment first, then those the caption names.
+    let named = c.named.clone();
+    let key = |f: &FragId| {
+        (
+            cur_frag != Some(*f),
+            !named.contains(&tree.frag(*f).name),
+            painted_at(*f).is_none(),
+            f.0,
+        )
+    };
     const LABELS: usize = 400;
     if labels.len() > LABELS {
         labels.select_nth_unstable_by_key(LABELS, key);
@@ -350,7 +359,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
         let m = text::measure(Font::Sans, 13.0, s);
         let spots = seg_spots(sp(fr.seg.a), sp(fr.seg.b), m);
         let col = if cur_frag == Some(*f) { th.current } else { th.text };
-        c.label(&spots, s, 13.0, col, &view_r);
+        c.label_for(&fr.name, &spots, s, 13.0, col, &view_r);
     }
     if let Some(id) = step_node {
         let line = tree.frag(tree.splitter(id)).seg;

@@ -361,7 +361,20 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
         // Beside its point, or a little way off on a leader line where
         // points crowd; a name that fits nowhere is listed under the view.
         let mut unplaced = Vec::new();
-        for i in order() {
+        // Those the caption names, and the answer: never left out unsaid.
+        let mut must: Vec<&str> = Vec::new();
+        // The step's point, then those the caption names, then the answer
+        // (the points found, the nearest), then the rest.
+        let mut by_need: Vec<usize> = order().collect();
+        let answer = |i: usize| cx.query_facts.is_found(i as u32) || nearest == Some(i as u32);
+        by_need.sort_by_key(|&i| {
+            (
+                step_item != Some(i as u32 | POINT_ITEM),
+                !c.is_named(&names[i]),
+                !answer(i),
+            )
+        });
+        for i in by_need {
             let q = sp(tree.points[i]);
             let col = if step_item == Some(i as u32 | POINT_ITEM) {
                 th.current
@@ -380,7 +393,12 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
                     let dir = (end - q).normalize_or_zero();
                     c.line(q + dir * 4.5, end, Stroke::new(th.muted, 1.0));
                 }
-                None => unplaced.push(names[i].as_str()),
+                None => {
+                    unplaced.push(names[i].as_str());
+                    if c.is_named(&names[i]) || answer(i) {
+                        must.push(names[i].as_str());
+                    }
+                }
             }
         }
         if !unplaced.is_empty() {
@@ -406,6 +424,10 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &PointsRun, cx: &StepCtx<PointsRu
                     let at = [(Pt::new(inner.min.x + 2.0, y + i as f32 * h), Anchor::TopLeft)];
                     c.label(&at, line, 12.0, th.text, &inner);
                 }
+            } else {
+                // No room for them all: those the caption names, at least,
+                // are listed in the frame's own line.
+                c.unlabelled.extend(must.iter().map(|n| n.to_string()));
             }
         }
     }
