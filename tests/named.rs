@@ -192,3 +192,58 @@ fn every_element_a_caption_names_is_labelled() {
         failures.join("\n")
     );
 }
+
+/// A legend row is kept for every style a frame draws: the eye's strip
+/// (its segments, the step's, the ticks where paint goes over paint) has
+/// its legend on every BSP frame that draws it, in both presets.
+#[test]
+fn the_strip_keeps_its_legend_in_both_presets() {
+    let rows: [&[&str]; 3] = [
+        &["the segment a column shows", "a segment"],
+        &["the step's segment", "the step's"],
+        &[
+            "painted over: more than once",
+            "already covered: reached again",
+            "painted over",
+            "covered again",
+        ],
+    ];
+    let mut strips = 0;
+    for (name, l, o, _) in shipped().into_iter().filter(|(n, ..)| n.starts_with("bsp-")) {
+        let mut f = Frames::new(&l, &o);
+        for preset in [Preset::Screen, Preset::Projector] {
+            let st = Style {
+                preset,
+                ..Style::slide(1280, 720, ThemeName::Light)
+            };
+            for i in (0..f.len()).step_by(3) {
+                f.seek(i);
+                let list = f.draw(&st);
+                let texts: Vec<String> = list
+                    .items
+                    .iter()
+                    .filter_map(|it| match it {
+                        treestep::render::display::Item::Text(t) => Some(t.text.clone()),
+                        _ => None,
+                    })
+                    .collect();
+                if !texts
+                    .iter()
+                    .any(|t| t.starts_with("What the eye sees") || t == "The eye's screen")
+                {
+                    continue;
+                }
+                strips += 1;
+                for row in rows {
+                    assert!(
+                        texts.iter().any(|t| row.contains(&t.as_str())),
+                        "{name} frame {} ({preset:?}): no legend row {:?}",
+                        i + 1,
+                        row[0]
+                    );
+                }
+            }
+        }
+    }
+    assert!(strips > 100, "{strips}");
+}

@@ -265,12 +265,19 @@ impl<'t> Canvas<'t> {
         let s = format!("not labelled: {}", self.unlabelled.join(", "));
         let m = 3.0;
         let h = text::line_height(Font::Sans, 11.0);
-        let spots = [
-            (Pt::new(view.min.x + m, view.max.y - m - h), Anchor::TopLeft),
-            (Pt::new(view.max.x - m, view.max.y - m - h), Anchor::TopRight),
-            (Pt::new(view.min.x + m, view.min.y + m), Anchor::TopLeft),
-            (Pt::new(view.max.x - m, view.min.y + m), Anchor::TopRight),
-        ];
+        // Up from the bottom corners, then down from the top ones, a few
+        // pixels at a time, to the first place that is free.
+        let spots: Vec<(Pt, Anchor)> = (0..40)
+            .flat_map(|k| {
+                let (up, down) = (view.max.y - m - h - 4.0 * k as f32, view.min.y + m + 4.0 * k as f32);
+                [
+                    (Pt::new(view.min.x + m, up), Anchor::TopLeft),
+                    (Pt::new(view.max.x - m, up), Anchor::TopRight),
+                    (Pt::new(view.min.x + m, down), Anchor::TopLeft),
+                    (Pt::new(view.max.x - m, down), Anchor::TopRight),
+                ]
+            })
+            .collect();
         let color = self.theme.text;
         if self.label(&spots, &s, 11.0, color, &view.inset(-2.0)).is_none() {
             let (p, a) = spots[0];

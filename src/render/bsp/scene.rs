@@ -27,7 +27,10 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &BspRun, cx: &StepCtx<BspRun>, ho
     // A panel too short for both (a projector's intro, under a long
     // caption) keeps the view and leaves the strip out.
     // (With a legend row under the strip where there is room for both.)
-    let strip_h = if inner.height() >= STRIP + STRIP_LEGEND + 8.0 + 120.0 {
+    // (A hall's panel is short but the same on every frame: its view keeps
+    // 100 px, and every style of the strip keeps its legend row.)
+    let least_view = if c.hall { 100.0 } else { 120.0 };
+    let strip_h = if inner.height() >= STRIP + STRIP_LEGEND + 8.0 + least_view {
         STRIP + STRIP_LEGEND
     } else if inner.height() >= STRIP + 8.0 + 60.0 {
         STRIP
@@ -465,14 +468,25 @@ fn strip_legend(c: &mut Canvas, r: Rect, order: Order) {
     };
     let y = r.center().y;
     let mut x = r.min.x;
-    for (i, s) in ["the segment a column shows", "the step's segment", over]
-        .iter()
-        .enumerate()
-    {
+    // In shorter words where the long ones do not fit on the row.
+    let short = match order {
+        Order::BackToFront => "painted over",
+        Order::FrontToBack => "covered again",
+    };
+    let width = |words: &[&str]| {
+        words
+            .iter()
+            .map(|s| 36.0 + text::width(Font::Sans, 11.0, s))
+            .sum::<f32>()
+    };
+    let long = ["the segment a column shows", "the step's segment", over];
+    let words = if width(&long) <= r.width() {
+        long
+    } else {
+        ["a segment", "the step's", short]
+    };
+    for (i, s) in words.iter().enumerate() {
         let w = 22.0 + text::width(Font::Sans, 11.0, s) + 14.0;
-        if x + w > r.max.x {
-            break;
-        }
         let sw = Rect::new(x, y - 5.0, 16.0, 10.0);
         match i {
             0 => {
