@@ -249,7 +249,10 @@ pub(super) fn draw_table(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepC
     let area = layout::panel(c, r, title);
     let lw = label_w(&rows);
     let col_w = ((area.width() - lw) / cols.len() as f32).max(1.0);
-    let row_h = 22.0;
+    // Every row, closer together in a short panel, never one left out (the
+    // false positives are the point of the lesson).
+    let line = text::line_height(Font::Mono, size) + 1.0;
+    let row_h = (area.height() / (rows.len() as f32 + 2.0)).clamp(line, 22.0);
     c.text(
         area.min,
         &format!("so far: {} of {} objects", t.reached, n),
