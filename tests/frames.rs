@@ -1408,10 +1408,11 @@ fn quadtree_points_are_named_and_their_states_explained() {
                 let skipped = drawn(
                     &|it| matches!(it, Item::Rect { stroke: Some(s), .. } if s.color == th.miss && s.dash == Dash::Dashed),
                 );
+                // (A hall's legend in its short words: "skip".)
                 for (is, words) in [
-                    (cross, ["outside", "skipped point"]),
-                    (dot, ["found", "the nearest"]),
-                    (skipped, ["no overlap: skip", "skipped"]),
+                    (cross, ["outside", "skipped point", "outside"]),
+                    (dot, ["found", "the nearest", "found"]),
+                    (skipped, ["no overlap: skip", "skipped", "skip"]),
                 ] {
                     if is {
                         assert!(

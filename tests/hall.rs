@@ -73,6 +73,9 @@ fn the_scene_is_large_and_still_on_every_frame() {
                         if t.size < 24.0 {
                             failures.push(format!("{what}: {:?} at {} px", t.text, t.size));
                         }
+                        if t.text.contains('…') && !t.text.starts_with("not labelled") {
+                            failures.push(format!("{what}: {:?} is cut short", t.text));
+                        }
                     }
                 }
             }

@@ -357,8 +357,11 @@ fn widest_count(s: &str, digits: usize) -> String {
 /// need be (down to [`SMALLEST_TEXT`]), or without its explanation in
 /// brackets (the screen's frames give it).
 fn one_line_title(title: &str, room: f32) -> (String, f32) {
+    // Without its brackets, then without what follows a comma or a colon.
     let head = title.split(" (").next().unwrap_or(title).trim_end();
-    [title, head]
+    let clause = head.split(", ").next().unwrap_or(head);
+    let word = clause.split(": ").next().unwrap_or(clause);
+    [title, head, clause, word]
         .into_iter()
         .flat_map(|t| [TITLE, 11.5, SMALLEST_TEXT].map(|size| (t, size)))
         .find(|&(t, size)| text::width(Font::Sans, size, t) <= room)

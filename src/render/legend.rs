@@ -149,6 +149,13 @@ pub fn place_held(
     rows: &[(Swatch, &str)],
     size: DVec2,
 ) -> (Rect, Layout) {
+    // A hall's legend in its short words.
+    fn short<'s>(set: &[(Swatch, &'s str)]) -> Vec<(Swatch, &'s str)> {
+        set.iter().map(|&(sw, s)| (sw, hall_words(s))).collect()
+    }
+    let sets: Vec<Vec<(Swatch, &str)>> = sets.iter().map(|s| short(s)).collect();
+    let rows = short(rows);
+    let (sets, rows) = (sets.as_slice(), rows.as_slice());
     let size = size.max(DVec2::splat(1e-12));
     let scale = |r: &Rect| (r.width() as f64 / size.x).min(r.height() as f64 / size.y);
     let holds = |(_, p): &(Rect, Placed), set: &[(Swatch, &str)]| {
@@ -178,6 +185,52 @@ pub fn place_held(
     }
     drawn.draw(c, rows);
     (view, *lay)
+}
+
+/// A legend row's words as a hall's slide gives them: short enough that a
+/// legend packs two or three to a line under the view, and the picture
+/// keeps the panel. A row this table does not know keeps its own words.
+fn hall_words(s: &str) -> &str {
+    match s {
+        "the ray hits the box" => "hit",
+        "misses: skip inside" => "missed: skip",
+        "past the closest hit" => "past the closest",
+        "not tested yet" => "not tested",
+        "BB, in its own frame" => "BB, own frame",
+        "closest hit so far" => "closest so far",
+        "xfBB of the step's node" => "step's xfBB",
+        "t in the x slab" => "t in x slab",
+        "t in the y slab" => "t in y slab",
+        "the group being split" => "group",
+        "a shape's centroid" => "centroid",
+        "the median line" => "median",
+        "lower half: left child" => "lower: left",
+        "upper half: right child" => "upper: right",
+        "an earlier split" => "earlier split",
+        "(1) re-fit the points" => "(1) re-fit",
+        "(2) transform the box" => "(2) transform",
+        "a box fitted" => "fitted",
+        "this pixel's ray" => "this ray",
+        "earlier pixels' rays" => "earlier rays",
+        "a box it hits" => "hit",
+        "a box it misses" => "missed",
+        "the field of view" => "field of view",
+        "where it looks" => "looks",
+        "box of A, the pair's first" => "box of A",
+        "box of B, its second" => "box of B",
+        "an object's box" => "a box",
+        "a pair found to collide" => "collide",
+        "listed in this cell" => "in this cell",
+        "overlaps: look inside" => "look inside",
+        "no overlap: skip" => "skip",
+        "the query rectangle" => "query",
+        "the query point q" => "q",
+        "the step's cell" => "step's cell",
+        "a point in it" => "in the cell",
+        "the step's square" => "step's square",
+        "a leaf: one colour" => "leaf",
+        other => other,
+    }
 }
 
 /// A key under the lowest panel beside the scene, as tall as the longest

@@ -209,13 +209,21 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CameraRun, cx: &StepCtx<CameraRun>, 
     let cam = &run.camera;
     let done = &cx.query_facts.pixels;
     let total: u64 = done.iter().map(|p| p.3 as u64).sum();
-    let counter = format!(
-        "{} of {} pixels · {total} tests · every object each time: {}",
-        done.len(),
-        cam.pixels,
-        brute(run) as u64 * done.len() as u64
-    );
-    let area = layout::counted_panel(c, lay.scene, "Scene (world frame)", &[counter], cx.frames);
+    let every = brute(run) as u64 * done.len() as u64;
+    let forms = [
+        format!(
+            "{} of {} pixels · {total} tests · every object each time: {every}",
+            done.len(),
+            cam.pixels
+        ),
+        format!(
+            "{} of {} pixels · {total} tests · brute force {every}",
+            done.len(),
+            cam.pixels
+        ),
+        format!("{}/{} pixels · {total} tests · brute {every}", done.len(), cam.pixels),
+    ];
+    let area = layout::counted_panel(c, lay.scene, "Scene (world frame)", &forms, cx.frames);
     let polys = super::world_polys(cx.memo, tree);
     let mut world = polys
         .iter()

@@ -138,15 +138,14 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &GridRun, cx: &StepCtx<GridRun>, 
     let th = c.theme.clone();
     let (g, ray) = (&run.grid, &run.ray);
     let counter = run.objects.as_ref().map(|o| {
-        format!(
-            "shape tests {} · AABB tree: {} tests · every object: {}",
-            cx.query_facts.tests(),
-            o.tree_tests.0 + o.tree_tests.1,
-            o.names.len()
-        )
+        let (tests, tree, every) = (cx.query_facts.tests(), o.tree_tests.0 + o.tree_tests.1, o.names.len());
+        [
+            format!("shape tests {tests} · AABB tree: {tree} tests · every object: {every}"),
+            format!("{tests} shape tests · tree {tree} · every object {every}"),
+        ]
     });
     let inner = match &counter {
-        Some(counter) => layout::counted_panel(c, lay.scene, "Scene", std::slice::from_ref(counter), cx.frames),
+        Some(forms) => layout::counted_panel(c, lay.scene, "Scene", forms, cx.frames),
         None => layout::panel(c, lay.scene, "Scene"),
     };
     let mut world = g.bounds.grown(ray.origin);
