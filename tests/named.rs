@@ -11,13 +11,20 @@ use treestep::render::display::Rect;
 use treestep::render::{svg, Frames, Preset, Style, ThemeName};
 use treestep::run::{self, Outcome};
 
+/// Every shipped lesson, and two of a lecturer's own (`tests/lessons/`).
 fn shipped() -> Vec<(String, Lesson, Outcome, serde_json::Value)> {
+    let own = ["floor-plan", "desk-lamp"].map(|n| {
+        let path = format!("{}/tests/lessons/{n}.json", env!("CARGO_MANIFEST_DIR"));
+        (n.to_string(), std::fs::read_to_string(path).unwrap())
+    });
     treestep::lessons::BUILTIN
         .iter()
+        .map(|(n, j)| (n.to_string(), j.to_string()))
+        .chain(own)
         .map(|(name, json)| {
-            let l = lesson::parse(json, name).unwrap();
+            let l = lesson::parse(&json, &name).unwrap();
             let o = run::run(&l);
-            (name.to_string(), l, o, serde_json::from_str(json).unwrap())
+            (name, l, o, serde_json::from_str(&json).unwrap())
         })
         .collect()
 }
