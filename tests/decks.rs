@@ -821,32 +821,9 @@ fn a_whole_course_deck_opens_at_slide_2000_within_5_s() {
     let size = std::fs::metadata(&out).unwrap().len();
     eprintln!("{}", String::from_utf8_lossy(&o.stdout).trim());
     assert!(size < export::max_deck_bytes(Format::Html), "{size} bytes");
-    let tools = Path::new(env!("CARGO_MANIFEST_DIR")).join("web/node_modules/playwright-core");
-    if !have("chromium", "chromium") || !have("node", "nodejs") {
+    let Some(r) = browser_script("deck", &[out.as_os_str(), "2000".as_ref()]) else {
         return;
-    }
-    if !tools.exists() {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "no playwright-core: .ci/run's web/build.sh installs it"
-        );
-        eprintln!("SKIPPED: no web/node_modules/playwright-core (run web/build.sh)");
-        return;
-    }
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("web/test/deck.mjs");
-    let run = Command::new("node")
-        .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("web"))
-        .arg(&script)
-        .arg(&out)
-        .arg("2000")
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&run.stdout);
-    eprintln!("{text}");
-    let r: serde_json::Value = serde_json::from_str(text.trim())
-        .unwrap_or_else(|e| panic!("{e}: {text} {}", String::from_utf8_lossy(&run.stderr)));
-    assert!(r["failed"].is_null(), "{}", r["failed"]);
-    assert_eq!(r["errors"], serde_json::json!([]));
+    };
     let frames: usize = names
         .iter()
         .map(|n| {
@@ -1224,39 +1201,17 @@ fn the_presenter_view_keeps_in_step_with_the_deck() {
     let n = Frames::new(&l, &o).len();
     let deck = deck_of(&l, &o, (0..n).collect(), Format::Html);
     export::export_deck(&deck, &job(&out, Format::Html, (1280, 720))).unwrap();
-    let tools = Path::new(env!("CARGO_MANIFEST_DIR")).join("web/node_modules/playwright-core");
-    if !have("chromium", "chromium") || !have("node", "nodejs") {
-        return;
-    }
-    if !tools.exists() {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "no playwright-core: .ci/run's web/build.sh installs it"
-        );
-        eprintln!("SKIPPED: no web/node_modules/playwright-core (run web/build.sh)");
-        return;
-    }
     // Slide 39, then 40 (which has a note) and 41.
     let mut f = Frames::new(&l, &o);
     let note = |f: &mut Frames, k: usize| {
         f.seek(k - 1);
         f.note().unwrap_or("No note on this frame.").to_string()
     };
-    assert!(Frames::new(&l, &o).len() > 42);
-    let run = Command::new("node")
-        .current_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("web"))
-        .arg("test/presenter.mjs")
-        .arg(&out)
-        .arg("39")
-        .arg(dir.join("presenter.png"))
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&run.stdout);
-    eprintln!("{text}");
-    let r: serde_json::Value = serde_json::from_str(text.trim())
-        .unwrap_or_else(|e| panic!("{e}: {text} {}", String::from_utf8_lossy(&run.stderr)));
-    assert!(r["failed"].is_null(), "{}", r["failed"]);
-    assert_eq!(r["errors"], serde_json::json!([]));
+    assert!(n > 42);
+    let shot = dir.join("presenter.png");
+    let Some(r) = browser_script("presenter", &[out.as_os_str(), "39".as_ref(), shot.as_os_str()]) else {
+        return;
+    };
     let check = |v: &serde_json::Value, k: usize, f: &mut Frames| {
         assert_eq!(v["presenting"], true);
         assert_eq!(v["now"], k.to_string(), "{v}");
@@ -1289,4 +1244,35 @@ fn the_presenter_view_keeps_in_step_with_the_deck() {
         "the timer runs: {}",
         r["timerLater"]
     );
+}
+
+/// Runs one of the deck's browser scripts (`web/test/NAME.mjs`) in headless
+/// Chromium through playwright-core, and reads the JSON it prints; `None`
+/// where the tools are missing (outside CI only).
+fn browser_script(name: &str, args: &[&std::ffi::OsStr]) -> Option<serde_json::Value> {
+    let web = Path::new(env!("CARGO_MANIFEST_DIR")).join("web");
+    if !have("chromium", "chromium") || !have("node", "nodejs") {
+        return None;
+    }
+    if !web.join("node_modules/playwright-core").exists() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "no playwright-core: .ci/run's web/build.sh installs it"
+        );
+        eprintln!("SKIPPED: no web/node_modules/playwright-core (run web/build.sh)");
+        return None;
+    }
+    let run = Command::new("node")
+        .current_dir(&web)
+        .arg(format!("test/{name}.mjs"))
+        .args(args)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&run.stdout);
+    eprintln!("{text}");
+    let r: serde_json::Value = serde_json::from_str(text.trim())
+        .unwrap_or_else(|e| panic!("{e}: {text} {}", String::from_utf8_lossy(&run.stderr)));
+    assert!(r["failed"].is_null(), "{}", r["failed"]);
+    assert_eq!(r["errors"], serde_json::json!([]));
+    Some(r)
 }

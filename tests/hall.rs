@@ -3,22 +3,17 @@
 //! that never grows, and text that reads from the back row, at 16:9 and at
 //! 4:3.
 
+mod common;
+
 use treestep::lesson::{self, Lesson};
 use treestep::render::display::{DisplayList, Item, Rect};
 use treestep::render::{hall, Frames, Preset, Style, ThemeName};
 use treestep::run::{self, Outcome};
 
-/// Every shipped lesson, and two of a lecturer's own (`tests/lessons/`: a
-/// floor plan, a desk lamp's hierarchy of transforms).
+/// Every shipped lesson, and two of a lecturer's own, run.
 fn shipped() -> Vec<(String, Lesson, Outcome)> {
-    let own = ["floor-plan", "desk-lamp"].map(|n| {
-        let path = format!("{}/tests/lessons/{n}.json", env!("CARGO_MANIFEST_DIR"));
-        (n.to_string(), std::fs::read_to_string(path).unwrap())
-    });
-    treestep::lessons::BUILTIN
-        .iter()
-        .map(|(n, j)| (n.to_string(), j.to_string()))
-        .chain(own)
+    common::lessons_and_own()
+        .into_iter()
         .map(|(name, json)| {
             let l = lesson::parse(&json, &name).unwrap();
             let o = run::run(&l);

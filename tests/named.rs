@@ -5,22 +5,18 @@
 //! labelled where they are. Every frame of every shipped lesson, in both
 //! presets, read from the SVG's text.
 
+mod common;
+
 use std::collections::BTreeSet;
 use treestep::lesson::{self, Lesson};
 use treestep::render::display::Rect;
 use treestep::render::{svg, Frames, Preset, Style, ThemeName};
 use treestep::run::{self, Outcome};
 
-/// Every shipped lesson, and two of a lecturer's own (`tests/lessons/`).
+/// Every shipped lesson, and two of a lecturer's own, run.
 fn shipped() -> Vec<(String, Lesson, Outcome, serde_json::Value)> {
-    let own = ["floor-plan", "desk-lamp"].map(|n| {
-        let path = format!("{}/tests/lessons/{n}.json", env!("CARGO_MANIFEST_DIR"));
-        (n.to_string(), std::fs::read_to_string(path).unwrap())
-    });
-    treestep::lessons::BUILTIN
-        .iter()
-        .map(|(n, j)| (n.to_string(), j.to_string()))
-        .chain(own)
+    common::lessons_and_own()
+        .into_iter()
         .map(|(name, json)| {
             let l = lesson::parse(&json, &name).unwrap();
             let o = run::run(&l);

@@ -204,15 +204,7 @@ pub fn panel(c: &mut Canvas, r: Rect, title: &str) -> Rect {
     c.rect(r, Some(th.panel), Some(Stroke::new(th.panel_edge, 1.0)));
     let room = r.width() - 16.0;
     if c.hall {
-        let (t, size) = one_line_title(title, room);
-        c.text(
-            r.min + Pt::new(8.0, 6.0),
-            &t,
-            size,
-            Anchor::TopLeft,
-            Font::Sans,
-            th.muted,
-        );
+        hall_title(c, r, title, room);
         return Rect::from_min_max(
             r.min + Pt::new(8.0, 26.0),
             Pt::new(r.max.x - 8.0, (r.max.y - 8.0).max(r.min.y + 26.0)),
@@ -299,15 +291,7 @@ pub fn counted_panel(c: &mut Canvas, r: Rect, title: &str, forms: &[String], fra
             26.0
         }
         None => {
-            let (t, size) = one_line_title(title, room);
-            c.text(
-                r.min + Pt::new(8.0, 6.0),
-                &t,
-                size,
-                Anchor::TopLeft,
-                Font::Sans,
-                th.muted,
-            );
+            hall_title(c, r, title, room);
             let form = forms
                 .iter()
                 .find(|f| wide(f) <= room)
@@ -351,6 +335,13 @@ fn widest_count(s: &str, digits: usize) -> String {
     }
     flush(&mut out, &mut run);
     out
+}
+
+/// A hall's panel title, on one line at the panel's top left.
+fn hall_title(c: &mut Canvas, r: Rect, title: &str, room: f32) {
+    let (t, size) = one_line_title(title, room);
+    let muted = c.theme.muted;
+    c.text(r.min + Pt::new(8.0, 6.0), &t, size, Anchor::TopLeft, Font::Sans, muted);
 }
 
 /// A panel's title on one line `room` wide, for a hall: whole, smaller if

@@ -177,3 +177,17 @@ pub fn have(tool: &str, package: &str) -> bool {
     }
     ok
 }
+
+/// Every shipped lesson, and two of a lecturer's own (`tests/lessons/`: a
+/// floor plan, a desk lamp's hierarchy of transforms), as (name, JSON).
+pub fn lessons_and_own() -> Vec<(String, String)> {
+    let own = ["floor-plan", "desk-lamp"].map(|n| {
+        let path = format!("{}/tests/lessons/{n}.json", env!("CARGO_MANIFEST_DIR"));
+        (n.to_string(), std::fs::read_to_string(path).unwrap())
+    });
+    treestep::lessons::BUILTIN
+        .iter()
+        .map(|(n, j)| (n.to_string(), j.to_string()))
+        .chain(own)
+        .collect()
+}
