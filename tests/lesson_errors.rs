@@ -466,6 +466,11 @@ fn a_malformed_note_is_an_error_at_its_field() {
         Some("notes[0].frame"),
         "unknown field; this object takes at, text",
     );
+    expect(
+        &format!(r#"{{{NOTES_BSP}, "notes": [{{"at": {{"op": "pop"}}, "text": "x", "show": "after"}}]}}"#),
+        Some("notes[0].show"),
+        r#"must be one of "step", "before"; found "after""#,
+    );
 }
 
 /// A note whose step the run never takes is refused with the note's field

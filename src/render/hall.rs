@@ -104,19 +104,7 @@ fn widest_counter(counter: &str) -> String {
         .map(str::len)
         .max()
         .unwrap_or(0);
-    let mut out = String::new();
-    let mut in_number = false;
-    for ch in counter.chars() {
-        if ch.is_ascii_digit() {
-            if !in_number {
-                out.extend(std::iter::repeat_n('0', digits));
-            }
-            in_number = true;
-        } else {
-            in_number = false;
-            out.push(ch);
-        }
-    }
+    let out = super::layout::widest_count(counter, digits);
     let phase_end = out.find(" · ").unwrap_or(0);
     format!("the scene{}", &out[phase_end..])
 }

@@ -316,7 +316,7 @@ pub fn counted_panel(c: &mut Canvas, r: Rect, title: &str, forms: &[String], fra
 
 /// `s` with every number written as zeros, at least `digits` of them: as
 /// wide as it can be when its counts have grown.
-fn widest_count(s: &str, digits: usize) -> String {
+pub(super) fn widest_count(s: &str, digits: usize) -> String {
     let mut out = String::new();
     let mut run = 0;
     let flush = |out: &mut String, run: &mut usize| {

@@ -20,14 +20,28 @@ pub struct TitleSlide<'a> {
     pub of: usize,
 }
 
+/// An empty slide in the style's theme, laid out at 1280×720 and scaled,
+/// as a frame is: the list, the scale, and the logical width and height.
+fn blank(style: &Style) -> (DisplayList, f32, f32, f32) {
+    let mut list = DisplayList::new(style.width, style.height, style.theme.background);
+    list.heavy = style.preset.heavy_text();
+    let s = (style.width as f32 / BASE.0).min(style.height as f32 / BASE.1);
+    (list, s, style.width as f32 / s, style.height as f32 / s)
+}
+
+/// A slide laid out in logical pixels, at the style's size.
+fn scaled(list: DisplayList, s: f32, style: &Style) -> DisplayList {
+    if (s - 1.0).abs() > f32::EPSILON {
+        list.scaled(s, style.width, style.height)
+    } else {
+        list
+    }
+}
+
 /// The slide at the style's size, theme and preset.
 pub fn draw(t: &TitleSlide, style: &Style) -> DisplayList {
     let th = &style.theme;
-    let mut list = DisplayList::new(style.width, style.height, th.background);
-    list.heavy = style.preset.heavy_text();
-    // Laid out at 1280×720 and scaled, as a frame is.
-    let s = (style.width as f32 / BASE.0).min(style.height as f32 / BASE.1);
-    let (lw, lh) = (style.width as f32 / s, style.height as f32 / s);
+    let (mut list, s, lw, lh) = blank(style);
     let big = style.preset == Preset::Projector;
     let (title_size, body_size, small) = if big { (48.0, 28.0, 24.0) } else { (44.0, 22.0, 18.0) };
     let margin = 80.0;
@@ -93,20 +107,14 @@ pub fn draw(t: &TitleSlide, style: &Style) -> DisplayList {
         y += lh_body;
     }
     list.items = items;
-    if (s - 1.0).abs() > f32::EPSILON {
-        list = list.scaled(s, style.width, style.height);
-    }
-    list
+    scaled(list, s, style)
 }
 
 /// A lecture's own title page, first in its deck: its title, and under it
 /// the subtitle and the date, as the lecturer gave them.
 pub fn cover(title: &str, subtitle: Option<&str>, date: Option<&str>, style: &Style) -> DisplayList {
     let th = &style.theme;
-    let mut list = DisplayList::new(style.width, style.height, th.background);
-    list.heavy = style.preset.heavy_text();
-    let s = (style.width as f32 / BASE.0).min(style.height as f32 / BASE.1);
-    let (lw, lh) = (style.width as f32 / s, style.height as f32 / s);
+    let (mut list, s, lw, lh) = blank(style);
     let big = style.preset == Preset::Projector;
     let (title_size, body_size) = if big { (56.0, 30.0) } else { (52.0, 26.0) };
     let margin = 80.0;
@@ -148,8 +156,5 @@ pub fn cover(title: &str, subtitle: Option<&str>, date: Option<&str>, style: &St
             });
         }
     }
-    if (s - 1.0).abs() > f32::EPSILON {
-        list = list.scaled(s, style.width, style.height);
-    }
-    list
+    scaled(list, s, style)
 }
