@@ -87,9 +87,10 @@ struct ExportArgs {
     /// export there is replaced whole; anything else is left alone.
     #[arg(long)]
     out: PathBuf,
-    /// png or svg (a folder of frames), pdf, handout, gif, apng or html.
-    /// Default: what --out's name says (lecture.pdf a PDF, loop.gif a GIF,
-    /// walk.png an APNG, deck.html an HTML deck), else a folder of PNGs.
+    /// png or svg (a folder of frames), pdf, handout, gif, apng, html or
+    /// pptx. Default: what --out's name says (lecture.pdf a PDF, loop.gif a
+    /// GIF, walk.png an APNG, deck.html an HTML deck, talk.pptx a PowerPoint
+    /// deck), else a folder of PNGs.
     #[arg(long, value_parser = Format::NAMES)]
     format: Option<String>,
     /// WIDTHxHEIGHT, from 320x180 to 7680x4320.
@@ -128,13 +129,14 @@ struct ExportArgs {
     max_frames: usize,
     /// Where the lecturer's notes go. off (the default): never on a slide
     /// the hall sees, nor in a handout; in index.json and the HTML deck's
-    /// notes (N) and presenter view (P). slide: on each slide, under the
+    /// notes (N) and presenter view (P), and the PowerPoint deck's notes
+    /// pane. slide: on each slide, under the
     /// caption. pages (pdf): a notes page after each slide. pdfpc (pdf): a
     /// .pdfpc file beside the PDF, for the pdfpc presenter console.
     #[arg(long, value_parser = export::Notes::NAMES)]
     notes: Option<String>,
     /// A lecture title page first, with this title, which is also the
-    /// document's (pdf, html, handout).
+    /// document's (pdf, html, pptx, handout).
     #[arg(long)]
     title: Option<String>,
     /// The title page's subtitle (with --title).
@@ -400,12 +402,12 @@ fn export_lesson(args: &ExportArgs, budget: run::Budget) -> ExitCode {
             format.name()
         ));
     }
-    if args.title.is_some() && !matches!(format, Format::Pdf | Format::Html | Format::Handout) {
-        return fail("--title is for a deck: --format pdf, html or handout".into());
+    if args.title.is_some() && !format.takes_several() {
+        return fail("--title is for a deck: --format pdf, html, pptx or handout".into());
     }
     if args.lessons.len() > 1 && !format.takes_several() {
         return fail(format!(
-            "--format {} takes one lesson; several lessons go into one deck with --format pdf, handout or html",
+            "--format {} takes one lesson; several lessons go into one deck with --format pdf, handout, html or pptx",
             format.name()
         ));
     }

@@ -249,7 +249,14 @@ fn pdf_pages_look_like_the_png_frames_and_carry_their_fonts() {
 fn every_deck_format_is_byte_identical_across_runs() {
     let (l, o) = open("bsp-painter");
     let dir = common::Scratch::new("deck-same");
-    for fmt in [Format::Pdf, Format::Handout, Format::Gif, Format::Apng, Format::Html] {
+    for fmt in [
+        Format::Pdf,
+        Format::Handout,
+        Format::Gif,
+        Format::Apng,
+        Format::Html,
+        Format::Pptx,
+    ] {
         let bytes = |name: &str| {
             let out = dir.join(format!("{name}.{}", fmt.ext()));
             let deck = deck_of(&l, &o, (0..8).collect(), fmt);
@@ -269,7 +276,14 @@ fn a_decks_size_is_estimated_from_a_few_frames() {
     let (l, o) = open("bsp-least-splits");
     let dir = common::Scratch::new("deck-estimate");
     let n = Frames::new(&l, &o).len();
-    for fmt in [Format::Pdf, Format::Handout, Format::Gif, Format::Apng, Format::Html] {
+    for fmt in [
+        Format::Pdf,
+        Format::Handout,
+        Format::Gif,
+        Format::Apng,
+        Format::Html,
+        Format::Pptx,
+    ] {
         let out = dir.join(format!("d.{}", fmt.ext()));
         let j = job(&out, fmt, (640, 360));
         let deck = deck_of(&l, &o, (0..n).collect(), fmt);
@@ -1275,4 +1289,104 @@ fn browser_script(name: &str, args: &[&std::ffi::OsStr]) -> Option<serde_json::V
     assert!(r["failed"].is_null(), "{}", r["failed"]);
     assert_eq!(r["errors"], serde_json::json!([]));
     Some(r)
+}
+
+/// A PowerPoint deck read back by python-pptx (an independent reader):
+/// `None`, with a line saying so, where python-pptx is not installed
+/// outside CI.
+fn read_pptx(path: &Path) -> Option<serde_json::Value> {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/tools/read_pptx.py");
+    let has = Command::new("python3")
+        .args(["-c", "import pptx, PIL"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !has {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "python-pptx is missing; .ci/run installs it"
+        );
+        eprintln!("SKIPPED: python-pptx is not installed (pip install python-pptx)");
+        return None;
+    }
+    let o = Command::new("python3").arg(script).arg(path).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    Some(serde_json::from_slice(&o.stdout).unwrap())
+}
+
+fn squeeze(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// Issue 33, item 7: a slide per frame, the frame as a picture that fills
+/// the slide, its caption as slide text over the caption's box (and gone
+/// from the picture), the lecturer's notes in the notes pane, the whole
+/// caption there too where the slide shows its start; the same bytes from
+/// the same lesson.
+#[test]
+fn a_powerpoint_deck_has_a_slide_per_frame_with_its_caption_and_notes() {
+    let (l, o) = open("bsp-front-to-back");
+    let mut f = Frames::new(&l, &o);
+    let n = f.len();
+    let dir = common::Scratch::new("deck-pptx");
+    for (preset, notes_on_slide) in [(Preset::Projector, false), (Preset::Screen, true)] {
+        let out = dir.join(format!("talk-{}.pptx", preset.name()));
+        let mut j = job(&out, Format::Pptx, (1280, 720));
+        j.preset = preset;
+        if notes_on_slide {
+            j.notes = export::Notes::Slide;
+        }
+        let deck = deck_of(&l, &o, (0..n).collect(), Format::Pptx);
+        export::export_deck(&deck, &j).unwrap();
+        let first = std::fs::read(&out).unwrap();
+        export::export_deck(&deck, &j).unwrap();
+        assert!(std::fs::read(&out).unwrap() == first, "the same bytes again");
+        assert!(export::file::is_ours(&first));
+        let Some(r) = read_pptx(&out) else { return };
+        let (w, h) = (1280 * 9525, 720 * 9525);
+        assert_eq!(r["size"], serde_json::json!([w, h]));
+        let slides = r["slides"].as_array().unwrap();
+        assert_eq!(slides.len(), n, "a slide per frame");
+        let mut noted = 0;
+        for (i, s) in slides.iter().enumerate() {
+            f.seek(i);
+            let at = format!("{} slide {}", preset.name(), i + 1);
+            let pics = s["pictures"].as_array().unwrap();
+            assert_eq!(pics.len(), 1, "{at}");
+            assert_eq!(pics[0]["box"], serde_json::json!([0, 0, w, h]), "{at}: fills the slide");
+            assert_eq!(pics[0]["pixels"], serde_json::json!([1280, 720]), "{at}");
+            let caption = f.caption();
+            assert!(pics[0]["alt"].as_str().unwrap().ends_with(&caption), "{at}: alt text");
+            // The caption, and under it the note where asked, as text; the
+            // picture under each box is the bare panel.
+            let texts = s["texts"].as_array().unwrap();
+            let note = f.note().map(String::from);
+            assert_eq!(
+                texts.len(),
+                1 + usize::from(notes_on_slide && note.is_some()),
+                "{at}: {texts:?}"
+            );
+            for (t, c) in texts.iter().zip(pics[0]["colours_under_text"].as_array().unwrap()) {
+                assert!(c.as_u64().unwrap() <= 2, "{at}: the picture still has text under {t}");
+            }
+            let shown = squeeze(texts[0]["text"].as_str().unwrap());
+            let start = shown.trim_end_matches(" …").trim_end_matches('…');
+            assert!(
+                squeeze(&caption).starts_with(start),
+                "{at}: {shown:?} is not the start of {caption:?}"
+            );
+            let points = texts[0]["points"].as_f64().unwrap();
+            if preset == Preset::Projector {
+                assert!(points >= 21.0, "{at}: the caption at {points} pt (28 px is 21 pt)");
+            }
+            let said = s["notes"].as_str().map(String::from);
+            let full = (shown != squeeze(&caption)).then(|| format!("Caption in full: {caption}"));
+            let want: Vec<String> = note.iter().cloned().chain(full).collect();
+            match said {
+                None => assert!(want.is_empty(), "{at}: no notes, but {want:?}"),
+                Some(text) => assert_eq!(text, want.join("\n"), "{at}"),
+            }
+            noted += usize::from(note.is_some());
+        }
+        assert_eq!(noted, 3, "the lesson's three notes");
+    }
 }

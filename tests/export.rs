@@ -368,6 +368,7 @@ fn a_deck_file_replaces_only_a_deck_it_wrote() {
         ("mine.gif", "gif"),
         ("mine.png", "apng"),
         ("mine.html", "html"),
+        ("mine.pptx", "pptx"),
     ] {
         let p = d.join(name);
         std::fs::write(&p, "my own slides").unwrap();
@@ -621,7 +622,7 @@ fn a_deck_never_replaces_a_file_that_only_mentions_treestep() {
     let script = d.join("build.sh");
     let text = "treestep export bsp-painter --format pdf --out lecture.pdf\n";
     std::fs::write(&script, text).unwrap();
-    for fmt in ["pdf", "handout", "gif", "apng", "html"] {
+    for fmt in ["pdf", "handout", "gif", "apng", "html", "pptx"] {
         let o = deck(fmt, &script);
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{fmt}: {err}");
@@ -636,6 +637,20 @@ fn a_deck_never_replaces_a_file_that_only_mentions_treestep() {
         std::fs::read(&p).unwrap()
     };
     let (pdf, gif, apng, html) = (good("pdf"), good("gif"), good("apng"), good("html"));
+    let pptx = good("pptx");
+    // Another program's PowerPoint file, whole; ours with a byte changed.
+    let theirs = {
+        use treestep::export::zip::{Method, Writer};
+        let mut z = Writer::default();
+        z.add("ppt/presentation.xml", b"<p:presentation/>", Method::Deflated)
+            .unwrap();
+        let app =
+            "<Properties><Application>Microsoft Office PowerPoint</Application></Properties><!-- treestep export -->";
+        z.add("docProps/app.xml", app.as_bytes(), Method::Deflated).unwrap();
+        z.finish().unwrap()
+    };
+    let mut flipped = pptx.clone();
+    flipped[pptx.len() / 2] ^= 0x10;
     let fakes: Vec<(&str, Vec<u8>)> = vec![
         ("README.md", b"# Slides\nMade with `treestep export`.\n".to_vec()),
         ("notes.txt", b"Lecture 4: run treestep export before class".to_vec()),
@@ -650,18 +665,27 @@ fn a_deck_never_replaces_a_file_that_only_mentions_treestep() {
             b"<!DOCTYPE html>\n<html><head><title>mine</title></head><body><meta name=\"generator\" content=\"treestep export 0.1\"></body></html>\n".to_vec(),
         ),
         ("cut.html", html[..html.len() / 2].to_vec()),
+        ("cut.pptx", pptx[..pptx.len() - 1].to_vec()),
+        ("flipped.pptx", flipped),
+        ("theirs.pptx", theirs),
     ];
     for (name, bytes) in &fakes {
         let p = d.join(name);
         std::fs::write(&p, bytes).unwrap();
-        for fmt in ["pdf", "gif", "html"] {
+        for fmt in ["pdf", "gif", "html", "pptx"] {
             let o = deck(fmt, &p);
             assert_eq!(o.status.code(), Some(2), "{name} as {fmt}");
             assert_eq!(&std::fs::read(&p).unwrap(), bytes, "{name} as {fmt}: untouched");
         }
     }
     // Each whole export is replaced by the next.
-    for (fmt, bytes) in [("pdf", &pdf), ("gif", &gif), ("apng", &apng), ("html", &html)] {
+    for (fmt, bytes) in [
+        ("pdf", &pdf),
+        ("gif", &gif),
+        ("apng", &apng),
+        ("html", &html),
+        ("pptx", &pptx),
+    ] {
         let p = d.join(format!("again.{fmt}"));
         std::fs::write(&p, bytes).unwrap();
         let o = deck(fmt, &p);
@@ -696,6 +720,7 @@ fn the_format_follows_the_name() {
         ("loop.gif", b"GIF89a"),
         ("walk.png", b"\x89PNG"),
         ("deck.html", b"<!DOCTYPE html>"),
+        ("talk.pptx", b"PK\x03\x04"),
     ] {
         let o = run(name, None);
         assert!(o.status.success(), "{name}: {}", String::from_utf8_lossy(&o.stderr));

@@ -75,7 +75,7 @@ impl<'a> Deck<'a> {
             parts,
             captions_beneath: format == super::Format::Handout,
             cover: None,
-            numbered: matches!(format, super::Format::Pdf | super::Format::Html),
+            numbered: matches!(format, super::Format::Pdf | super::Format::Html | super::Format::Pptx),
         }
     }
 

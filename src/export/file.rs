@@ -34,7 +34,7 @@ pub fn check_target(path: &Path) -> Result<(), ExportError> {
                 Ok(())
             } else {
                 Err(ExportError(format!(
-                    "{}: the file exists and is not, whole, an earlier treestep export (a PDF, GIF, APNG, HTML deck or trace it wrote); move it away or choose another --out",
+                    "{}: the file exists and is not, whole, an earlier treestep export (a PDF, GIF, APNG, HTML deck, PowerPoint deck or trace it wrote); move it away or choose another --out",
                     path.display()
                 )))
             }

@@ -16,8 +16,10 @@ pub mod ours;
 pub mod paper;
 #[cfg(feature = "pdf")]
 pub mod pdf;
+pub mod pptx;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod signals;
+pub mod zip;
 
 pub use deck::{Cover, Deck, Part};
 pub use paper::Paper;
@@ -54,10 +56,12 @@ pub enum Format {
     Apng,
     /// One self-contained HTML deck.
     Html,
+    /// A PowerPoint deck: a slide per frame, notes in its notes pane.
+    Pptx,
 }
 
 impl Format {
-    pub const NAMES: [&'static str; 7] = ["png", "svg", "pdf", "handout", "gif", "apng", "html"];
+    pub const NAMES: [&'static str; 8] = ["png", "svg", "pdf", "handout", "gif", "apng", "html", "pptx"];
 
     pub fn parse(s: &str) -> Option<Format> {
         match s {
@@ -68,6 +72,7 @@ impl Format {
             "gif" => Some(Format::Gif),
             "apng" => Some(Format::Apng),
             "html" => Some(Format::Html),
+            "pptx" => Some(Format::Pptx),
             _ => None,
         }
     }
@@ -87,6 +92,7 @@ impl Format {
             Format::Gif => "a GIF",
             Format::Apng => "an APNG",
             Format::Html => "an HTML deck",
+            Format::Pptx => "a PowerPoint deck",
         }
     }
 
@@ -98,6 +104,7 @@ impl Format {
             Format::Pdf | Format::Handout => "pdf",
             Format::Gif => "gif",
             Format::Html => "html",
+            Format::Pptx => "pptx",
         }
     }
 
@@ -108,7 +115,7 @@ impl Format {
 
     /// Whether several lessons can go into one file of it.
     pub fn takes_several(self) -> bool {
-        matches!(self, Format::Pdf | Format::Handout | Format::Html)
+        matches!(self, Format::Pdf | Format::Handout | Format::Html | Format::Pptx)
     }
 
     /// The format to write to `out`: the one given, if the file's name does
@@ -126,6 +133,7 @@ impl Format {
             "gif" => &[Format::Gif],
             "png" | "apng" => &[Format::Apng],
             "html" | "htm" => &[Format::Html],
+            "pptx" => &[Format::Pptx],
             "svg" => &[],
             _ => return Ok(given.unwrap_or(Format::Png)),
         };
@@ -955,6 +963,7 @@ pub fn export_deck(deck: &Deck, job: &Job) -> Result<DeckSummary, ExportError> {
         Format::Gif => anim::write_gif(deck, job, &style, &tick),
         Format::Apng => anim::write_apng(deck, job, &style, &tick),
         Format::Html => html::write(deck, job, &style, &tick),
+        Format::Pptx => pptx::write(deck, job, &style, &tick),
         Format::Png | Format::Svg => unreachable!("folder formats are refused above"),
     };
     bar.finish_and_clear();
@@ -1062,6 +1071,7 @@ fn write_deck(deck: &Deck, job: &Job, style: &Style) -> Result<Vec<u8>, ExportEr
         Format::Gif => anim::write_gif(deck, job, style, &tick),
         Format::Apng => anim::write_apng(deck, job, style, &tick),
         Format::Html => html::write(deck, job, style, &tick),
+        Format::Pptx => pptx::write(deck, job, style, &tick),
         Format::Png | Format::Svg => Ok(Vec::new()),
     }
 }

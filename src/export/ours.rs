@@ -16,6 +16,8 @@ pub fn export_kind(bytes: &[u8]) -> Option<&'static str> {
         Some("APNG")
     } else if is_html(bytes) {
         Some("HTML deck")
+    } else if super::pptx::is_ours(bytes) {
+        Some("PowerPoint deck")
     } else if is_trace(bytes) {
         Some("trace")
     } else {
@@ -144,7 +146,7 @@ fn is_png(b: &[u8]) -> bool {
         let Some(crc) = b.get(at + 8 + len..at + 12 + len) else {
             return false;
         };
-        if crc32(chunk).to_be_bytes() != crc {
+        if super::zip::crc32(chunk).to_be_bytes() != crc {
             return false;
         }
         let (kind, data) = chunk.split_at(4);
@@ -206,16 +208,4 @@ fn find_at_line_start(hay: &[u8], needle: &[u8]) -> Option<usize> {
         from = at + 1;
     }
     None
-}
-
-/// The CRC-32 PNG puts after every chunk (ISO 3309, as zlib's).
-fn crc32(data: &[u8]) -> u32 {
-    let mut c = !0u32;
-    for &byte in data {
-        c ^= byte as u32;
-        for _ in 0..8 {
-            c = if c & 1 != 0 { 0xEDB8_8320 ^ (c >> 1) } else { c >> 1 };
-        }
-    }
-    !c
 }

@@ -220,6 +220,9 @@ pub struct DisplayList {
     pub scene: Option<SceneMap>,
     /// The scene panel, in this list's pixels.
     pub scene_panel: Option<Rect>,
+    /// The caption's box, in this list's pixels: a deck whose slides carry
+    /// the caption as text of their own (PowerPoint) finds it here.
+    pub caption_panel: Option<Rect>,
     /// Text drawn heavier than the font's light weight (the projector).
     pub heavy: bool,
 }
@@ -278,6 +281,7 @@ impl DisplayList {
             targets: Vec::new(),
             scene: None,
             scene_panel: None,
+            caption_panel: None,
             heavy: false,
         }
     }
@@ -363,7 +367,7 @@ impl DisplayList {
             sp(&mut r.min);
             sp(&mut r.max);
         }
-        if let Some(r) = &mut self.scene_panel {
+        for r in self.scene_panel.iter_mut().chain(&mut self.caption_panel) {
             sp(&mut r.min);
             sp(&mut r.max);
         }

@@ -355,6 +355,7 @@ impl Frames {
             c.list_unlabelled(view);
         }
         c.list.scene_panel = Some(lay.scene);
+        c.list.caption_panel = lay.caption;
         let mut list = c.finish().scaled(s, style.width, style.height);
         list.thicken(style.preset.min_line() * s);
         if style.preset == Preset::Projector {
