@@ -1,10 +1,13 @@
 //! Legends: a row per style a frame draws, its swatch and its words, in a
-//! column beside a view or flowing in lines under it.
+//! column beside a view, flowing in lines under it, under a tree (its
+//! nodes' looks) or along the eye's strip. Every legend row of every
+//! structure is drawn here, by [`row`].
 
 use super::canvas::{Canvas, Marker};
 use super::display::{Anchor, Font, Pt, Rect, Rgba, Stroke};
 use super::layout::Layout;
 use super::text;
+use super::tree::Look;
 use crate::geom::DVec2;
 
 /// A legend row's swatch: a stroke with an optional marker, a fill, or a
@@ -18,6 +21,54 @@ pub enum Swatch {
     Cell(Option<Rgba>, Stroke),
     /// A disc of this radius: its fill and its ring.
     Disc(f32, Option<Rgba>, Stroke),
+    /// A tree's node: its fill, its ring and its marker.
+    Node(Rgba, Stroke, Option<(Marker, Rgba)>),
+    /// A span of the eye's strip: its fill and its edge.
+    Bar(Rgba, Stroke),
+    /// The strip's hatching, where a span is reached again.
+    Hatch(Rgba),
+}
+
+impl From<Look> for Swatch {
+    fn from(l: Look) -> Swatch {
+        Swatch::Node(l.fill, l.ring, l.marker)
+    }
+}
+
+/// How a legend's rows are set: the room before the words (the swatch's),
+/// the words' size, and whether they are muted (beside a tree or the strip,
+/// where the legend is a side note).
+#[derive(Clone, Copy)]
+struct Metrics {
+    swatch: f32,
+    size: f32,
+    muted: bool,
+}
+
+/// A scene's legend.
+const SCENE: Metrics = Metrics {
+    swatch: 34.0,
+    size: 12.0,
+    muted: false,
+};
+/// The legend of a tree's node looks.
+const NODES: Metrics = Metrics {
+    swatch: 18.0,
+    size: 12.0,
+    muted: true,
+};
+/// The eye strip's legend.
+const STRIP: Metrics = Metrics {
+    swatch: 22.0,
+    size: 11.0,
+    muted: true,
+};
+
+impl Metrics {
+    /// An entry's width in a row: its swatch, its words and a gap.
+    fn width(self, s: &str) -> f32 {
+        self.swatch + text::width(Font::Sans, self.size, s) + 14.0
+    }
 }
 
 /// A legend row's height where it flows under the view.
@@ -38,10 +89,14 @@ pub fn legend(c: &mut Canvas, r: &Rect, rows: &[(Swatch, &str)]) {
 /// Where each entry of a legend that flows in lines `width` wide goes,
 /// relative to its top left.
 pub fn flow_legend(rows: &[(Swatch, &str)], width: f32) -> Vec<(f32, f32)> {
+    flow(rows, width, SCENE)
+}
+
+fn flow(rows: &[(Swatch, &str)], width: f32, m: Metrics) -> Vec<(f32, f32)> {
     let (mut x, mut y) = (0.0, 0.0);
     rows.iter()
         .map(|(_, s)| {
-            let w = 34.0 + text::width(Font::Sans, 12.0, s) + 14.0;
+            let w = m.width(s);
             if x > 0.0 && x + w > width {
                 (x, y) = (0.0, y + LEGEND_ROW);
             }
@@ -52,23 +107,76 @@ pub fn flow_legend(rows: &[(Swatch, &str)], width: f32) -> Vec<(f32, f32)> {
         .collect()
 }
 
-/// One legend entry: its swatch, and its words after it; `a` is the
+/// One scene legend entry: its swatch, and its words after it; `a` is the
 /// swatch's left end, on the row's middle.
 pub fn legend_row(c: &mut Canvas, a: Pt, sw: &Swatch, s: &str) {
+    row(c, a, sw, s, SCENE);
+}
+
+/// Any legend's entry, set as `m` says.
+fn row(c: &mut Canvas, a: Pt, sw: &Swatch, s: &str, m: Metrics) {
     let th = c.theme.clone();
     match *sw {
-        Swatch::Line(st, m) => {
+        Swatch::Line(st, mk) => {
             c.line(a, a + Pt::new(26.0, 0.0), st);
-            if let Some(m) = m {
-                c.marker(m, a + Pt::new(13.0, 0.0), 3.5, st.color);
+            if let Some(mk) = mk {
+                c.marker(mk, a + Pt::new(13.0, 0.0), 3.5, st.color);
             }
         }
         Swatch::Fill(f) => c.rect(Rect::new(a.x, a.y - 7.0, 26.0, 14.0), Some(f), None),
-        Swatch::Mark(m, col) => c.marker(m, a + Pt::new(13.0, 0.0), 3.5, col),
+        Swatch::Mark(mk, col) => c.marker(mk, a + Pt::new(13.0, 0.0), 3.5, col),
         Swatch::Cell(fill, st) => c.rect(Rect::new(a.x + 5.0, a.y - 6.5, 16.0, 13.0), fill, Some(st)),
         Swatch::Disc(r, fill, st) => c.circle(a + Pt::new(13.0, 0.0), r, fill, Some(st)),
+        Swatch::Node(fill, ring, mk) => {
+            let p = a + Pt::new(7.0, 0.0);
+            c.circle(p, 6.0, Some(fill), Some(ring));
+            if let Some((mk, col)) = mk {
+                c.marker(mk, p, 2.7, col);
+            }
+        }
+        Swatch::Bar(fill, edge) => c.rect(Rect::new(a.x, a.y - 5.0, 16.0, 10.0), Some(fill), Some(edge)),
+        Swatch::Hatch(col) => {
+            for k in 0..4 {
+                let tx = a.x + 3.0 + k as f32 * 3.5;
+                c.line(Pt::new(tx, a.y - 2.5), Pt::new(tx, a.y + 2.5), Stroke::new(col, 1.0));
+            }
+        }
     }
-    c.text(a + Pt::new(34.0, 0.0), s, 12.0, Anchor::CenterLeft, Font::Sans, th.text);
+    let col = if m.muted { th.muted } else { th.text };
+    c.text(a + Pt::new(m.swatch, 0.0), s, m.size, Anchor::CenterLeft, Font::Sans, col);
+}
+
+/// A legend of a tree's node looks along the bottom of `area`, in rows
+/// that fit its width; returns the area left above it for the tree.
+pub fn nodes(c: &mut Canvas, area: Rect, entries: &[(Look, &str)]) -> Rect {
+    let rows: Vec<(Swatch, &str)> = entries.iter().map(|&(l, s)| (Swatch::from(l), s)).collect();
+    let at = flow(&rows, area.width(), NODES);
+    let lines = at.last().map_or(1, |&(_, y)| (y / LEGEND_ROW).round() as usize + 1);
+    let top = area.max.y - lines as f32 * LEGEND_ROW;
+    for (&(x, y), (sw, s)) in at.iter().zip(&rows) {
+        row(c, Pt::new(area.min.x + x, top + y + LEGEND_ROW / 2.0), sw, s, NODES);
+    }
+    Rect::from_min_max(area.min, Pt::new(area.max.x, top - 4.0))
+}
+
+/// The eye strip's legend: one line in `r`, in the first of `choices` that
+/// fits its width (long words, then short ones), or the last.
+pub fn strip_row(c: &mut Canvas, r: Rect, choices: &[&[(Swatch, &str)]]) {
+    let fits = |rows: &[(Swatch, &str)]| {
+        rows.iter()
+            .map(|(_, s)| 36.0 + text::width(Font::Sans, STRIP.size, s))
+            .sum::<f32>()
+            <= r.width()
+    };
+    let Some(rows) = choices.iter().find(|rows| fits(rows)).or(choices.last()) else {
+        return;
+    };
+    let y = r.center().y;
+    let mut x = r.min.x;
+    for (sw, s) in rows.iter() {
+        row(c, Pt::new(x, y), sw, s, STRIP);
+        x += STRIP.width(s);
+    }
 }
 
 /// The height of a legend flowed in lines `width` wide.

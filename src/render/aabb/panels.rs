@@ -3,6 +3,7 @@
 use super::super::canvas::{Canvas, Marker};
 use super::super::display::{Dash, Stroke};
 use super::super::layout::{self, fmt_num, Entry, Layout};
+use super::super::legend;
 use super::super::source::{Phase, StepCtx};
 use super::super::tree::{self, EdgeKind, Look, TreeNode};
 use crate::aabb::{AabbStep, AabbTree, BoxFrame, BoxMethod, NodeId};
@@ -153,7 +154,7 @@ pub(super) fn draw_tree(
                 "upper half",
             ));
         }
-        area = tree::legend(c, area, &entries);
+        area = legend::nodes(c, area, &entries);
     }
     let closest = cx.query.output.last().copied();
     let look = |i: usize| {

@@ -3,6 +3,7 @@
 use super::super::canvas::{Canvas, Marker};
 use super::super::display::{Dash, Stroke};
 use super::super::layout::{self, Entry, Layout};
+use super::super::legend;
 use super::super::source::{Phase, StepCtx};
 use super::super::tree::{self, EdgeKind, Look, TreeNode};
 use super::*;
@@ -97,7 +98,7 @@ pub(super) fn draw_tree(
             ),
             (plain, "not reached yet"),
         ];
-        area = tree::legend(c, area, &entries);
+        area = legend::nodes(c, area, &entries);
     }
     let pending = cx.query;
     let saved_at = cx.query.output_places();

@@ -4,6 +4,7 @@
 use super::super::canvas::{clamp_to, Canvas, Marker, Patches};
 use super::super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
 use super::super::layout::{self, Layout};
+use super::super::legend::{self, Swatch};
 use super::super::source::{Phase, StepCtx};
 use super::super::text;
 use super::geometry::*;
@@ -462,52 +463,27 @@ const STRIP_LEGEND: f32 = 4.0;
 /// What the strip's marks mean, on one row: as many entries as fit.
 fn strip_legend(c: &mut Canvas, r: Rect, order: Order) {
     let th = c.theme.clone();
-    let over = match order {
-        Order::BackToFront => "painted over: more than once",
-        Order::FrontToBack => "already covered: reached again",
+    let (over, short) = match order {
+        Order::BackToFront => ("painted over: more than once", "painted over"),
+        Order::FrontToBack => ("already covered: reached again", "covered again"),
     };
-    let y = r.center().y;
-    let mut x = r.min.x;
-    // In shorter words where the long ones do not fit on the row.
-    let short = match order {
-        Order::BackToFront => "painted over",
-        Order::FrontToBack => "covered again",
-    };
-    let width = |words: &[&str]| {
-        words
-            .iter()
-            .map(|s| 36.0 + text::width(Font::Sans, 11.0, s))
-            .sum::<f32>()
-    };
-    let long = ["the segment a column shows", "the step's segment", over];
-    let words = if width(&long) <= r.width() {
-        long
+    let edge = if th.name == super::super::ThemeName::Print {
+        th.ink
     } else {
-        ["a segment", "the step's", short]
+        th.background
     };
-    for (i, s) in words.iter().enumerate() {
-        let w = 22.0 + text::width(Font::Sans, 11.0, s) + 14.0;
-        let sw = Rect::new(x, y - 5.0, 16.0, 10.0);
-        match i {
-            0 => {
-                let edge = if th.name == super::super::ThemeName::Print {
-                    th.ink
-                } else {
-                    th.background
-                };
-                c.rect(sw, Some(th.tint(th.cycle[0], 0.8)), Some(Stroke::new(edge, 1.0)))
-            }
-            1 => c.rect(sw, Some(th.tint(th.cycle[1], 0.8)), Some(Stroke::new(th.current, 2.5))),
-            _ => {
-                for k in 0..4 {
-                    let tx = x + 3.0 + k as f32 * 3.5;
-                    c.line(Pt::new(tx, y - 2.5), Pt::new(tx, y + 2.5), Stroke::new(th.muted, 1.0));
-                }
-            }
-        }
-        c.text(Pt::new(x + 22.0, y), s, 11.0, Anchor::CenterLeft, Font::Sans, th.muted);
-        x += w;
-    }
+    let segment = Swatch::Bar(th.tint(th.cycle[0], 0.8), Stroke::new(edge, 1.0));
+    let step = Swatch::Bar(th.tint(th.cycle[1], 0.8), Stroke::new(th.current, 2.5));
+    let hatch = Swatch::Hatch(th.muted);
+    // In shorter words where the long ones do not fit on the row.
+    legend::strip_row(
+        c,
+        r,
+        &[
+            &[(segment, "the segment a column shows"), (step, "the step's segment"), (hatch, over)],
+            &[(segment, "a segment"), (step, "the step's"), (hatch, short)],
+        ],
+    );
 }
 
 fn draw_strip_columns(

@@ -208,7 +208,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
                 "split",
             ),
         ];
-        area = tree::legend(c, area, &entries);
+        area = legend::nodes(c, area, &entries);
         tree::draw(c, area, cx.shape, cx.built, focus, &look, &label);
     }
     // A deep tree's paths (NW.NE.SW.NW.SW.SE) are too long for the lists:
