@@ -17,19 +17,134 @@ use crate::run::AabbRun;
 use crate::trace::Mark;
 use std::sync::Arc;
 
+/// What every layer of an AABB frame reads.
+struct Frame<'a> {
+    th: Theme,
+    run: &'a AabbRun,
+    cx: &'a StepCtx<'a, AabbRun>,
+    hot: Option<u32>,
+    /// The ray tracer loop: every shape tested, the tree not used.
+    brute: bool,
+    /// A brute-force loop that tests a bound around each shape first.
+    bounded: bool,
+    /// World geometry, worked out once per tree.
+    geo: Arc<Geometry>,
+    /// Every AABB step's replay item is its node.
+    step_node: Option<NodeId>,
+    /// Fitting a node: both methods' boxes are drawn.
+    fitting: bool,
+    /// A median split this step: its node, axis and place.
+    split_now: Option<(NodeId, Axis, f64)>,
+}
+
+/// Where a frame's parts go in the scene panel.
+struct Areas {
+    view: Rect,
+    /// The column beside the view (its legend and the node's own frame);
+    /// 0 wide where the legend flows under the view.
+    side: Rect,
+    side_w: f32,
+    narrow: bool,
+}
+
+/// The frame as layers: the panel and its counter, the legend's room and
+/// the view; under the shapes the slabs, the step's boxes and the bounds;
+/// the shapes, the tree's boxes, the splits and slabs, the ray, the labels;
+/// then the side column, the tree (or the bounds table) and the lists.
 pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, hot: Option<u32>) {
-    let th = c.theme.clone();
-    let (tree, ray) = (&run.tree, &run.ray);
-    let brute = run.scene.search == Search::BruteForce;
-    let bounded = brute && run.scene.bound != Bound::None;
-    // Counters against brute force: on one line, or wrapped in a narrow view.
-    let forms = counter_forms(run, cx);
-    let hall = c.hall;
-    const TITLE: &str = "Scene (world frame)";
-    let (inner, counter_lines) = if hall {
-        let inner = layout::counted_panel(c, lay.scene, TITLE, &forms, cx.frames);
-        (inner, Vec::new())
+    let f = Frame::new(c, run, cx, hot);
+    let (inner, counter_lines) = f.panel(c, lay);
+    // (A hall's counter is on the panel's title line.)
+    let counter_h = if c.hall {
+        0.0
     } else {
+        18.0 * counter_lines.len().max(1) as f32 + 4.0
+    };
+    let rows = f.rows();
+    let below = Rect::from_min_max(Pt::new(inner.min.x, inner.min.y + counter_h), inner.max);
+    let (areas, held) = f.areas(c, lay, below, inner, &rows);
+    let view = c.scene_view(f.world(), areas.view, 0.05);
+    c.list.scene = Some(view.map());
+    let slab_test = run.scene.slabs && cx.phase == Phase::Query;
+    let tested = match cx.step {
+        Some(&AabbStep::TestBox { node, frame, .. }) if slab_test => Some((node, frame)),
+        _ => None,
+    };
+    // A box test axis by axis: the two slabs, under the boxes, which stay
+    // in sight where the slabs cross them.
+    if let Some((node, frame)) = tested {
+        slab_bands(c, &view, &run.tree, node, frame, &areas.view);
+    }
+    let area_labels = f.step_boxes(c, &view);
+    // The bounds the loop tests, under the shapes.
+    if f.bounded {
+        bounds::draw(c, &view, run, cx, f.step_node);
+    }
+    f.shapes(c, &view);
+    f.node_boxes(c, &view);
+    place_area_labels(c, &area_labels, &areas.view);
+    // The median splits so far, until the boxes are fitted: the current one
+    // over its group, with the group's centroids.
+    if cx.phase == Phase::Build && cx.build_facts.fits().is_empty() {
+        let splits = cx.build_facts.splits();
+        draw_splits(c, &view, &f.geo, &run.tree, splits, f.split_now, &areas.view);
+    }
+    // A box test axis by axis: where the ray is in each slab.
+    if let Some((node, frame)) = tested {
+        draw_slabs(c, &view, &run.tree, &run.ray, node, frame, &areas.view);
+    }
+    f.ray(c, &view, &areas.view);
+    f.shape_labels(c, &view, &areas.view);
+    // Counters against brute force, drawn above the view.
+    for (i, l) in counter_lines.iter().enumerate() {
+        let at = inner.min + Pt::new(0.0, i as f32 * 18.0);
+        c.text(at, l, 13.0, Anchor::TopLeft, Font::Sans, f.th.text);
+    }
+    if areas.side_w > 0.0 {
+        f.side_column(c, &areas, inner, rows);
+    }
+    let fitted = |id: NodeId| f.fitted(id);
+    if f.bounded {
+        bounds::draw_table(c, &held, run, cx);
+    } else {
+        draw_tree(c, &held, &run.tree, cx, &fitted, f.step_node, hot, f.brute);
+    }
+    draw_lists(c, &held, run, cx, f.brute);
+}
+
+impl<'a> Frame<'a> {
+    fn new(c: &Canvas, run: &'a AabbRun, cx: &'a StepCtx<'a, AabbRun>, hot: Option<u32>) -> Self {
+        let brute = run.scene.search == Search::BruteForce;
+        Frame {
+            th: c.theme.clone(),
+            run,
+            cx,
+            hot,
+            brute,
+            bounded: brute && run.scene.bound != Bound::None,
+            geo: cx.memo.get_or_init(|| Arc::new(Geometry::new(&run.tree))).clone(),
+            step_node: cx.step.and_then(crate::trace::TraceStep::item).map(NodeId),
+            fitting: matches!(cx.step, Some(AabbStep::Fit { .. })) && cx.phase == Phase::Build,
+            split_now: match cx.step {
+                Some(&AabbStep::Split { node, axis, at, .. }) if cx.phase == Phase::Build => Some((node, axis, at)),
+                _ => None,
+            },
+        }
+    }
+
+    fn fitted(&self, id: NodeId) -> bool {
+        self.cx.built || self.cx.build.output_places().contains_key(&id.0)
+    }
+
+    /// The scene panel, with its counters against brute force: on the
+    /// title line in a hall, else on a line of their own (wrapped in a
+    /// narrow view). Returns the panel's inside and the counter's lines.
+    fn panel(&self, c: &mut Canvas, lay: &Layout) -> (Rect, Vec<String>) {
+        let forms = counter_forms(self.run, self.cx);
+        const TITLE: &str = "Scene (world frame)";
+        if c.hall {
+            return (layout::counted_panel(c, lay.scene, TITLE, &forms, self.cx.frames), Vec::new());
+        }
         let inner = layout::panel(c, lay.scene, TITLE);
         let counter = &forms[0];
         let lines = if text::width(Font::Sans, 13.0, counter) <= inner.width() {
@@ -38,88 +153,77 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
             text::wrap(Font::Sans, 13.0, counter, inner.width())
         };
         (inner, lines)
-    };
-    // (A hall's counter is on the panel's title line.)
-    let counter_h = if hall {
-        0.0
-    } else {
-        18.0 * counter_lines.len().max(1) as f32 + 4.0
-    };
-    let counter_r = Rect::from_min_max(inner.min, Pt::new(inner.max.x, inner.min.y + counter_h));
-    // The legend's rows: what this frame draws.
-    let rows = if bounded {
-        bounds::rows(&th, run.scene.bound)
-    } else if brute {
-        Vec::new()
-    } else if cx.query_side() {
-        // A slab lesson's own rows first: a short column keeps those.
-        let mut rows = if run.scene.slabs { slab_rows(&th) } else { Vec::new() };
-        rows.extend(query_rows(&th));
-        rows
-    } else if cx.phase == Phase::Intro {
-        Vec::new()
-    } else if cx.build_facts.fits().is_empty() {
-        split_rows(&th)
-    } else {
-        fit_rows(&th)
-    };
-    // World geometry, worked out once per tree.
-    let geo = cx.memo.get_or_init(|| Arc::new(Geometry::new(tree)));
-    let (shapes_world, mut world) = (&geo.shapes, geo.world);
-    world = world.grown(ray.origin);
-    if bounded {
-        world = run
-            .bounds
-            .iter()
-            .fold(world, |w, b| w.union(&bounds::extent(b, run.scene.bound)));
     }
-    let top = inner.min.y + counter_h;
-    let below = Rect::from_min_max(Pt::new(inner.min.x, top), inner.max);
-    let mut held = *lay;
-    let (view_r, side_w, narrow) = if hall {
-        // A hall lays its legend out once for the lesson, for the most
-        // demanding of its phases' legends, so that the view keeps its place
-        // and scale on every frame; it has no room for an inset.
-        let sets = lesson_row_sets(&th, run, cx.has_build);
-        let (view_r, lay) = legend::place_held(c, lay, below, &sets, &rows, world.size());
-        held = lay;
-        (view_r, 0.0, true)
-    } else {
-        screen_areas(below, &rows, bounded, brute, world)
-    };
-    let lay = &held;
-    let side_r = Rect::from_min_max(Pt::new(view_r.max.x + 10.0, view_r.min.y), inner.max);
 
-    let view = c.scene_view(world, view_r, 0.05);
-    c.list.scene = Some(view.map());
-    let sp = |p: DVec2| view.to_screen(p);
-
-    let fitted_at = cx.build.output_places();
-    let fitted = |id: NodeId| cx.built || fitted_at.contains_key(&id.0);
-    // Every AABB step's replay item is its node.
-    let step_node = cx.step.and_then(crate::trace::TraceStep::item).map(NodeId);
-
-    // The current node's xfBB, shaded: between it and BB lies the slop.
-    // Fitting a node draws both methods' boxes: (1) tight, (2) with its
-    // slop shaded.
-    let fitting = matches!(cx.step, Some(AabbStep::Fit { .. })) && cx.phase == Phase::Build;
-    let slab_frame = run.scene.slabs && matches!(cx.step, Some(AabbStep::TestBox { .. }));
-    // A box test axis by axis: the two slabs, under the boxes, which stay
-    // in sight where the slabs cross them.
-    if run.scene.slabs && cx.phase == Phase::Query {
-        if let Some(&AabbStep::TestBox { node, frame, .. }) = cx.step {
-            slab_bands(c, &view, tree, node, frame, &view_r);
+    /// The legend's rows: what this frame draws.
+    fn rows(&self) -> Vec<(Swatch, &'static str)> {
+        let (th, cx) = (&self.th, self.cx);
+        if self.bounded {
+            bounds::rows(th, self.run.scene.bound)
+        } else if self.brute {
+            Vec::new()
+        } else if cx.query_side() {
+            // A slab lesson's own rows first: a short column keeps those.
+            let mut rows = if self.run.scene.slabs { slab_rows(th) } else { Vec::new() };
+            rows.extend(query_rows(th));
+            rows
+        } else if cx.phase == Phase::Intro {
+            Vec::new()
+        } else if cx.build_facts.fits().is_empty() {
+            split_rows(th)
+        } else {
+            fit_rows(th)
         }
     }
-    let mut area_labels: Vec<(Vec<Pt>, String, Rgba)> = Vec::new();
-    if let Some(id) = step_node.filter(|&id| fitted(id) && !brute) {
+
+    /// The world the view shows: the shapes, the ray's origin, the bounds.
+    fn world(&self) -> Aabb {
+        let run = self.run;
+        let world = self.geo.world.grown(run.ray.origin);
+        if !self.bounded {
+            return world;
+        }
+        run.bounds
+            .iter()
+            .fold(world, |w, b| w.union(&bounds::extent(b, run.scene.bound)))
+    }
+
+    /// The view, and the legend's room beside or under it. A hall lays its
+    /// legend out once for the lesson, for the most demanding of its
+    /// phases' legends, so that the view keeps its place and scale on every
+    /// frame; it has no room for an inset. Returns the areas and the layout
+    /// the other panels are drawn in.
+    fn areas(&self, c: &mut Canvas, lay: &Layout, below: Rect, inner: Rect, rows: &[(Swatch, &str)]) -> (Areas, Layout) {
+        let world = self.world();
+        let (view, side_w, narrow, held) = if c.hall {
+            let sets = lesson_row_sets(&self.th, self.run, self.cx.has_build);
+            let (view, held) = legend::place_held(c, lay, below, &sets, rows, world.size());
+            (view, 0.0, true, held)
+        } else {
+            let (view, side_w, narrow) = screen_areas(below, rows, self.bounded, self.brute, world);
+            (view, side_w, narrow, *lay)
+        };
+        let side = Rect::from_min_max(Pt::new(view.max.x + 10.0, view.min.y), inner.max);
+        (Areas { view, side, side_w, narrow }, held)
+    }
+
+    /// The step's node's xfBB, shaded: between it and BB lies the slop.
+    /// Fitting a node draws both methods' boxes: (1) tight, (2) with its
+    /// slop shaded. Returns the areas to label beside them.
+    fn step_boxes(&self, c: &mut Canvas, view: &View) -> Vec<(Vec<Pt>, String, Rgba)> {
+        let (th, tree) = (&self.th, &self.run.tree);
+        let mut labels = Vec::new();
+        let Some(id) = self.step_node.filter(|&id| self.fitted(id) && !self.brute) else {
+            return labels;
+        };
+        let slab_frame = self.run.scene.slabs && matches!(self.cx.step, Some(AabbStep::TestBox { .. }));
         let b = tree.boxes(id);
-        let to_screen = |m: &DAffine2, b: &Aabb| -> Vec<Pt> { quad(m, b).iter().map(|&p| sp(p)).collect() };
+        let to_screen = |m: &DAffine2, b: &Aabb| -> Vec<Pt> { quad(m, b).iter().map(|&p| view.to_screen(p)).collect() };
         let (m1, m2) = (
             tree.boxes_by(id, BoxMethod::Refit).xf_bb,
             tree.boxes_by(id, BoxMethod::TransformBox).xf_bb,
         );
-        if fitting && !m1.is_empty() && !m2.is_empty() {
+        if self.fitting && !m1.is_empty() && !m2.is_empty() {
             let parent = tree.parent_to_world(id);
             let (q1, q2) = (to_screen(&parent, &m1), to_screen(&parent, &m2));
             let same = (m2.area() - m1.area()).abs() <= 1e-9 * m2.area().max(1.0);
@@ -132,98 +236,85 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
             let bb_q = to_screen(&tree.to_world(id), &b.bb);
             c.polyline(bb_q, true, Stroke::new(th.current, 1.4).dashed(Dash::Dashed));
             if same {
-                area_labels.push((q1, format!("(1) = (2): area {}", fmt_num(m1.area())), th.current));
+                labels.push((q1, format!("(1) = (2): area {}", fmt_num(m1.area())), th.current));
             } else {
-                area_labels.push((q1, format!("(1) area {}", fmt_num(m1.area())), th.current));
-                area_labels.push((
-                    q2,
-                    format!(
-                        "(2) area {}, slop {}",
-                        fmt_num(m2.area()),
-                        fmt_num(m2.area() - m1.area())
-                    ),
-                    th.text,
-                ));
+                let slop = fmt_num(m2.area() - m1.area());
+                labels.push((q1, format!("(1) area {}", fmt_num(m1.area())), th.current));
+                labels.push((q2, format!("(2) area {}, slop {slop}", fmt_num(m2.area())), th.text));
             }
         } else if !b.xf_bb.is_empty() && !slab_frame {
             // (Where the slabs are drawn, they show the box.)
-            c.polygon(
-                to_screen(&tree.parent_to_world(id), &b.xf_bb),
-                th.tint(th.current, 0.16),
-                None,
-            );
+            let xf = to_screen(&tree.parent_to_world(id), &b.xf_bb);
+            c.polygon(xf, th.tint(th.current, 0.16), None);
             let inner_q = to_screen(&tree.to_world(id), &b.bb);
             c.polyline(inner_q, true, Stroke::new(th.current, 1.6).dashed(Dash::Dashed));
         }
+        labels
     }
-    // A median split: the group being split, and which half each of its
-    // shapes goes to.
-    let split_now = match cx.step {
-        Some(&AabbStep::Split { node, axis, at, .. }) if cx.phase == Phase::Build => Some((node, axis, at)),
-        _ => None,
-    };
-    let halves = split_now.map(|(node, ..)| halves(tree, node)).unwrap_or_default();
-    let half_fill = [th.tint(th.front, 0.55), th.tint(th.back, 0.55)];
-    // The bounds the loop tests, under the shapes.
-    if bounded {
-        bounds::draw(c, &view, run, cx, step_node);
-    }
-    // Shapes.
-    let closest = cx.query.output.last().map(|&n| NodeId(n));
-    for (node, poly) in shapes_world {
-        let pts: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
-        let is_cur = step_node == Some(*node) || hot == Some(node.0);
-        // A shape tested and missed is hollow and dashed, one hit is green;
-        // one not tested yet keeps its grey.
-        let tested = cx.query.mark(node.0);
-        let half = halves.get(node.0 as usize).copied().unwrap_or(0);
-        let fill = if half > 0 {
-            half_fill[half as usize - 1]
-        } else if split_now.is_some() {
-            th.tint(th.ink, 0.06)
-        } else if closest == Some(*node) {
-            th.tint(th.hit, 0.6)
-        } else if tested == Mark::Hit {
-            th.tint(th.hit, 0.25)
-        } else if tested == Mark::Miss && cx.phase == Phase::Query {
-            th.tint(th.ink, 0.05)
-        } else {
-            th.tint(th.ink, 0.18)
-        };
-        let st = if is_cur {
-            Stroke::new(th.current, 2.6)
-        } else if tested == Mark::Hit {
-            Stroke::new(th.hit, 2.0)
-        } else if tested == Mark::Miss && cx.phase == Phase::Query {
-            Stroke::new(th.miss, 1.4).dashed(Dash::Dashed)
-        } else {
-            Stroke::new(th.ink, 1.4)
-        };
-        let bb = pts.iter().fold((pts[0], pts[0]), |(a, b), &p| (a.min(p), b.max(p)));
-        let size = (bb.1 - bb.0).max_element();
-        if size >= MIN_TARGET || is_cur {
-            c.list.targets.push((Rect::from_min_max(bb.0, bb.1), node.0));
+
+    /// The shapes: a split's two halves, the closest hit, hit, tested and
+    /// missed (hollow and dashed), or not tested yet (grey).
+    fn shapes(&self, c: &mut Canvas, view: &View) {
+        let (th, cx) = (&self.th, self.cx);
+        let halves = self.split_now.map(|(node, ..)| halves(&self.run.tree, node)).unwrap_or_default();
+        let half_fill = [th.tint(th.front, 0.55), th.tint(th.back, 0.55)];
+        let closest = cx.query.output.last().map(|&n| NodeId(n));
+        let in_query = cx.phase == Phase::Query;
+        for (node, poly) in &self.geo.shapes {
+            let pts: Vec<Pt> = poly.iter().map(|&p| view.to_screen(p)).collect();
+            let is_cur = self.step_node == Some(*node) || self.hot == Some(node.0);
+            let tested = cx.query.mark(node.0);
+            let half = halves.get(node.0 as usize).copied().unwrap_or(0);
+            let fill = if half > 0 {
+                half_fill[half as usize - 1]
+            } else if self.split_now.is_some() {
+                th.tint(th.ink, 0.06)
+            } else if closest == Some(*node) {
+                th.tint(th.hit, 0.6)
+            } else if tested == Mark::Hit {
+                th.tint(th.hit, 0.25)
+            } else if tested == Mark::Miss && in_query {
+                th.tint(th.ink, 0.05)
+            } else {
+                th.tint(th.ink, 0.18)
+            };
+            let st = if is_cur {
+                Stroke::new(th.current, 2.6)
+            } else if tested == Mark::Hit {
+                Stroke::new(th.hit, 2.0)
+            } else if tested == Mark::Miss && in_query {
+                Stroke::new(th.miss, 1.4).dashed(Dash::Dashed)
+            } else {
+                Stroke::new(th.ink, 1.4)
+            };
+            let bb = pts.iter().fold((pts[0], pts[0]), |(a, b), &p| (a.min(p), b.max(p)));
+            let size = (bb.1 - bb.0).max_element();
+            if size >= MIN_TARGET || is_cur {
+                c.list.targets.push((Rect::from_min_max(bb.0, bb.1), node.0));
+            }
+            // A shape a few pixels across is its fill: an outline would cover it.
+            let st = (size >= MIN_OUTLINE || is_cur).then_some(st);
+            c.polygon(pts, fill, st);
         }
-        // A shape a few pixels across is its fill: an outline would cover it.
-        let st = (size >= MIN_OUTLINE || is_cur).then_some(st);
-        c.polygon(pts, fill, st);
     }
-    // Boxes by depth: thinner and lighter deeper down; tested ones by outcome.
-    if !brute {
+
+    /// The tree's boxes by depth: thinner and lighter deeper down; tested
+    /// ones by outcome. Untested boxes too small to tell apart are left
+    /// out; tested ones are the story, and stay.
+    fn node_boxes(&self, c: &mut Canvas, view: &View) {
+        if self.brute {
+            return;
+        }
+        let (th, tree) = (&self.th, &self.run.tree);
         for (i, n) in tree.nodes.iter().enumerate() {
             let id = NodeId(i as u32);
-            if !fitted(id) {
-                continue;
-            }
-            let Some(world_q) = &geo.boxes[i] else {
+            let Some(world_q) = self.geo.boxes[i].as_ref().filter(|_| self.fitted(id)) else {
                 continue;
             };
-            let q: Vec<Pt> = world_q.iter().map(|&p| sp(p)).collect();
-            let mark = cx.query.mark(id.0);
-            // Untested boxes too small to tell apart are left out; tested
-            // ones are the story, and stay.
+            let q: Vec<Pt> = world_q.iter().map(|&p| view.to_screen(p)).collect();
+            let mark = self.cx.query.mark(id.0);
             let (lo, hi) = q.iter().fold((q[0], q[0]), |(a, b), &p| (a.min(p), b.max(p)));
-            if (hi - lo).max_element() < MIN_BOX && mark == Mark::Untested && step_node != Some(id) {
+            if (hi - lo).max_element() < MIN_BOX && mark == Mark::Untested && self.step_node != Some(id) {
                 continue;
             }
             // Untested boxes are the legend's dotted ink, thinner with
@@ -240,122 +331,94 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
             c.polyline(q, true, st);
         }
     }
-    // The areas of the two methods' boxes, beside their corners.
-    for (q, label, col) in &area_labels {
-        let (lo, hi) = q.iter().fold((q[0], q[0]), |(a, b), &p| (a.min(p), b.max(p)));
-        let spots = [
-            (Pt::new(lo.x, lo.y - 3.0 - 15.0), Anchor::TopLeft),
-            (Pt::new(hi.x, hi.y + 3.0), Anchor::TopRight),
-            (Pt::new(hi.x + 4.0, lo.y), Anchor::TopLeft),
-            (Pt::new(lo.x - 4.0, hi.y - 15.0), Anchor::TopRight),
-            (Pt::new(hi.x, lo.y - 3.0 - 15.0), Anchor::TopRight),
-            (Pt::new(lo.x, hi.y + 3.0), Anchor::TopLeft),
-        ];
-        c.label(&spots, label, 13.0, *col, &view_r);
-    }
-    // The median splits so far, until the boxes are fitted: the current one
-    // over its group, with the group's centroids.
-    if cx.phase == Phase::Build && cx.build_facts.fits().is_empty() {
-        draw_splits(c, &view, geo, tree, cx.build_facts.splits(), split_now, &view_r);
-    }
-    // A box test axis by axis: where the ray is in each slab.
-    if run.scene.slabs && cx.phase == Phase::Query {
-        if let Some(&AabbStep::TestBox { node, frame, .. }) = cx.step {
-            draw_slabs(c, &view, tree, ray, node, frame, &view_r);
+
+    /// The ray: where it is inside the tested box, every hit so far with
+    /// its t, and the closest hit.
+    fn ray(&self, c: &mut Canvas, view: &View, view_r: &Rect) {
+        let (th, ray) = (&self.th, &self.run.ray);
+        let sp = |p: DVec2| view.to_screen(p);
+        let far_t = if ray.max_t.is_finite() {
+            ray.max_t
+        } else {
+            let d = view.world.size().length() * 2.0 / ray.dir.length().max(1e-12);
+            d + (view.world.center() - ray.origin).length() / ray.dir.length().max(1e-12)
+        };
+        let (r0, r1) = (sp(ray.origin), sp(ray.at(far_t)));
+        c.arrow(r0, clamp_to(r0, r1, view_r), Stroke::new(th.ray, 2.0), 9.0);
+        c.circle(r0, 4.0, Some(th.ray), None);
+        c.reserve(Rect::from_min_max(r0 - Pt::splat(5.0), r0 + Pt::splat(5.0)));
+        if let Some(AabbStep::TestBox { hit: true, t0, t1, .. }) = self.cx.step.copied() {
+            let a = sp(ray.at(t0.max(0.0)));
+            let b = sp(ray.at(t1.min(far_t)));
+            c.line(a, clamp_to(a, b, view_r), Stroke::new(th.hit, 5.0));
         }
-    }
-    // The ray: where it is inside the tested box, and the closest hit.
-    let far_t = if ray.max_t.is_finite() {
-        ray.max_t
-    } else {
-        let d = view.world.size().length() * 2.0 / ray.dir.length().max(1e-12);
-        d + (view.world.center() - ray.origin).length() / ray.dir.length().max(1e-12)
-    };
-    let r0 = sp(ray.origin);
-    let r1 = sp(ray.at(far_t));
-    c.arrow(r0, clamp_to(r0, r1, &view_r), Stroke::new(th.ray, 2.0), 9.0);
-    c.circle(r0, 4.0, Some(th.ray), None);
-    c.reserve(Rect::from_min_max(r0 - Pt::splat(5.0), r0 + Pt::splat(5.0)));
-    if let Some(AabbStep::TestBox { hit: true, t0, t1, .. }) = cx.step.copied() {
-        let a = sp(ray.at(t0.max(0.0)));
-        let b = sp(ray.at(t1.min(far_t)));
-        c.line(a, clamp_to(a, b, &view_r), Stroke::new(th.hit, 5.0));
-    }
-    // Every hit so far, with its t; the closest is the diamond below.
-    let closest_t = cx.query_facts.closest().last().map(|c| c.1);
-    for &(_, t) in cx.query_facts.hits() {
-        if Some(t) == closest_t {
-            continue;
+        let closest_t = self.closest_t();
+        for &(_, t) in self.cx.query_facts.hits() {
+            if Some(t) == closest_t {
+                continue;
+            }
+            let p = sp(ray.at(t));
+            c.marker(Marker::Dot, p, 4.0, th.hit);
+            c.reserve(Rect::from_min_max(p - Pt::splat(5.0), p + Pt::splat(5.0)));
+            let words = format!("t = {}", fmt_num(t));
+            c.label(&Canvas::spots_around(p, 9.0), &words, 12.0, th.text, view_r);
         }
-        let p = sp(ray.at(t));
-        c.marker(Marker::Dot, p, 4.0, th.hit);
-        c.reserve(Rect::from_min_max(p - Pt::splat(5.0), p + Pt::splat(5.0)));
-        c.label(
-            &Canvas::spots_around(p, 9.0),
-            &format!("t = {}", fmt_num(t)),
-            12.0,
-            th.text,
-            &view_r,
-        );
-    }
-    if let Some(t) = closest_t {
-        c.closest_hit(sp(ray.at(t)), t, &view_r);
-    }
-    c.label(&Canvas::spots_around(r0, 8.0), "ray", 13.0, th.ray, &view_r);
-    // Shape labels.
-    // A view holds a few hundred labels at most: the current shape's and the
-    // first others are tried. (Keys are distinct, so picking the first
-    // LABELS and sorting them is the same as sorting all.)
-    // The current shape first, then those the query tested, then a spread
-    // of the rest (node ids follow the build's split, so a stride spreads).
-    let mut order: Vec<&(NodeId, Vec<DVec2>)> = shapes_world.iter().collect();
-    let stride = (order.len() / LABELS).max(1) as u32;
-    // (The caption's names come right after the step's own shape.)
-    let captioned = c.named.clone();
-    let key = |e: &&(NodeId, Vec<DVec2>)| {
-        let untested = cx.query.mark(e.0 .0) == Mark::Untested;
-        let unnamed = !captioned.contains(tree.name(e.0));
-        (step_node != Some(e.0), unnamed, untested, e.0 .0 % stride, e.0 .0)
-    };
-    if order.len() > LABELS {
-        order.select_nth_unstable_by_key(LABELS, key);
-        order.truncate(LABELS);
-    }
-    order.sort_unstable_by_key(key);
-    for (node, poly) in order {
-        // In a crowded view a label would hide its shape and the ray: only
-        // shapes big enough to carry one, and those the step and query name.
-        let named =
-            step_node == Some(*node) || cx.query.mark(node.0) != Mark::Untested || captioned.contains(tree.name(*node));
-        let (lo, hi) = poly.iter().fold((poly[0], poly[0]), |(a, b), &p| (a.min(p), b.max(p)));
-        if !named && ((hi - lo) * view.scale).max_element() < MIN_LABELLED as f64 {
-            continue;
+        if let Some(t) = closest_t {
+            c.closest_hit(sp(ray.at(t)), t, view_r);
         }
-        let cen = poly.iter().fold(DVec2::ZERO, |a, &p| a + p) / poly.len() as f64;
-        let p = sp(cen);
-        let mut spots = vec![(p, Anchor::Center)];
-        spots.extend(Canvas::spots_around(p, 10.0));
-        let col = if step_node == Some(*node) { th.current } else { th.text };
-        c.label_for(tree.name(*node), &spots, tree.name(*node), 13.0, col, &view_r);
+        c.label(&Canvas::spots_around(r0, 8.0), "ray", 13.0, th.ray, view_r);
     }
 
-    // Counters against brute force, drawn above the view.
-    for (i, l) in counter_lines.iter().enumerate() {
-        c.text(
-            counter_r.min + Pt::new(0.0, i as f32 * 18.0),
-            l,
-            13.0,
-            Anchor::TopLeft,
-            Font::Sans,
-            th.text,
-        );
+    fn closest_t(&self) -> Option<f64> {
+        self.cx.query_facts.closest().last().map(|c| c.1)
     }
 
-    // The ray in the current node's own frame.
-    if side_w > 0.0 {
-        // (Not in a column too short to hold it: a projector's.)
-        // The ray in the node's frame, once the step has put it there: the
-        // transform, the BB test and the shape test that follow it.
+    /// The shapes' names. A view holds a few hundred labels at most: the
+    /// step's shape first, then those the caption names, then those the
+    /// query tested, then a spread of the rest (node ids follow the build's
+    /// split, so a stride spreads). Keys are distinct, so picking the first
+    /// LABELS and sorting them is the same as sorting all.
+    fn shape_labels(&self, c: &mut Canvas, view: &View, view_r: &Rect) {
+        let (th, tree, cx) = (&self.th, &self.run.tree, self.cx);
+        let mut order: Vec<&(NodeId, Vec<DVec2>)> = self.geo.shapes.iter().collect();
+        let stride = (order.len() / LABELS).max(1) as u32;
+        let captioned = c.named.clone();
+        let key = |e: &&(NodeId, Vec<DVec2>)| {
+            let untested = cx.query.mark(e.0 .0) == Mark::Untested;
+            let unnamed = !captioned.contains(tree.name(e.0));
+            (self.step_node != Some(e.0), unnamed, untested, e.0 .0 % stride, e.0 .0)
+        };
+        if order.len() > LABELS {
+            order.select_nth_unstable_by_key(LABELS, key);
+            order.truncate(LABELS);
+        }
+        order.sort_unstable_by_key(key);
+        for (node, poly) in order {
+            // In a crowded view a label would hide its shape and the ray:
+            // only shapes big enough to carry one, and those the step and
+            // query name.
+            let named = self.step_node == Some(*node)
+                || cx.query.mark(node.0) != Mark::Untested
+                || captioned.contains(tree.name(*node));
+            let (lo, hi) = poly.iter().fold((poly[0], poly[0]), |(a, b), &p| (a.min(p), b.max(p)));
+            if !named && ((hi - lo) * view.scale).max_element() < MIN_LABELLED as f64 {
+                continue;
+            }
+            let cen = poly.iter().fold(DVec2::ZERO, |a, &p| a + p) / poly.len() as f64;
+            let p = view.to_screen(cen);
+            let mut spots = vec![(p, Anchor::Center)];
+            spots.extend(Canvas::spots_around(p, 10.0));
+            let col = if self.step_node == Some(*node) { th.current } else { th.text };
+            c.label_for(tree.name(*node), &spots, tree.name(*node), 13.0, col, view_r);
+        }
+    }
+
+    /// The column beside the view: the legend, and under it the ray in the
+    /// step's node's own frame, once the step has put it there (the
+    /// transform, the BB test and the shape test that follow it); not in a
+    /// column too short to hold it (a projector's).
+    fn side_column(&self, c: &mut Canvas, areas: &Areas, inner: Rect, rows: Vec<(Swatch, &str)>) {
+        let (tree, cx, side_r) = (&self.run.tree, self.cx, &areas.side);
         let in_frame = matches!(
             cx.step,
             Some(AabbStep::Transform { .. })
@@ -366,55 +429,66 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
                 | Some(AabbStep::TestShape { .. })
                 | Some(AabbStep::Closest { .. })
         );
-        let inset = step_node
-            .filter(|&id| in_frame && !brute && !tree.is_identity(id) && cx.phase == Phase::Query)
-            .filter(|_| !narrow && side_r.height() >= inset_height(&side_r) + 20.0);
+        let inset = self
+            .step_node
+            .filter(|&id| in_frame && !self.brute && !tree.is_identity(id) && cx.phase == Phase::Query)
+            .filter(|_| !areas.narrow && side_r.height() >= inset_height(side_r) + 20.0);
         // The legend keeps above the inset.
         let legend_r = match inset {
             Some(_) => Rect::from_min_max(
                 side_r.min,
-                Pt::new(side_r.max.x, side_r.max.y - inset_height(&side_r) - 6.0),
+                Pt::new(side_r.max.x, side_r.max.y - inset_height(side_r) - 6.0),
             ),
-            None => side_r,
+            None => *side_r,
         };
-        if narrow {
-            draw_flow(c, Pt::new(inner.min.x, view_r.max.y), inner.width(), &rows);
-        } else {
+        if areas.narrow {
+            draw_flow(c, Pt::new(inner.min.x, areas.view.max.y), inner.width(), &rows);
+        } else if 8.0 + rows.len() as f32 * 22.0 > legend_r.height() {
             // A column too short for every row keeps the rows of what this
             // frame draws.
-            let rows = if 8.0 + rows.len() as f32 * 22.0 > legend_r.height() {
-                let splits = cx.build_facts.splits().len();
-                let marked = |m: Mark| (0..tree.nodes.len() as u32).any(|k| cx.query.mark(k) == m);
-                let slop = step_node.is_some_and(|id| tree.slop(id) > 0.0);
-                let present = |label: &str| match label {
-                    "the ray hits the box" => marked(Mark::Hit),
-                    "misses: skip inside" => marked(Mark::Miss),
-                    "past the closest hit" => marked(Mark::Skipped),
-                    "closest hit so far" => closest_t.is_some(),
-                    "BB, in its own frame" | "xfBB of the step's node" => step_node.is_some(),
-                    "an earlier split" => splits > 1,
-                    "(1) re-fit the points" | "(2) transform the box" => fitting,
-                    "slop of (2)" => fitting && slop,
-                    "a box fitted" => !cx.build_facts.fits().is_empty(),
-                    _ => true,
-                };
-                rows.into_iter().filter(|(_, l)| present(l)).collect()
-            } else {
-                rows
-            };
+            let rows: Vec<(Swatch, &str)> = rows.into_iter().filter(|(_, l)| self.draws(l)).collect();
+            legend(c, &legend_r, &rows);
+        } else {
             legend(c, &legend_r, &rows);
         }
         if let Some(id) = inset {
-            draw_local(c, &side_r, tree, ray, id);
+            draw_local(c, side_r, tree, &self.run.ray, id);
         }
     }
 
-    if bounded {
-        bounds::draw_table(c, lay, run, cx);
-    } else {
-        draw_tree(c, lay, tree, cx, &fitted, step_node, hot, brute);
+    /// Whether this frame draws what the legend row `label` stands for.
+    fn draws(&self, label: &str) -> bool {
+        let (tree, cx) = (&self.run.tree, self.cx);
+        let marked = |m: Mark| (0..tree.nodes.len() as u32).any(|k| cx.query.mark(k) == m);
+        match label {
+            "the ray hits the box" => marked(Mark::Hit),
+            "misses: skip inside" => marked(Mark::Miss),
+            "past the closest hit" => marked(Mark::Skipped),
+            "closest hit so far" => self.closest_t().is_some(),
+            "BB, in its own frame" | "xfBB of the step's node" => self.step_node.is_some(),
+            "an earlier split" => cx.build_facts.splits().len() > 1,
+            "(1) re-fit the points" | "(2) transform the box" => self.fitting,
+            "slop of (2)" => self.fitting && self.step_node.is_some_and(|id| tree.slop(id) > 0.0),
+            "a box fitted" => !cx.build_facts.fits().is_empty(),
+            _ => true,
+        }
     }
-    draw_lists(c, lay, run, cx, brute);
+}
+
+/// The areas of the two methods' boxes, beside their corners.
+fn place_area_labels(c: &mut Canvas, labels: &[(Vec<Pt>, String, Rgba)], view_r: &Rect) {
+    for (q, label, col) in labels {
+        let (lo, hi) = q.iter().fold((q[0], q[0]), |(a, b), &p| (a.min(p), b.max(p)));
+        let spots = [
+            (Pt::new(lo.x, lo.y - 3.0 - 15.0), Anchor::TopLeft),
+            (Pt::new(hi.x, hi.y + 3.0), Anchor::TopRight),
+            (Pt::new(hi.x + 4.0, lo.y), Anchor::TopLeft),
+            (Pt::new(lo.x - 4.0, hi.y - 15.0), Anchor::TopRight),
+            (Pt::new(hi.x, lo.y - 3.0 - 15.0), Anchor::TopRight),
+            (Pt::new(lo.x, hi.y + 3.0), Anchor::TopLeft),
+        ];
+        c.label(&spots, label, 13.0, *col, view_r);
+    }
 }
 
 /// Shapes under this many pixels across are not hover targets, and under
