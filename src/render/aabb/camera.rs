@@ -4,12 +4,13 @@
 //! as a strip of pixels and, under it, a bar of each pixel's tests against
 //! the loop over every object, so the tree's saving shows pixel by pixel.
 
-use super::super::canvas::{clamp_to, Canvas, Marker};
+use super::super::canvas::{clamp_to, Canvas, Marker, View};
 use super::super::display::{Anchor, Dash, Font, Pt, Rect, Stroke};
 use super::super::layout::{self, fmt_num, Entry, Layout};
 use super::super::legend::{self, Swatch};
 use super::super::source::{Drawn, StepCtx};
 use super::super::text;
+use super::super::theme::Theme;
 use crate::aabb::{AabbStep, BoxFrame, NodeId, RayHit, RayStats};
 use crate::geom::{Aabb, DVec2};
 use crate::lesson::Search;
@@ -203,100 +204,150 @@ fn caption(run: &CameraRun, cx: &StepCtx<CameraRun>) -> String {
     s
 }
 
+/// What every layer of a camera frame reads.
+struct Frame<'a> {
+    th: Theme,
+    run: &'a CameraRun,
+    cx: &'a StepCtx<'a, CameraRun>,
+    /// The pixel this step renders.
+    current: Option<u32>,
+    /// What the current pixel's ray tested, traced again to show it.
+    tested: Vec<AabbStep>,
+}
+
+/// The frame as layers: the panel with its counter, the legend and the
+/// view; the shapes, the boxes the pixel's ray tested, the field of view
+/// and the rays, the eye, the names; then the image, this pixel's tests,
+/// the image so far and the pseudo-code.
 fn draw(c: &mut Canvas, lay: &Layout, run: &CameraRun, cx: &StepCtx<CameraRun>, hot: Option<u32>) {
-    let th = c.theme.clone();
-    let tree = &run.tree;
-    let cam = &run.camera;
-    let done = &cx.query_facts.pixels;
-    let total: u64 = done.iter().map(|p| p.3 as u64).sum();
-    let every = brute(run) as u64 * done.len() as u64;
-    let forms = [
-        format!(
-            "{} of {} pixels · {total} tests · every object each time: {every}",
-            done.len(),
-            cam.pixels
-        ),
-        format!(
-            "{} of {} pixels · {total} tests · brute force {every}",
-            done.len(),
-            cam.pixels
-        ),
-        format!("{}/{} pixels · {total} tests · brute {every}", done.len(), cam.pixels),
-    ];
-    let area = layout::counted_panel(c, lay.scene, "Scene (world frame)", &forms, cx.frames);
-    let polys = super::world_polys(cx.memo, tree);
-    let mut world = polys
-        .iter()
-        .flat_map(|(_, p)| p.iter().copied())
-        .fold(Aabb::EMPTY, |b, p| b.grown(p))
-        .grown(cam.eye.0);
-    if world.size().max_element() <= 0.0 {
-        world = Aabb::new(cam.eye.0 - DVec2::ONE, cam.eye.0 + DVec2::ONE);
-    }
     let current = match cx.step {
         Some(&AabbStep::Pixel { pixel, .. }) => Some(pixel),
         _ => None,
     };
-    // The current pixel's ray, traced again to show what it tested.
     let mut rec = Recorder::new();
     if let Some(p) = current {
         run.trace_pixel(p, &mut rec);
     }
-    let tested = rec.steps;
-    let rows: Vec<(Swatch, &str)> = vec![
-        (Swatch::Line(Stroke::new(th.ray, 2.4), None), "this pixel's ray"),
-        (
-            Swatch::Line(Stroke::new(th.ray, 1.0).dashed(Dash::Dotted), None),
-            "earlier pixels' rays",
-        ),
-        (Swatch::Line(Stroke::new(th.hit, 2.2), None), "a box it hits"),
-        (
-            Swatch::Line(Stroke::new(th.miss, 2.2).dashed(Dash::Dashed), None),
-            "a box it misses",
-        ),
-        (
-            Swatch::Line(Stroke::new(th.muted, 1.2).dashed(Dash::Long), None),
-            "the field of view",
-        ),
-        (
-            Swatch::Line(Stroke::new(th.ray, 1.6).dashed(Dash::Dashed), None),
-            "where it looks",
-        ),
-    ];
-    let has_boxes = tested.iter().any(|s| matches!(s, AabbStep::TestBox { .. }));
-    let present = || vec![current.is_some(), done.len() > 1, has_boxes, has_boxes, true, true];
-    // A panel too short for a legend and a view keeps the view.
-    let rows = if area.height() < 150.0 { Vec::new() } else { rows };
-    let (view_r, lay) = legend::place_in(c, lay, area, rows, &present, world.size());
-    let lay = &lay;
+    let f = Frame {
+        th: c.theme.clone(),
+        run,
+        cx,
+        current,
+        tested: rec.steps,
+    };
+    let area = f.panel(c, lay);
+    let polys = super::world_polys(cx.memo, &run.tree);
+    let world = f.world(polys);
+    let (view_r, lay) = f.legend(c, lay, area, world);
     let view = c.scene_view(world, view_r, 0.05);
     c.list.scene = Some(view.map());
     // Under the shapes' targets, which come after it and so win.
     c.list.targets.push((view_r, BACKGROUND));
-    let sp = |p: DVec2| view.to_screen(p);
-    let far = view.world.size().length() * 3.0;
-    // Shapes: those some pixel sees, tinted.
-    let seen: std::collections::HashSet<NodeId> = done.iter().filter_map(|p| p.1).collect();
+    f.shapes(c, &view, polys, hot);
+    f.tested_boxes(c, &view);
+    f.rays(c, &view, view_r);
+    f.eye(c, &view, view_r);
+    // A name over a small object would hide it: the strip names them.
     for (node, poly) in polys {
-        let pts: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
-        // A shape some pixel sees takes its colour in the strip.
-        let fill = if seen.contains(node) {
-            th.tint(colour_of(run, *node, &th), 0.7)
-        } else {
-            th.tint(th.ink, 0.15)
-        };
-        let st = if hot == Some(node.0) {
-            Stroke::new(th.current, 2.4)
-        } else {
-            Stroke::new(th.ink, 1.3)
-        };
-        let (lo, hi) = pts.iter().fold((pts[0], pts[0]), |(a, b), &p| (a.min(p), b.max(p)));
-        c.list.targets.push((Rect::from_min_max(lo, hi), node.0));
-        c.polygon(pts, fill, Some(st));
+        let q: Vec<Pt> = poly.iter().map(|&p| view.to_screen(p)).collect();
+        c.label_inside(&q, run.tree.name(*node), 12.0, f.th.text, &view_r);
     }
-    // The boxes the current ray tested, by their verdict.
-    for s in &tested {
-        if let AabbStep::TestBox { node, frame, hit, .. } = *s {
+    draw_image(c, &lay, run, cx, current);
+    f.lists(c, &lay);
+    layout::code(c, lay.code, "Pseudo-code: rendering", RENDER, current.map(|_| 2));
+}
+
+impl Frame<'_> {
+    /// The scene panel, with the pixels done and the tests so far against
+    /// testing every object each time on its title line.
+    fn panel(&self, c: &mut Canvas, lay: &Layout) -> Rect {
+        let (done, pixels) = (&self.cx.query_facts.pixels, self.run.camera.pixels);
+        let total: u64 = done.iter().map(|p| p.3 as u64).sum();
+        let every = brute(self.run) as u64 * done.len() as u64;
+        let n = done.len();
+        let forms = [
+            format!("{n} of {pixels} pixels · {total} tests · every object each time: {every}"),
+            format!("{n} of {pixels} pixels · {total} tests · brute force {every}"),
+            format!("{n}/{pixels} pixels · {total} tests · brute {every}"),
+        ];
+        layout::counted_panel(c, lay.scene, "Scene (world frame)", &forms, self.cx.frames)
+    }
+
+    /// The objects and the eye (a unit square round a lone eye).
+    fn world(&self, polys: &[(NodeId, Vec<DVec2>)]) -> Aabb {
+        let eye = self.run.camera.eye.0;
+        let world = polys
+            .iter()
+            .flat_map(|(_, p)| p.iter().copied())
+            .fold(Aabb::EMPTY, |b, p| b.grown(p))
+            .grown(eye);
+        if world.size().max_element() <= 0.0 {
+            Aabb::new(eye - DVec2::ONE, eye + DVec2::ONE)
+        } else {
+            world
+        }
+    }
+
+    /// The legend beside or under the view (a panel too short for a legend
+    /// and a view keeps the view); returns the view's area.
+    fn legend(&self, c: &mut Canvas, lay: &Layout, area: Rect, world: Aabb) -> (Rect, Layout) {
+        let th = &self.th;
+        let rows: Vec<(Swatch, &str)> = vec![
+            (Swatch::Line(Stroke::new(th.ray, 2.4), None), "this pixel's ray"),
+            (
+                Swatch::Line(Stroke::new(th.ray, 1.0).dashed(Dash::Dotted), None),
+                "earlier pixels' rays",
+            ),
+            (Swatch::Line(Stroke::new(th.hit, 2.2), None), "a box it hits"),
+            (
+                Swatch::Line(Stroke::new(th.miss, 2.2).dashed(Dash::Dashed), None),
+                "a box it misses",
+            ),
+            (
+                Swatch::Line(Stroke::new(th.muted, 1.2).dashed(Dash::Long), None),
+                "the field of view",
+            ),
+            (
+                Swatch::Line(Stroke::new(th.ray, 1.6).dashed(Dash::Dashed), None),
+                "where it looks",
+            ),
+        ];
+        let has_boxes = self.tested.iter().any(|s| matches!(s, AabbStep::TestBox { .. }));
+        let done = self.cx.query_facts.pixels.len();
+        let present = || vec![self.current.is_some(), done > 1, has_boxes, has_boxes, true, true];
+        let rows = if area.height() < 150.0 { Vec::new() } else { rows };
+        legend::place_in(c, lay, area, rows, &present, world.size())
+    }
+
+    /// The shapes: those some pixel sees take their colour in the strip.
+    fn shapes(&self, c: &mut Canvas, view: &View, polys: &[(NodeId, Vec<DVec2>)], hot: Option<u32>) {
+        let th = &self.th;
+        let seen: std::collections::HashSet<NodeId> = self.cx.query_facts.pixels.iter().filter_map(|p| p.1).collect();
+        for (node, poly) in polys {
+            let pts: Vec<Pt> = poly.iter().map(|&p| view.to_screen(p)).collect();
+            let fill = if seen.contains(node) {
+                th.tint(colour_of(self.run, *node, th), 0.7)
+            } else {
+                th.tint(th.ink, 0.15)
+            };
+            let st = if hot == Some(node.0) {
+                Stroke::new(th.current, 2.4)
+            } else {
+                Stroke::new(th.ink, 1.3)
+            };
+            let (lo, hi) = pts.iter().fold((pts[0], pts[0]), |(a, b), &p| (a.min(p), b.max(p)));
+            c.list.targets.push((Rect::from_min_max(lo, hi), node.0));
+            c.polygon(pts, fill, Some(st));
+        }
+    }
+
+    /// The boxes the current ray tested, by their verdict.
+    fn tested_boxes(&self, c: &mut Canvas, view: &View) {
+        let (th, tree) = (&self.th, &self.run.tree);
+        for s in &self.tested {
+            let AabbStep::TestBox { node, frame, hit, .. } = *s else {
+                continue;
+            };
             let b = tree.boxes(node);
             let (bx, m) = match frame {
                 BoxFrame::XfBb => (b.xf_bb, tree.parent_to_world(node)),
@@ -305,7 +356,7 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CameraRun, cx: &StepCtx<CameraRun>, 
             if bx.is_empty() {
                 continue;
             }
-            let q: Vec<Pt> = bx.corners().iter().map(|&p| sp(m.transform_point2(p))).collect();
+            let q: Vec<Pt> = bx.corners().iter().map(|&p| view.to_screen(m.transform_point2(p))).collect();
             let st = if hit {
                 Stroke::new(th.hit, 2.2)
             } else {
@@ -314,101 +365,95 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CameraRun, cx: &StepCtx<CameraRun>, 
             c.polyline(q, true, st);
         }
     }
-    // The field of view, and every ray so far.
-    let eye = sp(cam.eye.0);
-    let fov = cam.fov_deg.to_radians();
-    let look = cam.look.0.y.atan2(cam.look.0.x);
-    for a in [look + fov / 2.0, look - fov / 2.0] {
-        let end = sp(cam.eye.0 + DVec2::from_angle(a) * far);
-        c.line(
-            eye,
-            clamp_to(eye, end, &view_r),
-            Stroke::new(th.muted, 1.2).dashed(Dash::Long),
+
+    /// The field of view, and every ray so far (a few hundred earlier rays
+    /// at most: more would be one blot).
+    fn rays(&self, c: &mut Canvas, view: &View, view_r: Rect) {
+        let (th, cam, done) = (&self.th, &self.run.camera, &self.cx.query_facts.pixels);
+        let far = view.world.size().length() * 3.0;
+        let eye = view.to_screen(cam.eye.0);
+        let fov = cam.fov_deg.to_radians();
+        let look = cam.look.0.y.atan2(cam.look.0.x);
+        for a in [look + fov / 2.0, look - fov / 2.0] {
+            let end = view.to_screen(cam.eye.0 + DVec2::from_angle(a) * far);
+            let st = Stroke::new(th.muted, 1.2).dashed(Dash::Long);
+            c.line(eye, clamp_to(eye, end, &view_r), st);
+        }
+        let every = done.len().div_ceil(MAX_RAYS).max(1);
+        for (k, &(pixel, _, t, _)) in done.iter().enumerate() {
+            if Some(pixel) != self.current && k % every != 0 {
+                continue;
+            }
+            let ray = cam.ray(pixel);
+            let end = if t.is_finite() { ray.at(t) } else { ray.at(far) };
+            let (a, b) = (eye, view.to_screen(end));
+            if Some(pixel) == self.current {
+                c.arrow(a, clamp_to(a, b, &view_r), Stroke::new(th.ray, 2.4), 8.0);
+                if t.is_finite() {
+                    c.marker(Marker::Dot, b, 4.0, th.done);
+                }
+            } else {
+                let st = Stroke::new(th.ray, 1.0).dashed(Dash::Dotted);
+                c.line(a, clamp_to(a, b, &view_r), st);
+            }
+        }
+    }
+
+    /// The eye, and where it looks, as long as the app's handle for it is
+    /// far.
+    fn eye(&self, c: &mut Canvas, view: &View, view_r: Rect) {
+        let (th, cam) = (&self.th, &self.run.camera);
+        let eye = view.to_screen(cam.eye.0);
+        let seen_world = Aabb::new(
+            view.to_world(Pt::new(view_r.min.x, view_r.max.y)),
+            view.to_world(Pt::new(view_r.max.x, view_r.min.y)),
         );
-    }
-    // (A few hundred earlier rays at most: more would be one blot.)
-    let every = done.len().div_ceil(MAX_RAYS).max(1);
-    for (k, &(pixel, _, t, _)) in done.iter().enumerate() {
-        if Some(pixel) != current && k % every != 0 {
-            continue;
-        }
-        let ray = cam.ray(pixel);
-        let end = if t.is_finite() { ray.at(t) } else { ray.at(far) };
-        let (a, b) = (eye, sp(end));
-        if Some(pixel) == current {
-            c.arrow(a, clamp_to(a, b, &view_r), Stroke::new(th.ray, 2.4), 8.0);
-            if t.is_finite() {
-                c.marker(Marker::Dot, b, 4.0, th.done);
-            }
-        } else {
-            c.line(
-                a,
-                clamp_to(a, b, &view_r),
-                Stroke::new(th.ray, 1.0).dashed(Dash::Dotted),
-            );
-        }
-    }
-    // Where the camera looks, as long as the app's handle for it is far.
-    let seen_world = Aabb::new(
-        view.to_world(Pt::new(view_r.min.x, view_r.max.y)),
-        view.to_world(Pt::new(view_r.max.x, view_r.min.y)),
-    );
-    let len = (seen_world.size().max_element() * 0.15).max(1e-6);
-    let tip = sp(cam.eye.0 + cam.look.0.normalize_or_zero() * len);
-    c.arrow(eye, tip, Stroke::new(th.ray, 1.6).dashed(Dash::Dashed), 7.0);
-    c.label(&Canvas::spots_around(tip, 8.0), "look", 12.0, th.ray, &view_r);
-    c.circle(eye, 7.0, Some(th.background), Some(Stroke::new(th.ray, 2.0)));
-    c.circle(eye, 3.0, Some(th.ray), None);
-    c.reserve(Rect::from_min_max(eye - Pt::splat(8.0), eye + Pt::splat(8.0)));
-    c.label(&Canvas::spots_around(eye, 11.0), "eye", 13.0, th.ray, &view_r);
-    // A name over a small object would hide it: the strip names them.
-    for (node, poly) in polys {
-        let q: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
-        c.label_inside(&q, tree.name(*node), 12.0, th.text, &view_r);
+        let len = (seen_world.size().max_element() * 0.15).max(1e-6);
+        let tip = view.to_screen(cam.eye.0 + cam.look.0.normalize_or_zero() * len);
+        c.arrow(eye, tip, Stroke::new(th.ray, 1.6).dashed(Dash::Dashed), 7.0);
+        c.label(&Canvas::spots_around(tip, 8.0), "look", 12.0, th.ray, &view_r);
+        c.circle(eye, 7.0, Some(th.background), Some(Stroke::new(th.ray, 2.0)));
+        c.circle(eye, 3.0, Some(th.ray), None);
+        c.reserve(Rect::from_min_max(eye - Pt::splat(8.0), eye + Pt::splat(8.0)));
+        c.label(&Canvas::spots_around(eye, 11.0), "eye", 13.0, th.ray, &view_r);
     }
 
-    draw_image(c, lay, run, cx, current);
-
-    // This pixel's counts, in the stack's place.
-    let entries: Vec<Entry> = match cx.step {
-        Some(&AabbStep::Pixel {
-            box_tests,
-            shape_tests,
-            bound_tests,
-            ..
-        }) => {
-            let mut e = Vec::new();
-            if bound_tests > 0 {
-                e.push(("bound tests", bound_tests));
+    /// This pixel's counts, in the stack's place, and the image so far.
+    fn lists(&self, c: &mut Canvas, lay: &Layout) {
+        let run = self.run;
+        let entries: Vec<Entry> = match self.cx.step {
+            Some(&AabbStep::Pixel {
+                box_tests,
+                shape_tests,
+                bound_tests,
+                ..
+            }) => {
+                let mut e = Vec::new();
+                if bound_tests > 0 {
+                    e.push(("bound tests", bound_tests));
+                }
+                if run.scene.search != Search::BruteForce {
+                    e.push(("box tests", box_tests));
+                }
+                e.push(("shape tests", shape_tests));
+                e.push(("every object", brute(run)));
+                e.into_iter()
+                    .map(|(n, k)| Entry {
+                        name: n.into(),
+                        key: Some(k as f64),
+                        code: None,
+                    })
+                    .collect()
             }
-            if run.scene.search != Search::BruteForce {
-                e.push(("box tests", box_tests));
-            }
-            e.push(("shape tests", shape_tests));
-            e.push(("every object", brute(run)));
-            e.into_iter()
-                .map(|(n, k)| Entry {
-                    name: n.into(),
-                    key: Some(k as f64),
-                    code: None,
-                })
-                .collect()
-        }
-        _ => Vec::new(),
-    };
-    layout::stack(c, lay.stack, "This pixel's tests", "", &entries);
-    layout::output_lazy(
-        c,
-        lay.output,
-        "Image so far",
-        done.len(),
+            _ => Vec::new(),
+        };
+        layout::stack(c, lay.stack, "This pixel's tests", "", &entries);
+        let done = &self.cx.query_facts.pixels;
         // (Row k is pixel k, numbered from 1 as the captions count.)
-        &|k| run.hit_name(done[k].1).unwrap_or("-").to_string(),
-        &|_| None,
-        current.is_some(),
-    );
-    let line = current.map(|_| 2);
-    layout::code(c, lay.code, "Pseudo-code: rendering", RENDER, line);
+        let item = |k: usize| run.hit_name(done[k].1).unwrap_or("-").to_string();
+        let last = self.current.is_some();
+        layout::output_lazy(c, lay.output, "Image so far", done.len(), &item, &|_| None, last);
+    }
 }
 
 /// The colour of what a pixel sees: its shape's in the theme's cycle.
