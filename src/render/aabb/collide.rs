@@ -3,11 +3,12 @@
 //! test decided, and the pairs of objects found to collide; the tree shows
 //! the pair's two nodes; the stack holds pairs.
 
-use super::super::canvas::{Canvas, Marker};
+use super::super::canvas::{Canvas, Marker, View};
 use super::super::display::{Anchor, Dash, Pt, Rect, Stroke};
 use super::super::layout::{self, Layout};
 use super::super::legend::{self, Swatch};
 use super::super::source::{Drawn, StepCtx};
+use super::super::theme::Theme;
 use super::super::tree::{self, Look};
 use super::panels::tree_shape;
 use crate::aabb::{AabbStep, NodeId};
@@ -240,168 +241,72 @@ fn leaves_under(run: &CollideRun, id: NodeId, out: &mut Vec<NodeId>) {
     }
 }
 
+/// What every layer of a collision frame reads.
+struct Frame<'a> {
+    th: Theme,
+    run: &'a CollideRun,
+    cx: &'a StepCtx<'a, CollideRun>,
+    hot: Option<u32>,
+    /// The pair of nodes the step is about.
+    pair: Option<(NodeId, NodeId)>,
+    /// The objects in a colliding pair found so far.
+    found: std::collections::HashSet<NodeId>,
+}
+
+/// The frame as layers: the panel with its counter, the legend and the
+/// view; the objects with their boxes, the pairs found, the step's pair,
+/// the names; then the tree, the stack of pairs, the pairs found and the
+/// pseudo-code.
 fn draw(c: &mut Canvas, lay: &Layout, run: &CollideRun, cx: &StepCtx<CollideRun>, hot: Option<u32>) {
-    let th = c.theme.clone();
-    let tree = &run.tree;
+    let f = Frame {
+        th: c.theme.clone(),
+        run,
+        cx,
+        hot,
+        pair: pair_of(cx.step),
+        found: cx.query_facts.found().iter().flat_map(|&(a, b)| [a, b]).collect(),
+    };
     let (box_tests, shape_tests) = cx.query_facts.counts();
     let counter = format!(
         "box pair tests {box_tests} · shape pair tests {shape_tests} · all pairs: {}",
         run.brute_force_pair_tests()
     );
     let area = layout::counted_panel(c, lay.scene, "Scene (world frame)", &[counter], cx.frames);
-    let pair = pair_of(cx.step);
-    // (Colours that keep 3:1 on the panel, as lines must.)
-    let a_st = Stroke::new(th.active, 2.6);
-    let b_st = Stroke::new(th.current, 2.6).dashed(Dash::Dashed);
-    let rows: Vec<(Swatch, &str)> = vec![
-        (Swatch::Line(a_st, None), "box of A, the pair's first"),
-        (Swatch::Line(b_st, None), "box of B, its second"),
-        (
-            Swatch::Line(Stroke::new(th.ink, 1.0).dashed(Dash::Dotted), None),
-            "an object's box",
-        ),
-        (
-            Swatch::Line(Stroke::new(th.done, 2.4), Some(Marker::Dot)),
-            "a pair found to collide",
-        ),
-    ];
     let world = run
         .boxes
-        .get(tree.root.map_or(0, |r| r.0 as usize))
+        .get(run.tree.root.map_or(0, |r| r.0 as usize))
         .copied()
-        .unwrap_or(Aabb::EMPTY);
-    let world = if world.is_empty() {
-        Aabb::new(DVec2::ZERO, DVec2::ONE)
-    } else {
-        world
-    };
-    let present = || {
-        vec![
-            pair.is_some(),
-            pair.is_some_and(|(a, b)| a != b),
-            true,
-            !cx.query_facts.found().is_empty(),
-        ]
-    };
-    let (view_r, lay) = legend::place_in(c, lay, area, rows, &present, world.size());
-    let lay = &lay;
+        .filter(|w| !w.is_empty())
+        .unwrap_or(Aabb::new(DVec2::ZERO, DVec2::ONE));
+    let (view_r, lay) = f.legend(c, lay, area, world);
     let view = c.scene_view(world, view_r, 0.05);
     c.list.scene = Some(view.map());
-    let sp = |p: DVec2| view.to_screen(p);
-    let quad = |b: &Aabb| -> Vec<Pt> { b.corners().iter().map(|&p| sp(p)).collect() };
-    // Which objects are under the pair's two nodes.
-    let (mut under_a, mut under_b) = (Vec::new(), Vec::new());
-    if let Some((a, b)) = pair {
-        leaves_under(run, a, &mut under_a);
-        if a != b {
-            leaves_under(run, b, &mut under_b);
-        }
-    }
-    let found: std::collections::HashSet<NodeId> = cx.query_facts.found().iter().flat_map(|&(a, b)| [a, b]).collect();
-    let polys = super::world_polys(cx.memo, tree);
-    for (node, poly) in polys {
-        let pts: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
-        let fill = if found.contains(node) {
-            th.tint(th.hit, 0.45)
-        } else if under_a.contains(node) {
-            th.tint(th.active, 0.3)
-        } else if under_b.contains(node) {
-            th.tint(th.current, 0.3)
-        } else {
-            th.tint(th.ink, 0.12)
-        };
-        let st = if hot == Some(node.0) {
-            Stroke::new(th.current, 2.4)
-        } else {
-            Stroke::new(th.ink, 1.3)
-        };
-        let (lo, hi) = pts.iter().fold((pts[0], pts[0]), |(a, b), &p| (a.min(p), b.max(p)));
-        c.list.targets.push((Rect::from_min_max(lo, hi), node.0));
-        c.polygon(pts, fill, Some(st));
-        c.polyline(
-            quad(&run.boxes[node.0 as usize]),
-            true,
-            Stroke::new(th.ink, 1.0).dashed(Dash::Dotted),
-        );
-    }
-    // The pairs found so far: a link between the two.
-    let centre = |id: NodeId| run.boxes[id.0 as usize].center();
-    for &(a, b) in cx.query_facts.found() {
-        let (p, q) = (sp(centre(a)), sp(centre(b)));
-        c.line(p, q, Stroke::new(th.done, 2.4));
-        c.marker(Marker::Dot, p, 3.5, th.done);
-        c.marker(Marker::Dot, q, 3.5, th.done);
-    }
-    // The pair on top: its two boxes.
-    if let Some((a, b)) = pair {
-        c.polyline(quad(&run.boxes[a.0 as usize]), true, a_st);
-        if a != b {
-            c.polyline(quad(&run.boxes[b.0 as usize]), true, b_st);
-        }
-        let lab = |id: NodeId, tag: &str| format!("{tag} = {}", tree.name(id));
-        // Above the box's top left corner, or else below its bottom right.
-        let spots = |id: NodeId| {
-            let q = quad(&run.boxes[id.0 as usize]);
-            let (lo, hi) = q.iter().fold((q[0], q[0]), |(a, b), &p| (a.min(p), b.max(p)));
-            [
-                (Pt::new(lo.x, lo.y - 18.0), Anchor::TopLeft),
-                (Pt::new(hi.x, hi.y + 3.0), Anchor::TopRight),
-                (Pt::new(lo.x, hi.y + 3.0), Anchor::TopLeft),
-                (Pt::new(hi.x, lo.y - 18.0), Anchor::TopRight),
-            ]
-        };
-        c.label(&spots(a), &lab(a, "A"), 13.0, th.text, &view_r);
-        if a != b {
-            c.label(&spots(b), &lab(b, "B"), 13.0, th.text, &view_r);
-        }
-    }
+    let polys = super::world_polys(cx.memo, &run.tree);
+    f.objects(c, &view, polys);
+    f.pairs(c, &view, view_r);
     // Each object's name inside it, where it fits: a name over a small
     // object would hide it (the pair's A and B are named by their boxes).
     for (node, poly) in polys {
-        let q: Vec<Pt> = poly.iter().map(|&p| sp(p)).collect();
-        c.label_inside(&q, tree.name(*node), 12.0, th.text, &view_r);
+        let q: Vec<Pt> = poly.iter().map(|&p| view.to_screen(p)).collect();
+        c.label_inside(&q, run.tree.name(*node), 12.0, f.th.text, &view_r);
     }
-
-    // The tree, with the pair's two nodes.
     if let Some(tree_r) = lay.tree {
-        let area = layout::panel(c, tree_r, "AABB tree, against itself");
-        let plain = Look::plain(&th);
-        let look = |i: usize| {
-            let id = NodeId(i as u32);
-            let (fill, ring) = match pair {
-                Some((a, _)) if a == id => (th.tint(th.active, 0.45), Stroke::new(th.active, 2.4)),
-                Some((_, b)) if b == id => (th.tint(th.current, 0.45), Stroke::new(th.current, 2.4)),
-                _ if found.contains(&id) => (th.tint(th.hit, 0.45), Stroke::new(th.hit, 2.0)),
-                _ => (plain.fill, plain.ring),
-            };
-            Look {
-                fill,
-                ring,
-                current: pair.is_some_and(|(a, b)| a == id || b == id),
-                hot: hot == Some(i as u32),
-                ..plain
-            }
-        };
-        let label = |i: usize| tree.name(NodeId(i as u32)).to_string();
-        let focus = tree::Focus {
-            current: pair.map(|(a, _)| a.0 as usize),
-            hot: hot.map(|h| h as usize),
-        };
-        tree::draw(c, area, cx.shape, true, focus, &look, &label);
+        f.tree_panel(c, tree_r);
     }
     let name = |code: u32| run.item_name(code);
     layout::stack_of(c, lay.stack, "Stack of pairs (top first)", "top", &cx.query.stack, name);
     let out = &cx.query.output;
-    layout::output_lazy(
-        c,
-        lay.output,
-        "Colliding pairs",
-        out.len(),
-        &|k| run.item_name(out[k]),
-        &|_| None,
-        matches!(cx.step, Some(AabbStep::TestPairShapes { hit: true, .. })),
-    );
-    let line = cx.step.map(|s| match *s {
+    let item = |k: usize| run.item_name(out[k]);
+    let last = matches!(cx.step, Some(AabbStep::TestPairShapes { hit: true, .. }));
+    layout::output_lazy(c, lay.output, "Colliding pairs", out.len(), &item, &|_| None, last);
+    let line = cx.step.map(|s| code_line(run, s));
+    layout::code(c, lay.code, "Pseudo-code: which objects collide", COLLIDE, line);
+}
+
+/// The pseudo-code line a step is at.
+fn code_line(run: &CollideRun, s: &AabbStep) -> usize {
+    let tree = &run.tree;
+    match *s {
         AabbStep::PopPair { a, b, .. } if a == b => 2,
         AabbStep::PushPair { a, b, .. } if a == b => 4,
         // Two children of one node are paired by its pop; a child and
@@ -418,6 +323,148 @@ fn draw(c: &mut Canvas, lay: &Layout, run: &CollideRun, cx: &StepCtx<CollideRun>
         }
         AabbStep::TestPairShapes { .. } => 7,
         _ => 0,
-    });
-    layout::code(c, lay.code, "Pseudo-code: which objects collide", COLLIDE, line);
+    }
+}
+
+impl Frame<'_> {
+    /// The pair's two strokes. (Colours that keep 3:1 on the panel, as
+    /// lines must.)
+    fn pair_strokes(&self) -> (Stroke, Stroke) {
+        let th = &self.th;
+        (
+            Stroke::new(th.active, 2.6),
+            Stroke::new(th.current, 2.6).dashed(Dash::Dashed),
+        )
+    }
+
+    fn legend(&self, c: &mut Canvas, lay: &Layout, area: Rect, world: Aabb) -> (Rect, Layout) {
+        let th = &self.th;
+        let (a_st, b_st) = self.pair_strokes();
+        let rows: Vec<(Swatch, &str)> = vec![
+            (Swatch::Line(a_st, None), "box of A, the pair's first"),
+            (Swatch::Line(b_st, None), "box of B, its second"),
+            (
+                Swatch::Line(Stroke::new(th.ink, 1.0).dashed(Dash::Dotted), None),
+                "an object's box",
+            ),
+            (
+                Swatch::Line(Stroke::new(th.done, 2.4), Some(Marker::Dot)),
+                "a pair found to collide",
+            ),
+        ];
+        let pair = self.pair;
+        let present = || {
+            vec![
+                pair.is_some(),
+                pair.is_some_and(|(a, b)| a != b),
+                true,
+                !self.cx.query_facts.found().is_empty(),
+            ]
+        };
+        legend::place_in(c, lay, area, rows, &present, world.size())
+    }
+
+    /// The objects, tinted by the pair's node they are under (or found to
+    /// collide), each with its box.
+    fn objects(&self, c: &mut Canvas, view: &View, polys: &[(NodeId, Vec<DVec2>)]) {
+        let (th, run) = (&self.th, self.run);
+        let (mut under_a, mut under_b) = (Vec::new(), Vec::new());
+        if let Some((a, b)) = self.pair {
+            leaves_under(run, a, &mut under_a);
+            if a != b {
+                leaves_under(run, b, &mut under_b);
+            }
+        }
+        for (node, poly) in polys {
+            let pts: Vec<Pt> = poly.iter().map(|&p| view.to_screen(p)).collect();
+            let fill = if self.found.contains(node) {
+                th.tint(th.hit, 0.45)
+            } else if under_a.contains(node) {
+                th.tint(th.active, 0.3)
+            } else if under_b.contains(node) {
+                th.tint(th.current, 0.3)
+            } else {
+                th.tint(th.ink, 0.12)
+            };
+            let st = if self.hot == Some(node.0) {
+                Stroke::new(th.current, 2.4)
+            } else {
+                Stroke::new(th.ink, 1.3)
+            };
+            let (lo, hi) = pts.iter().fold((pts[0], pts[0]), |(a, b), &p| (a.min(p), b.max(p)));
+            c.list.targets.push((Rect::from_min_max(lo, hi), node.0));
+            c.polygon(pts, fill, Some(st));
+            let bx = quad(view, &run.boxes[node.0 as usize]);
+            c.polyline(bx, true, Stroke::new(th.ink, 1.0).dashed(Dash::Dotted));
+        }
+    }
+
+    /// The pairs found so far, each a link between the two; and on top
+    /// the step's pair: its two boxes, named A and B.
+    fn pairs(&self, c: &mut Canvas, view: &View, view_r: Rect) {
+        let (th, run) = (&self.th, self.run);
+        let centre = |id: NodeId| run.boxes[id.0 as usize].center();
+        for &(a, b) in self.cx.query_facts.found() {
+            let (p, q) = (view.to_screen(centre(a)), view.to_screen(centre(b)));
+            c.line(p, q, Stroke::new(th.done, 2.4));
+            c.marker(Marker::Dot, p, 3.5, th.done);
+            c.marker(Marker::Dot, q, 3.5, th.done);
+        }
+        let Some((a, b)) = self.pair else { return };
+        let (a_st, b_st) = self.pair_strokes();
+        c.polyline(quad(view, &run.boxes[a.0 as usize]), true, a_st);
+        if a != b {
+            c.polyline(quad(view, &run.boxes[b.0 as usize]), true, b_st);
+        }
+        let lab = |id: NodeId, tag: &str| format!("{tag} = {}", run.tree.name(id));
+        // Above the box's top left corner, or else below its bottom right.
+        let spots = |id: NodeId| {
+            let q = quad(view, &run.boxes[id.0 as usize]);
+            let (lo, hi) = q.iter().fold((q[0], q[0]), |(a, b), &p| (a.min(p), b.max(p)));
+            [
+                (Pt::new(lo.x, lo.y - 18.0), Anchor::TopLeft),
+                (Pt::new(hi.x, hi.y + 3.0), Anchor::TopRight),
+                (Pt::new(lo.x, hi.y + 3.0), Anchor::TopLeft),
+                (Pt::new(hi.x, lo.y - 18.0), Anchor::TopRight),
+            ]
+        };
+        c.label(&spots(a), &lab(a, "A"), 13.0, th.text, &view_r);
+        if a != b {
+            c.label(&spots(b), &lab(b, "B"), 13.0, th.text, &view_r);
+        }
+    }
+
+    /// The tree, with the pair's two nodes and those found to collide.
+    fn tree_panel(&self, c: &mut Canvas, tree_r: Rect) {
+        let (th, run, pair) = (&self.th, self.run, self.pair);
+        let area = layout::panel(c, tree_r, "AABB tree, against itself");
+        let plain = Look::plain(th);
+        let look = |i: usize| {
+            let id = NodeId(i as u32);
+            let (fill, ring) = match pair {
+                Some((a, _)) if a == id => (th.tint(th.active, 0.45), Stroke::new(th.active, 2.4)),
+                Some((_, b)) if b == id => (th.tint(th.current, 0.45), Stroke::new(th.current, 2.4)),
+                _ if self.found.contains(&id) => (th.tint(th.hit, 0.45), Stroke::new(th.hit, 2.0)),
+                _ => (plain.fill, plain.ring),
+            };
+            Look {
+                fill,
+                ring,
+                current: pair.is_some_and(|(a, b)| a == id || b == id),
+                hot: self.hot == Some(i as u32),
+                ..plain
+            }
+        };
+        let label = |i: usize| run.tree.name(NodeId(i as u32)).to_string();
+        let focus = tree::Focus {
+            current: pair.map(|(a, _)| a.0 as usize),
+            hot: self.hot.map(|h| h as usize),
+        };
+        tree::draw(c, area, self.cx.shape, true, focus, &look, &label);
+    }
+}
+
+/// A box's corners on the screen.
+fn quad(view: &View, b: &Aabb) -> Vec<Pt> {
+    b.corners().iter().map(|&p| view.to_screen(p)).collect()
 }
