@@ -1,8 +1,8 @@
 //! Frames of a region quadtree lesson: the pixels, the cells split so far,
 //! and the leaves of one colour.
 
-use super::super::canvas::{Canvas, Marker};
-use super::super::display::{Dash, Stroke};
+use super::super::canvas::{Canvas, Marker, View};
+use super::super::display::{Dash, Rect, Stroke};
 use super::super::layout::{self, Layout};
 use super::super::legend::{self, Swatch};
 use super::super::source::StepCtx;
@@ -74,11 +74,13 @@ pub fn caption(run: &ImageRun, cx: &StepCtx<ImageRun>) -> String {
     s
 }
 
+/// The frame as layers: the legend and the view; the pixels, the squares
+/// (leaves made, those on the stack, the step's); then the tree, the lists
+/// and the pseudo-code.
 pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>, hot: Option<u32>) {
-    let tree = &run.tree;
     let th = c.theme.clone();
     let inner = layout::panel(c, lay.scene, "Image");
-    let root = tree.world_box(NodeId(0));
+    let root = run.tree.world_box(NodeId(0));
     let rows = vec![
         (Swatch::Fill(th.tint(th.ink, 0.75)), "a set pixel"),
         (Swatch::Cell(None, Stroke::new(th.hit, 2.0)), "a leaf: one colour"),
@@ -97,11 +99,28 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
         ]
     };
     let (inner, lay) = legend::place_in(c, lay, inner, rows, &present, root.size());
-    let lay = &lay;
     let view = c.scene_view(root, inner, 0.03);
     c.list.scene = Some(view.map());
+    pixels(c, &view, run);
+    squares(c, &view, run, cx, hot);
+    if let Some(r) = lay.tree {
+        tree_panel(c, r, run, cx, hot);
+    }
+    lists(c, &lay, run, cx);
+    let line = cx.step.map(|s| match s {
+        RegionStep::Count { .. } => 1,
+        RegionStep::Leaf { .. } => 2,
+        RegionStep::Split { .. } => 3,
+        RegionStep::Push { .. } => 4,
+        RegionStep::Pop { .. } => 0,
+    });
+    layout::code(c, lay.code, "Pseudo-code: a region quadtree of pixels", IMAGE, line);
+}
+
+/// The set pixels.
+fn pixels(c: &mut Canvas, view: &View, run: &ImageRun) {
+    let (tree, fill) = (&run.tree, c.theme.tint(c.theme.ink, 0.75));
     let side = tree.side;
-    // Pixels.
     for row in 0..side {
         for col in 0..side {
             if tree.pixel(col, row) {
@@ -109,12 +128,16 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
                     DVec2::new(col as f64, (side - row - 1) as f64),
                     DVec2::new(col as f64 + 1.0, (side - row) as f64),
                 );
-                c.rect(view.rect(&b), Some(th.tint(th.ink, 0.75)), None);
+                c.rect(view.rect(&b), Some(fill), None);
             }
         }
     }
-    // Leaves made so far, outlined; the squares on the stack, dashed.
-    let step_item = cx.step.and_then(crate::trace::TraceStep::item);
+}
+
+/// The leaves made so far, outlined; the squares on the stack, dashed;
+/// the step's (or the hovered) square ringed; the image's outline.
+fn squares(c: &mut Canvas, view: &View, run: &ImageRun, cx: &StepCtx<ImageRun>, hot: Option<u32>) {
+    let (th, tree) = (c.theme.clone(), &run.tree);
     for &code in &cx.build.output {
         let r = view.rect(&tree.world_box(NodeId(code)));
         c.rect(r, None, Some(Stroke::new(th.hit, 2.0)));
@@ -123,33 +146,38 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
         let r = view.rect(&tree.world_box(NodeId(code)));
         c.rect(r, None, Some(Stroke::new(th.active, 1.4).dashed(Dash::Dashed)));
     }
-    for (i, _) in tree.nodes.iter().enumerate() {
-        c.list
-            .targets
-            .push((view.rect(&tree.world_box(NodeId(i as u32))), i as u32));
+    for i in 0..tree.nodes.len() {
+        let r = view.rect(&tree.world_box(NodeId(i as u32)));
+        c.list.targets.push((r, i as u32));
     }
-    if let Some(code) = step_item.or(hot) {
+    if let Some(code) = cx.step.and_then(crate::trace::TraceStep::item).or(hot) {
         let r = view.rect(&tree.world_box(NodeId(code)));
         c.rect(r, None, Some(Stroke::new(th.current, 3.0)));
     }
-    let outline = view.rect(&root);
+    let outline = view.rect(&tree.world_box(NodeId(0)));
     c.rect(outline, None, Some(Stroke::new(th.muted, 1.0)));
+}
 
-    // Tree: only squares visited so far.
-    let area = lay
-        .tree
-        .map(|r| layout::panel(c, r, "Region quadtree   (children NW, NE, SW, SE)"));
+/// The tree: only the squares visited so far, with its legend.
+fn tree_panel(c: &mut Canvas, r: Rect, run: &ImageRun, cx: &StepCtx<ImageRun>, hot: Option<u32>) {
+    let (th, tree) = (c.theme.clone(), &run.tree);
+    let step_item = cx.step.and_then(crate::trace::TraceStep::item);
+    let mut area = layout::panel(c, r, "Region quadtree   (children NW, NE, SW, SE)");
     let label = |i: usize| {
         let n = tree.node(NodeId(i as u32));
         short(n.depth, n.path)
     };
+    let split = |plain: Look| Look {
+        fill: th.panel,
+        ring: Stroke::new(th.ink, 1.4).dashed(Dash::Dashed),
+        marker: Some((Marker::Ring, th.ink)),
+        ..plain
+    };
     let look = |i: usize| {
-        let code = i as u32;
-        let b = cx.build;
-        let n = tree.node(NodeId(code));
+        let (code, b) = (i as u32, cx.build);
         let leaf = b.output_places().contains_key(&code);
         let (fill, ring, marker) = if leaf {
-            let f = if n.value() {
+            let f = if tree.node(NodeId(code)).value() {
                 th.tint(th.ink, 0.75)
             } else {
                 th.background
@@ -158,11 +186,7 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
         } else if b.is_pending(code) {
             Look::waiting(&th).parts()
         } else if b.mark(code) == Mark::Miss {
-            (
-                th.panel,
-                Stroke::new(th.ink, 1.4).dashed(Dash::Dashed),
-                Some((Marker::Ring, th.ink)),
-            )
+            split(Look::plain(&th)).parts()
         } else {
             (th.background, Stroke::new(th.ink, 1.4), None)
         };
@@ -179,40 +203,30 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
         current: step_item.map(|c| c as usize),
         hot: hot.map(|c| c as usize),
     };
-    if let Some(mut area) = area {
-        let plain = Look::plain(&th);
-        let entries = [
-            (
-                Look {
-                    fill: th.tint(th.ink, 0.75),
-                    ring: Stroke::new(th.hit, 2.0),
-                    ..plain
-                },
-                "leaf, set",
-            ),
-            (
-                Look {
-                    ring: Stroke::new(th.hit, 2.0),
-                    ..plain
-                },
-                "leaf, clear",
-            ),
-            (Look::waiting(&th), "on the stack"),
-            (
-                Look {
-                    fill: th.panel,
-                    ring: Stroke::new(th.ink, 1.4).dashed(Dash::Dashed),
-                    marker: Some((Marker::Ring, th.ink)),
-                    ..plain
-                },
-                "split",
-            ),
-        ];
-        area = legend::nodes(c, area, &entries);
-        tree::draw(c, area, cx.shape, cx.built, focus, &look, &label);
-    }
-    // A deep tree's paths (NW.NE.SW.NW.SW.SE) are too long for the lists:
-    // there a square goes by its size and its top left pixel.
+    let plain = Look::plain(&th);
+    let leaf_ring = Stroke::new(th.hit, 2.0);
+    let entries = [
+        (
+            Look {
+                fill: th.tint(th.ink, 0.75),
+                ring: leaf_ring,
+                ..plain
+            },
+            "leaf, set",
+        ),
+        (Look { ring: leaf_ring, ..plain }, "leaf, clear"),
+        (Look::waiting(&th), "on the stack"),
+        (split(plain), "split"),
+    ];
+    area = legend::nodes(c, area, &entries);
+    tree::draw(c, area, cx.shape, cx.built, focus, &look, &label);
+}
+
+/// The stack and the leaves. A deep tree's paths (NW.NE.SW.NW.SW.SE) are
+/// too long for the lists: there a square goes by its size and its top
+/// left pixel.
+fn lists(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>) {
+    let tree = &run.tree;
     let deep = tree.side >= DEEP_SIDE;
     let list_name = |id: NodeId| {
         let n = tree.node(id);
@@ -231,26 +245,12 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>
         list_name(NodeId(code))
     });
     let out = &cx.build.output;
-    layout::output_lazy(
-        c,
-        lay.output,
-        "Leaves (# set, . clear)",
-        out.len(),
-        &|k| {
-            let id = NodeId(out[k]);
-            format!("{} {}", list_name(id), if tree.node(id).value() { "#" } else { "." })
-        },
-        &|_| None,
-        matches!(cx.step, Some(RegionStep::Leaf { .. })),
-    );
-    let line = cx.step.map(|s| match s {
-        RegionStep::Count { .. } => 1,
-        RegionStep::Leaf { .. } => 2,
-        RegionStep::Split { .. } => 3,
-        RegionStep::Push { .. } => 4,
-        RegionStep::Pop { .. } => 0,
-    });
-    layout::code(c, lay.code, "Pseudo-code: a region quadtree of pixels", IMAGE, line);
+    let item = |k: usize| {
+        let id = NodeId(out[k]);
+        format!("{} {}", list_name(id), if tree.node(id).value() { "#" } else { "." })
+    };
+    let last = matches!(cx.step, Some(RegionStep::Leaf { .. }));
+    layout::output_lazy(c, lay.output, "Leaves (# set, . clear)", out.len(), &item, &|_| None, last);
 }
 
 /// From this image side up, the lists name squares by place, not path.
