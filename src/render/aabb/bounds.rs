@@ -160,119 +160,113 @@ pub fn table(run: &AabbRun, cx: &StepCtx<AabbRun>) -> Table {
     }
 }
 
+/// A row of the table: its name, and its value without a bound, with the
+/// circle and with the box.
+type Row = (&'static str, [String; 3]);
+
+const HEADS: [&str; 3] = ["no bound", "circle", "box"];
+const SIZE: f32 = 13.0;
+
+/// The table's rows; `compact`, a narrow panel's: short names, one
+/// decimal, and only the counts that change.
+fn table_rows(t: &Table, cur: Option<&ShapeBound>, compact: bool) -> Vec<Row> {
+    let num = |x: f64| if compact { format!("{x:.1}") } else { fmt_num(x) };
+    let ratio = |a: f64| {
+        if t.area[0] > 0.0 {
+            format!("{}x", num(a / t.area[0]))
+        } else {
+            "-".into()
+        }
+    };
+    let counts = |v: [usize; 3]| v.map(|x| x.to_string());
+    let mut rows = vec![(
+        if compact { "area" } else { "total area" },
+        [num(t.area[0]), num(t.area[1]), num(t.area[2])],
+    )];
+    if !compact {
+        rows.push(("  over the objects'", ["1x".into(), ratio(t.area[1]), ratio(t.area[2])]));
+    }
+    if let Some(sb) = cur.filter(|_| !compact) {
+        rows.push((
+            "this object's",
+            [num(sb.area), num(sb.circle.area()), num(sb.bx.area())],
+        ));
+    }
+    rows.push((if compact { "bounds" } else { "bound tests" }, counts(t.bound_tests)));
+    rows.push((if compact { "objects" } else { "object tests" }, counts(t.object_tests)));
+    let fp = &t.false_positives;
+    rows.push((
+        if compact { "false pos." } else { "false positives" },
+        ["-".into(), fp[1].to_string(), fp[2].to_string()],
+    ));
+    rows
+}
+
+/// The width of the rows' names.
+fn label_width(rows: &[Row]) -> f32 {
+    rows.iter()
+        .map(|(l, _)| text::width(Font::Sans, SIZE, l))
+        .fold(0.0f32, f32::max)
+        + 10.0
+}
+
+/// Whether `rows` fit `w` in the columns `cols`, each as wide as the widest.
+fn fits(rows: &[Row], cols: &[usize], w: f32) -> bool {
+    let need = |i: usize| {
+        rows.iter()
+            .map(|(_, c)| text::width(Font::Mono, SIZE, &c[i]))
+            .fold(text::width(Font::Sans, SIZE, HEADS[i]), f32::max)
+            + 12.0
+    };
+    label_width(rows) + cols.iter().map(|&i| need(i)).fold(0.0f32, f32::max) * cols.len() as f32 <= w
+}
+
 /// Circle against box, in the tree's place. A panel too narrow for the
 /// whole table (a projector's) keeps the two bounds' columns with short
 /// row names.
 pub(super) fn draw_table(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>) {
     let Some(r) = lay.tree else { return };
-    let th = c.theme.clone();
-    let size = 13.0;
     let t = table(run, cx);
-    let n = run.tree.shapes.len();
-    let own = match run.scene.bound {
-        Bound::Circle => 1,
-        _ => 2,
-    };
-    let heads = ["no bound", "circle", "box"];
     let cur = cx
         .step
         .and_then(crate::trace::TraceStep::item)
         .and_then(|c| run.tree.node(NodeId(c)).shape)
         .and_then(|id| run.bounds.get(id.0 as usize));
-    let rows_for = |compact: bool| -> Vec<(&'static str, [String; 3])> {
-        let num = |x: f64| if compact { format!("{x:.1}") } else { fmt_num(x) };
-        let ratio = |a: f64| {
-            if t.area[0] > 0.0 {
-                format!(
-                    "{}x",
-                    if compact {
-                        format!("{:.1}", a / t.area[0])
-                    } else {
-                        fmt_num(a / t.area[0])
-                    }
-                )
-            } else {
-                "-".into()
-            }
-        };
-        let counts = |v: [usize; 3]| v.map(|x| x.to_string());
-        let mut rows = vec![(
-            if compact { "area" } else { "total area" },
-            [num(t.area[0]), num(t.area[1]), num(t.area[2])],
-        )];
-        // (A narrow panel's rows are the counts that change.)
-        if !compact {
-            rows.push(("  over the objects'", ["1x".into(), ratio(t.area[1]), ratio(t.area[2])]));
-        }
-        if let Some(sb) = cur.filter(|_| !compact) {
-            rows.push((
-                "this object's",
-                [num(sb.area), num(sb.circle.area()), num(sb.bx.area())],
-            ));
-        }
-        rows.push((if compact { "bounds" } else { "bound tests" }, counts(t.bound_tests)));
-        rows.push((if compact { "objects" } else { "object tests" }, counts(t.object_tests)));
-        rows.push((
-            if compact { "false pos." } else { "false positives" },
-            [
-                "-".into(),
-                t.false_positives[1].to_string(),
-                t.false_positives[2].to_string(),
-            ],
-        ));
-        rows
-    };
-    let label_w = |rows: &[(&str, [String; 3])]| {
-        rows.iter()
-            .map(|(l, _)| text::width(Font::Sans, size, l))
-            .fold(0.0f32, f32::max)
-            + 10.0
-    };
-    let need = |rows: &[(&str, [String; 3])], i: usize| {
-        rows.iter()
-            .map(|(_, c)| text::width(Font::Mono, size, &c[i]))
-            .fold(text::width(Font::Sans, size, heads[i]), f32::max)
-            + 12.0
-    };
-    let fits = |rows: &[(&str, [String; 3])], cols: &[usize], w: f32| {
-        label_w(rows) + cols.iter().map(|&i| need(rows, i)).fold(0.0f32, f32::max) * cols.len() as f32 <= w
-    };
-    let full = rows_for(false);
+    let full = table_rows(&t, cur, false);
     let inner_w = r.width() - 16.0;
     let (title, rows, cols) = if fits(&full, &[0, 1, 2], inner_w) {
         ("Bounding shapes: circle against box", full, vec![0, 1, 2])
     } else if fits(&full, &[1, 2], inner_w) {
         ("Bounding shapes: circle against box", full, vec![1, 2])
     } else {
-        ("Circle against box", rows_for(true), vec![1, 2])
+        ("Circle against box", table_rows(&t, cur, true), vec![1, 2])
     };
     let area = layout::panel(c, r, title);
-    let lw = label_w(&rows);
+    let so_far = format!("so far: {} of {} objects", t.reached, run.tree.shapes.len());
+    let muted = c.theme.muted;
+    c.text(area.min, &so_far, 12.0, Anchor::TopLeft, Font::Sans, muted);
+    let own = match run.scene.bound {
+        Bound::Circle => 1,
+        _ => 2,
+    };
+    draw_rows(c, area, &rows, &cols, own);
+}
+
+/// The table's heads and rows in `area`, under its "so far" line: every
+/// row, closer together in a short panel, never one left out (the false
+/// positives are the point of the lesson); the lesson's own column `own`
+/// framed.
+fn draw_rows(c: &mut Canvas, area: Rect, rows: &[Row], cols: &[usize], own: usize) {
+    let th = c.theme.clone();
+    let lw = label_width(rows);
     let col_w = ((area.width() - lw) / cols.len() as f32).max(1.0);
-    // Every row, closer together in a short panel, never one left out (the
-    // false positives are the point of the lesson).
-    let line = text::line_height(Font::Mono, size) + 1.0;
+    let line = text::line_height(Font::Mono, SIZE) + 1.0;
     let row_h = (area.height() / (rows.len() as f32 + 2.0)).clamp(line, 22.0);
-    c.text(
-        area.min,
-        &format!("so far: {} of {} objects", t.reached, n),
-        12.0,
-        Anchor::TopLeft,
-        Font::Sans,
-        th.muted,
-    );
     let head_y = area.min.y + row_h;
     let right = |slot: usize| area.min.x + lw + col_w * (slot as f32 + 1.0) - 6.0;
+    let colour = |i: usize| if i == own { th.current } else { th.text };
     for (slot, &i) in cols.iter().enumerate() {
-        let col = if i == own { th.current } else { th.text };
-        c.text(
-            Pt::new(right(slot), head_y),
-            heads[i],
-            size,
-            Anchor::TopRight,
-            Font::Sans,
-            col,
-        );
+        c.text(Pt::new(right(slot), head_y), HEADS[i], SIZE, Anchor::TopRight, Font::Sans, colour(i));
     }
     let mut shown = 0;
     for (k, (label, cells)) in rows.iter().enumerate() {
@@ -281,27 +275,11 @@ pub(super) fn draw_table(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepC
             break;
         }
         shown += 1;
-        c.text(
-            Pt::new(area.min.x, y),
-            label,
-            size,
-            Anchor::TopLeft,
-            Font::Sans,
-            th.text,
-        );
+        c.text(Pt::new(area.min.x, y), label, SIZE, Anchor::TopLeft, Font::Sans, th.text);
         for (slot, &i) in cols.iter().enumerate() {
-            let col = if i == own { th.current } else { th.text };
-            c.text(
-                Pt::new(right(slot), y),
-                &cells[i],
-                size,
-                Anchor::TopRight,
-                Font::Mono,
-                col,
-            );
+            c.text(Pt::new(right(slot), y), &cells[i], SIZE, Anchor::TopRight, Font::Mono, colour(i));
         }
     }
-    // The lesson's own column, framed.
     let Some(slot) = cols.iter().position(|&i| i == own) else {
         return;
     };
