@@ -104,18 +104,7 @@ pub(super) fn draw_tree(
     // the start.
     let given = matches!(cx.build_facts.splits(), []) && !matches!(cx.step, Some(AabbStep::Split { .. }));
     let building = cx.phase == Phase::Build && !cx.built;
-    let made: Vec<bool> = if building && !given {
-        let mut made = vec![false; tree.nodes.len()];
-        for &(node, ..) in cx.build_facts.splits() {
-            made[node.0 as usize] = true;
-            for &k in tree.children(node) {
-                made[k.0 as usize] = true;
-            }
-        }
-        made
-    } else {
-        Vec::new()
-    };
+    let made = made_by_splits(tree, cx, building && !given);
     let halves: [Option<NodeId>; 2] = match cx.step {
         Some(&AabbStep::Split { node, .. }) => {
             let k = tree.children(node);
@@ -126,35 +115,7 @@ pub(super) fn draw_tree(
     let half_fill = [th.tint(th.front, 0.55), th.tint(th.back, 0.55)];
     let unfitted = (th.panel, Stroke::new(th.ink, 1.4).dashed(Dash::Dotted));
     if building {
-        let plain = Look::plain(&th);
-        let mut entries = vec![
-            (plain, "box fitted"),
-            (
-                Look {
-                    fill: unfitted.0,
-                    ring: unfitted.1,
-                    ..plain
-                },
-                "box not fitted yet",
-            ),
-        ];
-        if halves[0].is_some() {
-            entries.push((
-                Look {
-                    fill: half_fill[0],
-                    ..plain
-                },
-                "lower half",
-            ));
-            entries.push((
-                Look {
-                    fill: half_fill[1],
-                    ..plain
-                },
-                "upper half",
-            ));
-        }
-        area = legend::nodes(c, area, &entries);
+        area = legend::nodes(c, area, &build_legend(&th, halves[0].is_some(), unfitted, half_fill));
     }
     let closest = cx.query.output.last().copied();
     let look = |i: usize| {
@@ -243,6 +204,69 @@ pub(super) fn draw_lists(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepC
             matches!(cx.step, Some(AabbStep::Fit { .. })),
         );
     }
+    draw_code(c, lay, run, cx, brute);
+}
+
+/// The nodes a build has made so far, where they come and go with its
+/// splits (`tracked`): every split node and its children.
+fn made_by_splits(tree: &AabbTree, cx: &StepCtx<AabbRun>, tracked: bool) -> Vec<bool> {
+    if !tracked {
+        return Vec::new();
+    }
+    let mut made = vec![false; tree.nodes.len()];
+    for &(node, ..) in cx.build_facts.splits() {
+        made[node.0 as usize] = true;
+        for &k in tree.children(node) {
+            made[k.0 as usize] = true;
+        }
+    }
+    made
+}
+
+/// The build's node looks, with the split's two halves where a split is
+/// the step.
+fn build_legend(
+    th: &super::super::theme::Theme,
+    split: bool,
+    unfitted: (crate::render::display::Rgba, Stroke),
+    half_fill: [crate::render::display::Rgba; 2],
+) -> Vec<(Look, &'static str)> {
+    let plain = Look::plain(th);
+    let mut entries = vec![
+        (plain, "box fitted"),
+        (
+            Look {
+                fill: unfitted.0,
+                ring: unfitted.1,
+                ..plain
+            },
+            "box not fitted yet",
+        ),
+    ];
+    if split {
+        entries.push((
+            Look {
+                fill: half_fill[0],
+                ..plain
+            },
+            "lower half",
+        ));
+        entries.push((
+            Look {
+                fill: half_fill[1],
+                ..plain
+            },
+            "upper half",
+        ));
+    }
+    entries
+}
+
+/// The pseudo-code of the phase (fitting a given tree, building one, the
+/// ray tracer's loop with or without bounds, or RayHitSubTree) at the
+/// step's line.
+fn draw_code(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, brute: bool) {
+    let (tree, query_side) = (&run.tree, cx.query_side());
     let (code, title, line) = if !query_side && matches!(run.scene.tree, crate::lesson::Tree::Hierarchy(_)) {
         let line = cx.step.map(|s| match s {
             AabbStep::Fit { node, .. } if tree.node(*node).shape.is_some() => 1,
