@@ -245,18 +245,21 @@ fn pdf_pages_look_like_the_png_frames_and_carry_their_fonts() {
     );
 }
 
+/// Every format that writes one file.
+const DECKS: [Format; 6] = [
+    Format::Pdf,
+    Format::Handout,
+    Format::Gif,
+    Format::Apng,
+    Format::Html,
+    Format::Pptx,
+];
+
 #[test]
 fn every_deck_format_is_byte_identical_across_runs() {
     let (l, o) = open("bsp-painter");
     let dir = common::Scratch::new("deck-same");
-    for fmt in [
-        Format::Pdf,
-        Format::Handout,
-        Format::Gif,
-        Format::Apng,
-        Format::Html,
-        Format::Pptx,
-    ] {
+    for fmt in DECKS {
         let bytes = |name: &str| {
             let out = dir.join(format!("{name}.{}", fmt.ext()));
             let deck = deck_of(&l, &o, (0..8).collect(), fmt);
@@ -276,14 +279,7 @@ fn a_decks_size_is_estimated_from_a_few_frames() {
     let (l, o) = open("bsp-least-splits");
     let dir = common::Scratch::new("deck-estimate");
     let n = Frames::new(&l, &o).len();
-    for fmt in [
-        Format::Pdf,
-        Format::Handout,
-        Format::Gif,
-        Format::Apng,
-        Format::Html,
-        Format::Pptx,
-    ] {
+    for fmt in DECKS {
         let out = dir.join(format!("d.{}", fmt.ext()));
         let j = job(&out, fmt, (640, 360));
         let deck = deck_of(&l, &o, (0..n).collect(), fmt);

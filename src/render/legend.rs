@@ -143,7 +143,14 @@ fn row(c: &mut Canvas, a: Pt, sw: &Swatch, s: &str, m: Metrics) {
         }
     }
     let col = if m.muted { th.muted } else { th.text };
-    c.text(a + Pt::new(m.swatch, 0.0), s, m.size, Anchor::CenterLeft, Font::Sans, col);
+    c.text(
+        a + Pt::new(m.swatch, 0.0),
+        s,
+        m.size,
+        Anchor::CenterLeft,
+        Font::Sans,
+        col,
+    );
 }
 
 /// A legend of a tree's node looks along the bottom of `area`, in rows

@@ -266,7 +266,14 @@ fn draw_rows(c: &mut Canvas, area: Rect, rows: &[Row], cols: &[usize], own: usiz
     let right = |slot: usize| area.min.x + lw + col_w * (slot as f32 + 1.0) - 6.0;
     let colour = |i: usize| if i == own { th.current } else { th.text };
     for (slot, &i) in cols.iter().enumerate() {
-        c.text(Pt::new(right(slot), head_y), HEADS[i], SIZE, Anchor::TopRight, Font::Sans, colour(i));
+        c.text(
+            Pt::new(right(slot), head_y),
+            HEADS[i],
+            SIZE,
+            Anchor::TopRight,
+            Font::Sans,
+            colour(i),
+        );
     }
     let mut shown = 0;
     for (k, (label, cells)) in rows.iter().enumerate() {
@@ -275,9 +282,23 @@ fn draw_rows(c: &mut Canvas, area: Rect, rows: &[Row], cols: &[usize], own: usiz
             break;
         }
         shown += 1;
-        c.text(Pt::new(area.min.x, y), label, SIZE, Anchor::TopLeft, Font::Sans, th.text);
+        c.text(
+            Pt::new(area.min.x, y),
+            label,
+            SIZE,
+            Anchor::TopLeft,
+            Font::Sans,
+            th.text,
+        );
         for (slot, &i) in cols.iter().enumerate() {
-            c.text(Pt::new(right(slot), y), &cells[i], SIZE, Anchor::TopRight, Font::Mono, colour(i));
+            c.text(
+                Pt::new(right(slot), y),
+                &cells[i],
+                SIZE,
+                Anchor::TopRight,
+                Font::Mono,
+                colour(i),
+            );
         }
     }
     let Some(slot) = cols.iter().position(|&i| i == own) else {

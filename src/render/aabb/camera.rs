@@ -330,14 +330,7 @@ impl Frame<'_> {
             } else {
                 th.tint(th.ink, 0.15)
             };
-            let st = if hot == Some(node.0) {
-                Stroke::new(th.current, 2.4)
-            } else {
-                Stroke::new(th.ink, 1.3)
-            };
-            let (lo, hi) = pts.iter().fold((pts[0], pts[0]), |(a, b), &p| (a.min(p), b.max(p)));
-            c.list.targets.push((Rect::from_min_max(lo, hi), node.0));
-            c.polygon(pts, fill, Some(st));
+            super::object(c, pts, fill, node.0, hot);
         }
     }
 
@@ -356,7 +349,11 @@ impl Frame<'_> {
             if bx.is_empty() {
                 continue;
             }
-            let q: Vec<Pt> = bx.corners().iter().map(|&p| view.to_screen(m.transform_point2(p))).collect();
+            let q: Vec<Pt> = bx
+                .corners()
+                .iter()
+                .map(|&p| view.to_screen(m.transform_point2(p)))
+                .collect();
             let st = if hit {
                 Stroke::new(th.hit, 2.2)
             } else {

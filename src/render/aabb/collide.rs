@@ -386,14 +386,7 @@ impl Frame<'_> {
             } else {
                 th.tint(th.ink, 0.12)
             };
-            let st = if self.hot == Some(node.0) {
-                Stroke::new(th.current, 2.4)
-            } else {
-                Stroke::new(th.ink, 1.3)
-            };
-            let (lo, hi) = pts.iter().fold((pts[0], pts[0]), |(a, b), &p| (a.min(p), b.max(p)));
-            c.list.targets.push((Rect::from_min_max(lo, hi), node.0));
-            c.polygon(pts, fill, Some(st));
+            super::object(c, pts, fill, node.0, self.hot);
             let bx = quad(view, &run.boxes[node.0 as usize]);
             c.polyline(bx, true, Stroke::new(th.ink, 1.0).dashed(Dash::Dotted));
         }

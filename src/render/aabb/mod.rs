@@ -165,6 +165,20 @@ impl Facts<AabbStep> for AabbFacts {
 /// tree for the frames that draw every shape (collide, camera).
 pub type WorldPolys = std::sync::OnceLock<Arc<Vec<(NodeId, Vec<crate::geom::DVec2>)>>>;
 
+/// An object of a frame that draws every shape (collide, camera): its
+/// polygon in `fill`, ringed where hovered, and its hover target.
+fn object(c: &mut Canvas, pts: Vec<super::display::Pt>, fill: super::display::Rgba, code: u32, hot: Option<u32>) {
+    let th = &c.theme;
+    let st = if hot == Some(code) {
+        super::display::Stroke::new(th.current, 2.4)
+    } else {
+        super::display::Stroke::new(th.ink, 1.3)
+    };
+    let (lo, hi) = pts.iter().fold((pts[0], pts[0]), |(a, b), &p| (a.min(p), b.max(p)));
+    c.list.targets.push((super::display::Rect::from_min_max(lo, hi), code));
+    c.polygon(pts, fill, Some(st));
+}
+
 fn world_polys<'m>(memo: &'m WorldPolys, tree: &crate::aabb::AabbTree) -> &'m [(NodeId, Vec<crate::geom::DVec2>)] {
     memo.get_or_init(|| {
         Arc::new(

@@ -143,7 +143,10 @@ impl<'a> Frame<'a> {
         let forms = counter_forms(self.run, self.cx);
         const TITLE: &str = "Scene (world frame)";
         if c.hall {
-            return (layout::counted_panel(c, lay.scene, TITLE, &forms, self.cx.frames), Vec::new());
+            return (
+                layout::counted_panel(c, lay.scene, TITLE, &forms, self.cx.frames),
+                Vec::new(),
+            );
         }
         let inner = layout::panel(c, lay.scene, TITLE);
         let counter = &forms[0];
@@ -164,7 +167,11 @@ impl<'a> Frame<'a> {
             Vec::new()
         } else if cx.query_side() {
             // A slab lesson's own rows first: a short column keeps those.
-            let mut rows = if self.run.scene.slabs { slab_rows(th) } else { Vec::new() };
+            let mut rows = if self.run.scene.slabs {
+                slab_rows(th)
+            } else {
+                Vec::new()
+            };
             rows.extend(query_rows(th));
             rows
         } else if cx.phase == Phase::Intro {
@@ -193,7 +200,14 @@ impl<'a> Frame<'a> {
     /// phases' legends, so that the view keeps its place and scale on every
     /// frame; it has no room for an inset. Returns the areas and the layout
     /// the other panels are drawn in.
-    fn areas(&self, c: &mut Canvas, lay: &Layout, below: Rect, inner: Rect, rows: &[(Swatch, &str)]) -> (Areas, Layout) {
+    fn areas(
+        &self,
+        c: &mut Canvas,
+        lay: &Layout,
+        below: Rect,
+        inner: Rect,
+        rows: &[(Swatch, &str)],
+    ) -> (Areas, Layout) {
         let world = self.world();
         let (view, side_w, narrow, held) = if c.hall {
             let sets = lesson_row_sets(&self.th, self.run, self.cx.has_build);
@@ -204,7 +218,15 @@ impl<'a> Frame<'a> {
             (view, side_w, narrow, *lay)
         };
         let side = Rect::from_min_max(Pt::new(view.max.x + 10.0, view.min.y), inner.max);
-        (Areas { view, side, side_w, narrow }, held)
+        (
+            Areas {
+                view,
+                side,
+                side_w,
+                narrow,
+            },
+            held,
+        )
     }
 
     /// The step's node's xfBB, shaded: between it and BB lies the slop.
@@ -256,7 +278,10 @@ impl<'a> Frame<'a> {
     /// missed (hollow and dashed), or not tested yet (grey).
     fn shapes(&self, c: &mut Canvas, view: &View) {
         let (th, cx) = (&self.th, self.cx);
-        let halves = self.split_now.map(|(node, ..)| halves(&self.run.tree, node)).unwrap_or_default();
+        let halves = self
+            .split_now
+            .map(|(node, ..)| halves(&self.run.tree, node))
+            .unwrap_or_default();
         let half_fill = [th.tint(th.front, 0.55), th.tint(th.back, 0.55)];
         let closest = cx.query.output.last().map(|&n| NodeId(n));
         let in_query = cx.phase == Phase::Query;
@@ -408,7 +433,11 @@ impl<'a> Frame<'a> {
             let p = view.to_screen(cen);
             let mut spots = vec![(p, Anchor::Center)];
             spots.extend(Canvas::spots_around(p, 10.0));
-            let col = if self.step_node == Some(*node) { th.current } else { th.text };
+            let col = if self.step_node == Some(*node) {
+                th.current
+            } else {
+                th.text
+            };
             c.label_for(tree.name(*node), &spots, tree.name(*node), 13.0, col, view_r);
         }
     }

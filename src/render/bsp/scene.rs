@@ -171,7 +171,12 @@ impl<'a> Frame<'a> {
 
     /// Whether node `id` is made in this frame.
     fn node_made(&self, id: NodeId) -> bool {
-        self.cx.built || self.cx.build.output_places().contains_key(&self.run.tree.splitter(id).0)
+        self.cx.built
+            || self
+                .cx
+                .build
+                .output_places()
+                .contains_key(&self.run.tree.splitter(id).0)
     }
 
     /// The place a fragment was painted (or saved) in, from 0.
@@ -215,7 +220,12 @@ impl<'a> Frame<'a> {
         let Some(id) = self.step_node else { return };
         let poly = regions.get(id.0 as usize);
         let line = self.run.tree.line(id);
-        let side = |s: f64| -> Vec<Pt> { clip(poly, line.a, line.b, s).iter().map(|&p| view.to_screen(p)).collect() };
+        let side = |s: f64| -> Vec<Pt> {
+            clip(poly, line.a, line.b, s)
+                .iter()
+                .map(|&p| view.to_screen(p))
+                .collect()
+        };
         c.polygon(side(1.0), self.th.tint(self.th.front, 0.22), None);
         c.polygon(side(-1.0), self.th.tint(self.th.back, 0.22), None);
     }
@@ -368,7 +378,13 @@ impl<'a> Frame<'a> {
             }
         }
         let words = format!("would cut {splits}");
-        c.label(&Canvas::spots_around(sp(mid(cand)), 8.0), &words, 12.0, th.current, &view_r);
+        c.label(
+            &Canvas::spots_around(sp(mid(cand)), 8.0),
+            &words,
+            12.0,
+            th.current,
+            &view_r,
+        );
     }
 
     /// The middle of the step's node's splitter on the screen, and its
@@ -383,7 +399,9 @@ impl<'a> Frame<'a> {
 
     /// The front arrow of the step's node.
     fn front_arrow(&self, c: &mut Canvas, view: &View) {
-        let Some((mid, nrm)) = self.splitter_mid(view) else { return };
+        let Some((mid, nrm)) = self.splitter_mid(view) else {
+            return;
+        };
         c.arrow(mid, mid + nrm * 26.0, Stroke::new(self.th.current, 2.0), 7.0);
         let tip = mid + nrm * 26.0;
         c.reserve(Rect::from_min_max(
@@ -394,10 +412,24 @@ impl<'a> Frame<'a> {
 
     /// Its "front" and "back" words, once the labels have their places.
     fn front_and_back(&self, c: &mut Canvas, view: &View, view_r: Rect) {
-        let Some((mid, nrm)) = self.splitter_mid(view) else { return };
+        let Some((mid, nrm)) = self.splitter_mid(view) else {
+            return;
+        };
         let muted = self.th.muted;
-        c.label(&Canvas::spots_around(mid + nrm * 34.0, 4.0), "front", 12.0, muted, &view_r);
-        c.label(&Canvas::spots_around(mid - nrm * 30.0, 4.0), "back", 12.0, muted, &view_r);
+        c.label(
+            &Canvas::spots_around(mid + nrm * 34.0, 4.0),
+            "front",
+            12.0,
+            muted,
+            &view_r,
+        );
+        c.label(
+            &Canvas::spots_around(mid - nrm * 30.0, 4.0),
+            "back",
+            12.0,
+            muted,
+            &view_r,
+        );
     }
 
     /// The eye's field of view, as the strip below sweeps it: a fan from
@@ -421,7 +453,13 @@ impl<'a> Frame<'a> {
         let st = Stroke::new(self.th.ray, 1.4).dashed(Dash::Dashed);
         c.line(e, l, st);
         c.line(e, r, st);
-        c.label(&Canvas::spots_around(l, 6.0), "strip's left end", 12.0, self.th.ray, &view_r);
+        c.label(
+            &Canvas::spots_around(l, 6.0),
+            "strip's left end",
+            12.0,
+            self.th.ray,
+            &view_r,
+        );
         c.label(&Canvas::spots_around(r, 6.0), "right end", 12.0, self.th.ray, &view_r);
     }
 
@@ -557,7 +595,11 @@ fn strip_legend(c: &mut Canvas, r: Rect, order: Order) {
         c,
         r,
         &[
-            &[(segment, "the segment a column shows"), (step, "the step's segment"), (hatch, over)],
+            &[
+                (segment, "the segment a column shows"),
+                (step, "the step's segment"),
+                (hatch, over),
+            ],
             &[(segment, "a segment"), (step, "the step's"), (hatch, short)],
         ],
     );

@@ -363,7 +363,14 @@ impl Frame<'_> {
         let heads = ["#", "cell", "t enter", "t leave", "via"];
         for (x, h) in cols_x.iter().zip(heads) {
             if fits(*x, h, 12.0, Font::Sans) {
-                c.text(area.min + Pt::new(*x, 0.0), h, 12.0, Anchor::TopLeft, Font::Sans, th.muted);
+                c.text(
+                    area.min + Pt::new(*x, 0.0),
+                    h,
+                    12.0,
+                    Anchor::TopLeft,
+                    Font::Sans,
+                    th.muted,
+                );
             }
         }
         let skip = visits.len().saturating_sub(rows);

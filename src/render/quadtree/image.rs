@@ -214,7 +214,13 @@ fn tree_panel(c: &mut Canvas, r: Rect, run: &ImageRun, cx: &StepCtx<ImageRun>, h
             },
             "leaf, set",
         ),
-        (Look { ring: leaf_ring, ..plain }, "leaf, clear"),
+        (
+            Look {
+                ring: leaf_ring,
+                ..plain
+            },
+            "leaf, clear",
+        ),
         (Look::waiting(&th), "on the stack"),
         (split(plain), "split"),
     ];
@@ -250,7 +256,15 @@ fn lists(c: &mut Canvas, lay: &Layout, run: &ImageRun, cx: &StepCtx<ImageRun>) {
         format!("{} {}", list_name(id), if tree.node(id).value() { "#" } else { "." })
     };
     let last = matches!(cx.step, Some(RegionStep::Leaf { .. }));
-    layout::output_lazy(c, lay.output, "Leaves (# set, . clear)", out.len(), &item, &|_| None, last);
+    layout::output_lazy(
+        c,
+        lay.output,
+        "Leaves (# set, . clear)",
+        out.len(),
+        &item,
+        &|_| None,
+        last,
+    );
 }
 
 /// From this image side up, the lists name squares by place, not path.

@@ -341,7 +341,11 @@ impl<'a> Frame<'a> {
                 c.rect(rr, None, Some(Stroke::new(th.background, 5.0)));
                 c.rect(rr, None, Some(Stroke::new(th.ray, 3.0)));
                 for p in [rr.min, rr.max, Pt::new(rr.min.x, rr.max.y), Pt::new(rr.max.x, rr.min.y)] {
-                    c.rect(Rect::from_min_max(p - Pt::splat(3.5), p + Pt::splat(3.5)), Some(th.ray), None);
+                    c.rect(
+                        Rect::from_min_max(p - Pt::splat(3.5), p + Pt::splat(3.5)),
+                        Some(th.ray),
+                        None,
+                    );
                 }
                 let h = super::super::text::line_height(Font::Sans, 12.0);
                 let spots = [
@@ -481,7 +485,11 @@ impl<'a> Frame<'a> {
             current: self.step_item.filter(|&c| c & POINT_ITEM == 0).map(|c| c as usize),
             hot: self.hot.filter(|&c| c & POINT_ITEM == 0).map(|c| c as usize),
         };
-        area = legend::nodes(c, area, &tree_legend(th, cx.phase == Phase::Query, self.run.scene.query));
+        area = legend::nodes(
+            c,
+            area,
+            &tree_legend(th, cx.phase == Phase::Query, self.run.scene.query),
+        );
         tree::draw(c, area, cx.shape, cx.built, focus, &look, &label);
     }
 
@@ -542,7 +550,9 @@ impl<'a> Frame<'a> {
             (true, QueryIn::Nearest(_)) => (NEAREST, "Pseudo-code: nearest neighbour, best first"),
             (true, QueryIn::Locate(_)) => (LOCATE, "Pseudo-code: locate a point"),
         };
-        let line = cx.step.map(|s| code_line(s, cx.phase == Phase::Query, self.run.scene.query, cx.is_last()));
+        let line = cx
+            .step
+            .map(|s| code_line(s, cx.phase == Phase::Query, self.run.scene.query, cx.is_last()));
         layout::code(c, lay.code, title, lines, line);
     }
 }
@@ -566,12 +576,14 @@ fn code_line(s: &QuadStep, query_side: bool, query: QueryIn, last: bool) -> usiz
         },
         QueryIn::Nearest(_) => match s {
             QuadStep::Enqueue {
-                item: QuadItem::Point(_), ..
+                item: QuadItem::Point(_),
+                ..
             } => 5,
             QuadStep::Enqueue { item, .. } if code(*item) == 0 => 1,
             QuadStep::Enqueue { .. } => 6,
             QuadStep::Dequeue {
-                item: QuadItem::Point(_), ..
+                item: QuadItem::Point(_),
+                ..
             } => 4,
             _ => 3,
         },
