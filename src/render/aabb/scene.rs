@@ -377,19 +377,28 @@ impl<'a> Frame<'a> {
             let b = sp(ray.at(t1.min(far_t)));
             c.line(a, clamp_to(a, b, view_r), Stroke::new(th.hit, 5.0));
         }
+        // The hits' dots, then the closest (the answer) with its label, then
+        // the others' labels, which keep off it.
         let closest_t = self.closest_t();
-        for &(_, t) in self.cx.query_facts.hits() {
-            if Some(t) == closest_t {
-                continue;
-            }
+        let others: Vec<f64> = self
+            .cx
+            .query_facts
+            .hits()
+            .iter()
+            .map(|h| h.1)
+            .filter(|&t| Some(t) != closest_t)
+            .collect();
+        for &t in &others {
             let p = sp(ray.at(t));
             c.marker(Marker::Dot, p, 4.0, th.hit);
             c.reserve(Rect::from_min_max(p - Pt::splat(5.0), p + Pt::splat(5.0)));
-            let words = format!("t = {}", fmt_num(t));
-            c.label(&Canvas::spots_around(p, 9.0), &words, 12.0, th.text, view_r);
         }
         if let Some(t) = closest_t {
             c.closest_hit(sp(ray.at(t)), t, view_r);
+        }
+        for &t in &others {
+            let words = format!("t = {}", fmt_num(t));
+            c.label(&Canvas::spots_around(sp(ray.at(t)), 9.0), &words, 12.0, th.text, view_r);
         }
         c.label(&Canvas::spots_around(r0, 8.0), "ray", 13.0, th.ray, view_r);
     }
