@@ -155,7 +155,7 @@ fn bad_requests_are_refused_with_exit_2_and_nothing_written() {
     );
     refused(
         &["bsp-painter", "bsp-front-to-back", "--out", o, "--format", "gif"],
-        "--format gif takes one lesson; several lessons go into one deck with --format pdf, handout or html",
+        "--format gif takes one lesson; several lessons go into one deck with --format pdf, handout, html or pptx",
     );
     refused(
         &["bsp-painter", "bsp-front-to-back", "--out", o],
