@@ -22,13 +22,6 @@ use crate::render::svg::{self, Glyphs};
 use crate::render::Style;
 use std::fmt::Write;
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
 /// A slide's SVG, deflated (raw, as the browser's `DecompressionStream`
 /// reads it) and in base64, and the glyphs its text uses.
 fn pack(d: &Drawn) -> (String, Glyphs) {
@@ -154,7 +147,7 @@ pub fn write(deck: &Deck, job: &Job, style: &Style, tick: &dyn Fn()) -> Result<V
         glyphs.absorb(used);
         k += 1;
         let note = match &d.note {
-            Some(n) => format!(r#"<div class="note">{}</div>"#, escape(n)),
+            Some(n) => format!(r#"<div class="note">{}</div>"#, svg::escape(n)),
             None => r#"<div class="note none">No note on this frame.</div>"#.to_string(),
         };
         let _ = write!(
@@ -166,7 +159,7 @@ pub fn write(deck: &Deck, job: &Job, style: &Style, tick: &dyn Fn()) -> Result<V
 </section>
 "#,
             d.phase,
-            escape(&d.caption),
+            svg::escape(&d.caption),
             if k == 1 { "" } else { " hidden" },
         );
         tick();
@@ -221,7 +214,7 @@ body.presenting #presenter {{ display: grid; position: absolute; inset: 0 0 6px 
 </html>
 "#,
         version = env!("CARGO_PKG_VERSION"),
-        title = escape(&deck.title()),
+        title = svg::escape(&deck.title()),
         bg = th.background.hex(),
         fg = th.text.hex(),
         muted = th.muted.hex(),

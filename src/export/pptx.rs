@@ -14,7 +14,7 @@ use super::deck::{Deck, Drawn, Slide};
 use super::zip::{self, Method};
 use super::{ExportError, Job, MARK};
 use crate::render::display::{DisplayList, Item, Rect, Rgba};
-use crate::render::{skia, Style};
+use crate::render::{skia, svg, Style};
 use std::fmt::Write;
 
 /// The parts of a slide: a picture and the text laid over it.
@@ -114,13 +114,6 @@ impl Emu {
     }
 }
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
 fn hex(c: Rgba) -> String {
     c.hex()[1..].to_ascii_uppercase()
 }
@@ -161,7 +154,7 @@ fn picture_xml(e: Emu, list: &DisplayList, alt: &str) -> String {
         r#"<p:pic><p:nvPicPr><p:cNvPr id="2" name="Frame" descr="{alt}"/><p:cNvPicPr><a:picLocks noChangeAspect="1"/></p:cNvPicPr><p:nvPr/></p:nvPicPr><p:blipFill><a:blip r:embed="rId2"/><a:stretch><a:fillRect/></a:stretch></p:blipFill><p:spPr><a:xfrm><a:off x="0" y="0"/><a:ext cx="{}" cy="{}"/></a:xfrm><a:prstGeom prst="rect"><a:avLst/></a:prstGeom></p:spPr></p:pic>"#,
         e.of(list.width as f32),
         e.of(list.height as f32),
-        alt = escape(alt)
+        alt = svg::escape(alt)
     )
 }
 
@@ -179,7 +172,7 @@ fn text_xml(e: Emu, b: &TextBox, id: usize) -> String {
         lh = e.points(b.line_height),
         sz = e.points(b.size).clamp(100, 400_000),
         color = hex(b.color),
-        text = escape(&b.words()),
+        text = svg::escape(&b.words()),
     )
 }
 
@@ -212,7 +205,7 @@ fn notes_xml(paragraphs: &[String]) -> String {
         .map(|p| {
             format!(
                 r#"<a:p><a:r><a:rPr lang="en-GB" dirty="0"/><a:t>{}</a:t></a:r></a:p>"#,
-                escape(p)
+                svg::escape(p)
             )
         })
         .collect();
@@ -318,8 +311,14 @@ fn theme(light: Rgba, dark: Rgba) -> String {
 }
 
 /// The package's own parts, written last since they list the slides.
-fn package_parts(z: &mut zip::Writer, deck: &Deck, e: Emu, size: (u32, u32), notes: &[usize]) -> Result<(), String> {
-    let n = deck.slides().len();
+fn package_parts(
+    z: &mut zip::Writer,
+    deck: &Deck,
+    e: Emu,
+    size: (u32, u32),
+    n: usize,
+    notes: &[usize],
+) -> Result<(), String> {
     let ct = "application/vnd.openxmlformats-officedocument.presentationml";
     let mut types = format!(
         r#"{XML}<Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types"><Default Extension="rels" ContentType="application/vnd.openxmlformats-package.relationships+xml"/><Default Extension="xml" ContentType="application/xml"/><Default Extension="png" ContentType="image/png"/><Override PartName="/ppt/presentation.xml" ContentType="{ct}.presentation.main+xml"/><Override PartName="/ppt/slideMasters/slideMaster1.xml" ContentType="{ct}.slideMaster+xml"/><Override PartName="/ppt/slideLayouts/slideLayout1.xml" ContentType="{ct}.slideLayout+xml"/><Override PartName="/ppt/notesMasters/notesMaster1.xml" ContentType="{ct}.notesMaster+xml"/><Override PartName="/ppt/theme/theme1.xml" ContentType="application/vnd.openxmlformats-officedocument.theme+xml"/><Override PartName="/ppt/theme/theme2.xml" ContentType="application/vnd.openxmlformats-officedocument.theme+xml"/><Override PartName="/ppt/presProps.xml" ContentType="{ct}.presProps+xml"/><Override PartName="/ppt/viewProps.xml" ContentType="{ct}.viewProps+xml"/><Override PartName="/docProps/core.xml" ContentType="application/vnd.openxmlformats-package.core-properties+xml"/><Override PartName="/docProps/app.xml" ContentType="application/vnd.openxmlformats-officedocument.extended-properties+xml"/>"#
@@ -381,7 +380,7 @@ fn package_parts(z: &mut zip::Writer, deck: &Deck, e: Emu, size: (u32, u32), not
     z.add("ppt/viewProps.xml", view_props.as_bytes(), Method::Deflated)?;
     let core = format!(
         r#"{XML}<cp:coreProperties xmlns:cp="http://schemas.openxmlformats.org/package/2006/metadata/core-properties" xmlns:dc="http://purl.org/dc/elements/1.1/" xmlns:dcterms="http://purl.org/dc/terms/" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"><dc:title>{}</dc:title><dc:creator>{MARK}</dc:creator></cp:coreProperties>"#,
-        escape(&deck.title())
+        svg::escape(&deck.title())
     );
     z.add("docProps/core.xml", core.as_bytes(), Method::Deflated)?;
     z.add("docProps/app.xml", app_xml(n, notes.len()).as_bytes(), Method::Deflated)?;
@@ -482,7 +481,7 @@ pub fn write(deck: &Deck, job: &Job, style: &Style, tick: &dyn Fn()) -> Result<V
     })?;
     // The package's parts first, as Office writes them, then the slides.
     let mut head = zip::Writer::default();
-    package_parts(&mut head, deck, e, size, &notes).map_err(zerr)?;
+    package_parts(&mut head, deck, e, size, slides, &notes).map_err(zerr)?;
     fixed_parts(&mut head, size, style).map_err(zerr)?;
     head.append(z).map_err(zerr)?;
     head.finish().map_err(zerr)

@@ -65,7 +65,9 @@ fn points(ps: &[Pt]) -> String {
         .join(" ")
 }
 
-fn escape(s: &str) -> String {
+/// Text as XML takes it: the five characters that mark up escaped, and
+/// the control characters XML 1.0 has no place for replaced.
+pub fn escape(s: &str) -> String {
     // XML 1.0 has no place for other control characters, even escaped.
     s.replace(|c: char| c.is_control() && !matches!(c, '\t' | '\n' | '\r'), "\u{FFFD}")
         .replace('&', "&amp;")

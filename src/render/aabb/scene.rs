@@ -62,8 +62,9 @@ pub fn draw(c: &mut Canvas, lay: &Layout, run: &AabbRun, cx: &StepCtx<AabbRun>, 
     };
     let rows = f.rows();
     let below = Rect::from_min_max(Pt::new(inner.min.x, inner.min.y + counter_h), inner.max);
-    let (areas, held) = f.areas(c, lay, below, inner, &rows);
-    let view = c.scene_view(f.world(), areas.view, 0.05);
+    let world = f.world();
+    let (areas, held) = f.areas(c, lay, below, inner, &rows, world);
+    let view = c.scene_view(world, areas.view, 0.05);
     c.list.scene = Some(view.map());
     let slab_test = run.scene.slabs && cx.phase == Phase::Query;
     let tested = match cx.step {
@@ -207,8 +208,8 @@ impl<'a> Frame<'a> {
         below: Rect,
         inner: Rect,
         rows: &[(Swatch, &str)],
+        world: Aabb,
     ) -> (Areas, Layout) {
-        let world = self.world();
         let (view, side_w, narrow, held) = if c.hall {
             let sets = lesson_row_sets(&self.th, self.run, self.cx.has_build);
             let (view, held) = legend::place_held(c, lay, below, &sets, rows, world.size());
